@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(strider VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(STRIDER_WERROR "Treat warnings as errors" ON)
+option(STRIDER_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(STRIDER_TESTS "Build the tests" ON)
+
+# Where tests and scripts find the shared BVH data (STRIDER_DATA overrides at run time).
+set(STRIDER_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Directory of the shared BVH data")
+
+add_library(strider_warnings INTERFACE)
+target_compile_options(strider_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${STRIDER_WERROR}>:-Werror>)
+
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/strider/version.h @ONLY)
+add_library(strider_version INTERFACE)
+target_include_directories(strider_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+
+add_subdirectory(libmotion)
+add_subdirectory(libnn)
+add_subdirectory(apps)
+
+if(STRIDER_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+if(STRIDER_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+// bvh-edit: trim, resample, mirror and rescale a BVH file.
+#include "cli.h"
+#include "strider/motion/edit.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Edit a BVH file: trim (in source frames), then resample, mirror, rescale. With no "
+               "option the file is rewritten unchanged in meaning.", "bvh-edit"};
+  std::string input, output, frames;
+  double fps = 0, scale = 0;
+  bool mirror = false;
+  app.add_option("IN", input, "Input BVH ('-' reads stdin)")->required();
+  app.add_option("-o,--output", output, "Output BVH ('-' writes stdout)")->required();
+  app.add_option("--frames", frames, "Keep frames A:B of the input (zero-based, B excluded; "
+                                     "negative counts from the end)");
+  app.add_option("--fps", fps, "Resample to this frame rate")->check(CLI::PositiveNumber);
+  app.add_flag("--mirror", mirror, "Mirror left/right (x -> -x, Left/Right joints swapped)");
+  app.add_option("--scale", scale, "Multiply all lengths by this factor")->check(CLI::PositiveNumber);
+  strider::cli::add_common(app, "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
+  return strider::cli::run(app, argc, argv, [&] {
+    strider::BvhDocument doc = strider::read_bvh_file(input);
+    const std::string name = input == "-" ? "<stdin>" : input;
+    try {
+      if (!frames.empty()) {
+        const auto r = strider::parse_frame_range(frames, doc.frame_count);
+        doc = strider::trim(doc, r.begin, r.end);
+      }
+      if (fps > 0) doc = strider::resample(doc, fps);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(name + ": " + e.what());
+    }
+    if (mirror) doc = strider::mirror(doc);
+    if (scale > 0) strider::scale_lengths(doc, scale);
+    strider::write_bvh_file(doc, output);
+    return strider::cli::kOk;
+  });
+}

@@ -1,0 +1,37 @@
+// bvh-info: summarise BVH files (joints, channels, frames, timing, height, bounding box).
+#include <cstdio>
+#include <iostream>
+
+#include "cli.h"
+#include "strider/motion/info.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Summarise BVH files: joints, end sites, channels, frames, frame rate, duration, "
+               "standing height in metres and bounding box.", "bvh-info"};
+  std::vector<std::string> files;
+  bool json = false;
+  double scale = 0;
+  app.add_option("FILE", files, "BVH files ('-' reads stdin)")->required();
+  app.add_flag("--json", json, "JSON output: one object for one file, an array for several");
+  app.add_option("--scale", scale, "Metres per file unit (default: guessed from the height)")
+      ->check(CLI::PositiveNumber);
+  strider::cli::add_common(app, "bvh-info --json take.bvh | jq .height_m");
+  return strider::cli::run(app, argc, argv, [&] {
+    int status = strider::cli::kOk;
+    nlohmann::ordered_json all = nlohmann::ordered_json::array();
+    for (const auto& file : files) {
+      try {
+        const auto doc = strider::read_bvh_file(file);
+        const auto summary = strider::summarize(doc, file == "-" ? "<stdin>" : file,
+                                                scale > 0 ? std::optional<double>(scale) : std::nullopt);
+        if (json) all.push_back(strider::to_json(summary));
+        else std::fputs(strider::to_text(summary).c_str(), stdout);
+      } catch (const std::exception& e) {
+        strider::cli::print_error(e.what());
+        status = strider::cli::kFailed;
+      }
+    }
+    if (json) std::cout << (files.size() == 1 && all.size() == 1 ? all[0] : all).dump(2) << '\n';
+    return status;
+  });
+}

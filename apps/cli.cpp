@@ -1,0 +1,57 @@
+#include "cli.h"
+
+#include <cstdio>
+#include <exception>
+
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "strider/version.h"
+
+namespace strider::cli {
+
+namespace {
+int verbosity = 0;
+}
+
+void add_common(CLI::App& app, const std::string& example) {
+  app.set_version_flag("--version", std::string(app.get_name()) + " (strider) " + kVersion);
+  app.add_flag_function("-v,--verbose", [](std::int64_t n) { verbosity += static_cast<int>(n); },
+                        "More log output on stderr (repeatable)");
+  app.add_flag_function("-q,--quiet", [](std::int64_t n) { verbosity -= static_cast<int>(n); },
+                        "Only errors on stderr");
+  app.footer("Example:\n  " + example);
+}
+
+void print_error(const std::string& message) {
+  std::fprintf(stderr, "error: %s\n", message.c_str());
+  std::fflush(stderr);
+}
+
+int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    print_error(std::string(e.what()) + " (see " + app.get_name() + " --help)");
+    return kUsage;
+  }
+  auto logger = spdlog::stderr_logger_st("strider");
+  logger->set_pattern("%n: %l: %v");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(verbosity > 0 ? spdlog::level::debug
+                                  : verbosity < 0 ? spdlog::level::err : spdlog::level::info);
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    print_error(e.what());
+    return kFailed;
+  }
+}
+
+}  // namespace strider::cli

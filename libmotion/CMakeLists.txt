@@ -1,0 +1,11 @@
+add_library(strider_motion
+  src/rotation.cpp
+  src/bvh.cpp
+  src/bvh_parse.cpp
+  src/kinematics.cpp
+  src/edit.cpp
+  src/info.cpp
+  src/bench_bvh.cpp
+)
+target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)

@@ -1,0 +1,46 @@
+#pragma once
+// Whole-document edits: resampling, left/right mirroring, trimming and unit scaling. Each
+// returns a document with the same joint tree and channel layout as its input.
+#include <string>
+#include <vector>
+
+#include "strider/motion/bvh.h"
+
+namespace strider {
+
+// Resamples to `fps` frames per second over the same duration: the new frame m sits at time
+// m / fps; rotations of joints with three rotation channels are slerped and written back in
+// the joint's own order, continuous with the source angles; other channels are interpolated
+// linearly. A new frame that falls on a source frame copies it exactly. Throws
+// std::invalid_argument for fps <= 0 or a document without frames.
+BvhDocument resample(const BvhDocument& doc, double fps);
+
+// For every node, the index of its left/right counterpart (itself when it has none). Names
+// pair by the usual spellings: Left/Right, left/right, LEFT/RIGHT anywhere in the name, and
+// an L or R prefix or suffix set off by '_', '.', ':' or a case change (LHip, Hand_L, l_foot).
+// End Sites pair with the End Site of the parent's counterpart.
+std::vector<int> mirror_pairs(const BvhDocument& doc);
+
+// The mirror image across the YZ plane (x -> -x), joints swapped with their counterparts:
+// OFFSETs, position and rotation channels. For a skeleton whose counterparts have mirrored
+// OFFSETs only the motion changes, and the world position of each node becomes the reflected
+// world position of its counterpart in the source.
+BvhDocument mirror(const BvhDocument& doc);
+
+// Frames [begin, end) of the document. Throws std::invalid_argument if the range is empty or
+// outside 0..frame_count.
+BvhDocument trim(const BvhDocument& doc, int begin, int end);
+
+struct FrameRange {
+  int begin = 0;
+  int end = 0;
+};
+// Parses "A:B" (half-open, zero-based; either side may be empty; negative values count from
+// the end, as in Python) against a document of `frame_count` frames. Throws
+// std::invalid_argument with a message naming the text.
+FrameRange parse_frame_range(const std::string& text, int frame_count);
+
+// Multiplies every length (OFFSETs and position channels) by `factor`.
+void scale_lengths(BvhDocument& doc, double factor);
+
+}  // namespace strider

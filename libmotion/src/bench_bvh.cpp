@@ -1,0 +1,125 @@
+#include "strider/motion/bench.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "strider/motion/bvh.h"
+#include "strider/motion/kinematics.h"
+
+namespace strider {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double median_seconds(int repeats, F&& run) {
+  std::vector<double> t;
+  for (int r = 0; r < std::max(repeats, 1); ++r) {
+    const auto start = Clock::now();
+    run();
+    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Converts every number in the bytes with std::from_chars and nothing else: words are skipped.
+double from_chars_sum(const std::string& text) {
+  const char* p = text.data();
+  const char* end = p + text.size();
+  double sum = 0;
+  while (p < end) {
+    while (p < end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p;
+    if (p >= end) break;
+    double v;
+    auto [ptr, ec] = std::from_chars(p, end, v);
+    if (ec == std::errc()) {
+      sum += v;
+      p = ptr;
+    } else {
+      while (p < end && !(*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p;
+    }
+  }
+  return sum;
+}
+
+struct Corpus {
+  std::vector<std::string> names, texts;
+  std::size_t bytes = 0;
+};
+
+nlohmann::ordered_json bench_corpus(const Corpus& corpus, int repeats) {
+  volatile double sink = 0;
+  std::vector<BvhDocument> docs(corpus.texts.size());
+  const double parse_s = median_seconds(repeats, [&] {
+    for (std::size_t i = 0; i < corpus.texts.size(); ++i) docs[i] = parse_bvh(corpus.texts[i], corpus.names[i]);
+  });
+  const double base_s = median_seconds(repeats, [&] {
+    double s = 0;
+    for (const auto& t : corpus.texts) s += from_chars_sum(t);
+    sink = s;
+  });
+  long long joint_frames = 0;
+  std::size_t max_nodes = 0;
+  for (const auto& d : docs) {
+    joint_frames += static_cast<long long>(d.joint_count()) * d.frame_count;
+    max_nodes = std::max(max_nodes, d.joints.size());
+  }
+  std::vector<quat> rot(max_nodes);
+  std::vector<vec3> pos(max_nodes);
+  const double fk_s = median_seconds(repeats, [&] {
+    double s = 0;
+    for (const auto& d : docs)
+      for (int f = 0; f < d.frame_count; ++f) {
+        forward_kinematics_frame(d, f, rot.data(), pos.data());
+        s += pos[d.joints.size() - 1].y;
+      }
+    sink = s;
+  });
+  (void)sink;
+  const double mb = static_cast<double>(corpus.bytes) / 1e6;
+  return {{"files", corpus.texts.size()},
+          {"megabytes", mb},
+          {"parse_mb_s", mb / parse_s},
+          {"from_chars_baseline_mb_s", mb / base_s},
+          {"parse_to_baseline", base_s / parse_s},
+          {"fk_joint_frames", joint_frames},
+          {"fk_joint_frames_per_s", static_cast<double>(joint_frames) / fk_s}};
+}
+
+Corpus load(const std::vector<std::filesystem::path>& files) {
+  Corpus c;
+  for (const auto& f : files) {
+    c.names.push_back(f.string());
+    c.texts.push_back(read_text_file(f.string()));
+    c.bytes += c.texts.back().size();
+  }
+  return c;
+}
+
+}  // namespace
+
+nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path root(options.data_dir);
+  const fs::path bandai = root / "bandai-locomotion", cmu = root / "golden" / "cmu_131_01.bvh";
+  if (!fs::is_directory(bandai) || !fs::is_regular_file(cmu))
+    throw std::runtime_error(options.data_dir + ": expected bandai-locomotion/ and golden/cmu_131_01.bvh "
+                             "(set STRIDER_DATA or --data)");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(bandai))
+    if (e.path().extension() == ".bvh") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return {{"benchmark", "bvh"},
+          {"threads", 1},
+          {"repeats", options.repeats},
+          {"bandai_locomotion", bench_corpus(load(files), options.repeats)},
+          {"cmu_131_01", bench_corpus(load({cmu}), std::max(options.repeats, 20))}};
+}
+
+}  // namespace strider

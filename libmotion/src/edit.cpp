@@ -1,0 +1,238 @@
+#include "strider/motion/edit.h"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include "strider/motion/kinematics.h"
+
+namespace strider {
+
+namespace {
+
+// Channel indices (within the joint) of the rotation channels, in file order.
+std::vector<int> rotation_channels(const BvhJoint& j) {
+  std::vector<int> r;
+  for (std::size_t c = 0; c < j.channels.size(); ++c)
+    if (!is_position(j.channels[c])) r.push_back(static_cast<int>(c));
+  return r;
+}
+
+EulerOrder order_of(const BvhJoint& j, const std::vector<int>& rot) {
+  return euler_order_from_axes(axis_of(j.channels[rot[0]]), axis_of(j.channels[rot[1]]),
+                               axis_of(j.channels[rot[2]]));
+}
+
+quat rotation_from_row(const BvhJoint& j, const double* row) {
+  return local_transform(j, row).rotation;
+}
+
+}  // namespace
+
+BvhDocument resample(const BvhDocument& doc, double fps) {
+  if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("frame rate must be positive");
+  if (doc.frame_count == 0) throw std::invalid_argument("cannot resample a document without frames");
+  BvhDocument out = doc;
+  const double duration = (doc.frame_count - 1) * doc.frame_time;
+  const long long count = static_cast<long long>(std::floor(duration * fps + 1e-6)) + 1;
+  if (count > 100000000) throw std::invalid_argument("resampling would make more than 1e8 frames");
+  out.frame_count = static_cast<int>(count);
+  out.frame_time = 1.0 / fps;
+  out.motion.assign(static_cast<std::size_t>(count) * doc.channel_count, 0.0);
+
+  std::vector<std::vector<int>> rot(doc.joints.size());
+  for (std::size_t j = 0; j < doc.joints.size(); ++j) rot[j] = rotation_channels(doc.joints[j]);
+
+  for (int m = 0; m < out.frame_count; ++m) {
+    const double s = (m / fps) / doc.frame_time;
+    int i = static_cast<int>(std::floor(s + 1e-6));
+    double a = s - i;
+    if (i >= doc.frame_count - 1) {
+      i = doc.frame_count - 1;
+      a = 0;
+    }
+    if (std::fabs(a) < 1e-6) a = 0;
+    double* dst = out.frame(m);
+    const double* r0 = doc.frame(i);
+    if (a == 0) {
+      std::copy(r0, r0 + doc.channel_count, dst);
+      continue;
+    }
+    const double* r1 = doc.frame(i + 1);
+    for (int c = 0; c < doc.channel_count; ++c) dst[c] = r0[c] + (r1[c] - r0[c]) * a;
+    for (std::size_t j = 0; j < doc.joints.size(); ++j) {
+      const BvhJoint& joint = doc.joints[j];
+      if (rot[j].size() != 3) continue;  // fewer axes cannot hold a general rotation: keep lerp
+      const quat q = slerp(rotation_from_row(joint, r0), rotation_from_row(joint, r1), a);
+      const int base = joint.first_channel;
+      std::array<double, 3> near{};
+      for (int k = 0; k < 3; ++k) near[k] = deg_to_rad(dst[base + rot[j][k]]);
+      const auto e = euler_from_quat_near(order_of(joint, rot[j]), q, near);
+      for (int k = 0; k < 3; ++k) dst[base + rot[j][k]] = rad_to_deg(e[k]);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
+bool is_lower(char c) { return c >= 'a' && c <= 'z'; }
+bool is_separator(char c) { return c == '_' || c == '.' || c == ':' || c == ' ' || c == '-'; }
+
+// Candidate counterpart names of `name` (possibly several spellings).
+std::vector<std::string> counterpart_names(const std::string& name) {
+  std::vector<std::string> out;
+  static const std::pair<const char*, const char*> words[] = {
+      {"Left", "Right"}, {"left", "right"}, {"LEFT", "RIGHT"}};
+  for (const auto& [l, r] : words) {
+    for (int side = 0; side < 2; ++side) {
+      const std::string from = side ? r : l, to = side ? l : r;
+      const auto pos = name.find(from);
+      if (pos != std::string::npos) out.push_back(name.substr(0, pos) + to + name.substr(pos + from.size()));
+    }
+  }
+  auto swap_letter = [](char c) {
+    switch (c) {
+      case 'L': return 'R';
+      case 'R': return 'L';
+      case 'l': return 'r';
+      case 'r': return 'l';
+      default: return '\0';
+    }
+  };
+  const std::size_t n = name.size();
+  if (n >= 2) {
+    // Prefix: "LHip", "L_Hip", "l_hip".
+    const char s = swap_letter(name[0]);
+    if (s && (is_separator(name[1]) || (is_upper(name[0]) && is_upper(name[1])) ||
+              (is_lower(name[0]) && is_separator(name[1]))))
+      out.push_back(s + name.substr(1));
+    // Suffix: "Hand_L", "hand.l", "HandL".
+    const char t = swap_letter(name[n - 1]);
+    if (t && (is_separator(name[n - 2]) || (is_upper(name[n - 1]) && is_lower(name[n - 2]))))
+      out.push_back(name.substr(0, n - 1) + t);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> mirror_pairs(const BvhDocument& doc) {
+  const int n = static_cast<int>(doc.joints.size());
+  std::vector<int> pair(n);
+  for (int j = 0; j < n; ++j) pair[j] = j;
+  for (int j = 0; j < n; ++j) {
+    if (doc.joints[j].end_site) continue;
+    for (const auto& candidate : counterpart_names(doc.joints[j].name)) {
+      const int k = doc.find_joint(candidate);
+      if (k >= 0 && k != j) {
+        pair[j] = k;
+        break;
+      }
+    }
+  }
+  // Make the relation symmetric: a pairing counts only when both sides agree.
+  for (int j = 0; j < n; ++j)
+    if (pair[pair[j]] != j) pair[j] = j;
+  // End Sites: the k-th End Site of a joint pairs with the k-th End Site of its counterpart.
+  std::vector<std::vector<int>> sites(n);
+  for (int j = 0; j < n; ++j)
+    if (doc.joints[j].end_site) sites[doc.joints[j].parent].push_back(j);
+  for (int j = 0; j < n; ++j) {
+    const int other = pair[j];
+    if (other == j || sites[j].size() != sites[other].size()) continue;
+    for (std::size_t k = 0; k < sites[j].size(); ++k) pair[sites[j][k]] = sites[other][k];
+  }
+  return pair;
+}
+
+BvhDocument mirror(const BvhDocument& doc) {
+  const auto pair = mirror_pairs(doc);
+  BvhDocument out = doc;
+  const std::size_t n = doc.joints.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const vec3 o = doc.joints[pair[j]].offset;
+    out.joints[j].offset = {-o.x, o.y, o.z};
+  }
+  // Reflection S = diag(-1, 1, 1): S R_x(a) S = R_x(a), S R_y(b) S = R_y(-b), S R_z(c) S = R_z(-c),
+  // and S t = (-x, y, z). So with identical channel layouts a value maps by a sign alone.
+  auto mirrored_sign = [](Channel c) {
+    return (c == Channel::Xposition || c == Channel::Yrotation || c == Channel::Zrotation) ? -1.0 : 1.0;
+  };
+  for (int f = 0; f < doc.frame_count; ++f) {
+    const double* src = doc.frame(f);
+    double* dst = out.frame(f);
+    for (std::size_t j = 0; j < n; ++j) {
+      const BvhJoint& to = doc.joints[j];
+      const BvhJoint& from = doc.joints[pair[j]];
+      if (to.channels.empty()) continue;
+      if (to.channels == from.channels) {
+        for (std::size_t c = 0; c < to.channels.size(); ++c)
+          dst[to.first_channel + c] = mirrored_sign(to.channels[c]) * src[from.first_channel + c];
+        continue;
+      }
+      // Different layouts: go through the transform and write it in `to`'s layout.
+      const Transform t = local_transform(from, src);
+      const vec3 p{-t.translation.x, t.translation.y, t.translation.z};
+      const quat q{t.rotation.w, t.rotation.x, -t.rotation.y, -t.rotation.z};
+      const auto rot = rotation_channels(to);
+      std::array<double, 3> near{};
+      if (rot.size() == 3) {
+        const double* prev = f > 0 ? out.frame(f - 1) : nullptr;
+        for (int k = 0; k < 3; ++k)
+          near[k] = prev ? deg_to_rad(prev[to.first_channel + rot[k]]) : 0.0;
+        const auto e = euler_from_quat_near(order_of(to, rot), q, near);
+        for (int k = 0; k < 3; ++k) dst[to.first_channel + rot[k]] = rad_to_deg(e[k]);
+      }
+      for (std::size_t c = 0; c < to.channels.size(); ++c)
+        if (is_position(to.channels[c])) dst[to.first_channel + c] = at(p, axis_of(to.channels[c]));
+    }
+  }
+  return out;
+}
+
+BvhDocument trim(const BvhDocument& doc, int begin, int end) {
+  if (begin < 0 || end > doc.frame_count || begin >= end)
+    throw std::invalid_argument("frame range " + std::to_string(begin) + ":" + std::to_string(end) +
+                                " is empty or outside 0:" + std::to_string(doc.frame_count));
+  BvhDocument out = doc;
+  out.frame_count = end - begin;
+  const auto c = static_cast<std::size_t>(doc.channel_count);
+  out.motion.assign(doc.motion.begin() + static_cast<std::ptrdiff_t>(begin * c),
+                    doc.motion.begin() + static_cast<std::ptrdiff_t>(end * c));
+  return out;
+}
+
+FrameRange parse_frame_range(const std::string& text, int frame_count) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos)
+    throw std::invalid_argument("frame range '" + text + "' is not of the form A:B");
+  auto parse_side = [&](std::string_view s, int fallback) {
+    if (s.empty()) return fallback;
+    long long v = 0;
+    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || ptr != s.data() + s.size() || v < -1000000000LL || v > 1000000000LL)
+      throw std::invalid_argument("frame range '" + text + "': '" + std::string(s) + "' is not an integer");
+    if (v < 0) v += frame_count;
+    return static_cast<int>(v);
+  };
+  const std::string_view all(text);
+  FrameRange r{parse_side(all.substr(0, colon), 0), parse_side(all.substr(colon + 1), frame_count)};
+  if (r.begin < 0 || r.end > frame_count || r.begin >= r.end)
+    throw std::invalid_argument("frame range '" + text + "' is empty or outside 0:" +
+                                std::to_string(frame_count));
+  return r;
+}
+
+void scale_lengths(BvhDocument& doc, double factor) {
+  for (auto& j : doc.joints) j.offset = j.offset * factor;
+  for (int f = 0; f < doc.frame_count; ++f) {
+    double* row = doc.frame(f);
+    for (const auto& j : doc.joints)
+      for (std::size_t c = 0; c < j.channels.size(); ++c)
+        if (is_position(j.channels[c])) row[j.first_channel + c] *= factor;
+  }
+}
+
+}  // namespace strider

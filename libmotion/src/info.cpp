@@ -1,0 +1,110 @@
+#include "strider/motion/info.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "strider/motion/kinematics.h"
+
+namespace strider {
+
+LengthUnit guess_length_unit(double height_in_units) {
+  static const LengthUnit units[] = {{"m", 1.0},         {"cm", 0.01},      {"mm", 0.001},
+                                     {"in", 0.0254},     {"ft", 0.3048},    {"cmu", 0.0254 / 0.45}};
+  LengthUnit best = units[0];
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& u : units) {
+    const double cost = std::fabs(std::log(std::max(height_in_units * u.metres, 1e-12) / 1.7));
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = u;
+    }
+  }
+  return best;
+}
+
+BvhSummary summarize(const BvhDocument& doc, const std::string& source,
+                     std::optional<double> metres_per_unit) {
+  BvhSummary s;
+  s.source = source;
+  s.joints = doc.joint_count();
+  s.end_sites = doc.end_site_count();
+  s.channels = doc.channel_count;
+  s.frames = doc.frame_count;
+  s.frame_rate = doc.frame_rate();
+  s.duration = doc.frame_count * doc.frame_time;
+  s.root = doc.joints.empty() ? "" : doc.joints[0].name;
+
+  const double inf = std::numeric_limits<double>::infinity();
+  s.box_min = {inf, inf, inf};
+  s.box_max = {-inf, -inf, -inf};
+  const std::size_t n = doc.joints.size();
+  std::vector<quat> rot(n);
+  std::vector<vec3> pos(n);
+  std::vector<double> extents;
+  const int frames = std::max(doc.frame_count, 1);  // no frames: the rest pose
+  extents.reserve(static_cast<std::size_t>(frames));
+  for (int f = 0; f < frames; ++f) {
+    if (doc.frame_count > 0) forward_kinematics_frame(doc, f, rot.data(), pos.data());
+    else pos = rest_positions(doc);
+    double lo = inf, hi = -inf;
+    for (const vec3& p : pos) {
+      s.box_min = {std::min(s.box_min.x, p.x), std::min(s.box_min.y, p.y), std::min(s.box_min.z, p.z)};
+      s.box_max = {std::max(s.box_max.x, p.x), std::max(s.box_max.y, p.y), std::max(s.box_max.z, p.z)};
+      lo = std::min(lo, p.y);
+      hi = std::max(hi, p.y);
+    }
+    extents.push_back(hi - lo);
+  }
+  std::nth_element(extents.begin(), extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
+                   extents.end());
+  s.height_units = extents[extents.size() / 2];
+  if (metres_per_unit) {
+    s.unit = "given";
+    s.metres_per_unit = *metres_per_unit;
+  } else {
+    const LengthUnit u = guess_length_unit(s.height_units);
+    s.unit = u.name;
+    s.metres_per_unit = u.metres;
+  }
+  s.height_m = s.height_units * s.metres_per_unit;
+  return s;
+}
+
+nlohmann::ordered_json to_json(const BvhSummary& s) {
+  auto v = [](vec3 p) { return nlohmann::ordered_json::array({p.x, p.y, p.z}); };
+  return {{"file", s.source},
+          {"root", s.root},
+          {"joints", s.joints},
+          {"end_sites", s.end_sites},
+          {"channels", s.channels},
+          {"frames", s.frames},
+          {"frame_rate", s.frame_rate},
+          {"duration_s", s.duration},
+          {"unit", s.unit},
+          {"metres_per_unit", s.metres_per_unit},
+          {"height_units", s.height_units},
+          {"height_m", s.height_m},
+          {"bbox_min", v(s.box_min)},
+          {"bbox_max", v(s.box_max)},
+          {"bbox_min_m", v(s.box_min * s.metres_per_unit)},
+          {"bbox_max_m", v(s.box_max * s.metres_per_unit)}};
+}
+
+std::string to_text(const BvhSummary& s) {
+  char buf[1024];
+  const vec3 a = s.box_min * s.metres_per_unit, b = s.box_max * s.metres_per_unit;
+  std::snprintf(buf, sizeof buf,
+                "%s\n"
+                "  joints %d (root %s), end sites %d, channels %d\n"
+                "  frames %d at %.6g fps, duration %.3f s\n"
+                "  height %.3f m (%.4g %s units at %.6g m/unit)\n"
+                "  bounding box (m) x [%.3f, %.3f]  y [%.3f, %.3f]  z [%.3f, %.3f]\n",
+                s.source.c_str(), s.joints, s.root.c_str(), s.end_sites, s.channels, s.frames,
+                s.frame_rate, s.duration, s.height_m, s.height_units, s.unit.c_str(),
+                s.metres_per_unit, a.x, b.x, a.y, b.y, a.z, b.z);
+  return buf;
+}
+
+}  // namespace strider
