@@ -15,7 +15,12 @@ option(STRIDER_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 option(STRIDER_TESTS "Build the tests" ON)
 
 # Where tests and scripts find the shared BVH data (STRIDER_DATA overrides at run time).
-set(STRIDER_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Directory of the shared BVH data")
+if(DEFINED ENV{STRIDER_DATA})
+  set(strider_default_data "$ENV{STRIDER_DATA}")
+else()
+  set(strider_default_data "${CMAKE_SOURCE_DIR}/../shared/data")
+endif()
+set(STRIDER_DATA "${strider_default_data}" CACHE PATH "Directory of the shared BVH data")
 
 add_library(strider_warnings INTERFACE)
 target_compile_options(strider_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -1,0 +1,23 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Data-driven tests read STRIDER_DATA; these defaults come from the configure step.
+set(STRIDER_TEST_ENV "STRIDER_DATA=${STRIDER_DATA}")
+
+add_executable(strider_motion_tests
+  motion/main.cpp
+  motion/test_rotation.cpp
+  motion/test_kinematics.cpp
+  motion/test_bvh_roundtrip.cpp
+  motion/test_bvh_malformed.cpp
+  motion/test_edit.cpp
+  motion/test_info.cpp
+)
+target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
+target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}")
+catch_discover_tests(strider_motion_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+
+add_subdirectory(cli)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
+  add_subdirectory(blender)
+endif()

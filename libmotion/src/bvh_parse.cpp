@@ -142,7 +142,8 @@ class Parser {
       p_ += 3;
       line_start_ = p_;
     }
-    const char* nul = static_cast<const char*>(std::memchr(p_, 0, std::min<std::size_t>(n, 4096)));
+    const auto head = std::min<std::size_t>(static_cast<std::size_t>(end_ - p_), 4096);
+    const char* nul = static_cast<const char*>(std::memchr(p_, 0, head));
     if (nul != nullptr) {
       // Report the NUL where it is: walk to it so line and column are right.
       while (p_ < nul) {

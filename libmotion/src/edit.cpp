@@ -29,11 +29,18 @@ quat rotation_from_row(const BvhJoint& j, const double* row) {
 
 }  // namespace
 
+double source_frame_time(const BvhDocument& doc) {
+  const double rate = 1.0 / doc.frame_time;
+  const double whole = std::round(rate);
+  return (whole >= 1 && std::fabs(rate - whole) <= 1e-4 * whole) ? 1.0 / whole : doc.frame_time;
+}
+
 BvhDocument resample(const BvhDocument& doc, double fps) {
   if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("frame rate must be positive");
   if (doc.frame_count == 0) throw std::invalid_argument("cannot resample a document without frames");
   BvhDocument out = doc;
-  const double duration = (doc.frame_count - 1) * doc.frame_time;
+  const double dt = source_frame_time(doc);
+  const double duration = (doc.frame_count - 1) * dt;
   const long long count = static_cast<long long>(std::floor(duration * fps + 1e-6)) + 1;
   if (count > 100000000) throw std::invalid_argument("resampling would make more than 1e8 frames");
   out.frame_count = static_cast<int>(count);
@@ -44,7 +51,7 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
   for (std::size_t j = 0; j < doc.joints.size(); ++j) rot[j] = rotation_channels(doc.joints[j]);
 
   for (int m = 0; m < out.frame_count; ++m) {
-    const double s = (m / fps) / doc.frame_time;
+    const double s = (m / fps) / dt;
     int i = static_cast<int>(std::floor(s + 1e-6));
     double a = s - i;
     if (i >= doc.frame_count - 1) {
@@ -66,7 +73,9 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
       const quat q = slerp(rotation_from_row(joint, r0), rotation_from_row(joint, r1), a);
       const int base = joint.first_channel;
       std::array<double, 3> near{};
-      for (int k = 0; k < 3; ++k) near[k] = deg_to_rad(dst[base + rot[j][k]]);
+      // Angles near the preceding source frame's: a source curve that wraps (179 -> -179)
+      // keeps its own spelling instead of being interpolated through 0.
+      for (int k = 0; k < 3; ++k) near[k] = deg_to_rad(r0[base + rot[j][k]]);
       const auto e = euler_from_quat_near(order_of(joint, rot[j]), q, near);
       for (int k = 0; k < 3; ++k) dst[base + rot[j][k]] = rad_to_deg(e[k]);
     }
@@ -75,10 +84,6 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
 }
 
 namespace {
-
-bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
-bool is_lower(char c) { return c >= 'a' && c <= 'z'; }
-bool is_separator(char c) { return c == '_' || c == '.' || c == ':' || c == ' ' || c == '-'; }
 
 // Candidate counterpart names of `name` (possibly several spellings).
 std::vector<std::string> counterpart_names(const std::string& name) {
@@ -101,17 +106,12 @@ std::vector<std::string> counterpart_names(const std::string& name) {
       default: return '\0';
     }
   };
+  // A swapped first or last letter ("LHip", "lhand", "Hand_L", "HandR"); mirror_pairs only
+  // accepts a candidate that names an existing joint which names this one back.
   const std::size_t n = name.size();
   if (n >= 2) {
-    // Prefix: "LHip", "L_Hip", "l_hip".
-    const char s = swap_letter(name[0]);
-    if (s && (is_separator(name[1]) || (is_upper(name[0]) && is_upper(name[1])) ||
-              (is_lower(name[0]) && is_separator(name[1]))))
-      out.push_back(s + name.substr(1));
-    // Suffix: "Hand_L", "hand.l", "HandL".
-    const char t = swap_letter(name[n - 1]);
-    if (t && (is_separator(name[n - 2]) || (is_upper(name[n - 1]) && is_lower(name[n - 2]))))
-      out.push_back(name.substr(0, n - 1) + t);
+    if (const char s = swap_letter(name[0])) out.push_back(s + name.substr(1));
+    if (const char t = swap_letter(name[n - 1])) out.push_back(name.substr(0, n - 1) + t);
   }
   return out;
 }

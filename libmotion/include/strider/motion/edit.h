@@ -8,8 +8,13 @@
 
 namespace strider {
 
+// The frame time resampling works with: a Frame Time that is a rounded integer rate (0.0333333,
+// .0083333) is taken as that rate exactly (1/30, 1/120 s), so that source frames keep their
+// place over long takes instead of drifting by the rounding; any other frame time as written.
+double source_frame_time(const BvhDocument& doc);
+
 // Resamples to `fps` frames per second over the same duration: the new frame m sits at time
-// m / fps; rotations of joints with three rotation channels are slerped and written back in
+// m / fps (source frame f at f * source_frame_time); rotations of joints with three rotation channels are slerped and written back in
 // the joint's own order, continuous with the source angles; other channels are interpolated
 // linearly. A new frame that falls on a source frame copies it exactly. Throws
 // std::invalid_argument for fps <= 0 or a document without frames.

@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# Blender as the reference client: for every golden take, bvh-edit writes the identity rewrite,
+# a 60 fps resample and a mirror; fk_positions gives our joint positions at the first, middle
+# and last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with
+# the same frame and bone counts (tests/blender/check_import.py, one Blender run for all files).
+#
+# Usage: scripts/check-blender.sh [BUILD_DIR]      (default: build; nothing is built here)
+# Environment: STRIDER_DATA (default: ../shared/data from the repository root), BLENDER,
+#   BVH_EDIT, FK_POSITIONS (default: blender, BUILD_DIR/apps/bvh-edit,
+#   BUILD_DIR/tests/blender/fk_positions), KEEP_TMP=1 keeps the work directory.
+# Exit: 0 all passed, 1 a failure, 77 Blender is not installed (skip), 2 usage.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [[ $# -gt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
+  sed -n '2,11s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  exit 2
+fi
+build="${1:-build}"
+data="${STRIDER_DATA:-$root/../shared/data}"
+blender="${BLENDER:-blender}"
+bvh_edit="${BVH_EDIT:-$build/apps/bvh-edit}"
+fk_positions="${FK_POSITIONS:-$build/tests/blender/fk_positions}"
+script="$root/tests/blender/check_import.py"
+
+if ! command -v "$blender" >/dev/null 2>&1; then
+  echo "check-blender: SKIP: Blender not found ('$blender'); install it (apt-get install blender) or set BLENDER" >&2
+  exit 77
+fi
+for tool in "$bvh_edit" "$fk_positions"; do
+  if [[ ! -x $tool ]]; then
+    echo "check-blender: error: $tool not found or not executable; build first (cmake --build $build)" >&2
+    exit 1
+  fi
+done
+shopt -s nullglob
+takes=("$data"/golden/*.bvh)
+shopt -u nullglob
+if [[ ${#takes[@]} -eq 0 ]]; then
+  echo "check-blender: error: no golden takes in $data/golden (set STRIDER_DATA)" >&2
+  exit 1
+fi
+
+tmp="$(mktemp -d "${TMPDIR:-/tmp}/check-blender.XXXXXX")"
+if [[ ${KEEP_TMP:-0} == 1 ]]; then
+  echo "check-blender: keeping $tmp"
+else
+  trap 'rm -rf "$tmp"' EXIT
+fi
+
+variants=(identity fps60 mirror)
+rows=()          # "take variant file" for every case, in order
+declare -A early # file -> reason it failed before Blender
+blender_args=()
+for take in "${takes[@]}"; do
+  name="$(basename "$take" .bvh)"
+  case "$name" in
+    cmu_*) unit=0.0254/0.45 ;;  # CMU: inches scaled by 0.45
+    *) unit=0.01 ;;             # Bandai: centimetres
+  esac
+  for variant in "${variants[@]}"; do
+    case "$variant" in
+      identity) opts=() ;;
+      fps60) opts=(--fps 60) ;;
+      mirror) opts=(--mirror) ;;
+    esac
+    out="$tmp/$name.$variant.bvh"
+    rows+=("$name $variant $out")
+    if ! "$bvh_edit" -q "$take" ${opts[@]+"${opts[@]}"} -o "$out" 2>"$out.err"; then
+      early[$out]="bvh-edit failed: $(head -n 1 "$out.err")"
+      continue
+    fi
+    if ! "$fk_positions" "$out" 0 middle -1 >"$out.json" 2>"$out.err"; then
+      early[$out]="fk_positions failed: $(head -n 1 "$out.err")"
+      continue
+    fi
+    blender_args+=(--unit "$unit" "$out" "$out.json")
+  done
+done
+
+log="$tmp/blender.log"
+blender_rc=0
+if [[ ${#blender_args[@]} -gt 0 ]]; then
+  "$blender" -b --factory-startup --python-exit-code 1 --python "$script" -- \
+    "${blender_args[@]}" >"$log" 2>&1 || blender_rc=$?
+else
+  : >"$log"
+fi
+
+field() {  # field KEY LINE: the value of KEY=VALUE in a summary line, or -
+  local v
+  v="$(sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<"$2")"
+  echo "${v:--}"
+}
+
+failures=0
+printf '%-36s %-8s %-9s %-7s %-12s %-16s %s\n' take variant frames bones max_err_mm worst result
+for row in "${rows[@]}"; do
+  read -r name variant out <<<"$row"
+  line="$(grep -F "check_import: OK file=$out " "$log" || grep -F "check_import: FAIL file=$out " "$log" || true)"
+  if [[ -n ${early[$out]:-} ]]; then
+    result="FAIL ${early[$out]}"
+  elif [[ $line == "check_import: OK "* ]]; then
+    result=ok
+  elif [[ $line == *max_err_mm=* ]]; then
+    result="FAIL (over 1 mm)"
+  elif [[ -n $line ]]; then
+    result="FAIL ${line#* file="$out" }"
+  else
+    result="FAIL no result from Blender"
+  fi
+  [[ $result == ok ]] || failures=$((failures + 1))
+  printf '%-36s %-8s %-9s %-7s %-12s %-16s %s\n' "$name" "$variant" "$(field frames "$line")" \
+    "$(field bones "$line")" "$(field max_err_mm "$line")" "$(field worst "$line")" "$result"
+done
+
+if [[ $failures -gt 0 || $blender_rc -ne 0 ]]; then
+  echo "check-blender: FAILED: $failures of ${#rows[@]} cases (Blender exit $blender_rc); from the Blender log:" >&2
+  grep -E 'check_import: (FAIL|error)|Traceback|Error' "$log" >&2 || tail -n 20 "$log" >&2
+  echo "check-blender: full log: $log (KEEP_TMP=1 keeps it)" >&2
+  exit 1
+fi
+echo "check-blender: all ${#rows[@]} cases passed (Blender import within 1 mm of our FK)"

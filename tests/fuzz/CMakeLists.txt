@@ -1,0 +1,29 @@
+# libFuzzer harnesses (configure with -DSTRIDER_FUZZ=ON and clang; see scripts/fuzz.sh).
+#
+# The harness needs the libmotion sources compiled with the same sanitizers as itself, so it
+# does not link strider_motion (built without them): it builds its own static copy of the
+# libmotion sources, strider_motion_fuzz, with the fuzzer's instrumentation.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "STRIDER_FUZZ needs clang (libFuzzer); configure with CXX=clang++ "
+                      "(found ${CMAKE_CXX_COMPILER_ID})")
+endif()
+
+set(STRIDER_FUZZ_SANITIZERS "address,undefined" CACHE STRING
+    "Sanitizers for the fuzz build, besides fuzzer instrumentation")
+
+# -fno-sanitize-recover makes every UBSan finding abort, so libFuzzer records it as a crash.
+set(strider_fuzz_flags -g -O1 -fno-omit-frame-pointer
+    -fsanitize=${STRIDER_FUZZ_SANITIZERS} -fno-sanitize-recover=all)
+
+file(GLOB strider_motion_fuzz_sources CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/src/*.cpp)
+add_library(strider_motion_fuzz STATIC ${strider_motion_fuzz_sources})
+target_include_directories(strider_motion_fuzz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/include)
+target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
+# Coverage instrumentation without libFuzzer's main() for the library.
+target_compile_options(strider_motion_fuzz PRIVATE ${strider_fuzz_flags} -fsanitize=fuzzer-no-link)
+
+add_executable(fuzz_bvh_parse fuzz_bvh_parse.cpp)
+target_link_libraries(fuzz_bvh_parse PRIVATE strider_motion_fuzz strider_warnings)
+target_compile_options(fuzz_bvh_parse PRIVATE ${strider_fuzz_flags} -fsanitize=fuzzer)
+target_link_options(fuzz_bvh_parse PRIVATE -fsanitize=fuzzer,${STRIDER_FUZZ_SANITIZERS})
