@@ -11,7 +11,16 @@ int main(int argc, char** argv) {
   app.add_option("IN", input, "Input BVH ('-' reads stdin)")->required();
   app.add_option("-o,--output", output, "Output BVH ('-' writes stdout)")->required();
   app.add_option("--frames", frames, "Keep frames A:B of the input (zero-based, B excluded; "
-                                     "negative counts from the end)");
+                                     "negative counts from the end)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const auto colon = v.find(':');
+            const bool ok = colon != std::string::npos &&
+                            v.find_first_not_of("-0123456789:") == std::string::npos &&
+                            v.find(':', colon + 1) == std::string::npos;
+            return ok ? std::string() : "'" + v + "' is not of the form A:B (e.g. 0:120, 30:, -60:)";
+          },
+          "A:B"));
   app.add_option("--fps", fps, "Resample to this frame rate")->check(CLI::PositiveNumber);
   app.add_flag("--mirror", mirror, "Mirror left/right (x -> -x, Left/Right joints swapped)");
   app.add_option("--scale", scale, "Multiply all lengths by this factor")->check(CLI::PositiveNumber);

@@ -1,1 +1,71 @@
+# The tools' command-line behaviour: help, version and every documented error path, each
+# checked for its message and its exit code (0 success, 1 bad data, 2 bad usage).
+set(run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${work})
+set(golden "${STRIDER_DATA}/golden")
+set(info "$<TARGET_FILE:bvh-info>")
+set(edit "$<TARGET_FILE:bvh-edit>")
+set(bench "$<TARGET_FILE:motion-bench>")
 
+# A file whose Frames count promises more than the data holds, and one that is UTF-16.
+file(WRITE ${work}/short.bvh "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 3\nFrame Time: 0.5\n1 2 3\n4 5 6\n")
+file(WRITE ${work}/words.bvh "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n1 two 3\n")
+
+function(cli_test name command regex)
+  add_test(NAME cli_${name} COMMAND ${run} "${command}")
+  set_tests_properties(cli_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" ${ARGN})
+endfunction()
+
+set(bvh-info_args "${golden}/cmu_131_01.bvh")
+set(bvh-edit_args "${golden}/cmu_131_01.bvh -o ${work}/x.bvh")
+set(motion-bench_args "bvh")
+foreach(tool bvh-info bvh-edit motion-bench)
+  cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
+  cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
+  cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
+    "^error: The following arguments? (was|were) not expected: --bogus \\(see ${tool} --help\\)\nexit code: 2\n")
+endforeach()
+
+# bvh-info
+cli_test(bvh-info_no_file "${info}" "^error: FILE is required.*exit code: 2\n")
+cli_test(bvh-info_bad_scale "${info} --scale -1 ${golden}/cmu_131_01.bvh" "^error: --scale.*exit code: 2\n")
+cli_test(bvh-info_text "${info} ${golden}/cmu_131_01.bvh"
+  "joints 31 \\(root Hips\\), end sites 7, channels 96\n  frames 994 at 120 fps.*height 1\\.[0-9]+ m.*exit code: 0\n")
+cli_test(bvh-info_json "${info} --json ${golden}/dataset-2_walk_normal_013.bvh"
+  "\"joints\": 22,.*\"frames\": 210,.*\"unit\": \"cm\".*exit code: 0\n")
+cli_test(bvh-info_json_many "${info} --json ${golden}/cmu_131_01.bvh ${golden}/dataset-2_run_normal_001.bvh"
+  "^\\[\n.*\"frames\": 994.*\"frames\": 68.*\\]\nexit code: 0\n")
+cli_test(bvh-info_stdin "${info} - < ${golden}/dataset-2_run_normal_001.bvh" "^<stdin>\n  joints 22.*exit code: 0\n")
+cli_test(bvh-info_scale "${info} --json --scale 0.0625 ${golden}/cmu_131_01.bvh" "\"unit\": \"given\".*\"metres_per_unit\": 0\\.0625.*exit code: 0\n")
+cli_test(bvh-info_missing_file "${info} ${work}/nonexistent.bvh" "^error: .*nonexistent\\.bvh: cannot open: No such file or directory\nexit code: 1\n")
+cli_test(bvh-info_directory "${info} ${work}" "^error: .*work: is a directory, not a file\nexit code: 1\n")
+cli_test(bvh-info_short_data "${info} ${work}/short.bvh"
+  "^error: .*short\\.bvh:12:1: the file ends after 2 of the 3 frames that 'Frames:' declares\nexit code: 1\n")
+cli_test(bvh-info_word_in_motion "${info} ${work}/words.bvh"
+  "^error: .*words\\.bvh:10:3: expected a number in frame 1, found 'two'\nexit code: 1\n")
+cli_test(bvh-info_stdin_error "printf 'HIERARCHY\\nJOINT x' | ${info} -" "^error: <stdin>:2:1: expected 'ROOT', found 'JOINT'\nexit code: 1\n")
+cli_test(bvh-info_one_bad_of_two "${info} ${work}/short.bvh ${golden}/cmu_131_01.bvh"
+  "error: .*short\\.bvh:12:1: .*frames 994.*exit code: 1\n")
+
+# bvh-edit
+cli_test(bvh-edit_no_output "${edit} ${golden}/cmu_131_01.bvh" "^error: --output is required.*exit code: 2\n")
+cli_test(bvh-edit_bad_fps "${edit} ${golden}/cmu_131_01.bvh --fps 0 -o ${work}/x.bvh" "^error: --fps.*exit code: 2\n")
+cli_test(bvh-edit_bad_range_syntax "${edit} ${golden}/cmu_131_01.bvh --frames 5 -o ${work}/x.bvh" "^error: --frames.*A:B.*exit code: 2\n")
+cli_test(bvh-edit_range_outside "${edit} ${golden}/cmu_131_01.bvh --frames 0:5000 -o ${work}/x.bvh"
+  "^error: .*cmu_131_01\\.bvh: frame range '0:5000' is empty or outside 0:994\nexit code: 1\n")
+cli_test(bvh-edit_pipeline "${edit} ${golden}/cmu_131_01.bvh --frames 100:221 --fps 60 --mirror -o - | ${edit} - -o - | ${info} -"
+  "frames 61 at 60 fps.*exit code: 0\n")
+cli_test(bvh-edit_scale "${edit} ${golden}/dataset-2_run_normal_001.bvh --scale 0.01 -o - | ${info} --json -" "\"unit\": \"m\".*exit code: 0\n")
+cli_test(bvh-edit_unwritable "${edit} ${golden}/cmu_131_01.bvh -o ${work}/no/such/dir/x.bvh"
+  "^error: .*x\\.bvh: cannot create a temporary file: No such file or directory\nexit code: 1\n")
+cli_test(bvh-edit_bad_input_leaves_no_file
+  "rm -f ${work}/never.bvh; ${edit} ${work}/short.bvh -o ${work}/never.bvh; ls ${work}/never.bvh"
+  "^error: .*short\\.bvh:12:1: .*\nls: cannot access .*never\\.bvh.*exit code: 2\n")
+cli_test(bvh-edit_identity "${edit} ${golden}/cmu_131_01.bvh -o ${work}/same.bvh && ${edit} ${work}/same.bvh -o - | cmp - ${work}/same.bvh && echo identical"
+  "^identical\nexit code: 0\n")
+
+# motion-bench
+cli_test(motion-bench_no_subcommand "${bench}" "^error: A subcommand is required.*exit code: 2\n")
+cli_test(motion-bench_missing_data "${bench} bvh --data ${work}/nowhere"
+  "^error: .*nowhere: expected bandai-locomotion/ and golden/cmu_131_01\\.bvh.*exit code: 1\n")
