@@ -129,6 +129,22 @@ class Parser {
                       describe(t));
   }
 
+  // Consumes `word` and a ':', spelt "word:", "word :" or "word:VALUE" (the value is left).
+  void expect_label(std::string_view word, const char* label) {
+    skip_space();
+    const char* at = p_;
+    const auto t = peek_token();
+    if (t.size() >= word.size() && iequals(t.substr(0, word.size()), word)) {
+      p_ += word.size();
+      skip_inline_space();
+      if (p_ < end_ && *p_ == ':') {
+        ++p_;
+        return;
+      }
+    }
+    fail_at(at, std::string("expected '") + label + "', found " + describe(t));
+  }
+
   void check_encoding() {
     const auto n = static_cast<std::size_t>(end_ - begin_);
     if (n >= 2 && ((static_cast<unsigned char>(begin_[0]) == 0xff &&
@@ -334,31 +350,15 @@ class Parser {
 
   void parse_motion() {
     doc_.renumber_channels();
-    skip_space();
-    const char* at = p_;
-    auto t = next_token();
-    if (iequals(t, "Frames")) {
-      skip_inline_space();
-      if (p_ < end_ && *p_ == ':') ++p_;
-      else fail("expected ':' after 'Frames'");
-    } else if (!iequals(t, "Frames:")) {
-      fail_at(at, "expected 'Frames:', found " + describe(t));
-    }
+    expect_label("Frames", "Frames:");
     const long long frames = parse_count("Frames", 100000000);
     skip_space();
-    at = p_;
-    t = next_token();
-    if (!iequals(t, "Frame")) fail_at(at, "expected 'Frame Time:', found " + describe(t));
-    skip_space();
-    at = p_;
-    t = next_token();
-    if (iequals(t, "Time")) {
-      skip_inline_space();
-      if (p_ < end_ && *p_ == ':') ++p_;
-      else fail("expected ':' after 'Frame Time'");
-    } else if (!iequals(t, "Time:")) {
-      fail_at(at, "expected 'Frame Time:', found " + describe(t));
+    const char* at = p_;
+    if (!iequals(next_token(), "Frame")) {
+      p_ = at;
+      fail("expected 'Frame Time:', found " + describe(peek_token()));
     }
+    expect_label("Time", "Frame Time:");
     skip_space();
     at = p_;
     const double frame_time = parse_number("Frame Time");

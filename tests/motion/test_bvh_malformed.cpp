@@ -77,6 +77,7 @@ TEST_CASE("malformed BVH gives FILE:LINE:COL errors", "[bvh][malformed]") {
       {"absurd Frames count", replaced("Frames: 2", "Frames: 1000000000"), 17, 9, "'1000000000' is too large"},
       {"negative Frames", replaced("Frames: 2", "Frames: -3"), 17, 9, "expected a non-negative integer for Frames, found '-3'"},
       {"fractional Frames", replaced("Frames: 2", "Frames: 2.5"), 17, 9, "found '2.5'"},
+      {"Frames without a colon", replaced("Frames: 2", "Frames 2"), 17, 1, "expected 'Frames:', found 'Frames'"},
       {"fewer Frames than rows", replaced("Frames: 2", "Frames: 1"), 20, 1, "after the last of 1 frames"},
       {"zero frame time", replaced("0.0333333", "0"), 18, 13, "Frame Time must be positive, found '0'"},
       {"negative frame time", replaced("0.0333333", "-0.0333333"), 18, 13, "Frame Time must be positive"},
@@ -166,8 +167,9 @@ TEST_CASE("arguably valid variants parse correctly", "[bvh][malformed]") {
     same_as_base(kBase.substr(0, kBase.size() - 1));
     same_as_base(replaced("0 20 30\n1", "0 20 30  \n\n \n1") + "\n\n   \n");
   }
-  SECTION("'Frames :' and 'Frame Time :' with spaces, tabs after the colon") {
+  SECTION("'Frames :' and 'Frame Time :' with spaces, tabs or nothing after the colon") {
     same_as_base(replaced("Frames: 2\nFrame Time: ", "Frames :\t2\nFrame  Time :\t"));
+    same_as_base(replaced("Frames: 2\nFrame Time: ", "Frames:2\nFrame Time:"));
   }
   SECTION("a UTF-8 byte order mark") { same_as_base("\xef\xbb\xbf" + kBase); }
   SECTION("opening brace on the name line") { same_as_base(replaced("JOINT Chest\n\t{", "JOINT Chest {")); }
