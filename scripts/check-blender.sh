@@ -94,7 +94,9 @@ field() {  # field KEY LINE: the value of KEY=VALUE in a summary line, or -
 }
 
 failures=0
-printf '%-36s %-8s %-9s %-7s %-12s %-16s %s\n' take variant frames bones max_err_mm worst result
+fmt='%-36s %-8s %-9s %-7s %-9s %-12s %-16s %s\n'
+# shellcheck disable=SC2059
+printf "$fmt" take variant frames bones fps max_err_mm worst result
 for row in "${rows[@]}"; do
   read -r name variant out <<<"$row"
   line="$(grep -F "check_import: OK file=$out " "$log" || grep -F "check_import: FAIL file=$out " "$log" || true)"
@@ -110,14 +112,15 @@ for row in "${rows[@]}"; do
     result="FAIL no result from Blender"
   fi
   [[ $result == ok ]] || failures=$((failures + 1))
-  printf '%-36s %-8s %-9s %-7s %-12s %-16s %s\n' "$name" "$variant" "$(field frames "$line")" \
-    "$(field bones "$line")" "$(field max_err_mm "$line")" "$(field worst "$line")" "$result"
+  # shellcheck disable=SC2059
+  printf "$fmt" "$name" "$variant" "$(field frames "$line")" "$(field bones "$line")" \
+    "$(field fps "$line")" "$(field max_err_mm "$line")" "$(field worst "$line")" "$result"
 done
 
 if [[ $failures -gt 0 || $blender_rc -ne 0 ]]; then
   echo "check-blender: FAILED: $failures of ${#rows[@]} cases (Blender exit $blender_rc); from the Blender log:" >&2
   grep -E 'check_import: (FAIL|error)|Traceback|Error' "$log" >&2 || tail -n 20 "$log" >&2
-  echo "check-blender: full log: $log (KEEP_TMP=1 keeps it)" >&2
+  echo "check-blender: rerun with KEEP_TMP=1 to keep the outputs and the full Blender log" >&2
   exit 1
 fi
 echo "check-blender: all ${#rows[@]} cases passed (Blender import within 1 mm of our FK)"

@@ -10,12 +10,15 @@ Each BVH is imported with bpy.ops.import_anim.bvh (armature, global_scale 1, def
 and every bone's head at each frame listed in the matching JSON (written by fk_positions from
 strider::forward_kinematics_frame) is compared with our position of that joint, after undoing
 the importer's axis conversion, so in the BVH's own frame and units. --unit M (metres per file
-unit, "A/B" allowed) applies to the files after it. A file passes when the frame count and the
-bone count match and the largest error is at most 1 mm. One summary line per file; the Blender
-process exits non-zero if any file fails.
+unit, "A/B" allowed) applies to the files after it. A file passes when the frame count, the
+bone count and the frame rate match and the largest error is at most 1 mm. BVH frame i is
+Blender frame 1 + i (no fps scaling). One summary line per file; the Blender process exits
+non-zero if any file fails.
 """
 import builtins
 import json
+import math
+import re
 import sys
 import traceback
 
@@ -102,7 +105,7 @@ def check_one(bvh_path, json_path, unit):
     clear_scene()
     result = bpy.ops.import_anim.bvh(
         filepath=bvh_path, target='ARMATURE', global_scale=1.0, frame_start=FRAME_START,
-        use_fps_scale=False, update_scene_fps=False, update_scene_duration=False,
+        use_fps_scale=False, update_scene_fps=True, update_scene_duration=False,
         rotate_mode='NATIVE', axis_forward=AXIS_FORWARD, axis_up=AXIS_UP)
     if result != {'FINISHED'}:
         raise CheckFailed("import_anim.bvh returned %s" % result)
@@ -119,19 +122,28 @@ def check_one(bvh_path, json_path, unit):
     if blender_frames is not None and action.frame_range[0] != FRAME_START:
         raise CheckFailed("animation starts at Blender frame %g" % action.frame_range[0])
 
+    # Frame rate: update_scene_fps sets the scene to the file's Frame Time (frames still map 1:1).
+    render = bpy.context.scene.render
+    blender_fps, our_fps = render.fps / render.fps_base, 1.0 / fk['frame_time']
+
     counts_ok = blender_frames == fk['frame_count'] and len(bones) == fk['joint_count']
-    summary = "frames=%s/%d bones=%d/%d" % (blender_frames, fk['frame_count'], len(bones),
-                                           fk['joint_count'])
+    summary = "frames=%s/%d bones=%d/%d fps=%.6g/%.6g" % (
+        blender_frames, fk['frame_count'], len(bones), fk['joint_count'], blender_fps, our_fps)
     if not counts_ok:
         raise CheckFailed(summary + " (count mismatch)")
+    if abs(blender_fps - our_fps) > 1e-5 * our_fps:
+        raise CheckFailed(summary + " (frame rate mismatch)")
 
-    # Bone for each joint: by the importer's name, else by file order (it creates bones in file
-    # order, and Blender keeps a BVH's depth-first order).
-    bone_names = [b.name for b in bones]
-    mapping = {}
-    for k, joint in enumerate(joints):
+    # Bone for each joint, by the name the importer gives it (it may differ from the joint's).
+    mapping, renamed = {}, 0
+    for joint in joints:
         name = blender_bone_name(joint)
-        mapping[joint] = name if name in bones else bone_names[k]
+        if name not in bones:
+            raise CheckFailed("%s (no bone %r for joint %r)" % (summary, name, joint))
+        mapping[joint] = name
+        renamed += name != joint
+    if renamed:
+        summary += " renamed=%d" % renamed
 
     to_bvh = axis_conversion(from_forward=AXIS_FORWARD, from_up=AXIS_UP).to_4x4().inverted()
     scene = bpy.context.scene
@@ -148,6 +160,8 @@ def check_one(bvh_path, json_path, unit):
         for joint, ours in positions.items():
             head = world @ arm_eval.pose.bones[mapping[joint]].head
             err_mm = (head - Vector(ours)).length * unit * 1000.0
+            if not math.isfinite(err_mm):
+                err_mm = math.inf
             if err_mm > worst[0] or worst[1] is None:
                 worst = (err_mm, joint, frame)
     ok = worst[0] <= TOLERANCE_MM
@@ -171,7 +185,9 @@ def main():
             ok, text = False, str(e)
         except Exception as e:  # an importer crash is a failure of this file, not of the run
             traceback.print_exc()
-            ok, text = False, "exception: %s: %s" % (type(e).__name__, e)
+            lines = str(e).strip().splitlines() or ['']
+            last = ([l for l in lines if re.match(r'\w*(Error|Exception): ', l)] or lines)[-1]
+            ok, text = False, "exception: %s: %s" % (type(e).__name__, last)
         failures += not ok
         print("check_import: %s file=%s %s" % ("OK" if ok else "FAIL", bvh_path, text),
               flush=True)
