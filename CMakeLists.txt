@@ -39,6 +39,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/strider/version.
 add_library(strider_version INTERFACE)
 target_include_directories(strider_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
+add_subdirectory(common)
 add_subdirectory(libmotion)
 add_subdirectory(libnn)
 add_subdirectory(apps)

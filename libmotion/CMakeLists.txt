@@ -8,4 +8,4 @@ add_library(strider_motion
   src/bench_bvh.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
+target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json strider_common PRIVATE strider_warnings)

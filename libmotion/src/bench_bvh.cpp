@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
 #include "strider/motion/kinematics.h"
 

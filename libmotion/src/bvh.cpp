@@ -1,19 +1,9 @@
 // BVH document helpers, the exact writer and file I/O.
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <iterator>
-#include <sstream>
 
 #include "strider/motion/bvh.h"
+
+#include "strider/common/fileio.h"
 
 namespace strider {
 
@@ -146,61 +136,6 @@ std::string write_bvh(const BvhDocument& doc) {
     out += '\n';
   }
   return out;
-}
-
-std::string read_text_file(const std::string& path) {
-  if (path == "-") {
-    std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
-    if (std::cin.bad()) throw std::runtime_error("cannot read standard input");
-    return text;
-  }
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw std::runtime_error("is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(std::string("cannot read: ") + std::strerror(errno));
-  return std::move(buffer).str();
-}
-
-void write_file_atomic(const std::string& path, std::string_view bytes) {
-  if (path == "-") {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
-      throw std::runtime_error("cannot write standard output");
-    return;
-  }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
-  std::string hidden(1, '.');
-  hidden.append(target.filename().string()).append(".tmp-XXXXXX");
-  std::string tmpl = (dir / hidden).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file: " + std::strerror(errno));
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw std::runtime_error(path + ": cannot write: " + why);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  // mkstemp creates 0600; give the file the usual permissions of a new file.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::close(fd) != 0 || std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmpl.c_str());
-    throw std::runtime_error(path + ": cannot write: " + why);
-  }
 }
 
 void write_bvh_file(const BvhDocument& doc, const std::string& path) {

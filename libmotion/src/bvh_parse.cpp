@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
 
 namespace strider {

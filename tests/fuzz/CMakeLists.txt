@@ -16,9 +16,11 @@ set(strider_fuzz_flags -g -O1 -fno-omit-frame-pointer
     -fsanitize=${STRIDER_FUZZ_SANITIZERS} -fno-sanitize-recover=all)
 
 file(GLOB strider_motion_fuzz_sources CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/src/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/../../common/src/*.cpp)
 add_library(strider_motion_fuzz STATIC ${strider_motion_fuzz_sources})
-target_include_directories(strider_motion_fuzz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/include)
+target_include_directories(strider_motion_fuzz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/include
+                           ${CMAKE_CURRENT_SOURCE_DIR}/../../common/include)
 target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
 # Coverage instrumentation without libFuzzer's main() for the library.
 target_compile_options(strider_motion_fuzz PRIVATE ${strider_fuzz_flags} -fsanitize=fuzzer-no-link)

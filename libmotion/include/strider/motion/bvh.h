@@ -87,9 +87,4 @@ std::string write_bvh(const BvhDocument& doc);
 // run never leaves a partial file. Throws std::runtime_error naming the path on failure.
 void write_bvh_file(const BvhDocument& doc, const std::string& path);
 
-// Reads a whole file, or stdin for "-". Throws std::runtime_error naming the path.
-std::string read_text_file(const std::string& path);
-// Writes bytes to `path` via a temporary file and rename ("-" writes stdout).
-void write_file_atomic(const std::string& path, std::string_view bytes);
-
 }  // namespace strider
