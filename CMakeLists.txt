@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(STRIDER_WERROR "Treat warnings as errors" ON)
 option(STRIDER_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 option(STRIDER_TESTS "Build the tests" ON)
+option(STRIDER_NATIVE "Optimise for this machine's CPU (-march=native): AVX2/AVX-512 products" ON)
 
 # Where tests and scripts find the shared BVH data (STRIDER_DATA overrides at run time).
 if(DEFINED ENV{STRIDER_DATA})
@@ -28,6 +29,9 @@ target_compile_options(strider_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
+endif()
+if(STRIDER_NATIVE AND NOT STRIDER_FUZZ)
+  add_compile_options(-march=native)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

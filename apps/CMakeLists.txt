@@ -9,4 +9,4 @@ endfunction()
 
 strider_tool(bvh-info bvh_info.cpp)
 strider_tool(bvh-edit bvh_edit.cpp)
-strider_tool(motion-bench motion_bench.cpp)
+strider_tool(motion-bench motion_bench.cpp strider_nn)

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "strider/motion/bench.h"
+#include "strider/nn/bench.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Measure strider's throughput on this machine.", "motion-bench"};
@@ -19,8 +20,27 @@ int main(int argc, char** argv) {
   bvh_cmd->add_option("--repeats", bvh.repeats, "Runs per figure; the median is reported")
       ->check(CLI::PositiveNumber);
   bvh_cmd->add_flag("--json", json, "JSON output");
-  strider::cli::add_common(app, "motion-bench bvh --json");
+  strider::nn::NnBenchOptions nn;
+  auto* nn_cmd = app.add_subcommand("nn", "Training steps, inference and style transfer of the two networks, "
+                                          "with the shapes of the PyTorch peer, and the GEMM roofline");
+  nn_cmd->add_option("--threads", nn.threads, "Threads (default 2)")->check(CLI::PositiveNumber);
+  nn_cmd->add_option("--batch", nn.batch, "Training batch (default 32)")->check(CLI::PositiveNumber);
+  nn_cmd->add_option("--iters", nn.style_iterations, "Style-transfer descent steps (default 250)")
+      ->check(CLI::PositiveNumber);
+  nn_cmd->add_option("--repeats", nn.repeats, "Timed training steps; the median is reported")
+      ->check(CLI::PositiveNumber);
+  nn_cmd->add_flag("--json", json, "JSON output");
+  strider::cli::add_common(app, "motion-bench bvh --json; motion-bench nn --threads 2");
   return strider::cli::run(app, argc, argv, [&] {
+    if (nn_cmd->parsed()) {
+      const auto r = strider::nn::bench_nn(nn);
+      if (json) {
+        std::cout << r.dump(2) << '\n';
+        return strider::cli::kOk;
+      }
+      for (const auto& [key, value] : r.items()) std::cout << key << " " << value.dump() << '\n';
+      return strider::cli::kOk;
+    }
     const auto r = strider::bench_bvh(bvh);
     if (json) {
       std::cout << r.dump(2) << '\n';

@@ -17,6 +17,20 @@ target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2
 target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}")
 catch_discover_tests(strider_motion_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
+add_executable(strider_nn_tests
+  motion/main.cpp
+  nn/test_layers.cpp
+  nn/test_loss_adam.cpp
+  nn/test_modules.cpp
+  nn/test_checkpoint.cpp
+)
+target_include_directories(strider_nn_tests PRIVATE ${CMAKE_SOURCE_DIR}/common/include)
+target_link_libraries(strider_nn_tests PRIVATE strider_nn strider_common Catch2::Catch2 strider_warnings)
+target_compile_definitions(strider_nn_tests PRIVATE
+  STRIDER_GOLDEN_CHECKPOINT="${CMAKE_CURRENT_SOURCE_DIR}/nn/golden/format1.ckpt")
+target_compile_options(strider_nn_tests PRIVATE -Wno-maybe-uninitialized)
+catch_discover_tests(strider_nn_tests)
+
 add_subdirectory(cli)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
   add_subdirectory(blender)

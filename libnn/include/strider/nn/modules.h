@@ -1,0 +1,92 @@
+#pragma once
+// The two networks of the design (DESIGN §4), as reusable modules over layers.h.
+//
+// Autoencoder (the motion manifold), shapes channels x frames per sample:
+//   encode: Dropout -> Conv1d(C -> H, width) -> MaxPool2 -> PReLU|ReLU : C x F -> H x F/2
+//   decode: Unpool2 -> Dropout -> Conv1d(H -> C, width), linear        : H x F/2 -> C x F
+// Regressor (trajectory -> hidden units):
+//   Dropout -> Conv(T -> 64, 45) -> ReLU -> Dropout -> Conv(64 -> 128, 25) -> ReLU -> Dropout
+//   -> Conv(128 -> H, 15) -> MaxPool2 -> ReLU|PReLU                     : T x F -> H x F/2
+// Each module keeps the intermediate tensors of its last forward pass for its backward pass.
+#include <string>
+#include <vector>
+
+#include "strider/nn/layers.h"
+
+namespace strider::nn {
+
+enum class Activation : std::uint8_t { ReLU, PReLU };
+
+struct AutoencoderConfig {
+  int channels = 73, hidden = 256, width = 25;
+  double dropout = 0.25;
+  Activation activation = Activation::PReLU;
+  UnpoolMode unpool = UnpoolMode::Repeat;
+};
+
+template <class T>
+class Autoencoder {
+ public:
+  explicit Autoencoder(const AutoencoderConfig& config = {});
+  const AutoencoderConfig& config() const { return config_; }
+  // Glorot-uniform weights, zero biases, PReLU slopes 0.25.
+  void init(Rng& rng);
+  std::vector<Parameter<T>*> parameters();          // encoder then decoder
+  std::vector<Parameter<T>*> encoder_parameters();  // "ae.enc.*", "ae.act.slope"
+  std::vector<Parameter<T>*> decoder_parameters();  // "ae.dec.*"
+  void set_frozen(bool frozen);
+
+  // x: B x channels x F (F even) -> B x hidden x F/2. `train` turns dropout on.
+  const Tensor<T>& encode(const Tensor<T>& x, bool train, Rng& rng);
+  // h: B x hidden x F/2 -> B x channels x F.
+  const Tensor<T>& decode(const Tensor<T>& h, bool train, Rng& rng);
+  // After encode: accumulates the encoder's parameter gradients; dx += dL/dx when not null.
+  void backward_encode(const Tensor<T>& dh, Tensor<T>* dx);
+  // After decode: accumulates the decoder's parameter gradients; dh += dL/dh when not null.
+  void backward_decode(const Tensor<T>& dy, Tensor<T>* dh);
+
+ private:
+  AutoencoderConfig config_;
+  Dropout<T> drop_in_, drop_hidden_;
+  Conv1d<T> enc_, dec_;
+  MaxPool2<T> pool_;
+  PReLU<T> prelu_;
+  ReLU<T> relu_;
+  Unpool2<T> unpool_;
+  // encode: x -> dropped -> conv -> pooled -> hidden ; decode: h -> unpooled -> unpooled_dropped -> out
+  Tensor<T> e_dropped_, e_conv_, e_pooled_, e_hidden_, d_unpooled_, d_dropped_, d_out_;
+  Tensor<T> g_a_, g_b_;  // gradient scratch
+};
+
+struct RegressorConfig {
+  int inputs = 7, hidden = 256;
+  std::vector<int> widths = {45, 25, 15};
+  std::vector<int> channels = {64, 128};  // the two inner layers
+  double dropout = 0.25;
+  Activation activation = Activation::ReLU;  // of the last layer; the inner ones are ReLU
+};
+
+template <class T>
+class Regressor {
+ public:
+  explicit Regressor(const RegressorConfig& config = {});
+  const RegressorConfig& config() const { return config_; }
+  void init(Rng& rng);
+  std::vector<Parameter<T>*> parameters();  // "reg.conv1.*", "reg.conv2.*", "reg.conv3.*", "reg.act.slope"
+  // t: B x inputs x F (F even) -> B x hidden x F/2.
+  const Tensor<T>& forward(const Tensor<T>& t, bool train, Rng& rng);
+  // After forward: accumulates the parameter gradients; dt += dL/dt when not null.
+  void backward(const Tensor<T>& dh, Tensor<T>* dt);
+
+ private:
+  RegressorConfig config_;
+  Dropout<T> drop1_, drop2_, drop3_;
+  Conv1d<T> conv1_, conv2_, conv3_;
+  ReLU<T> relu1_, relu2_, relu3_;
+  PReLU<T> prelu_;
+  MaxPool2<T> pool_;
+  Tensor<T> x1_, c1_, a1_, x2_, c2_, a2_, x3_, c3_, p3_, out_;
+  Tensor<T> g_a_, g_b_;
+};
+
+}  // namespace strider::nn

@@ -1,0 +1,174 @@
+#include "strider/nn/modules.h"
+
+#include <stdexcept>
+
+namespace strider::nn {
+
+namespace {
+// g resized to the shape of `like` and zeroed: the start of an accumulated gradient.
+template <class T>
+Tensor<T>& zeroed_like(Tensor<T>& g, const Tensor<T>& like) {
+  g.resize_zero(like.batch, like.channels, like.frames);
+  return g;
+}
+}  // namespace
+
+template <class T>
+Autoencoder<T>::Autoencoder(const AutoencoderConfig& c)
+    : config_(c), drop_in_(c.dropout), drop_hidden_(c.dropout),
+      enc_("ae.enc", c.channels, c.hidden, c.width), dec_("ae.dec", c.hidden, c.channels, c.width),
+      prelu_("ae.act", c.hidden), unpool_(c.unpool) {}
+
+template <class T>
+void Autoencoder<T>::init(Rng& rng) {
+  enc_.init(rng);
+  dec_.init(rng);
+  prelu_.init();
+}
+
+template <class T>
+std::vector<Parameter<T>*> Autoencoder<T>::encoder_parameters() {
+  std::vector<Parameter<T>*> p = {&enc_.weight, &enc_.bias};
+  if (config_.activation == Activation::PReLU) p.push_back(&prelu_.slope);
+  return p;
+}
+
+template <class T>
+std::vector<Parameter<T>*> Autoencoder<T>::decoder_parameters() {
+  return {&dec_.weight, &dec_.bias};
+}
+
+template <class T>
+std::vector<Parameter<T>*> Autoencoder<T>::parameters() {
+  auto p = encoder_parameters();
+  for (auto* q : decoder_parameters()) p.push_back(q);
+  return p;
+}
+
+template <class T>
+void Autoencoder<T>::set_frozen(bool frozen) {
+  for (auto* p : parameters()) p->frozen = frozen;
+}
+
+template <class T>
+const Tensor<T>& Autoencoder<T>::encode(const Tensor<T>& x, bool train, Rng& rng) {
+  drop_in_.forward(x, e_dropped_, train, rng);
+  enc_.forward(e_dropped_, e_conv_);
+  pool_.forward(e_conv_, e_pooled_);
+  if (config_.activation == Activation::PReLU) prelu_.forward(e_pooled_, e_hidden_);
+  else relu_.forward(e_pooled_, e_hidden_);
+  return e_hidden_;
+}
+
+template <class T>
+const Tensor<T>& Autoencoder<T>::decode(const Tensor<T>& h, bool train, Rng& rng) {
+  unpool_.forward(h, d_unpooled_, rng);
+  drop_hidden_.forward(d_unpooled_, d_dropped_, train, rng);
+  dec_.forward(d_dropped_, d_out_);
+  return d_out_;
+}
+
+template <class T>
+void Autoencoder<T>::backward_encode(const Tensor<T>& dh, Tensor<T>* dx) {
+  Tensor<T>& d_pooled = zeroed_like(g_a_, e_pooled_);
+  if (config_.activation == Activation::PReLU) prelu_.backward(e_pooled_, dh, &d_pooled);
+  else relu_.backward(e_pooled_, dh, &d_pooled);
+  Tensor<T>& d_conv = zeroed_like(g_b_, e_conv_);
+  pool_.backward(d_pooled, &d_conv);
+  if (!dx) {
+    enc_.backward(e_dropped_, d_conv, nullptr);
+    return;
+  }
+  Tensor<T>& d_dropped = zeroed_like(g_a_, e_dropped_);
+  enc_.backward(e_dropped_, d_conv, &d_dropped);
+  drop_in_.backward(d_dropped, dx);
+}
+
+template <class T>
+void Autoencoder<T>::backward_decode(const Tensor<T>& dy, Tensor<T>* dh) {
+  if (!dh) {
+    dec_.backward(d_dropped_, dy, nullptr);
+    return;
+  }
+  Tensor<T>& d_dropped = zeroed_like(g_a_, d_dropped_);
+  dec_.backward(d_dropped_, dy, &d_dropped);
+  Tensor<T>& d_unpooled = zeroed_like(g_b_, d_unpooled_);
+  drop_hidden_.backward(d_dropped, &d_unpooled);
+  unpool_.backward(d_unpooled, dh);
+}
+
+template <class T>
+Regressor<T>::Regressor(const RegressorConfig& c)
+    : config_(c), drop1_(c.dropout), drop2_(c.dropout), drop3_(c.dropout),
+      conv1_("reg.conv1", c.inputs, c.channels.at(0), c.widths.at(0)),
+      conv2_("reg.conv2", c.channels.at(0), c.channels.at(1), c.widths.at(1)),
+      conv3_("reg.conv3", c.channels.at(1), c.hidden, c.widths.at(2)),
+      prelu_("reg.act", c.hidden) {}
+
+template <class T>
+void Regressor<T>::init(Rng& rng) {
+  conv1_.init(rng);
+  conv2_.init(rng);
+  conv3_.init(rng);
+  prelu_.init();
+}
+
+template <class T>
+std::vector<Parameter<T>*> Regressor<T>::parameters() {
+  std::vector<Parameter<T>*> p = {&conv1_.weight, &conv1_.bias, &conv2_.weight,
+                                  &conv2_.bias,   &conv3_.weight, &conv3_.bias};
+  if (config_.activation == Activation::PReLU) p.push_back(&prelu_.slope);
+  return p;
+}
+
+template <class T>
+const Tensor<T>& Regressor<T>::forward(const Tensor<T>& t, bool train, Rng& rng) {
+  drop1_.forward(t, x1_, train, rng);
+  conv1_.forward(x1_, c1_);
+  relu1_.forward(c1_, a1_);
+  drop2_.forward(a1_, x2_, train, rng);
+  conv2_.forward(x2_, c2_);
+  relu2_.forward(c2_, a2_);
+  drop3_.forward(a2_, x3_, train, rng);
+  conv3_.forward(x3_, c3_);
+  pool_.forward(c3_, p3_);
+  if (config_.activation == Activation::PReLU) prelu_.forward(p3_, out_);
+  else relu3_.forward(p3_, out_);
+  return out_;
+}
+
+template <class T>
+void Regressor<T>::backward(const Tensor<T>& dh, Tensor<T>* dt) {
+  Tensor<T> &ga = g_a_, &gb = g_b_;
+  zeroed_like(ga, p3_);
+  if (config_.activation == Activation::PReLU) prelu_.backward(p3_, dh, &ga);
+  else relu3_.backward(p3_, dh, &ga);
+  zeroed_like(gb, c3_);
+  pool_.backward(ga, &gb);
+  zeroed_like(ga, x3_);
+  conv3_.backward(x3_, gb, &ga);  // ga = d x3
+  zeroed_like(gb, a2_);
+  drop3_.backward(ga, &gb);  // gb = d a2
+  zeroed_like(ga, c2_);
+  relu2_.backward(c2_, gb, &ga);  // ga = d c2
+  zeroed_like(gb, x2_);
+  conv2_.backward(x2_, ga, &gb);  // gb = d x2
+  zeroed_like(ga, a1_);
+  drop2_.backward(gb, &ga);  // ga = d a1
+  zeroed_like(gb, c1_);
+  relu1_.backward(c1_, ga, &gb);  // gb = d c1
+  if (!dt) {
+    conv1_.backward(x1_, gb, nullptr);
+    return;
+  }
+  zeroed_like(ga, x1_);
+  conv1_.backward(x1_, gb, &ga);
+  drop1_.backward(ga, dt);
+}
+
+template class Autoencoder<float>;
+template class Autoencoder<double>;
+template class Regressor<float>;
+template class Regressor<double>;
+
+}  // namespace strider::nn
