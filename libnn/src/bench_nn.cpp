@@ -43,6 +43,7 @@ double gemm_gflops(int threads) {
   Eigen::setNbThreads(threads);
   Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
   const double ms = median_ms(5, 1, [&] { c.noalias() = a * b; });
+  Eigen::setNbThreads(1);
   return 2.0 * n * n * double(n) / (ms * 1e6);
 }
 

@@ -42,15 +42,27 @@ void im2col(const T* x, int channels, int frames, int width, int left, T* col) {
   }
 }
 
-// Runs body(b, thread) for every sample: over OpenMP threads when the batch can feed them all,
-// else in order on the calling thread (Eigen then threads each product).
+// Runs body(b, thread) for every sample over OpenMP threads (static schedule: each thread
+// always gets the same samples). Used when the batch can feed every thread.
 template <class F>
 void for_each_sample(int batch, F&& body) {
-  if (g_threads > 1 && batch >= g_threads) {
 #pragma omp parallel for schedule(static) num_threads(g_threads)
-    for (int b = 0; b < batch; ++b) body(b, omp_get_thread_num());
-  } else {
-    for (int b = 0; b < batch; ++b) body(b, 0);
+  for (int b = 0; b < batch; ++b) body(b, omp_get_thread_num());
+}
+
+// Runs body(r0, r1) over `rows` split into one contiguous block per thread: how a batch
+// smaller than the thread count still uses every core (each thread owns its output rows).
+template <class F>
+void split_rows(int rows, F&& body) {
+  if (g_threads == 1) {
+    body(0, rows);
+    return;
+  }
+#pragma omp parallel num_threads(g_threads)
+  {
+    const int n = omp_get_num_threads(), t = omp_get_thread_num();
+    const int r0 = int(std::int64_t(rows) * t / n), r1 = int(std::int64_t(rows) * (t + 1) / n);
+    if (r1 > r0) body(r0, r1);
   }
 }
 
@@ -65,7 +77,9 @@ void check_shape(bool ok, const char* what) {
 void set_threads(int n) {
   g_threads = std::max(1, n);
   omp_set_num_threads(g_threads);
-  Eigen::setNbThreads(g_threads);
+  // Eigen never threads a product itself: the layers split the work (see split_rows), which
+  // keeps every result independent of Eigen's blocking and of other load on the machine.
+  Eigen::setNbThreads(1);
 }
 int threads() { return g_threads; }
 
@@ -105,13 +119,24 @@ void Conv1d<T>::forward(const Tensor<T>& x, Tensor<T>& y) {
   for (int t = 0; t < (batch_parallel(B) ? g_threads : 1); ++t) scratch(t, col_size, false);
   const ConstMatMap<T> W(weight.value.data(), out_, in_ * K);
   const ConstVecMap<T> bias_v(bias.value.data(), out_);
-  for_each_sample(B, [&](int b, int thread) {
-    T* col = scratch_[thread].col.data();
-    im2col(x.sample(b), in_, F, K, left_, col);
+  auto rows = [&](int b, const T* col, int r0, int r1) {
     MatMap<T> Y(y.sample(b), out_, F);
-    Y.noalias() = W * ConstMatMap<T>(col, in_ * K, F);
-    Y.colwise() += bias_v;
-  });
+    Y.middleRows(r0, r1 - r0).noalias() = W.middleRows(r0, r1 - r0) * ConstMatMap<T>(col, in_ * K, F);
+    Y.middleRows(r0, r1 - r0).colwise() += bias_v.segment(r0, r1 - r0);
+  };
+  if (batch_parallel(B)) {
+    for_each_sample(B, [&](int b, int thread) {
+      T* col = scratch_[thread].col.data();
+      im2col(x.sample(b), in_, F, K, left_, col);
+      rows(b, col, 0, out_);
+    });
+    return;
+  }
+  T* col = scratch_[0].col.data();
+  for (int b = 0; b < B; ++b) {
+    im2col(x.sample(b), in_, F, K, left_, col);
+    split_rows(out_, [&](int r0, int r1) { rows(b, col, r0, r1); });
+  }
 }
 
 template <class T>
@@ -136,17 +161,40 @@ void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx)
   const std::size_t col_size = std::size_t(std::max(in_, out_)) * K * F;
   for (int t = 0; t < used; ++t) scratch(t, col_size, weight_grads && parallel);
   const ConstMatMap<T> Wf(flipped_.data(), in_, out_ * K);
+  if (!parallel) {
+    // One sample at a time, the rows of each product split over the threads.
+    T* col = scratch_[0].col.data();
+    for (int b = 0; b < B; ++b) {
+      const ConstMatMap<T> dY(dy.sample(b), out_, F);
+      if (weight_grads) {
+        im2col(x.sample(b), in_, F, K, left_, col);
+        const ConstMatMap<T> c(col, in_ * K, F);
+        MatMap<T> dW(weight.grad.data(), out_, in_ * K);
+        split_rows(out_, [&](int r0, int r1) {
+          dW.middleRows(r0, r1 - r0).noalias() += dY.middleRows(r0, r1 - r0) * c.transpose();
+          for (int o = r0; o < r1; ++o) bias.grad[o] += dY.row(o).sum();
+        });
+      }
+      if (dx) {
+        im2col(dy.sample(b), out_, F, K, K - 1 - left_, col);
+        const ConstMatMap<T> c(col, out_ * K, F);
+        MatMap<T> dX(dx->sample(b), in_, F);
+        split_rows(in_, [&](int r0, int r1) {
+          dX.middleRows(r0, r1 - r0).noalias() += Wf.middleRows(r0, r1 - r0) * c;
+        });
+      }
+    }
+    return;
+  }
   for_each_sample(B, [&](int b, int thread) {
     Scratch& s = scratch_[thread];
     const ConstMatMap<T> dY(dy.sample(b), out_, F);
     if (weight_grads) {
       im2col(x.sample(b), in_, F, K, left_, s.col.data());
       const ConstMatMap<T> col(s.col.data(), in_ * K, F);
-      // Accumulate straight into the gradient when one thread owns it.
-      MatMap<T> dW(parallel ? s.dw.data() : weight.grad.data(), out_, in_ * K);
+      MatMap<T> dW(s.dw.data(), out_, in_ * K);
       dW.noalias() += dY * col.transpose();
-      T* db = parallel ? s.db.data() : bias.grad.data();
-      for (int o = 0; o < out_; ++o) db[o] += dY.row(o).sum();
+      for (int o = 0; o < out_; ++o) s.db[o] += dY.row(o).sum();
     }
     if (dx) {
       im2col(dy.sample(b), out_, F, K, K - 1 - left_, s.col.data());
@@ -154,7 +202,7 @@ void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx)
       dX.noalias() += Wf * ConstMatMap<T>(s.col.data(), out_ * K, F);
     }
   });
-  if (weight_grads && parallel) {
+  if (weight_grads) {
     // Reduce in thread order, so the sums are the same on every run with this thread count.
     for (int t = 0; t < used; ++t) {
       Scratch& s = scratch_[t];
