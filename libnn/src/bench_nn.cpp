@@ -63,13 +63,14 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
   long long ae_step = 0, reg_step = 0;
 
   auto ae_params = ae.parameters();
+  Tensor<float> dh;  // sized on the first step, reused after: no allocation in a step
   const double ae_ms = median_ms(o.repeats, 3, [&] {
     zero_grad(ae_params);
     const auto& h = ae.encode(X, true, rng);
     const auto& y = ae.decode(h, true, rng);
     masked_mse(y, X, {}, &dy);
     l1_penalty(ae_params, 0.1);
-    Tensor<float> dh(h.batch, h.channels, h.frames);
+    dh.resize_zero(h.batch, h.channels, h.frames);
     ae.backward_decode(dy, &dh);
     ae.backward_encode(dh, nullptr);
     opt_ae.step(ae_params, ++ae_step);

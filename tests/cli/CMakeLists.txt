@@ -69,3 +69,6 @@ cli_test(bvh-edit_identity "${edit} ${golden}/cmu_131_01.bvh -o ${work}/same.bvh
 cli_test(motion-bench_no_subcommand "${bench}" "^error: A subcommand is required.*exit code: 2\n")
 cli_test(motion-bench_missing_data "${bench} bvh --data ${work}/nowhere"
   "^error: .*nowhere: expected bandai-locomotion/ and golden/cmu_131_01\\.bvh.*exit code: 1\n")
+cli_test(motion-bench_nn_quick "${bench} nn --batch 2 --iters 2 --repeats 1 --threads 2 --json"
+  "\"ae_train_step_ms\": [0-9.]+,.*\"style_transfer_ms\": [0-9.]+,.*\"gemm_gflops\": [0-9.]+,.*exit code: 0\n")
+cli_test(motion-bench_nn_bad_threads "${bench} nn --threads 0" "^error: --threads.*exit code: 2\n")
