@@ -15,6 +15,8 @@
 #   FUZZ_KEEP_GOING  1 (default): libFuzzer's fork mode with one worker (-fork=1), which keeps
 #                  going after crashes, timeouts and OOMs for the whole SECONDS (each one is
 #                  saved under artifacts/); 0: one plain process that stops at the first one
+#   FUZZ_SUPPRESS  known findings for the harness to set aside (STRIDER_FUZZ_SUPPRESS), e.g.
+#                  nul-column,brace-name,lying-frames; see tests/fuzz/fuzz_bvh_parse.cpp
 #   FUZZ_ARGS      extra libFuzzer arguments
 #   FUZZ_NO_BUILD=1  skip configure and build
 set -euo pipefail
@@ -130,6 +132,7 @@ fi
 # shellcheck disable=SC2206
 extra=(${FUZZ_ARGS:-})
 
+if [[ -n "${FUZZ_SUPPRESS:-}" ]]; then export STRIDER_FUZZ_SUPPRESS="$FUZZ_SUPPRESS"; fi
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:symbolize=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 

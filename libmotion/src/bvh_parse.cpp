@@ -164,7 +164,7 @@ class Parser {
     if (nul != nullptr) {
       // Report the NUL where it is: walk to it so line and column are right.
       while (p_ < nul) {
-        if (*p_ == '\n') newline_at(p_);
+        if (*p_ == '\n' || (*p_ == '\r' && p_ + 1 < end_ && p_[1] != '\n')) newline_at(p_);
         ++p_;
       }
       fail("NUL byte: this is binary data or UTF-16 text, not a BVH file");
@@ -221,9 +221,11 @@ class Parser {
     if (static_cast<std::size_t>(stop - start) > limits_.max_name_length)
       fail_at(start, "joint name longer than " + std::to_string(limits_.max_name_length) + " bytes");
     std::string name(start, stop);
-    for (char c : name)
+    for (char c : name) {
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
         fail_at(start, "control character in joint name " + describe(name));
+      if (c == '{' || c == '}') fail_at(start, "joint name " + describe(name) + " contains a brace");
+    }
     p_ = after;
     return name;
   }
@@ -324,6 +326,8 @@ class Parser {
         continue;
       }
       if (iequals(t, "JOINT")) {
+        if (static_cast<int>(open.size()) >= limits_.max_depth)
+          fail_at(at, "joints nested deeper than " + std::to_string(limits_.max_depth) + " levels");
         BvhJoint joint;
         joint.parent = open.back();
         joint.name = parse_name("JOINT");
@@ -352,7 +356,11 @@ class Parser {
   void parse_motion() {
     doc_.renumber_channels();
     expect_label("Frames", "Frames:");
+    skip_space();
+    const char* frames_at = p_;
     const long long frames = parse_count("Frames", 100000000);
+    if (doc_.channel_count == 0 && frames > 0)
+      fail_at(frames_at, "Frames: " + std::to_string(frames) + " but no joint has CHANNELS, so there is no motion data");
     skip_space();
     const char* at = p_;
     if (!iequals(next_token(), "Frame")) {
@@ -375,9 +383,7 @@ class Parser {
     const auto remaining = static_cast<std::size_t>(end_ - p_);
     const std::size_t claimed = static_cast<std::size_t>(frames) * channels;
     doc_.motion.reserve(std::min(claimed, remaining / 2 + 1));
-    if (channels > 0) {
-      for (long long f = 0; f < frames; ++f) parse_row(f, frames);
-    }
+    for (long long f = 0; channels > 0 && f < frames; ++f) parse_row(f, frames);
     skip_space();
     if (p_ < end_)
       fail("unexpected " + describe(peek_token()) + " after the last of " + std::to_string(frames) +

@@ -22,6 +22,13 @@ add_library(strider_motion_fuzz STATIC ${strider_motion_fuzz_sources})
 target_include_directories(strider_motion_fuzz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/../../common/include)
 target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
+# libmotion's own dependencies inside the project (file I/O helpers; not reached by the
+# harness, so they need no instrumentation).
+foreach(dep strider_common)
+  if(TARGET ${dep})
+    target_link_libraries(strider_motion_fuzz PUBLIC ${dep})
+  endif()
+endforeach()
 # Coverage instrumentation without libFuzzer's main() for the library.
 target_compile_options(strider_motion_fuzz PRIVATE ${strider_fuzz_flags} -fsanitize=fuzzer-no-link)
 

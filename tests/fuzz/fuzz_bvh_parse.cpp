@@ -13,6 +13,15 @@
 //
 // The input bytes are passed to the parser as they are (no copy, no terminator), so ASan sees
 // any read past the end of the buffer.
+//
+// Known findings can be set aside so that a run goes past them: STRIDER_FUZZ_SUPPRESS is a
+// comma-separated list of these names (unset: every check is on).
+//   nul-column     no COL bound check on the "NUL byte" error (its line/column walk counts only
+//                  LF, not a lone CR)
+//   brace-name     no abort when the reparse fails and a joint name ends in '{' (such a name is
+//                  accepted but written as "JOINT name{" + "{", which reads back differently)
+//   lying-frames   no abort, and no write, for a document with more frames than input lines (a
+//                  zero-channel file may claim up to 100000000 frames with no rows)
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +37,33 @@
 namespace {
 
 const std::string kSourceName = "fuzz-input.bvh";
+
+struct Suppressions {
+  bool nul_column = false, brace_name = false, lying_frames = false;
+};
+Suppressions g_suppress;
+
+void read_suppressions() {
+  const char* env = std::getenv("STRIDER_FUZZ_SUPPRESS");
+  if (env == nullptr) return;
+  std::string_view rest(env);
+  while (!rest.empty()) {
+    const auto comma = rest.find(',');
+    const std::string_view name = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    if (name.empty()) continue;
+    if (name == "nul-column") g_suppress.nul_column = true;
+    else if (name == "brace-name") g_suppress.brace_name = true;
+    else if (name == "lying-frames") g_suppress.lying_frames = true;
+    else {
+      std::fprintf(stderr, "fuzz_bvh_parse: unknown name '%.*s' in STRIDER_FUZZ_SUPPRESS\n",
+                   static_cast<int>(name.size()), name.data());
+      std::exit(2);
+    }
+    std::fprintf(stderr, "fuzz_bvh_parse: suppressing known finding '%.*s'\n",
+                 static_cast<int>(name.size()), name.data());
+  }
+}
 
 [[noreturn]] void fail(const char* what, const std::string& detail = {}) {
   std::fprintf(stderr, "\n*** fuzz_bvh_parse invariant violated: %s\n", what);
@@ -201,6 +237,7 @@ void check_error(const strider::BvhError& e, std::string_view input) {
     fail("BvhError LINE beyond the last line of the input",
          detail + " (input has " + std::to_string(count_lines(input)) + " lines)");
   // Column 1 is the line's first byte; one past its last byte is the end of the line.
+  if (g_suppress.nul_column && what.find("NUL byte") != std::string::npos) return;
   const long long length = line_length(input, line);
   if (column > length + 1)
     fail("BvhError COL beyond the end of its line",
@@ -208,6 +245,11 @@ void check_error(const strider::BvhError& e, std::string_view input) {
 }
 
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  read_suppressions();
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view input(reinterpret_cast<const char*>(data), size);
@@ -226,16 +268,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Each motion row sits on its own line, so a document cannot hold more frames than the input
   // has lines; more means the parser believed a lying Frames count (and writing the document
   // out would do work and allocate memory sized by that count).
-  if (static_cast<long long>(doc.frame_count) > count_lines(input))
+  if (static_cast<long long>(doc.frame_count) > count_lines(input)) {
+    if (g_suppress.lying_frames && doc.channel_count == 0) return 0;
     fail("frame count larger than the number of input lines (Frames count not backed by data)",
          "frames " + std::to_string(doc.frame_count) + ", channels " + std::to_string(doc.channel_count) +
              ", input lines " + std::to_string(count_lines(input)));
+  }
 
   const std::string text = strider::write_bvh(doc);
   strider::BvhDocument again;
   try {
     again = strider::parse_bvh(text, "written.bvh");
   } catch (const std::exception& e) {
+    if (g_suppress.brace_name)
+      for (const auto& j : doc.joints)
+        if (!j.name.empty() && j.name.back() == '{') return 0;
     fail("parse_bvh rejected the output of write_bvh",
          std::string(e.what()) + "\n*** written text: " + escaped(text, 600));
   } catch (...) {

@@ -49,6 +49,12 @@ std::string deep_nesting(int depth) {
   return s;
 }
 
+std::string wide_tree(int children) {
+  std::string s = "HIERARCHY\nROOT j\n{\nOFFSET 0 0 0\n";
+  for (int i = 0; i < children; ++i) s += "JOINT j\n{\nOFFSET 0 0 0\n}\n";
+  return s;
+}
+
 struct Case {
   const char* name;
   std::string text;
@@ -117,7 +123,12 @@ TEST_CASE("malformed BVH gives FILE:LINE:COL errors", "[bvh][malformed]") {
       {"UTF-16 LE with BOM", std::string("\xff\xfeH\0I\0", 6), 1, 1, "the file is UTF-16 text; save it as UTF-8 or ASCII"},
       {"UTF-16 BE with BOM", std::string("\xfe\xff\0H\0I", 6), 1, 1, "UTF-16"},
       {"UTF-16 LE without BOM", std::string("H\0I\0E\0", 6), 1, 2, "NUL byte"},
-      {"200,000-deep nesting", deep_nesting(200000), 5 + 3 * 9999, 8, "more than 10000 joints and End Sites"},
+      {"200,000-deep nesting", deep_nesting(200000), 5 + 3 * 999, 1, "joints nested deeper than 1000 levels"},
+      {"more than 10,000 joints", wide_tree(20000), 5 + 4 * 9999, 8, "more than 10000 joints and End Sites"},
+      {"brace in a joint name", replaced("JOINT Chest", "JOINT Chest{{"), 6, 8, "joint name 'Chest{' contains a brace"},
+      {"frames without any channels", "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 100000000\nFrame Time: 1\n", 7, 9,
+       "Frames: 100000000 but no joint has CHANNELS"},
+      {"NUL after a lone CR", std::string("HIERARCHY\r\0", 11), 2, 1, "NUL byte"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.name);

@@ -67,6 +67,7 @@ class BvhError : public std::runtime_error {
 // Limits of the parser: inputs beyond them are rejected with a BvhError, never allocated.
 struct BvhLimits {
   int max_joints = 10000;          // joints plus End Sites
+  int max_depth = 1000;            // nesting levels of JOINT blocks (the written file grows with depth^2)
   std::size_t max_name_length = 256;
 };
 
