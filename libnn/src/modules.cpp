@@ -1,5 +1,6 @@
 #include "strider/nn/modules.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace strider::nn {
@@ -11,13 +12,42 @@ Tensor<T>& zeroed_like(Tensor<T>& g, const Tensor<T>& like) {
   g.resize_zero(like.batch, like.channels, like.frames);
   return g;
 }
+
+// Hidden-frame offset of decoder tap k for output phase p (output frame 2s+p reads hidden
+// frame s + offset): floor((p + k - left) / 2).
+int poly_offset(int p, int k, int left) {
+  const int j = p + k - left;
+  return j >= 0 ? j / 2 : -((-j + 1) / 2);
+}
+int poly_half(int width) {
+  const int left = (width - 1) / 2;
+  return std::max(-poly_offset(0, 0, left), poly_offset(1, width - 1, left));
+}
 }  // namespace
 
 template <class T>
 Autoencoder<T>::Autoencoder(const AutoencoderConfig& c)
     : config_(c), drop_in_(c.dropout), drop_hidden_(c.dropout),
       enc_("ae.enc", c.channels, c.hidden, c.width), dec_("ae.dec", c.hidden, c.channels, c.width),
-      prelu_("ae.act", c.hidden), unpool_(c.unpool) {}
+      poly_("ae.dec.poly", c.hidden, 2 * c.channels, 2 * poly_half(c.width) + 1),
+      poly_half_(poly_half(c.width)), prelu_("ae.act", c.hidden), unpool_(c.unpool) {}
+
+template <class T>
+void Autoencoder<T>::derive_polyphase_weights() {
+  const int C = config_.channels, H = config_.hidden, K = config_.width, left = (K - 1) / 2;
+  const int P = poly_.width();
+  auto& v = poly_.weight.value;
+  std::fill(v.begin(), v.end(), T(0));
+  for (int p = 0; p < 2; ++p)
+    for (int o = 0; o < C; ++o)
+      for (int c = 0; c < H; ++c) {
+        const T* w = dec_.weight.value.data() + (std::size_t(o) * H + c) * K;
+        T* row = v.data() + (std::size_t(p * C + o) * H + c) * P;
+        for (int k = 0; k < K; ++k) row[poly_offset(p, k, left) + poly_half_] += w[k];
+      }
+  for (int p = 0; p < 2; ++p)
+    for (int o = 0; o < C; ++o) poly_.bias.value[std::size_t(p) * C + o] = dec_.bias.value[o];
+}
 
 template <class T>
 void Autoencoder<T>::init(Rng& rng) {
@@ -62,6 +92,27 @@ const Tensor<T>& Autoencoder<T>::encode(const Tensor<T>& x, bool train, Rng& rng
 
 template <class T>
 const Tensor<T>& Autoencoder<T>::decode(const Tensor<T>& h, bool train, Rng& rng) {
+  fused_ = config_.unpool == UnpoolMode::Repeat && !(train && config_.dropout > 0);
+  if (fused_) {
+    // Derived afresh each call: the decoder weights may have been stepped or loaded since.
+    derive_polyphase_weights();
+    poly_.forward(h, d_poly_);
+    const int C = config_.channels, S = h.frames;
+    d_out_.reshape(h.batch, C, 2 * S);
+    for (int b = 0; b < h.batch; ++b)
+      for (int o = 0; o < C; ++o) {
+        const T* even = d_poly_.sample(b) + std::size_t(o) * S;
+        const T* odd = d_poly_.sample(b) + std::size_t(C + o) * S;
+        T* out = d_out_.sample(b) + std::size_t(o) * 2 * S;
+        for (int s2 = 0; s2 < S; ++s2) {
+          out[2 * s2] = even[s2];
+          out[2 * s2 + 1] = odd[s2];
+        }
+      }
+    d_unpooled_.reshape(h.batch, h.channels, h.frames);  // keeps h for the backward pass
+    std::copy(h.data.begin(), h.data.end(), d_unpooled_.data.begin());
+    return d_out_;
+  }
   unpool_.forward(h, d_unpooled_, rng);
   drop_hidden_.forward(d_unpooled_, d_dropped_, train, rng);
   dec_.forward(d_dropped_, d_out_);
@@ -86,6 +137,41 @@ void Autoencoder<T>::backward_encode(const Tensor<T>& dh, Tensor<T>* dx) {
 
 template <class T>
 void Autoencoder<T>::backward_decode(const Tensor<T>& dy, Tensor<T>* dh) {
+  if (fused_) {
+    const int C = config_.channels, H = config_.hidden, K = config_.width, left = (K - 1) / 2;
+    const int S = d_unpooled_.frames, P = poly_.width();
+    g_poly_.reshape(dy.batch, 2 * C, S);
+    for (int b = 0; b < dy.batch; ++b)
+      for (int o = 0; o < C; ++o) {
+        const T* g = dy.sample(b) + std::size_t(o) * 2 * S;
+        T* even = g_poly_.sample(b) + std::size_t(o) * S;
+        T* odd = g_poly_.sample(b) + std::size_t(C + o) * S;
+        for (int s2 = 0; s2 < S; ++s2) {
+          even[s2] = g[2 * s2];
+          odd[s2] = g[2 * s2 + 1];
+        }
+      }
+    const bool weight_grads = !dec_.weight.frozen;
+    poly_.weight.frozen = poly_.bias.frozen = !weight_grads;
+    if (weight_grads) {
+      poly_.weight.zero_grad();
+      poly_.bias.zero_grad();
+    }
+    poly_.backward(d_unpooled_, g_poly_, dh);
+    if (weight_grads) {
+      // Each decoder tap's gradient is that of the polyphase tap it was summed into, per phase.
+      for (int p = 0; p < 2; ++p)
+        for (int o = 0; o < C; ++o) {
+          for (int c = 0; c < H; ++c) {
+            T* w = dec_.weight.grad.data() + (std::size_t(o) * H + c) * K;
+            const T* row = poly_.weight.grad.data() + (std::size_t(p * C + o) * H + c) * P;
+            for (int k = 0; k < K; ++k) w[k] += row[poly_offset(p, k, left) + poly_half_];
+          }
+          dec_.bias.grad[o] += poly_.bias.grad[std::size_t(p) * C + o];
+        }
+    }
+    return;
+  }
   if (!dh) {
     dec_.backward(d_dropped_, dy, nullptr);
     return;

@@ -152,3 +152,33 @@ TEST_CASE("the same seed gives bit-identical weights after 20 steps", "[nn]") {
   CHECK(std::memcmp(a.data(), c.data(), a.size() * sizeof(float)) != 0);
   set_threads(1);
 }
+
+TEST_CASE("the polyphase decoder equals unpool + convolution, forward and backward", "[nn][grad]") {
+  for (int width : {25, 3, 4, 7}) {
+    CAPTURE(width);
+    // Dropout 0 so that training mode (explicit unpool + conv) and inference (polyphase) must agree.
+    AutoencoderConfig cfg{5, 6, width, 0.0, Activation::PReLU, UnpoolMode::Repeat};
+    Autoencoder<double> ae(cfg);
+    Rng rng(31);
+    ae.init(rng);
+    for (auto* p : ae.decoder_parameters())
+      for (auto& v : p->value) v = rng.normal();
+    const auto h = random_tensor(2, 6, 9, rng);
+    const auto r = random_tensor(2, 5, 18, rng);
+    const Tensor<double> plain = ae.decode(h, true, rng);  // dropout 0: the explicit path
+    zero_grad(ae.parameters());
+    Tensor<double> dh_plain(2, 6, 9);
+    ae.backward_decode(r, &dh_plain);
+    const auto dw_plain = ae.decoder_parameters()[0]->grad, db_plain = ae.decoder_parameters()[1]->grad;
+
+    const Tensor<double> fused = ae.decode(h, false, rng);
+    for (std::size_t i = 0; i < plain.size(); ++i) REQUIRE(fused.data[i] == Approx(plain.data[i]).margin(1e-12));
+    zero_grad(ae.parameters());
+    Tensor<double> dh_fused(2, 6, 9);
+    ae.backward_decode(r, &dh_fused);
+    for (std::size_t i = 0; i < dh_plain.size(); ++i) REQUIRE(dh_fused.data[i] == Approx(dh_plain.data[i]).margin(1e-12));
+    const auto& dw = ae.decoder_parameters()[0]->grad;
+    for (std::size_t i = 0; i < dw.size(); ++i) REQUIRE(dw[i] == Approx(dw_plain[i]).margin(1e-12));
+    CHECK(ae.decoder_parameters()[1]->grad == db_plain);
+  }
+}

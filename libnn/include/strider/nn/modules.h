@@ -8,6 +8,12 @@
 //   Dropout -> Conv(T -> 64, 45) -> ReLU -> Dropout -> Conv(64 -> 128, 25) -> ReLU -> Dropout
 //   -> Conv(128 -> H, 15) -> MaxPool2 -> ReLU|PReLU                     : T x F -> H x F/2
 // Each module keeps the intermediate tensors of its last forward pass for its backward pass.
+//
+// When the decoder runs without dropout (inference, or dropout 0) and unpools by repeating,
+// unpool + convolution is computed in polyphase form: output frame 2s+p only ever sees hidden
+// frames s-6..s+6 (width 25), with the weights of the taps that land on the same hidden frame
+// summed. That is the same function with half the multiply-adds; its backward pass maps the
+// gradients back onto the decoder's own weights.
 #include <string>
 #include <vector>
 
@@ -49,6 +55,11 @@ class Autoencoder {
   AutoencoderConfig config_;
   Dropout<T> drop_in_, drop_hidden_;
   Conv1d<T> enc_, dec_;
+  Conv1d<T> poly_;   // the polyphase decoder: hidden -> 2 x channels at the hidden rate
+  int poly_half_;    // taps of poly_ reach hidden frames s - poly_half_ .. s + poly_half_
+  bool fused_ = false;  // whether the last decode ran in polyphase form
+  Tensor<T> d_poly_, g_poly_;
+  void derive_polyphase_weights();
   MaxPool2<T> pool_;
   PReLU<T> prelu_;
   ReLU<T> relu_;
