@@ -42,20 +42,22 @@ NamedTensor& Checkpoint::slot(const std::string& name) {
   return tensors_.back();
 }
 
-void Checkpoint::put(const std::string& name, const std::vector<std::int64_t>& shape, const float* data) {
-  NamedTensor& t = slot(name);
-  t.dtype = "f32";
+namespace {
+template <class U>
+void fill(NamedTensor& t, const char* dtype, const std::vector<std::int64_t>& shape, const U* data) {
+  t.dtype = dtype;
   t.shape = shape;
-  t.bytes.resize(t.count() * 4);
+  t.bytes.resize(t.count() * sizeof(U));
   std::memcpy(t.bytes.data(), data, t.bytes.size());
+}
+}  // namespace
+
+void Checkpoint::put(const std::string& name, const std::vector<std::int64_t>& shape, const float* data) {
+  fill(slot(name), "f32", shape, data);
 }
 
 void Checkpoint::put(const std::string& name, const std::vector<std::int64_t>& shape, const double* data) {
-  NamedTensor& t = slot(name);
-  t.dtype = "f64";
-  t.shape = shape;
-  t.bytes.resize(t.count() * 8);
-  std::memcpy(t.bytes.data(), data, t.bytes.size());
+  fill(slot(name), "f64", shape, data);
 }
 
 bool Checkpoint::has(const std::string& name) const {

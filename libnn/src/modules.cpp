@@ -30,7 +30,8 @@ Autoencoder<T>::Autoencoder(const AutoencoderConfig& c)
     : config_(c), drop_in_(c.dropout), drop_hidden_(c.dropout),
       enc_("ae.enc", c.channels, c.hidden, c.width), dec_("ae.dec", c.hidden, c.channels, c.width),
       poly_("ae.dec.poly", c.hidden, 2 * c.channels, 2 * poly_half(c.width) + 1),
-      poly_half_(poly_half(c.width)), prelu_("ae.act", c.hidden), unpool_(c.unpool) {}
+      poly_half_(poly_half(c.width)), act_("ae.act", c.hidden, c.activation == Activation::PReLU),
+      unpool_(c.unpool) {}
 
 template <class T>
 void Autoencoder<T>::derive_polyphase_weights() {
@@ -53,13 +54,13 @@ template <class T>
 void Autoencoder<T>::init(Rng& rng) {
   enc_.init(rng);
   dec_.init(rng);
-  prelu_.init();
+  act_.init();
 }
 
 template <class T>
 std::vector<Parameter<T>*> Autoencoder<T>::encoder_parameters() {
   std::vector<Parameter<T>*> p = {&enc_.weight, &enc_.bias};
-  if (config_.activation == Activation::PReLU) p.push_back(&prelu_.slope);
+  for (auto* q : act_.parameters()) p.push_back(q);
   return p;
 }
 
@@ -85,8 +86,7 @@ const Tensor<T>& Autoencoder<T>::encode(const Tensor<T>& x, bool train, Rng& rng
   drop_in_.forward(x, e_dropped_, train, rng);
   enc_.forward(e_dropped_, e_conv_);
   pool_.forward(e_conv_, e_pooled_);
-  if (config_.activation == Activation::PReLU) prelu_.forward(e_pooled_, e_hidden_);
-  else relu_.forward(e_pooled_, e_hidden_);
+  act_.forward(e_pooled_, e_hidden_);
   return e_hidden_;
 }
 
@@ -122,8 +122,7 @@ const Tensor<T>& Autoencoder<T>::decode(const Tensor<T>& h, bool train, Rng& rng
 template <class T>
 void Autoencoder<T>::backward_encode(const Tensor<T>& dh, Tensor<T>* dx) {
   Tensor<T>& d_pooled = zeroed_like(g_a_, e_pooled_);
-  if (config_.activation == Activation::PReLU) prelu_.backward(e_pooled_, dh, &d_pooled);
-  else relu_.backward(e_pooled_, dh, &d_pooled);
+  act_.backward(e_pooled_, dh, &d_pooled);
   Tensor<T>& d_conv = zeroed_like(g_b_, e_conv_);
   pool_.backward(d_pooled, &d_conv);
   if (!dx) {
@@ -189,21 +188,21 @@ Regressor<T>::Regressor(const RegressorConfig& c)
       conv1_("reg.conv1", c.inputs, c.channels.at(0), c.widths.at(0)),
       conv2_("reg.conv2", c.channels.at(0), c.channels.at(1), c.widths.at(1)),
       conv3_("reg.conv3", c.channels.at(1), c.hidden, c.widths.at(2)),
-      prelu_("reg.act", c.hidden) {}
+      act_("reg.act", c.hidden, c.activation == Activation::PReLU) {}
 
 template <class T>
 void Regressor<T>::init(Rng& rng) {
   conv1_.init(rng);
   conv2_.init(rng);
   conv3_.init(rng);
-  prelu_.init();
+  act_.init();
 }
 
 template <class T>
 std::vector<Parameter<T>*> Regressor<T>::parameters() {
   std::vector<Parameter<T>*> p = {&conv1_.weight, &conv1_.bias, &conv2_.weight,
                                   &conv2_.bias,   &conv3_.weight, &conv3_.bias};
-  if (config_.activation == Activation::PReLU) p.push_back(&prelu_.slope);
+  for (auto* q : act_.parameters()) p.push_back(q);
   return p;
 }
 
@@ -218,8 +217,7 @@ const Tensor<T>& Regressor<T>::forward(const Tensor<T>& t, bool train, Rng& rng)
   drop3_.forward(a2_, x3_, train, rng);
   conv3_.forward(x3_, c3_);
   pool_.forward(c3_, p3_);
-  if (config_.activation == Activation::PReLU) prelu_.forward(p3_, out_);
-  else relu3_.forward(p3_, out_);
+  act_.forward(p3_, out_);
   return out_;
 }
 
@@ -227,8 +225,7 @@ template <class T>
 void Regressor<T>::backward(const Tensor<T>& dh, Tensor<T>* dt) {
   Tensor<T> &ga = g_a_, &gb = g_b_;
   zeroed_like(ga, p3_);
-  if (config_.activation == Activation::PReLU) prelu_.backward(p3_, dh, &ga);
-  else relu3_.backward(p3_, dh, &ga);
+  act_.backward(p3_, dh, &ga);
   zeroed_like(gb, c3_);
   pool_.backward(ga, &gb);
   zeroed_like(ga, x3_);

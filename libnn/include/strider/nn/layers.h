@@ -95,6 +95,27 @@ class PReLU {
   void init() { std::fill(slope.value.begin(), slope.value.end(), T(0.25)); }
 };
 
+// ReLU or PReLU, chosen at construction (the slope parameter exists either way; it is trained
+// and saved only when PReLU is chosen, see parameters()).
+template <class T>
+class Rectifier {
+ public:
+  Rectifier(const std::string& name, int channels, bool parametric) : prelu_(name, channels), parametric_(parametric) {}
+  bool parametric() const { return parametric_; }
+  // The slope, for PReLU; nothing for ReLU.
+  std::vector<Parameter<T>*> parameters() { return parametric_ ? std::vector<Parameter<T>*>{&prelu_.slope} : std::vector<Parameter<T>*>{}; }
+  void init() { prelu_.init(); }
+  void forward(const Tensor<T>& x, Tensor<T>& y) { parametric_ ? prelu_.forward(x, y) : relu_.forward(x, y); }
+  void backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx) {
+    parametric_ ? prelu_.backward(x, dy, dx) : relu_.backward(x, dy, dx);
+  }
+
+ private:
+  PReLU<T> prelu_;
+  ReLU<T> relu_;
+  bool parametric_;
+};
+
 // Inverted dropout: in training each value is kept with probability 1 - p and scaled by
 // 1 / (1 - p); at inference (train = false) or with p = 0, y = x.
 template <class T>

@@ -61,8 +61,7 @@ class Autoencoder {
   Tensor<T> d_poly_, g_poly_;
   void derive_polyphase_weights();
   MaxPool2<T> pool_;
-  PReLU<T> prelu_;
-  ReLU<T> relu_;
+  Rectifier<T> act_;
   Unpool2<T> unpool_;
   // encode: x -> dropped -> conv -> pooled -> hidden ; decode: h -> unpooled -> unpooled_dropped -> out
   Tensor<T> e_dropped_, e_conv_, e_pooled_, e_hidden_, d_unpooled_, d_dropped_, d_out_;
@@ -93,8 +92,8 @@ class Regressor {
   RegressorConfig config_;
   Dropout<T> drop1_, drop2_, drop3_;
   Conv1d<T> conv1_, conv2_, conv3_;
-  ReLU<T> relu1_, relu2_, relu3_;
-  PReLU<T> prelu_;
+  ReLU<T> relu1_, relu2_;
+  Rectifier<T> act_;
   MaxPool2<T> pool_;
   Tensor<T> x1_, c1_, a1_, x2_, c2_, a2_, x3_, c3_, p3_, out_;
   Tensor<T> g_a_, g_b_;
