@@ -12,9 +12,11 @@ add_executable(strider_motion_tests
   motion/test_bvh_malformed.cpp
   motion/test_edit.cpp
   motion/test_info.cpp
+  motion/test_features.cpp
 )
 target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
-target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}")
+target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
+  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(strider_motion_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_executable(strider_nn_tests

@@ -83,9 +83,6 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
   return out;
 }
 
-namespace {
-
-// Candidate counterpart names of `name` (possibly several spellings).
 std::vector<std::string> counterpart_names(const std::string& name) {
   std::vector<std::string> out;
   static const std::pair<const char*, const char*> words[] = {
@@ -115,8 +112,6 @@ std::vector<std::string> counterpart_names(const std::string& name) {
   }
   return out;
 }
-
-}  // namespace
 
 std::vector<int> mirror_pairs(const BvhDocument& doc) {
   const int n = static_cast<int>(doc.joints.size());

@@ -20,6 +20,10 @@ double source_frame_time(const BvhDocument& doc);
 // std::invalid_argument for fps <= 0 or a document without frames.
 BvhDocument resample(const BvhDocument& doc, double fps);
 
+// Candidate names of the left/right counterpart of a joint name, in order of preference
+// (the spellings listed at mirror_pairs). Only names that exist should be taken.
+std::vector<std::string> counterpart_names(const std::string& name);
+
 // For every node, the index of its left/right counterpart (itself when it has none). Names
 // pair by the usual spellings: Left/Right, left/right, LEFT/RIGHT anywhere in the name, and
 // an L or R prefix or suffix set off by '_', '.', ':' or a case change (LHip, Hand_L, l_foot).

@@ -1,0 +1,221 @@
+#include "strider/motion/features.h"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "strider/common/fileio.h"
+#include "strider/motion/edit.h"
+#include "strider/motion/kinematics.h"
+
+namespace strider {
+
+namespace {
+
+int index_of(const std::vector<std::string>& names, const std::string& name) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return int(i);
+  return -1;
+}
+
+// Gaussian smoothing along time, edges clamped to the first and last value.
+std::vector<double> smooth(const std::vector<double>& x, double sigma) {
+  if (sigma <= 0 || x.size() < 2) return x;
+  const int radius = int(std::ceil(4 * sigma));
+  std::vector<double> kernel(std::size_t(2 * radius + 1));
+  double sum = 0;
+  for (int i = -radius; i <= radius; ++i) sum += kernel[std::size_t(i + radius)] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (auto& k : kernel) k /= sum;
+  const int n = int(x.size());
+  std::vector<double> y(x.size());
+  for (int t = 0; t < n; ++t) {
+    double acc = 0;
+    for (int i = -radius; i <= radius; ++i) acc += kernel[std::size_t(i + radius)] * x[std::size_t(std::clamp(t + i, 0, n - 1))];
+    y[std::size_t(t)] = acc;
+  }
+  return y;
+}
+
+// The rotation by `yaw` about +Y applied to v.
+vec3 turn(double yaw, vec3 v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2 * kPi); }
+
+}  // namespace
+
+SkeletonProfile load_profile(const std::string& path) {
+  auto fail = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text_file(path));
+  } catch (const std::exception& e) {
+    throw fail(std::string("cannot read the skeleton profile: ") + e.what());
+  }
+  SkeletonProfile p;
+  try {
+    p.name = j.at("name").get<std::string>();
+    p.metres_per_unit = j.at("metres_per_unit").get<double>();
+    for (const auto& entry : j.at("joints")) {
+      const auto name = entry.at(0).get<std::string>();
+      if (index_of(p.joints, name) >= 0) throw fail("joint '" + name + "' listed twice");
+      int parent = -1;
+      if (!entry.at(1).is_null()) {
+        parent = index_of(p.joints, entry.at(1).get<std::string>());
+        if (parent < 0) throw fail("parent '" + entry.at(1).get<std::string>() + "' of '" + name + "' must be listed before it");
+      } else if (!p.joints.empty()) {
+        throw fail("only the first joint may have no parent ('" + name + "')");
+      }
+      p.joints.push_back(name);
+      p.parents.push_back(parent);
+    }
+    auto joint = [&](const std::string& name) {
+      const int i = index_of(p.joints, name);
+      if (i < 0) throw fail("'" + name + "' is not one of the profile's joints");
+      return i;
+    };
+    const auto contacts = j.at("contacts").get<std::vector<std::string>>();
+    if (contacts.size() != 4) throw fail("'contacts' must name left ankle, left toe, right ankle, right toe");
+    for (int i = 0; i < 4; ++i) p.contacts[std::size_t(i)] = joint(contacts[std::size_t(i)]);
+    const auto& facing = j.at("facing");
+    p.left_hip = joint(facing.at("left_hip").get<std::string>());
+    p.right_hip = joint(facing.at("right_hip").get<std::string>());
+    p.left_shoulder = joint(facing.at("left_shoulder").get<std::string>());
+    p.right_shoulder = joint(facing.at("right_shoulder").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw fail(std::string("bad skeleton profile: ") + e.what());
+  }
+  if (!(p.metres_per_unit > 0)) throw fail("metres_per_unit must be positive");
+  return p;
+}
+
+std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc, const std::string& source) {
+  std::vector<int> map;
+  std::string missing;
+  for (const auto& name : profile.joints) {
+    const int i = doc.find_joint(name);
+    if (i < 0) missing += (missing.empty() ? "" : ", ") + name;
+    map.push_back(i);
+  }
+  if (!missing.empty())
+    throw std::runtime_error(source + ": does not fit skeleton profile '" + profile.name + "': no joint " + missing);
+  return map;
+}
+
+Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile, const std::vector<int>& joint_map,
+                          const FeatureOptions& options) {
+  const int J = int(profile.joints.size()), T = doc.frame_count;
+  if (T < 2) throw std::invalid_argument("features need at least two frames");
+  const auto world = forward_kinematics(doc);
+  const double unit = profile.metres_per_unit, fps = 1.0 / doc.frame_time;
+  std::vector<vec3> p(std::size_t(T) * J);
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < J; ++j) p[std::size_t(t) * J + j] = world.positions_at(t)[joint_map[std::size_t(j)]] * unit;
+  auto at = [&](int t, int j) { return p[std::size_t(t) * J + j]; };
+
+  // Reference point: the hips on the floor (y = 0 of the file), smoothed.
+  const auto frames = static_cast<std::size_t>(T);
+  std::vector<double> rx(frames), rz(frames), fx(frames), fz(frames);
+  for (int t = 0; t < T; ++t) {
+    rx[std::size_t(t)] = at(t, 0).x;
+    rz[std::size_t(t)] = at(t, 0).z;
+    vec3 across = (at(t, profile.left_shoulder) - at(t, profile.right_shoulder)) + (at(t, profile.left_hip) - at(t, profile.right_hip));
+    across.y = 0;
+    const double n = length(across);
+    across = n > 0 ? across * (1 / n) : vec3{1, 0, 0};
+    const vec3 forward = cross(across, {0, 1, 0});
+    fx[std::size_t(t)] = forward.x;
+    fz[std::size_t(t)] = forward.z;
+  }
+  rx = smooth(rx, options.reference_sigma);
+  rz = smooth(rz, options.reference_sigma);
+  fx = smooth(fx, options.facing_sigma);
+  fz = smooth(fz, options.facing_sigma);
+
+  Features f;
+  f.frames = T - 1;
+  f.channels = profile.channels();
+  f.values.assign(std::size_t(f.frames) * f.channels, 0.0);
+  f.yaw.resize(std::size_t(T));
+  f.reference.resize(std::size_t(T));
+  for (int t = 0; t < T; ++t) {
+    f.yaw[std::size_t(t)] = -std::atan2(fx[std::size_t(t)], fz[std::size_t(t)]);  // turns forward onto +Z
+    f.reference[std::size_t(t)] = {rx[std::size_t(t)], 0, rz[std::size_t(t)]};
+  }
+  const int root = 3 * (J + 1);
+  for (int t = 0; t < f.frames; ++t) {
+    double* row = f.row(t);
+    const double yaw = f.yaw[std::size_t(t)];
+    const vec3 r = f.reference[std::size_t(t)];
+    const vec3 local_ref = turn(yaw, r - r);
+    row[0] = local_ref.x;
+    row[1] = local_ref.y;
+    row[2] = local_ref.z;
+    for (int j = 0; j < J; ++j) {
+      const vec3 l = turn(yaw, at(t, j) - r);
+      row[3 * (j + 1)] = l.x;
+      row[3 * (j + 1) + 1] = l.y;
+      row[3 * (j + 1) + 2] = l.z;
+    }
+    const double next_yaw = f.yaw[std::size_t(t) + 1];
+    const vec3 v = turn(next_yaw, f.reference[std::size_t(t) + 1] - r);
+    row[root] = v.x;
+    row[root + 1] = v.z;
+    row[root + 2] = wrap_angle(next_yaw - yaw);
+    for (int c = 0; c < 4; ++c) {
+      const int j = profile.contacts[std::size_t(c)];
+      const double speed = length(at(t + 1, j) - at(t, j)) * fps;
+      const double height_limit = (c % 2 == 0) ? options.contact_height_ankle : options.contact_height_toe;
+      row[root + 3 + c] = (speed < options.contact_speed && at(t, j).y < height_limit) ? 1.0 : 0.0;
+    }
+  }
+  return f;
+}
+
+std::vector<vec3> world_positions(const Features& f, int joints, double start_yaw, vec3 start_reference) {
+  std::vector<vec3> out(std::size_t(f.frames) * (joints + 1));
+  const int root = 3 * (joints + 1);
+  double yaw = start_yaw;
+  vec3 r = start_reference;
+  for (int t = 0; t < f.frames; ++t) {
+    const double* row = f.row(t);
+    for (int j = 0; j <= joints; ++j)
+      out[std::size_t(t) * (joints + 1) + j] = turn(-yaw, {row[3 * j], row[3 * j + 1], row[3 * j + 2]}) + r;
+    yaw += row[root + 2];
+    r = r + turn(-yaw, {row[root], 0, row[root + 1]});
+  }
+  return out;
+}
+
+std::vector<std::pair<int, int>> profile_mirror_pairs(const SkeletonProfile& profile) {
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < profile.joints.size(); ++i)
+    for (const auto& candidate : counterpart_names(profile.joints[i])) {
+      const int k = index_of(profile.joints, candidate);
+      if (k > int(i)) {
+        pairs.emplace_back(int(i), k);
+        break;
+      }
+    }
+  return pairs;
+}
+
+void mirror_features(Features& f, const std::vector<std::pair<int, int>>& pairs) {
+  const int J = (f.channels - 7) / 3 - 1, root = 3 * (J + 1);
+  for (int t = 0; t < f.frames; ++t) {
+    double* row = f.row(t);
+    for (const auto& [a, b] : pairs)
+      for (int k = 0; k < 3; ++k) std::swap(row[3 * (a + 1) + k], row[3 * (b + 1) + k]);
+    for (int j = 0; j <= J; ++j) row[3 * j] = -row[3 * j];
+    row[root] = -row[root];
+    row[root + 2] = -row[root + 2];
+    std::swap(row[root + 3], row[root + 5]);
+    std::swap(row[root + 4], row[root + 6]);
+  }
+}
+
+}  // namespace strider
