@@ -7,6 +7,7 @@ add_library(strider_motion
   src/info.cpp
   src/bench_bvh.cpp
   src/features.cpp
+  src/dataset.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json strider_common PRIVATE strider_warnings)
