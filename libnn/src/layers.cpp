@@ -66,6 +66,15 @@ void split_rows(int rows, F&& body) {
   }
 }
 
+// Sum in a fixed order: Eigen's vectorised sum associates differently with the address's
+// alignment, which would make results depend on where a buffer happens to be allocated.
+template <class T>
+T row_sum(const T* x, int n) {
+  T s = 0;
+  for (int i = 0; i < n; ++i) s += x[i];
+  return s;
+}
+
 bool batch_parallel(int batch) { return g_threads > 1 && batch >= g_threads; }
 
 void check_shape(bool ok, const char* what) {
@@ -172,7 +181,7 @@ void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx)
         MatMap<T> dW(weight.grad.data(), out_, in_ * K);
         split_rows(out_, [&](int r0, int r1) {
           dW.middleRows(r0, r1 - r0).noalias() += dY.middleRows(r0, r1 - r0) * c.transpose();
-          for (int o = r0; o < r1; ++o) bias.grad[o] += dY.row(o).sum();
+          for (int o = r0; o < r1; ++o) bias.grad[o] += row_sum(dy.sample(b) + std::size_t(o) * F, F);
         });
       }
       if (dx) {
@@ -194,7 +203,7 @@ void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx)
       const ConstMatMap<T> col(s.col.data(), in_ * K, F);
       MatMap<T> dW(s.dw.data(), out_, in_ * K);
       dW.noalias() += dY * col.transpose();
-      for (int o = 0; o < out_; ++o) s.db[o] += dY.row(o).sum();
+      for (int o = 0; o < out_; ++o) s.db[o] += row_sum(dy.sample(b) + std::size_t(o) * F, F);
     }
     if (dx) {
       im2col(dy.sample(b), out_, F, K, K - 1 - left_, s.col.data());

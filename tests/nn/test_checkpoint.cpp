@@ -4,7 +4,10 @@
 #include <fstream>
 
 #include "strider/common/fileio.h"
+#include <cstring>
+
 #include "strider/nn/checkpoint.h"
+#include "strider/nn/loss.h"
 #include "strider/nn/modules.h"
 
 using namespace strider::nn;
@@ -113,4 +116,59 @@ TEST_CASE("the committed golden checkpoint of format 1 still loads and computes 
 
 TEST_CASE("write the golden checkpoint (run by hand only)", "[.generate-golden]") {
   make_golden().save(STRIDER_GOLDEN_CHECKPOINT);
+}
+
+TEST_CASE("training resumed from a checkpoint ends with the very weights of an uninterrupted run", "[nn][checkpoint]") {
+  set_threads(2);
+  const AutoencoderConfig cfg{6, 8, 5, 0.25, Activation::PReLU, UnpoolMode::RandomSlot};
+  auto step = [](Autoencoder<float>& ae, Adam<float>& adam, Rng& rng, const Tensor<float>& x, long long s) {
+    auto params = ae.parameters();
+    zero_grad(params);
+    const Tensor<float> h = ae.encode(x, true, rng);
+    Tensor<float> dy, dh(h.batch, h.channels, h.frames);
+    masked_mse(ae.decode(h, true, rng), x, {}, &dy);
+    ae.backward_decode(dy, &dh);
+    ae.backward_encode(dh, nullptr);
+    adam.step(params, s);
+  };
+  Tensor<float> x(4, 6, 16);
+  Rng data(9);
+  for (auto& v : x.data) v = float(data.normal());
+
+  Autoencoder<float> straight(cfg);
+  Rng rng_a(1);
+  straight.init(rng_a);
+  Adam<float> adam_a;
+  for (long long s = 1; s <= 10; ++s) step(straight, adam_a, rng_a, x, s);
+
+  Autoencoder<float> first(cfg);
+  Rng rng_b(1);
+  first.init(rng_b);
+  Adam<float> adam_b;
+  for (long long s = 1; s <= 5; ++s) step(first, adam_b, rng_b, x, s);
+  Checkpoint ck;
+  ck.put_parameters(first.parameters());
+  ck.put_optimizer("adam", adam_b, 5);
+  // The generator state as raw 64-bit words (stored bit for bit in an f64 tensor).
+  ck.put("rng", {4}, reinterpret_cast<const double*>(rng_b.state()));
+  const auto path = temp_path("resume.ckpt");
+  ck.save(path);
+
+  const auto loaded = Checkpoint::load(path);
+  Autoencoder<float> resumed(cfg);
+  loaded.get_parameters(resumed.parameters());
+  Adam<float> adam_c;
+  const long long done = loaded.get_optimizer("adam", adam_c);
+  CHECK(done == 5);
+  const auto& bits = loaded.tensor("rng").bytes;
+  std::uint64_t state[4];
+  std::memcpy(state, bits.data(), sizeof state);
+  Rng rng_c;
+  rng_c.set_state(state);
+  for (long long s = done + 1; s <= 10; ++s) step(resumed, adam_c, rng_c, x, s);
+
+  const auto a = straight.parameters(), c = resumed.parameters();
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i]->value == c[i]->value);
+  CHECK_THROWS_WITH(loaded.get_optimizer("sgd", adam_c), Catch::Contains("has no optimizer state 'sgd'"));
+  set_threads(1);
 }

@@ -20,6 +20,7 @@ class Adam {
  public:
   explicit Adam(AdamOptions options = {}) : options_(options) {}
   AdamOptions& options() { return options_; }
+  const AdamOptions& options() const { return options_; }
   // Updates every non-frozen parameter with its grad; step >= 1 is this step's number.
   // Throws std::invalid_argument for step < 1 or a name whose size changed.
   void step(const std::vector<Parameter<T>*>& params, long long step);

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strider/nn/adam.h"
 #include "strider/nn/tensor.h"
 
 namespace strider::nn {
@@ -65,6 +66,14 @@ class Checkpoint {
   // Loads every parameter's value; throws if one is missing or has another shape.
   template <class T>
   void get_parameters(const std::vector<Parameter<T>*>& params) const;
+
+  // Stores Adam's options and moments ("<prefix>.m.<name>", "<prefix>.v.<name>", and
+  // meta[prefix] with the options and `step`, the number of the last step taken).
+  template <class T>
+  void put_optimizer(const std::string& prefix, const Adam<T>& adam, long long step);
+  // Restores them into `adam` and returns the stored step, so training resumes with step + 1.
+  template <class T>
+  long long get_optimizer(const std::string& prefix, Adam<T>& adam) const;
 
  private:
   std::string source_ = "<checkpoint>";
