@@ -12,8 +12,8 @@ add_library(strider_nn
 )
 target_include_directories(strider_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(strider_nn
-  PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE strider_common Eigen3::Eigen OpenMP::OpenMP_CXX strider_warnings)
+  PUBLIC nlohmann_json::nlohmann_json strider_common
+  PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX strider_warnings)
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics as
 # instantiated by Eigen's products.
 target_compile_options(strider_nn PRIVATE -Wno-maybe-uninitialized)
