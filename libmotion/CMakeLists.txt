@@ -8,6 +8,8 @@ add_library(strider_motion
   src/bench_bvh.cpp
   src/features.cpp
   src/dataset.cpp
+  src/prep.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json strider_common PRIVATE strider_warnings)
+find_package(OpenMP REQUIRED)
+target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json strider_common PRIVATE OpenMP::OpenMP_CXX strider_warnings)

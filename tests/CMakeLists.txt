@@ -14,6 +14,7 @@ add_executable(strider_motion_tests
   motion/test_info.cpp
   motion/test_features.cpp
   motion/test_dataset.cpp
+  motion/test_prep.cpp
 )
 target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"

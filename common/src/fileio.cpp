@@ -41,6 +41,17 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   }
   namespace fs = std::filesystem;
   const fs::path target(path);
+  std::error_code ec;
+  const auto status = fs::status(target, ec);
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
+    // A device or pipe (-o /dev/null, a FIFO): write to it; renaming over it would replace it.
+    if (fs::is_directory(status)) throw std::runtime_error(path + ": is a directory");
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    return;
+  }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
   std::string hidden(1, '.');

@@ -87,3 +87,76 @@ void denormalise(Window& w, const Normalisation& n) {
 }
 
 }  // namespace strider
+
+#include "strider/common/tensor_file.h"
+
+namespace strider {
+
+namespace {
+constexpr TensorFileKind kClipsKind{{'S', 'T', 'R', 'I', 'D', 'R', 'C', 'L'}, 1, "clip set",
+                                    "pass a clips.bin written by motion-prep"};
+}
+
+void save_clips(const ClipSet& clips, const std::string& path) {
+  TensorFile file(kClipsKind);
+  const auto n = std::int64_t(clips.windows.size()), c = std::int64_t(clips.channels), w = std::int64_t(clips.window);
+  std::vector<float> values, mask;
+  values.reserve(std::size_t(n * c * w));
+  mask.reserve(std::size_t(n * w));
+  nlohmann::ordered_json labels = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < clips.windows.size(); ++i) {
+    const Window& win = clips.windows[i];
+    if (win.channels != clips.channels || win.frames != clips.window)
+      throw std::invalid_argument("save_clips: window " + std::to_string(i) + " has another shape");
+    values.insert(values.end(), win.values.begin(), win.values.end());
+    mask.insert(mask.end(), win.mask.begin(), win.mask.end());
+    const ClipLabel& l = clips.labels.at(i);
+    labels.push_back({{"file", l.file}, {"content", l.content}, {"style", l.style}, {"start", l.start},
+                      {"mirrored", l.mirrored}, {"source", win.source}});
+  }
+  file.meta = {{"kind", "clips"}, {"profile", clips.profile}, {"fps", clips.fps}, {"window", clips.window},
+               {"stride", clips.stride}, {"channels", clips.channels}, {"config", clips.config}, {"labels", labels}};
+  file.put("windows", {n, c, w}, values.data());
+  file.put("mask", {n, w}, mask.data());
+  file.put("stats.mean", {c}, clips.stats.mean.data());
+  file.put("stats.std", {c}, clips.stats.std.data());
+  file.save(path);
+}
+
+ClipSet load_clips(const std::string& path) {
+  TensorFile file(kClipsKind);
+  file.load(path);
+  ClipSet clips;
+  try {
+    clips.profile = file.meta.at("profile").get<std::string>();
+    clips.fps = file.meta.at("fps").get<double>();
+    clips.window = file.meta.at("window").get<int>();
+    clips.stride = file.meta.at("stride").get<int>();
+    clips.channels = file.meta.at("channels").get<int>();
+    clips.config = file.meta.at("config");
+    const auto& labels = file.meta.at("labels");
+    const auto n = std::int64_t(labels.size()), c = std::int64_t(clips.channels), w = std::int64_t(clips.window);
+    const auto values = file.values<float>("windows", {n, c, w});
+    const auto mask = file.values<float>("mask", {n, w});
+    clips.stats.mean = file.values<double>("stats.mean", {c});
+    clips.stats.std = file.values<double>("stats.std", {c});
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto& l = labels.at(std::size_t(i));
+      clips.labels.push_back({l.at("file").get<std::string>(), l.at("content").get<std::string>(),
+                              l.at("style").get<std::string>(), l.at("start").get<int>(), l.at("mirrored").get<bool>()});
+      Window win;
+      win.source = l.at("source").get<int>();
+      win.start = clips.labels.back().start;
+      win.channels = clips.channels;
+      win.frames = clips.window;
+      win.values.assign(values.begin() + i * c * w, values.begin() + (i + 1) * c * w);
+      win.mask.assign(mask.begin() + i * w, mask.begin() + (i + 1) * w);
+      clips.windows.push_back(std::move(win));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw TensorFileError(path + ": bad clip set header: " + e.what());
+  }
+  return clips;
+}
+
+}  // namespace strider

@@ -20,7 +20,9 @@ endfunction()
 set(bvh-info_args "${golden}/cmu_131_01.bvh")
 set(bvh-edit_args "${golden}/cmu_131_01.bvh -o ${work}/x.bvh")
 set(motion-bench_args "bvh")
-foreach(tool bvh-info bvh-edit motion-bench)
+set(motion-prep_args "-o ${work}/never.bin ${golden}/cmu_131_01.bvh")
+set(prep "$<TARGET_FILE:motion-prep>")
+foreach(tool bvh-info bvh-edit motion-bench motion-prep)
   cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
   cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
   cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
@@ -72,3 +74,17 @@ cli_test(motion-bench_missing_data "${bench} bvh --data ${work}/nowhere"
 cli_test(motion-bench_nn_quick "${bench} nn --batch 2 --iters 2 --repeats 1 --threads 2 --json"
   "\"ae_train_step_ms\": [0-9.]+,.*\"style_transfer_ms\": [0-9.]+,.*\"gemm_gflops\": [0-9.]+,.*exit code: 0\n")
 cli_test(motion-bench_nn_bad_threads "${bench} nn --threads 0" "^error: --threads.*exit code: 2\n")
+
+# motion-prep
+file(WRITE ${work}/bad_prep.json "{\"fps\": 60, \"strid\": 120}")
+cli_test(motion-prep_no_input "${prep} -o ${work}/x.bin" "^error: INPUT and --output are required.*exit code: 2\n")
+cli_test(motion-prep_bad_config "${prep} --config ${work}/bad_prep.json -o ${work}/x.bin ${golden}"
+  "^error: .*bad_prep\.json: unknown key 'strid' in the prep config\nexit code: 1\n")
+cli_test(motion-prep_misfit "${prep} --skeleton cmu -o ${work}/x.bin ${golden}/dataset-2_run_normal_001.bvh"
+  "\nerror: [^\n]*dataset-2_run_normal_001[.]bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2, LeftCollar, [^\n]*RightToe\nexit code: 1\n")
+cli_test(motion-prep_missing_input "${prep} -o ${work}/x.bin ${work}/nowhere" "^error: .*nowhere: no such file or directory\nexit code: 1\n")
+cli_test(motion-prep_print_config "${prep} --print-config" "\"fps\": 60.*\"label_regex\".*exit code: 0\n")
+cli_test(motion-prep_golden "${prep} -q --skeleton bandai -o ${work}/golden.bin --export-bvh ${work}/windows --stats ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ls ${work}/windows | wc -l && ${info} ${work}/windows/dataset-2_walk_normal_013_120_mirrored.bvh"
+  "^2 takes, 8 windows of 240 frames at 60 fps.*walk .*\n8\n.*frames 240 at 60 fps.*exit code: 0\n")
+cli_test(motion-prep_bandai "${prep} -q -o ${work}/bandai.bin --stats ${STRIDER_DATA}/bandai-locomotion && rm ${work}/bandai.bin"
+  "^696 takes, 2842 windows of 240 frames at 60 fps.*\n      0    0\\.00000    0\\.07[0-9]+\n.*exit code: 0\n")

@@ -21,7 +21,8 @@ file(GLOB strider_motion_fuzz_sources CONFIGURE_DEPENDS
 add_library(strider_motion_fuzz STATIC ${strider_motion_fuzz_sources})
 target_include_directories(strider_motion_fuzz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/../../common/include)
-target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
+find_package(OpenMP REQUIRED)
+target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX PRIVATE strider_warnings)
 # libmotion's own dependencies inside the project (file I/O helpers; not reached by the
 # harness, so they need no instrumentation).
 foreach(dep strider_common)

@@ -1,6 +1,9 @@
 #pragma once
 // Training windows cut from features, and the normalisation of DESIGN §3 (points 7 and 8).
+#include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "strider/motion/features.h"
 
@@ -30,5 +33,35 @@ Normalisation compute_normalisation(const std::vector<Window>& windows);
 // (x - mean) / std in place, padding included.
 void normalise(Window& w, const Normalisation& n);
 void denormalise(Window& w, const Normalisation& n);
+
+}  // namespace strider
+
+namespace strider {
+
+// Where a window came from.
+struct ClipLabel {
+  std::string file;     // the source take (path as given)
+  std::string content;  // e.g. "walk", from the file name (empty if the name does not match)
+  std::string style;    // e.g. "elderly"
+  int start = 0;        // first feature row of the take
+  bool mirrored = false;
+};
+
+// A prepared data set: windows in the network's layout with masks, labels and normalisation.
+// Stored as a tensor file (strider/common/tensor_file.h) with the magic "STRIDRCL": tensors
+// "windows" [N, channels, window] and "mask" [N, window] (not normalised), "stats.mean" and
+// "stats.std" [channels]; meta: profile, fps, window, stride, channels, config, labels.
+struct ClipSet {
+  std::string profile;
+  double fps = 60;
+  int window = 240, stride = 120, channels = 0;
+  nlohmann::ordered_json config = nlohmann::ordered_json::object();
+  std::vector<Window> windows;
+  std::vector<ClipLabel> labels;  // one per window
+  Normalisation stats;
+};
+void save_clips(const ClipSet& clips, const std::string& path);
+// Throws TensorFileError naming the file for a damaged or foreign file.
+ClipSet load_clips(const std::string& path);
 
 }  // namespace strider

@@ -1,0 +1,61 @@
+// motion-prep: BVH takes -> clips.bin (240-frame windows of features, labels, statistics).
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli.h"
+#include "strider/motion/prep.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Prepare BVH takes for training: resample, features, contacts, windows (and mirrored "
+               "windows), labels from file names, normalisation statistics.", "motion-prep"};
+  const char* env = std::getenv("STRIDER_CONFIGS");
+  const std::string configs = env && *env ? env : STRIDER_CONFIG_DIR;
+  std::string config_path, output, skeleton, export_dir;
+  std::vector<std::string> inputs;
+  bool stats = false, print_config = false;
+  app.add_option("INPUT", inputs, "BVH files or directories (searched recursively)");
+  app.add_option("-o,--output", output, "Clip set to write (clips.bin)");
+  app.add_option("--config", config_path, "Prep settings (default: configs/prep.json, else built-in defaults)");
+  app.add_option("--skeleton", skeleton, "Skeleton profile NAME (configs/skeletons/NAME.json) or FILE.json "
+                                         "(default: detected from the first file)");
+  app.add_option("--export-bvh", export_dir, "Also write every window as a BVH into this directory");
+  app.add_flag("--stats", stats, "Print per-channel statistics and contact shares");
+  app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
+  strider::cli::add_common(app, "motion-prep -o clips.bin ../shared/data/bandai-locomotion --stats");
+  return strider::cli::run(app, argc, argv, [&] {
+    const std::string default_config = configs + "/prep.json";
+    strider::PrepConfig config;
+    if (!config_path.empty()) config = strider::load_prep_config(config_path);
+    else if (access(default_config.c_str(), R_OK) == 0) config = strider::load_prep_config(default_config);
+    if (print_config) {
+      std::cout << config.to_json().dump(2) << '\n';
+      return strider::cli::kOk;
+    }
+    if (inputs.empty() || output.empty()) {
+      strider::cli::print_error("INPUT and --output are required (see motion-prep --help)");
+      return strider::cli::kUsage;
+    }
+    const auto files = strider::collect_bvh_files(inputs);
+    if (files.empty()) throw std::runtime_error("no .bvh files in the inputs");
+    const auto profile = skeleton.empty()
+                             ? strider::detect_profile(strider::read_bvh_file(files[0]), files[0], configs + "/skeletons")
+                             : strider::resolve_profile(skeleton, configs + "/skeletons");
+    spdlog::info("{} takes, skeleton profile '{}'", files.size(), profile.name);
+    const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
+    const auto clips = strider::prepare_clips(files, profile, config, [&](int done, int total) {
+      if (bar) std::fprintf(stderr, "\rmotion-prep: %d/%d takes", done, total);
+    });
+    if (bar) std::fputc('\n', stderr);
+    strider::save_clips(clips, output);
+    spdlog::info("wrote {} windows to {}", clips.windows.size(), output);
+    if (!export_dir.empty())
+      spdlog::info("wrote {} BVH files to {}", strider::export_window_bvh(clips, export_dir), export_dir);
+    if (stats) std::fputs(strider::clip_statistics(clips).c_str(), stdout);
+    return strider::cli::kOk;
+  });
+}

@@ -1,0 +1,53 @@
+#pragma once
+// motion-prep's work: BVH takes -> resampled features -> windows (and mirrored windows) with
+// labels from the file names -> normalisation statistics -> a clip set.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "strider/motion/dataset.h"
+
+namespace strider {
+
+struct PrepConfig {
+  double fps = 60;
+  int window = 240, stride = 120;
+  bool mirror = true;
+  FeatureOptions features;
+  // Labels from the file name (without directories): group numbers of content and style.
+  std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
+  int content_group = 1, style_group = 2;
+  nlohmann::ordered_json to_json() const;
+};
+
+// The defaults, overridden by whatever keys the JSON file has. Throws std::runtime_error naming
+// the file for unknown keys or wrong types.
+PrepConfig load_prep_config(const std::string& path);
+
+// Every .bvh file among `inputs` (files as given, directories searched recursively, sorted).
+std::vector<std::string> collect_bvh_files(const std::vector<std::string>& inputs);
+
+// A profile by name (looked up as DIR/NAME.json) or by path to a .json file.
+SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir);
+// The first profile in DIR/*.json (by name) that fits `doc`; throws std::runtime_error listing,
+// per profile, the joints the document lacks.
+SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source, const std::string& profiles_dir);
+
+// Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
+// `profile` is used for every file (pass the detected profile of the first file for "auto").
+// `progress(done, total)` is called from the calling thread only.
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile, const PrepConfig& config,
+                      const std::function<void(int, int)>& progress = {});
+
+// A text table: per-channel mean and std of the real frames, and the contact share per foot
+// joint and content label.
+std::string clip_statistics(const ClipSet& clips);
+
+}  // namespace strider
+
+namespace strider {
+// Writes each window of `clips` as a BVH under `dir` (created if missing): the source take
+// resampled to the clip set's rate (mirrored for mirrored windows), the window's real frames,
+// named <take>_<start>[_mirrored].bvh. Returns the number of files written.
+int export_window_bvh(const ClipSet& clips, const std::string& dir);
+}  // namespace strider

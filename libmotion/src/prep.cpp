@@ -1,0 +1,267 @@
+#include "strider/motion/prep.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <stdexcept>
+
+#include "strider/common/fileio.h"
+#include "strider/motion/edit.h"
+
+namespace strider {
+
+nlohmann::ordered_json PrepConfig::to_json() const {
+  return {{"fps", fps},
+          {"window", window},
+          {"stride", stride},
+          {"mirror", mirror},
+          {"reference_sigma_frames", features.reference_sigma},
+          {"facing_sigma_frames", features.facing_sigma},
+          {"contact_speed_m_s", features.contact_speed},
+          {"contact_height_ankle_m", features.contact_height_ankle},
+          {"contact_height_toe_m", features.contact_height_toe},
+          {"label_regex", label_regex},
+          {"content_group", content_group},
+          {"style_group", style_group}};
+}
+
+PrepConfig load_prep_config(const std::string& path) {
+  PrepConfig c;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text_file(path));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read the prep config: " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(path + ": the prep config must be a JSON object");
+  try {
+    for (const auto& [key, value] : j.items()) {
+      if (key == "fps") c.fps = value.get<double>();
+      else if (key == "window") c.window = value.get<int>();
+      else if (key == "stride") c.stride = value.get<int>();
+      else if (key == "mirror") c.mirror = value.get<bool>();
+      else if (key == "reference_sigma_frames") c.features.reference_sigma = value.get<double>();
+      else if (key == "facing_sigma_frames") c.features.facing_sigma = value.get<double>();
+      else if (key == "contact_speed_m_s") c.features.contact_speed = value.get<double>();
+      else if (key == "contact_height_ankle_m") c.features.contact_height_ankle = value.get<double>();
+      else if (key == "contact_height_toe_m") c.features.contact_height_toe = value.get<double>();
+      else if (key == "label_regex") c.label_regex = value.get<std::string>();
+      else if (key == "content_group") c.content_group = value.get<int>();
+      else if (key == "style_group") c.style_group = value.get<int>();
+      else if (key == "comment" || key.rfind("_", 0) == 0) continue;
+      else throw std::runtime_error(path + ": unknown key '" + key + "' in the prep config");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  if (!(c.fps > 0) || c.window < 2 || c.window % 2 != 0 || c.stride < 1)
+    throw std::runtime_error(path + ": fps must be positive, window even and >= 2, stride >= 1");
+  try {
+    std::regex check(c.label_regex);
+  } catch (const std::regex_error& e) {
+    throw std::runtime_error(path + ": label_regex: " + e.what());
+  }
+  return c;
+}
+
+std::vector<std::string> collect_bvh_files(const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::recursive_directory_iterator(in))
+        if (e.is_regular_file() && e.path().extension() == ".bvh") found.push_back(e.path().string());
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(in, ec)) {
+      files.push_back(in);
+    } else {
+      throw std::runtime_error(in + ": no such file or directory");
+    }
+  }
+  return files;
+}
+
+SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json");
+  return load_profile(is_path ? name_or_path : profiles_dir + "/" + name_or_path + ".json");
+}
+
+SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source, const std::string& profiles_dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> paths;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(profiles_dir, ec))
+    if (e.path().extension() == ".json") paths.push_back(e.path().string());
+  if (ec) throw std::runtime_error(profiles_dir + ": cannot list the skeleton profiles: " + ec.message());
+  std::sort(paths.begin(), paths.end());
+  std::string why;
+  for (const auto& p : paths) {
+    const auto profile = load_profile(p);
+    try {
+      map_profile(profile, doc, source);
+      return profile;
+    } catch (const std::runtime_error& e) {
+      why += std::string("\n  ") + e.what();
+    }
+  }
+  throw std::runtime_error(source + ": fits no skeleton profile in " + profiles_dir + " (use --skeleton FILE.json):" + why);
+}
+
+namespace {
+
+struct TakeResult {
+  std::vector<Window> windows;
+  std::vector<ClipLabel> labels;
+  std::string error;
+};
+
+TakeResult prepare_take(const std::string& file, int index, const SkeletonProfile& profile, const PrepConfig& config,
+                        const std::regex& labels, const std::vector<std::pair<int, int>>& pairs) {
+  TakeResult r;
+  try {
+    const BvhDocument doc = resample(read_bvh_file(file), config.fps);
+    const auto map = map_profile(profile, doc, file);
+    if (doc.frame_count < 2) throw std::runtime_error(file + ": needs at least two frames");
+    Features f = compute_features(doc, profile, map, config.features);
+    ClipLabel label;
+    label.file = file;
+    std::smatch m;
+    const std::string name = std::filesystem::path(file).filename().string();
+    if (std::regex_match(name, m, labels)) {
+      if (config.content_group < int(m.size())) label.content = m[std::size_t(config.content_group)].str();
+      if (config.style_group < int(m.size())) label.style = m[std::size_t(config.style_group)].str();
+    }
+    for (int pass = 0; pass < (config.mirror ? 2 : 1); ++pass) {
+      if (pass == 1) mirror_features(f, pairs);
+      for (auto& w : make_windows(f, index, config.window, config.stride)) {
+        label.start = w.start;
+        label.mirrored = pass == 1;
+        r.labels.push_back(label);
+        r.windows.push_back(std::move(w));
+      }
+    }
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  return r;
+}
+
+}  // namespace
+
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile, const PrepConfig& config,
+                      const std::function<void(int, int)>& progress) {
+  if (files.empty()) throw std::runtime_error("no BVH files to prepare");
+  const std::regex labels(config.label_regex);
+  const auto pairs = profile_mirror_pairs(profile);
+  const int n = int(files.size());
+  std::vector<TakeResult> results(files.size());
+  int done = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i) {
+    results[std::size_t(i)] = prepare_take(files[std::size_t(i)], i, profile, config, labels, pairs);
+#pragma omp atomic
+    ++done;
+    if (progress && omp_get_thread_num() == 0) {
+      int now;
+#pragma omp atomic read
+      now = done;
+      progress(now, n);
+    }
+  }
+  if (progress) progress(n, n);
+  ClipSet clips;
+  clips.profile = profile.name;
+  clips.fps = config.fps;
+  clips.window = config.window;
+  clips.stride = config.stride;
+  clips.channels = profile.channels();
+  clips.config = config.to_json();
+  for (auto& r : results) {
+    if (!r.error.empty()) throw std::runtime_error(r.error);
+    for (std::size_t k = 0; k < r.windows.size(); ++k) {
+      clips.windows.push_back(std::move(r.windows[k]));
+      clips.labels.push_back(std::move(r.labels[k]));
+    }
+  }
+  clips.stats = compute_normalisation(clips.windows);
+  return clips;
+}
+
+std::string clip_statistics(const ClipSet& clips) {
+  std::string out;
+  char line[256];
+  std::set<std::string> takes;
+  for (const auto& l : clips.labels) takes.insert(l.file);
+  double real = 0;
+  for (const auto& w : clips.windows)
+    for (float m : w.mask) real += m;
+  const double total = double(clips.windows.size()) * clips.window;
+  std::snprintf(line, sizeof line, "%zu takes, %zu windows of %d frames at %g fps, %.1f %% padding, profile %s\n",
+                takes.size(), clips.windows.size(), clips.window, clips.fps, total > 0 ? 100 * (1 - real / total) : 0.0,
+                clips.profile.c_str());
+  out += line;
+  out += "channel      mean        std\n";
+  for (int c = 0; c < clips.channels; ++c) {
+    std::snprintf(line, sizeof line, "%7d %10.5f %10.5f\n", c, clips.stats.mean[std::size_t(c)], clips.stats.std[std::size_t(c)]);
+    out += line;
+  }
+  // Contact shares per content label (real frames of unmirrored windows).
+  const int first_contact = clips.channels - 4;
+  std::map<std::string, std::array<double, 5>> share;  // 4 contact sums + frame count
+  for (std::size_t i = 0; i < clips.windows.size(); ++i) {
+    if (clips.labels[i].mirrored) continue;
+    auto& s = share[clips.labels[i].content.empty() ? "(unlabelled)" : clips.labels[i].content];
+    const Window& w = clips.windows[i];
+    for (int t = 0; t < w.frames; ++t) {
+      if (w.mask[std::size_t(t)] == 0) continue;
+      for (int k = 0; k < 4; ++k) s[std::size_t(k)] += w.values[std::size_t(first_contact + k) * w.frames + t];
+      s[4] += 1;
+    }
+  }
+  out += "contact share   L ankle  L toe  R ankle  R toe\n";
+  for (const auto& [content, s] : share) {
+    std::snprintf(line, sizeof line, "%-15s %7.2f %6.2f %8.2f %6.2f\n", content.c_str(), s[0] / s[4], s[1] / s[4],
+                  s[2] / s[4], s[3] / s[4]);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace strider
+
+namespace strider {
+
+int export_window_bvh(const ClipSet& clips, const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  std::map<std::string, BvhDocument> cache;  // resampled takes; windows of a take are adjacent
+  int written = 0;
+  for (std::size_t i = 0; i < clips.labels.size(); ++i) {
+    const ClipLabel& l = clips.labels[i];
+    if (cache.count(l.file) == 0) {
+      cache.clear();
+      cache.emplace(l.file, resample(read_bvh_file(l.file), clips.fps));
+    }
+    const BvhDocument& doc = cache.at(l.file);
+    int real = 0;
+    for (float m : clips.windows[i].mask) real += m > 0;
+    const int end = std::min(doc.frame_count, l.start + real);
+    BvhDocument part = trim(doc, l.start, end);
+    if (l.mirrored) part = mirror(part);
+    const std::string name = fs::path(l.file).stem().string() + "_" + std::to_string(l.start) + (l.mirrored ? "_mirrored" : "") + ".bvh";
+    write_bvh_file(part, (fs::path(dir) / name).string());
+    ++written;
+  }
+  return written;
+}
+
+}  // namespace strider

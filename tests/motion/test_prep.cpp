@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "strider/common/fileio.h"
+#include "strider/common/tensor_file.h"
+#include "strider/motion/prep.h"
+#include "test_data.h"
+
+using namespace strider;
+
+namespace {
+const std::string kConfigs = std::string(STRIDER_SOURCE_DIR) + "/configs";
+std::vector<std::string> golden_bandai() {
+  std::vector<std::string> files;
+  for (const char* n : {"dataset-2_run_normal_001.bvh", "dataset-2_walk-turn-left_normal_001.bvh",
+                        "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"})
+    files.push_back(test::golden(n).string());
+  return files;
+}
+}  // namespace
+
+TEST_CASE("prep config: defaults, the committed file, and clear errors", "[prep]") {
+  const auto c = load_prep_config(kConfigs + "/prep.json");
+  CHECK(c.fps == 60);
+  CHECK(c.window == 240);
+  CHECK(c.mirror);
+  const auto dir = std::filesystem::temp_directory_path() / "strider-prep-test";
+  std::filesystem::create_directories(dir);
+  const auto bad = (dir / "bad.json").string();
+  write_file_atomic(bad, R"({"fps": 60, "windw": 240})");
+  CHECK_THROWS_WITH(load_prep_config(bad), Catch::Contains("bad.json: unknown key 'windw'"));
+  write_file_atomic(bad, R"({"window": 241})");
+  CHECK_THROWS_WITH(load_prep_config(bad), Catch::Contains("window even"));
+}
+
+TEST_CASE("profiles are detected from joint names; a misfit lists what it lacks", "[prep][data]") {
+  const auto cmu = read_bvh_file(test::golden("cmu_131_01.bvh").string());
+  CHECK(detect_profile(cmu, "cmu", kConfigs + "/skeletons").name == "cmu");
+  const auto bandai = read_bvh_file(test::golden("dataset-2_run_normal_001.bvh").string());
+  CHECK(detect_profile(bandai, "b", kConfigs + "/skeletons").name == "bandai");
+  BvhDocument odd = bandai;
+  for (auto& j : odd.joints)
+    if (j.name == "Head") j.name = "Skull";
+  CHECK_THROWS_WITH(detect_profile(odd, "odd.bvh", kConfigs + "/skeletons"),
+                    Catch::Contains("odd.bvh: fits no skeleton profile") && Catch::Contains("'bandai': no joint Head"));
+}
+
+TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact round trip", "[prep][data]") {
+  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const auto clips = prepare_clips(golden_bandai(), profile, load_prep_config(kConfigs + "/prep.json"));
+  // 134, 202, 826 and 418 feature rows -> 1 + 1 + 6 + 3 windows, twice with mirroring.
+  REQUIRE(clips.windows.size() == 22);
+  CHECK(clips.labels[0].content == "run");
+  CHECK(clips.labels[0].style == "normal");
+  CHECK(clips.labels[2].content == "walk-turn-left");
+  CHECK(clips.labels[4].style == "elderly");
+  CHECK(clips.labels[1].mirrored);
+  CHECK(!clips.labels[0].mirrored);
+  CHECK(clips.stats.std[0] == clips.stats.std[10]);
+  const auto path = (std::filesystem::temp_directory_path() / "strider-prep-test" / "clips.bin").string();
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  save_clips(clips, path);
+  const auto back = load_clips(path);
+  REQUIRE(back.windows.size() == clips.windows.size());
+  for (std::size_t i = 0; i < clips.windows.size(); ++i) {
+    REQUIRE(back.windows[i].values == clips.windows[i].values);
+    REQUIRE(back.windows[i].mask == clips.windows[i].mask);
+    REQUIRE(back.labels[i].file == clips.labels[i].file);
+    REQUIRE(back.labels[i].start == clips.labels[i].start);
+    REQUIRE(back.labels[i].mirrored == clips.labels[i].mirrored);
+  }
+  CHECK(back.stats.mean == clips.stats.mean);
+  CHECK(back.profile == "bandai");
+  auto bytes = read_text_file(path);
+  bytes[bytes.size() / 3] ^= 1;
+  write_file_atomic(path, bytes);
+  CHECK_THROWS_WITH(load_clips(path), Catch::Contains("clips.bin: CRC mismatch"));
+  write_file_atomic(path, "STRIDRNN not a clip set");
+  CHECK_THROWS_WITH(load_clips(path), Catch::Contains("not a strider clip set (wrong magic)"));
+}
+
+TEST_CASE("write_file_atomic writes through to a device instead of replacing it", "[prep]") {
+  write_file_atomic("/dev/null", "discarded");
+  CHECK(std::filesystem::is_character_file("/dev/null"));
+}
