@@ -46,6 +46,7 @@ target_include_directories(strider_version INTERFACE ${CMAKE_BINARY_DIR}/generat
 add_subdirectory(common)
 add_subdirectory(libmotion)
 add_subdirectory(libnn)
+add_subdirectory(libmotion/synth)
 add_subdirectory(apps)
 
 if(STRIDER_FUZZ)

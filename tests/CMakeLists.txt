@@ -35,6 +35,13 @@ target_compile_definitions(strider_nn_tests PRIVATE
 target_compile_options(strider_nn_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_nn_tests)
 
+add_executable(strider_synth_tests motion/main.cpp synth/test_train.cpp)
+target_link_libraries(strider_synth_tests PRIVATE strider_synth Catch2::Catch2 strider_warnings)
+target_compile_definitions(strider_synth_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
+  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(strider_synth_tests PRIVATE -Wno-maybe-uninitialized)
+catch_discover_tests(strider_synth_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+
 add_subdirectory(cli)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
   add_subdirectory(blender)

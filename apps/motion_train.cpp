@@ -1,0 +1,46 @@
+// motion-train: train the autoencoder or the regressor stage from a JSON config.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+
+#include "cli.h"
+#include "strider/synth/train.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Train the motion manifold (autoencoder stage) or the trajectory regressor through the "
+               "frozen decoder (regressor stage), from a JSON config.", "motion-train"};
+  std::string config_path;
+  bool resume = false, print_config = false;
+  int stop_after = 0;
+  app.add_option("--config", config_path, "Training config (configs/autoencoder.json, configs/regressor.json)")->required();
+  app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
+  app.add_option("--stop-after", stop_after, "Stop after this many epochs of this run (to split a long run)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
+  strider::cli::add_common(app, "motion-train --config configs/autoencoder.json && motion-train --config configs/regressor.json");
+  return strider::cli::run(app, argc, argv, [&] {
+    const auto config = strider::synth::load_train_config(config_path);
+    if (print_config) {
+      std::printf("%s\n", config.to_json().dump(2).c_str());
+      return strider::cli::kOk;
+    }
+    const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
+    const auto start = std::chrono::steady_clock::now();
+    strider::synth::train(
+        config, resume, stop_after,
+        [&](int epoch, int b, int batches, double loss) {
+          if (!bar) return;
+          std::fprintf(stderr, "\repoch %d/%d  batch %d/%d  loss %.5f   ", epoch, config.epochs, b, batches, loss);
+        },
+        [&](const strider::synth::EpochReport& r) {
+          if (bar) std::fputc('\r', stderr);
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)", r.epoch, r.epochs,
+                       r.train_loss, r.validation_loss, r.seconds, elapsed);
+        });
+    return strider::cli::kOk;
+  });
+}

@@ -1,0 +1,44 @@
+#pragma once
+// motion-train's work: the autoencoder stage (the motion manifold) and the regressor stage
+// (trajectory -> hidden units through the frozen decoder), from a JSON config, with a loss CSV,
+// a checkpoint after every epoch and exact resumption.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace strider::synth {
+
+struct TrainConfig {
+  std::string stage = "autoencoder";  // or "regressor"
+  std::string data;                   // clips.bin from motion-prep
+  std::string output;                 // checkpoint written every epoch; <output>.csv holds the losses
+  std::string autoencoder;            // regressor stage: the trained autoencoder checkpoint
+  int hidden = 256, width = 25;
+  int epochs = 40, batch = 32, threads = 2;
+  double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, validation_share = 0.1;
+  std::string activation = "prelu";  // "relu" or "prelu"
+  std::string unpool = "repeat";     // or "random"
+  std::uint64_t seed = 1;
+  nlohmann::ordered_json to_json() const;
+};
+
+// Defaults overridden by the file's keys; relative paths in it are taken relative to the
+// current directory. Throws std::runtime_error naming the file for unknown keys or bad values.
+TrainConfig load_train_config(const std::string& path);
+
+struct EpochReport {
+  int epoch = 0, epochs = 0;
+  double train_loss = 0, validation_loss = 0, seconds = 0;
+};
+
+// Trains (or, with `resume`, continues the run whose checkpoint is config.output) until
+// config.epochs, or stops after `stop_after` epochs of this call when it is positive. Calls
+// `on_batch(epoch, batch, batches, loss)` and `on_epoch(report)` from the calling thread.
+// Throws std::runtime_error on a NaN or Inf loss, naming the epoch.
+void train(const TrainConfig& config, bool resume, int stop_after,
+           const std::function<void(int, int, int, double)>& on_batch,
+           const std::function<void(const EpochReport&)>& on_epoch);
+
+}  // namespace strider::synth

@@ -1,0 +1,90 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "strider/common/fileio.h"
+#include "strider/motion/prep.h"
+#include "strider/nn/checkpoint.h"
+#include "strider/synth/train.h"
+#include "../motion/test_data.h"
+
+using namespace strider;
+
+namespace {
+
+const std::filesystem::path kWork = std::filesystem::temp_directory_path() / "strider-train-test";
+
+std::string golden_clips() {
+  std::filesystem::create_directories(kWork);
+  const auto path = (kWork / "golden.bin").string();
+  std::vector<std::string> files;
+  for (const char* n : {"dataset-2_run_normal_001.bvh", "dataset-2_walk-turn-left_normal_001.bvh",
+                        "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"})
+    files.push_back(test::golden(n).string());
+  const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
+  save_clips(prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"), load_prep_config(configs + "/prep.json")), path);
+  return path;
+}
+
+synth::TrainConfig small(const std::string& data, const std::string& output) {
+  synth::TrainConfig c;
+  c.data = data;
+  c.output = output;
+  c.hidden = 16;
+  c.width = 9;
+  c.epochs = 4;
+  c.batch = 4;
+  c.seed = 5;
+  c.unpool = "random";
+  return c;
+}
+
+std::vector<float> weights(const std::string& ckpt, const char* name) {
+  return nn::Checkpoint::load(ckpt).values<float>(name);
+}
+
+}  // namespace
+
+TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted run", "[train][data]") {
+  const auto data = golden_clips();
+  const auto straight = (kWork / "straight.ckpt").string(), split = (kWork / "split.ckpt").string();
+  synth::train(small(data, straight), false, 0, {}, {});
+  int epochs_seen = 0;
+  synth::train(small(data, split), false, 1, {}, [&](const synth::EpochReport&) { ++epochs_seen; });
+  CHECK(epochs_seen == 1);
+  CHECK(nn::Checkpoint::load(split).meta["epoch"] == 1);
+  synth::train(small(data, split), true, 0, {}, [&](const synth::EpochReport&) { ++epochs_seen; });
+  CHECK(epochs_seen == 4);
+  for (const char* name : {"ae.enc.weight", "ae.enc.bias", "ae.act.slope", "ae.dec.weight", "ae.dec.bias"})
+    CHECK(weights(straight, name) == weights(split, name));
+  const auto csv = read_text_file(split + ".csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 5);  // header + 4 epochs, across the resume
+
+  // The regressor stage through the frozen decoder, and its model checkpoint.
+  auto reg = small(data, (kWork / "model.ckpt").string());
+  reg.stage = "regressor";
+  reg.autoencoder = straight;
+  reg.epochs = 2;
+  std::vector<double> losses;
+  synth::train(reg, false, 0, {}, [&](const synth::EpochReport& r) { losses.push_back(r.train_loss); });
+  REQUIRE(losses.size() == 2);
+  CHECK(losses[1] < losses[0]);
+  const auto model = nn::Checkpoint::load(reg.output);
+  CHECK(model.meta["kind"] == "model");
+  CHECK(model.values<float>("ae.dec.weight") == weights(straight, "ae.dec.weight"));  // frozen decoder kept
+  CHECK(model.has("reg.conv3.weight"));
+  CHECK(model.values<double>("stats.std").size() == 73);
+}
+
+TEST_CASE("training configs: errors name the file; NaN losses stop with the epoch", "[train]") {
+  std::filesystem::create_directories(kWork);
+  const auto bad = (kWork / "bad.json").string();
+  write_file_atomic(bad, R"({"stage": "autoencoder", "data": "x", "output": "y", "epoch": 3})");
+  CHECK_THROWS_WITH(synth::load_train_config(bad), Catch::Contains("bad.json: unknown key 'epoch'"));
+  write_file_atomic(bad, R"({"stage": "regressor", "data": "x", "output": "y"})");
+  CHECK_THROWS_WITH(synth::load_train_config(bad), Catch::Contains("needs \"autoencoder\""));
+  const auto data = golden_clips();
+  auto c = small(data, (kWork / "nan.ckpt").string());
+  c.learning_rate = 1e30;  // diverges at once
+  CHECK_THROWS_WITH(synth::train(c, false, 0, {}, {}), Catch::Matches("epoch [0-9]+: the loss is (NaN|infinite).*"));
+}
