@@ -22,7 +22,11 @@ set(bvh-edit_args "${golden}/cmu_131_01.bvh -o ${work}/x.bvh")
 set(motion-bench_args "bvh")
 set(motion-prep_args "-o ${work}/never.bin ${golden}/cmu_131_01.bvh")
 set(prep "$<TARGET_FILE:motion-prep>")
-foreach(tool bvh-info bvh-edit motion-bench motion-prep)
+set(motion-train_args "--config ${work}/tiny_ae.json")
+set(motion-eval_args "--model ${work}/none.ckpt --clips ${work}/none.bin")
+set(train "$<TARGET_FILE:motion-train>")
+set(eval "$<TARGET_FILE:motion-eval>")
+foreach(tool bvh-info bvh-edit motion-bench motion-prep motion-train motion-eval)
   cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
   cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
   cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
@@ -88,3 +92,15 @@ cli_test(motion-prep_golden "${prep} -q --skeleton bandai -o ${work}/golden.bin 
   "^2 takes, 8 windows of 240 frames at 60 fps.*walk .*\n8\n.*frames 240 at 60 fps.*exit code: 0\n")
 cli_test(motion-prep_bandai "${prep} -q -o ${work}/bandai.bin --stats ${STRIDER_DATA}/bandai-locomotion && rm ${work}/bandai.bin"
   "^696 takes, 2842 windows of 240 frames at 60 fps.*\n      0    0\\.00000    0\\.07[0-9]+\n.*exit code: 0\n")
+
+# motion-train and motion-eval, on a tiny model of two golden takes
+file(WRITE ${work}/tiny_ae.json "{\"stage\": \"autoencoder\", \"data\": \"${work}/tiny.bin\", \"output\": \"${work}/tiny_ae.ckpt\", \"hidden\": 16, \"width\": 9, \"epochs\": 3, \"batch\": 4}")
+file(WRITE ${work}/tiny_reg.json "{\"stage\": \"regressor\", \"data\": \"${work}/tiny.bin\", \"autoencoder\": \"${work}/tiny_ae.ckpt\", \"output\": \"${work}/tiny_model.ckpt\", \"hidden\": 16, \"width\": 9, \"epochs\": 2, \"batch\": 4}")
+file(WRITE ${work}/bad_train.json "{\"stage\": \"autoencoder\", \"data\": \"x\", \"output\": \"y\", \"epoch\": 3}")
+cli_test(motion-train_bad_config "${train} --config ${work}/bad_train.json" "^error: .*bad_train\\.json: unknown key 'epoch' in the training config\nexit code: 1\n")
+cli_test(motion-train_missing_config "${train}" "^error: --config is required.*exit code: 2\n")
+cli_test(motion-train_eval_chain
+  "${prep} -q --skeleton bandai -o ${work}/tiny.bin ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${train} -q --config ${work}/tiny_ae.json && ${train} -q --config ${work}/tiny_reg.json && head -2 ${work}/tiny_model.ckpt.csv && ${eval} --model ${work}/tiny_model.ckpt --clips ${work}/tiny.bin"
+  "^epoch,train_loss,validation_loss,seconds\n1,[0-9.e-]+,[0-9.e-]+,[0-9.]+\n.*\"autoencoder_mpjpe_cm\": [0-9.]+,.*\"regressor_mpjpe_cm\": [0-9.]+,.*\"mean_pose_mpjpe_cm\": [0-9.]+.*exit code: 0\n")
+cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --clips ${work}/tiny.bin"
+  "^error: .*cmu_131_01\\.bvh: not a strider checkpoint \\(wrong magic\\); pass a \\.ckpt written by motion-train\nexit code: 1\n")

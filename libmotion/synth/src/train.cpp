@@ -91,20 +91,6 @@ void get_rng(const Checkpoint& ck, Rng& rng) {
   rng.set_state(s);
 }
 
-// Takes split into training and validation by file, never by window.
-void split_by_take(const ClipSet& clips, double share, std::uint64_t seed, std::vector<int>& train_idx,
-                   std::vector<int>& valid_idx) {
-  std::set<std::string> names;
-  for (const auto& l : clips.labels) names.insert(l.file);
-  std::vector<std::string> takes(names.begin(), names.end());
-  Rng rng(seed ^ 0x5eed5911ULL);  // its own stream: the split does not move with the training draws
-  for (std::size_t i = takes.size(); i > 1; --i) std::swap(takes[i - 1], takes[rng.below(i)]);
-  std::size_t n_valid = std::size_t(std::ceil(share * double(takes.size())));
-  if (takes.size() < 2) n_valid = 0;
-  const std::set<std::string> valid(takes.begin(), takes.begin() + std::ptrdiff_t(n_valid));
-  for (std::size_t i = 0; i < clips.labels.size(); ++i) (valid.count(clips.labels[i].file) ? valid_idx : train_idx).push_back(int(i));
-}
-
 struct Batch {
   Tensor<float> x, traj;
   std::vector<float> mask;
@@ -136,13 +122,29 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
 
 }  // namespace
 
+Split split_by_take(const ClipSet& clips, double share, std::uint64_t seed) {
+  std::set<std::string> names;
+  for (const auto& l : clips.labels) names.insert(l.file);
+  std::vector<std::string> takes(names.begin(), names.end());
+  Rng rng(seed ^ 0x5eed5911ULL);  // its own stream: the split does not move with the training draws
+  for (std::size_t i = takes.size(); i > 1; --i) std::swap(takes[i - 1], takes[rng.below(i)]);
+  std::size_t n_valid = std::size_t(std::ceil(share * double(takes.size())));
+  if (takes.size() < 2) n_valid = 0;
+  const std::set<std::string> valid(takes.begin(), takes.begin() + std::ptrdiff_t(n_valid));
+  Split split;
+  for (std::size_t i = 0; i < clips.labels.size(); ++i)
+    (valid.count(clips.labels[i].file) ? split.validation : split.train).push_back(int(i));
+  return split;
+}
+
 void train(const TrainConfig& config, bool resume, int stop_after, const std::function<void(int, int, int, double)>& on_batch,
            const std::function<void(const EpochReport&)>& on_epoch) {
   set_threads(config.threads);
   ClipSet clips = load_clips(config.data);
   for (auto& w : clips.windows) normalise(w, clips.stats);
-  std::vector<int> train_idx, valid_idx;
-  split_by_take(clips, config.validation_share, config.seed, train_idx, valid_idx);
+  const Split split = split_by_take(clips, config.validation_share, config.seed);
+  const std::vector<int>& train_idx = split.train;
+  const std::vector<int>& valid_idx = split.validation;
   if (train_idx.empty()) throw std::runtime_error(config.data + ": no training windows");
 
   const bool regressor_stage = config.stage == "regressor";

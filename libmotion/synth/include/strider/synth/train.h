@@ -5,8 +5,11 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "strider/motion/dataset.h"
 
 namespace strider::synth {
 
@@ -40,5 +43,12 @@ struct EpochReport {
 void train(const TrainConfig& config, bool resume, int stop_after,
            const std::function<void(int, int, int, double)>& on_batch,
            const std::function<void(const EpochReport&)>& on_epoch);
+
+// The split motion-train uses: whole takes (all windows of a file, mirrored ones too) go to
+// validation, a share of the takes chosen by the seed. Indices into clips.windows.
+struct Split {
+  std::vector<int> train, validation;
+};
+Split split_by_take(const ClipSet& clips, double share, std::uint64_t seed);
 
 }  // namespace strider::synth
