@@ -15,21 +15,13 @@ set(STRIDER_FUZZ_SANITIZERS "address,undefined" CACHE STRING
 set(strider_fuzz_flags -g -O1 -fno-omit-frame-pointer
     -fsanitize=${STRIDER_FUZZ_SANITIZERS} -fno-sanitize-recover=all)
 
-file(GLOB strider_motion_fuzz_sources CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/../../common/src/*.cpp)
-add_library(strider_motion_fuzz STATIC ${strider_motion_fuzz_sources})
-target_include_directories(strider_motion_fuzz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../libmotion/include
-                           ${CMAKE_CURRENT_SOURCE_DIR}/../../common/include)
-find_package(OpenMP REQUIRED)
-target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX PRIVATE strider_warnings)
-# libmotion's own dependencies inside the project (file I/O helpers; not reached by the
-# harness, so they need no instrumentation).
-foreach(dep strider_common)
-  if(TARGET ${dep})
-    target_link_libraries(strider_motion_fuzz PUBLIC ${dep})
-  endif()
-endforeach()
+# Only what parsing and writing need, all instrumented.
+set(src ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+add_library(strider_motion_fuzz STATIC
+  ${src}/libmotion/src/bvh.cpp ${src}/libmotion/src/bvh_parse.cpp ${src}/libmotion/src/rotation.cpp
+  ${src}/common/src/fileio.cpp)
+target_include_directories(strider_motion_fuzz PUBLIC ${src}/libmotion/include ${src}/common/include)
+target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
 # Coverage instrumentation without libFuzzer's main() for the library.
 target_compile_options(strider_motion_fuzz PRIVATE ${strider_fuzz_flags} -fsanitize=fuzzer-no-link)
 
