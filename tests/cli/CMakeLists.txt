@@ -104,3 +104,8 @@ cli_test(motion-train_eval_chain
   "^epoch,train_loss,validation_loss,seconds\n1,[0-9.e-]+,[0-9.e-]+,[0-9.]+\n.*\"autoencoder_mpjpe_cm\": [0-9.]+,.*\"regressor_mpjpe_cm\": [0-9.]+,.*\"mean_pose_mpjpe_cm\": [0-9.]+.*exit code: 0\n")
 cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --clips ${work}/tiny.bin"
   "^error: .*cmu_131_01\\.bvh: not a strider checkpoint \\(wrong magic\\); pass a \\.ckpt written by motion-train\nexit code: 1\n")
+
+# The committed default model loads and reconstructs the golden Bandai takes.
+cli_test(default_model_loads
+  "${prep} -q --skeleton bandai -o ${work}/golden4.bin ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk-turn-left_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${eval} --all-takes --model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt --clips ${work}/golden4.bin"
+  "\"autoencoder_mpjpe_cm\": [01][.][0-9]+,.*\"regressor_mpjpe_cm\": [0-4][.][0-9]+,.*exit code: 0\n")
