@@ -29,11 +29,18 @@ int main(int argc, char** argv) {
     }
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
     const auto start = std::chrono::steady_clock::now();
+    long long batches_run = 0;
     strider::synth::train(
         config, resume, stop_after,
         [&](int epoch, int b, int batches, double loss) {
           if (!bar) return;
-          std::fprintf(stderr, "\repoch %d/%d  batch %d/%d  loss %.5f   ", epoch, config.epochs, b, batches, loss);
+          // ETA from this run's pace: batches left in all remaining epochs times seconds per batch.
+          ++batches_run;
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double left = double(config.epochs - epoch) * batches + (batches - b);
+          const int eta = int(left * elapsed / double(batches_run));
+          std::fprintf(stderr, "\repoch %d/%d  batch %d/%d  loss %.5f  ETA %d:%02d   ", epoch, config.epochs, b, batches, loss,
+                       eta / 60, eta % 60);
         },
         [&](const strider::synth::EpochReport& r) {
           if (bar) std::fputc('\r', stderr);
