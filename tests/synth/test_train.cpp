@@ -74,6 +74,14 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
   CHECK(model.values<float>("ae.dec.weight") == weights(straight, "ae.dec.weight"));  // frozen decoder kept
   CHECK(model.has("reg.conv3.weight"));
   CHECK(model.values<double>("stats.std").size() == 73);
+  // The style bank: a mean Gram matrix per style label of the training windows.
+  REQUIRE(model.meta.contains("styles"));
+  CHECK(model.meta["styles"].contains("normal"));
+  const auto gram = model.values<double>("style.normal", {16, 16});
+  for (int i = 0; i < 16; ++i) {
+    CHECK(gram[std::size_t(i) * 16 + i] >= 0);
+    for (int j = 0; j < 16; ++j) CHECK(gram[std::size_t(i) * 16 + j] == Approx(gram[std::size_t(j) * 16 + i]).margin(1e-6));
+  }
 }
 
 TEST_CASE("training configs: errors name the file; NaN losses stop with the epoch", "[train]") {

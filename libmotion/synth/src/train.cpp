@@ -1,10 +1,12 @@
 #include "strider/synth/train.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -118,6 +120,47 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
     csv += line;
   }
   write_file_atomic(path, csv);
+}
+
+// Mean Gram matrix (H H^T / real hidden frames) of the encoded training windows per style label:
+// "style.<label>" [hidden, hidden] and meta.styles {label: windows}.
+void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const ClipSet& clips, const std::vector<int>& idx, int batch_size,
+                    Rng& rng) {
+  const int H = ae.config().hidden;
+  std::map<std::string, std::pair<std::vector<double>, int>> bank;
+  Batch batch;
+  for (std::size_t from = 0; from < idx.size(); from += std::size_t(batch_size)) {
+    const std::size_t count = std::min(std::size_t(batch_size), idx.size() - from);
+    fill_batch(clips, idx, from, count, batch);
+    const Tensor<float>& h = ae.encode(batch.x, false, rng);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::string& style = clips.labels[std::size_t(idx[from + k])].style;
+      if (style.empty()) continue;
+      auto& [sum, n] = bank[style];
+      if (sum.empty()) sum.assign(std::size_t(H) * H, 0.0);
+      const float* hs = h.sample(int(k));
+      const float* mask = batch.mask.data() + k * std::size_t(clips.window);
+      std::vector<int> real;
+      for (int t = 0; t < h.frames; ++t)
+        if (mask[2 * t] > 0) real.push_back(t);
+      if (real.empty()) continue;
+      Eigen::MatrixXf m(H, int(real.size()));
+      for (int i = 0; i < H; ++i)
+        for (std::size_t r = 0; r < real.size(); ++r) m(i, int(r)) = hs[std::size_t(i) * h.frames + real[r]];
+      const Eigen::MatrixXf g = m * m.transpose();
+      for (int i = 0; i < H; ++i)
+        for (int j = 0; j < H; ++j) sum[std::size_t(i) * H + j] += double(g(i, j)) / double(real.size());
+      ++n;
+    }
+  }
+  nlohmann::ordered_json styles = nlohmann::ordered_json::object();
+  for (auto& [style, entry] : bank) {
+    auto& [sum, n] = entry;
+    for (auto& v : sum) v /= n;
+    ck.put("style." + style, {H, H}, sum.data());
+    styles[style] = n;
+  }
+  ck.meta["styles"] = styles;
 }
 
 }  // namespace
@@ -244,6 +287,14 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
     ck.save(config.output);
     write_history_csv(config.output + ".csv", history);
     if (on_epoch) on_epoch(report);
+  }
+  if (regressor_stage && epoch == config.epochs) {
+    // The finished model gets its style bank once (a resumed, finished run adds a missing one).
+    Checkpoint ck = Checkpoint::load(config.output);
+    if (!ck.meta.contains("styles")) {
+      add_style_bank(ck, ae, clips, train_idx, config.batch, rng);
+      ck.save(config.output);
+    }
   }
 }
 
