@@ -82,6 +82,17 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   }
 }
 
+nlohmann::json read_json_object(const std::string& path, const std::string& what) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text_file(path));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read " + what + ": " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(path + ": " + what + " must be a JSON object");
+  return j;
+}
+
 namespace {
 std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> t{};

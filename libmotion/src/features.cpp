@@ -50,12 +50,7 @@ double wrap_angle(double a) { return std::remainder(a, 2 * kPi); }
 
 SkeletonProfile load_profile(const std::string& path) {
   auto fail = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(path));
-  } catch (const std::exception& e) {
-    throw fail(std::string("cannot read the skeleton profile: ") + e.what());
-  }
+  const nlohmann::json j = read_json_object(path, "the skeleton profile");
   SkeletonProfile p;
   try {
     p.name = j.at("name").get<std::string>();

@@ -32,13 +32,7 @@ nlohmann::ordered_json PrepConfig::to_json() const {
 
 PrepConfig load_prep_config(const std::string& path) {
   PrepConfig c;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(path));
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot read the prep config: " + e.what());
-  }
-  if (!j.is_object()) throw std::runtime_error(path + ": the prep config must be a JSON object");
+  const nlohmann::json j = read_json_object(path, "the prep config");
   try {
     for (const auto& [key, value] : j.items()) {
       if (key == "fps") c.fps = value.get<double>();

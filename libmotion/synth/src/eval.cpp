@@ -66,9 +66,7 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   Rng rng(0);
   double ae_sum = 0, reg_sum = 0, mean_sum = 0, n = 0, n2 = 0, n3 = 0;
   Tensor<float> x(1, C, W), traj(1, 7, W);
-  std::vector<float> mean_pose(std::size_t(C) * W);
-  for (int c = 0; c < C; ++c)
-    for (int t = 0; t < W; ++t) mean_pose[std::size_t(c) * W + t] = 0.f;  // normalised mean = 0
+  const std::vector<float> mean_pose(std::size_t(C) * W, 0.f);  // the mean pose is 0 once normalised
   for (int i : idx) {
     const Window& truth = clips.windows[std::size_t(i)];
     Window normal = truth;

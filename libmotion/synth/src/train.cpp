@@ -30,13 +30,7 @@ nlohmann::ordered_json TrainConfig::to_json() const {
 
 TrainConfig load_train_config(const std::string& path) {
   TrainConfig c;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(path));
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot read the training config: " + e.what());
-  }
-  if (!j.is_object()) throw std::runtime_error(path + ": the training config must be a JSON object");
+  const nlohmann::json j = read_json_object(path, "the training config");
   try {
     for (const auto& [key, v] : j.items()) {
       if (key == "stage") c.stage = v.get<std::string>();

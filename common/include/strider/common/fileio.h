@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 namespace strider {
 
 // Reads a whole file, or stdin for "-". Throws std::runtime_error("cannot open: ...") and the
@@ -15,6 +17,10 @@ std::string read_text_file(const std::string& path);
 // an interrupted or failed write never leaves a partial file ("-" writes stdout). Throws
 // std::runtime_error naming the path.
 void write_file_atomic(const std::string& path, std::string_view bytes);
+
+// Reads and parses a JSON object file; `what` names it in errors ("the prep config"). Throws
+// std::runtime_error "PATH: cannot read WHAT: ..." or "PATH: WHAT must be a JSON object".
+nlohmann::json read_json_object(const std::string& path, const std::string& what);
 
 // CRC-32 (IEEE 802.3, the zlib polynomial), continuing from `crc` (0 to start).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
