@@ -47,6 +47,7 @@ add_subdirectory(common)
 add_subdirectory(libmotion)
 add_subdirectory(libnn)
 add_subdirectory(libmotion/synth)
+add_subdirectory(libmotion/render)
 add_subdirectory(apps)
 
 if(STRIDER_FUZZ)

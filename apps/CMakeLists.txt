@@ -1,6 +1,7 @@
 add_library(strider_cli STATIC cli.cpp)
 target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_version PRIVATE strider_warnings)
+target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 
 function(strider_tool name source)
   add_executable(${name} ${source})
@@ -13,4 +14,4 @@ strider_tool(motion-bench motion_bench.cpp strider_nn)
 strider_tool(motion-prep motion_prep.cpp)
 strider_tool(motion-train motion_train.cpp strider_synth)
 strider_tool(motion-eval motion_eval.cpp strider_synth)
-target_compile_definitions(motion-prep PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
+strider_tool(motion-render motion_render.cpp strider_render)

@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include <spdlog/sinks/stdout_sinks.h>
@@ -21,6 +22,11 @@ void add_common(CLI::App& app, const std::string& example) {
   app.add_flag_function("-q,--quiet", [](std::int64_t n) { verbosity -= static_cast<int>(n); },
                         "Only errors on stderr");
   app.footer("Example:\n  " + example);
+}
+
+std::string config_dir() {
+  const char* env = std::getenv("STRIDER_CONFIGS");
+  return env && *env ? env : STRIDER_CONFIG_DIR;
 }
 
 void print_error(const std::string& message) {

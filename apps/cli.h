@@ -18,6 +18,10 @@ void add_common(CLI::App& app, const std::string& example);
 // returns 1. Otherwise returns what `body` returns.
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
+// The directory of the documented defaults (configs/: prep.json, skeletons/ ...): the
+// environment's STRIDER_CONFIGS if set, else the source tree's configs/.
+std::string config_dir();
+
 // Prints "error: message" on stderr.
 void print_error(const std::string& message);
 

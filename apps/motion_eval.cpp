@@ -1,21 +1,49 @@
-// motion-eval: quality metrics of a trained model on a clip set, as JSON.
+// motion-eval: quality metrics as JSON, of a trained model on a clip set or of a BVH take
+// (alone or against a reference take).
 #include <iostream>
 
 #include "cli.h"
+#include "strider/motion/metrics.h"
+#include "strider/motion/prep.h"
 #include "strider/synth/eval.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Measure a trained model: MPJPE (cm) of root-local joint positions for the autoencoder's "
-               "reconstruction, the regressor (from the trajectory channels alone) and the mean pose, on the "
-               "validation takes of a clip set.", "motion-eval"};
-  std::string model, clips;
+  CLI::App app{"Measure motion quality as JSON. With --model and --clips: MPJPE (cm) of root-local joint "
+               "positions for the autoencoder's reconstruction, the regressor (from the trajectory channels "
+               "alone) and the mean pose, on the validation takes of a clip set. With a BVH take: foot skate "
+               "and jerk, and with --reference also MPJPE, bone-length, root-path and heading errors.", "motion-eval"};
+  std::string model, clips, take, reference, skeleton, reference_skeleton;
   bool all = false;
-  app.add_option("--model", model, "Checkpoint written by motion-train")->required();
-  app.add_option("--clips", clips, "Clip set written by motion-prep")->required();
-  app.add_flag("--all-takes", all, "Evaluate every take, not only the model's validation takes");
-  strider::cli::add_common(app, "motion-eval --model samples/models/bandai-locomotion.ckpt --clips runs/bandai-locomotion.clips.bin");
+  app.add_option("TAKE", take, "BVH take to measure ('-' reads stdin)");
+  app.add_option("--reference", reference, "Reference BVH take to compare TAKE with");
+  app.add_option("--skeleton", skeleton, "Skeleton profile NAME or FILE.json of TAKE (default: detected)");
+  app.add_option("--reference-skeleton", reference_skeleton, "Skeleton profile of the reference (default: detected)");
+  app.add_option("--model", model, "Checkpoint written by motion-train");
+  app.add_option("--clips", clips, "Clip set written by motion-prep");
+  app.add_flag("--all-takes", all, "With --model: evaluate every take, not only the model's validation takes");
+  strider::cli::add_common(app, "motion-eval repaired.bvh --reference clean.bvh | jq .mpjpe_cm");
   return strider::cli::run(app, argc, argv, [&] {
-    std::cout << strider::synth::evaluate_model(model, clips, all).dump(2) << '\n';
+    if (take.empty() == (model.empty() && clips.empty()) || model.empty() != clips.empty()) {
+      strider::cli::print_error("give either TAKE [--reference REF] or --model and --clips (see motion-eval --help)");
+      return strider::cli::kUsage;
+    }
+    if (!model.empty()) {
+      std::cout << strider::synth::evaluate_model(model, clips, all).dump(2) << '\n';
+      return strider::cli::kOk;
+    }
+    const std::string profiles = strider::cli::config_dir() + "/skeletons";
+    auto profile_of = [&](const strider::BvhDocument& doc, const std::string& file, const std::string& name) {
+      return name.empty() ? strider::detect_profile(doc, file, profiles) : strider::resolve_profile(name, profiles);
+    };
+    const auto doc = strider::read_bvh_file(take);
+    const auto profile = profile_of(doc, take, skeleton);
+    if (reference.empty()) {
+      std::cout << strider::motion_measures(doc, profile).dump(2) << '\n';
+      return strider::cli::kOk;
+    }
+    const auto ref = strider::read_bvh_file(reference);
+    auto r = strider::compare_motion(doc, profile, ref, profile_of(ref, reference, reference_skeleton));
+    std::cout << r.dump(2) << '\n';
     return strider::cli::kOk;
   });
 }

@@ -2,7 +2,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 
 #include <spdlog/spdlog.h>
@@ -13,8 +12,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"Prepare BVH takes for training: resample, features, contacts, windows (and mirrored "
                "windows), labels from file names, normalisation statistics.", "motion-prep"};
-  const char* env = std::getenv("STRIDER_CONFIGS");
-  const std::string configs = env && *env ? env : STRIDER_CONFIG_DIR;
+  const std::string configs = strider::cli::config_dir();
   std::string config_path, output, skeleton, export_dir;
   std::vector<std::string> inputs;
   bool stats = false, print_config = false;

@@ -9,7 +9,9 @@ add_library(strider_motion
   src/features.cpp
   src/dataset.cpp
   src/prep.cpp
+  src/metrics.cpp
+  src/ik.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(OpenMP REQUIRED)
-target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json strider_common PRIVATE OpenMP::OpenMP_CXX strider_warnings)
+target_link_libraries(strider_motion PUBLIC nlohmann_json::nlohmann_json strider_common PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen strider_warnings)

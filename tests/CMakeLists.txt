@@ -15,6 +15,8 @@ add_executable(strider_motion_tests
   motion/test_features.cpp
   motion/test_dataset.cpp
   motion/test_prep.cpp
+  motion/test_ik.cpp
+  motion/test_metrics.cpp
 )
 target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
@@ -35,12 +37,20 @@ target_compile_definitions(strider_nn_tests PRIVATE
 target_compile_options(strider_nn_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_nn_tests)
 
-add_executable(strider_synth_tests motion/main.cpp synth/test_train.cpp)
+add_executable(strider_synth_tests motion/main.cpp synth/test_train.cpp synth/test_gait.cpp)
 target_link_libraries(strider_synth_tests PRIVATE strider_synth Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_synth_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(strider_synth_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_synth_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+
+add_executable(strider_render_tests motion/main.cpp render/test_render.cpp)
+# cairo directly too: the tests read the written PNGs back.
+target_link_libraries(strider_render_tests PRIVATE strider_render PkgConfig::cairo Catch2::Catch2 strider_warnings)
+target_compile_definitions(strider_render_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
+  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The prefix lets `ctest -R render` pick these with the motion-render CLI tests.
+catch_discover_tests(strider_render_tests TEST_PREFIX "render." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_subdirectory(cli)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)

@@ -114,7 +114,8 @@ void save_clips(const ClipSet& clips, const std::string& path) {
     labels.push_back({{"file", l.file}, {"content", l.content}, {"style", l.style}, {"start", l.start},
                       {"mirrored", l.mirrored}, {"source", win.source}});
   }
-  file.meta = {{"kind", "clips"}, {"profile", clips.profile}, {"fps", clips.fps}, {"window", clips.window},
+  file.meta = {{"kind", "clips"}, {"profile", clips.profile}, {"profile_definition", clips.profile_definition},
+               {"skeleton", clips.skeleton}, {"fps", clips.fps}, {"window", clips.window},
                {"stride", clips.stride}, {"channels", clips.channels}, {"config", clips.config}, {"labels", labels}};
   file.put("windows", {n, c, w}, values.data());
   file.put("mask", {n, w}, mask.data());
@@ -129,6 +130,8 @@ ClipSet load_clips(const std::string& path) {
   ClipSet clips;
   try {
     clips.profile = file.meta.at("profile").get<std::string>();
+    clips.profile_definition = file.meta.value("profile_definition", nlohmann::ordered_json());
+    clips.skeleton = file.meta.value("skeleton", "");
     clips.fps = file.meta.at("fps").get<double>();
     clips.window = file.meta.at("window").get<int>();
     clips.stride = file.meta.at("stride").get<int>();

@@ -10,19 +10,6 @@ namespace strider {
 
 namespace {
 
-// Channel indices (within the joint) of the rotation channels, in file order.
-std::vector<int> rotation_channels(const BvhJoint& j) {
-  std::vector<int> r;
-  for (std::size_t c = 0; c < j.channels.size(); ++c)
-    if (!is_position(j.channels[c])) r.push_back(static_cast<int>(c));
-  return r;
-}
-
-EulerOrder order_of(const BvhJoint& j, const std::vector<int>& rot) {
-  return euler_order_from_axes(axis_of(j.channels[rot[0]]), axis_of(j.channels[rot[1]]),
-                               axis_of(j.channels[rot[2]]));
-}
-
 quat rotation_from_row(const BvhJoint& j, const double* row) {
   return local_transform(j, row).rotation;
 }
@@ -71,13 +58,9 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
       const BvhJoint& joint = doc.joints[j];
       if (rot[j].size() != 3) continue;  // fewer axes cannot hold a general rotation: keep lerp
       const quat q = slerp(rotation_from_row(joint, r0), rotation_from_row(joint, r1), a);
-      const int base = joint.first_channel;
-      std::array<double, 3> near{};
       // Angles near the preceding source frame's: a source curve that wraps (179 -> -179)
       // keeps its own spelling instead of being interpolated through 0.
-      for (int k = 0; k < 3; ++k) near[k] = deg_to_rad(r0[base + rot[j][k]]);
-      const auto e = euler_from_quat_near(order_of(joint, rot[j]), q, near);
-      for (int k = 0; k < 3; ++k) dst[base + rot[j][k]] = rad_to_deg(e[k]);
+      set_local_rotation(joint, dst, q, r0);
     }
   }
   return out;
@@ -171,17 +154,8 @@ BvhDocument mirror(const BvhDocument& doc) {
       const Transform t = local_transform(from, src);
       const vec3 p{-t.translation.x, t.translation.y, t.translation.z};
       const quat q{t.rotation.w, t.rotation.x, -t.rotation.y, -t.rotation.z};
-      const auto rot = rotation_channels(to);
-      std::array<double, 3> near{};
-      if (rot.size() == 3) {
-        const double* prev = f > 0 ? out.frame(f - 1) : nullptr;
-        for (int k = 0; k < 3; ++k)
-          near[k] = prev ? deg_to_rad(prev[to.first_channel + rot[k]]) : 0.0;
-        const auto e = euler_from_quat_near(order_of(to, rot), q, near);
-        for (int k = 0; k < 3; ++k) dst[to.first_channel + rot[k]] = rad_to_deg(e[k]);
-      }
-      for (std::size_t c = 0; c < to.channels.size(); ++c)
-        if (is_position(to.channels[c])) dst[to.first_channel + c] = at(p, axis_of(to.channels[c]));
+      set_local_rotation(to, dst, q, f > 0 ? out.frame(f - 1) : nullptr);
+      set_local_translation(to, dst, p);
     }
   }
   return out;

@@ -48,9 +48,8 @@ double wrap_angle(double a) { return std::remainder(a, 2 * kPi); }
 
 }  // namespace
 
-SkeletonProfile load_profile(const std::string& path) {
-  auto fail = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
-  const nlohmann::json j = read_json_object(path, "the skeleton profile");
+SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& source) {
+  auto fail = [&](const std::string& what) { return std::runtime_error(source + ": " + what); };
   SkeletonProfile p;
   try {
     p.name = j.at("name").get<std::string>();
@@ -84,8 +83,30 @@ SkeletonProfile load_profile(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw fail(std::string("bad skeleton profile: ") + e.what());
   }
+  if (p.joints.empty()) throw fail("the profile lists no joints");
   if (!(p.metres_per_unit > 0)) throw fail("metres_per_unit must be positive");
   return p;
+}
+
+SkeletonProfile load_profile(const std::string& path) {
+  return profile_from_json(read_json_object(path, "the skeleton profile"), path);
+}
+
+nlohmann::ordered_json profile_to_json(const SkeletonProfile& p) {
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < p.joints.size(); ++i)
+    joints.push_back({p.joints[i], p.parents[i] < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(p.joints[std::size_t(p.parents[i])])});
+  nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+  for (int c : p.contacts) contacts.push_back(p.joints[std::size_t(c)]);
+  return {{"name", p.name},
+          {"metres_per_unit", p.metres_per_unit},
+          {"joints", joints},
+          {"contacts", contacts},
+          {"facing",
+           {{"left_hip", p.joints[std::size_t(p.left_hip)]},
+            {"right_hip", p.joints[std::size_t(p.right_hip)]},
+            {"left_shoulder", p.joints[std::size_t(p.left_shoulder)]},
+            {"right_shoulder", p.joints[std::size_t(p.right_shoulder)]}}}};
 }
 
 std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc, const std::string& source) {

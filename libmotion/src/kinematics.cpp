@@ -37,6 +37,31 @@ inline quat mul_axis(const quat& q, int axis, double c, double s) {
 
 }  // namespace
 
+std::vector<int> rotation_channels(const BvhJoint& joint) {
+  std::vector<int> r;
+  for (std::size_t c = 0; c < joint.channels.size(); ++c)
+    if (!is_position(joint.channels[c])) r.push_back(static_cast<int>(c));
+  return r;
+}
+
+bool set_local_rotation(const BvhJoint& joint, double* row, quat q, const double* near_row) {
+  const auto rot = rotation_channels(joint);
+  if (rot.size() != 3) return false;
+  const auto order = euler_order_from_axes(axis_of(joint.channels[std::size_t(rot[0])]), axis_of(joint.channels[std::size_t(rot[1])]),
+                                           axis_of(joint.channels[std::size_t(rot[2])]));
+  std::array<double, 3> near{};
+  if (near_row)
+    for (int k = 0; k < 3; ++k) near[std::size_t(k)] = deg_to_rad(near_row[joint.first_channel + rot[std::size_t(k)]]);
+  const auto e = euler_from_quat_near(order, q, near);
+  for (int k = 0; k < 3; ++k) row[joint.first_channel + rot[std::size_t(k)]] = rad_to_deg(e[std::size_t(k)]);
+  return true;
+}
+
+void set_local_translation(const BvhJoint& joint, double* row, vec3 translation) {
+  for (std::size_t c = 0; c < joint.channels.size(); ++c)
+    if (is_position(joint.channels[c])) row[joint.first_channel + int(c)] = at(translation, axis_of(joint.channels[c]));
+}
+
 Transform local_transform(const BvhJoint& joint, const double* row) {
   Transform t;
   t.translation = joint.offset;

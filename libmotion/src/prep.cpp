@@ -174,6 +174,10 @@ ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfi
   if (progress) progress(n, n);
   ClipSet clips;
   clips.profile = profile.name;
+  clips.profile_definition = profile_to_json(profile);
+  BvhDocument rest = trim(read_bvh_file(files[0]), 0, 1);
+  rest.frame_time = 1 / config.fps;
+  clips.skeleton = write_bvh(rest);
   clips.fps = config.fps;
   clips.window = config.window;
   clips.stride = config.stride;

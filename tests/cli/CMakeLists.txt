@@ -109,3 +109,44 @@ cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --cli
 cli_test(default_model_loads
   "${prep} -q --skeleton bandai -o ${work}/golden4.bin ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk-turn-left_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${eval} --all-takes --model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt --clips ${work}/golden4.bin"
   "\"autoencoder_mpjpe_cm\": [01][.][0-9]+,.*\"regressor_mpjpe_cm\": [0-4][.][0-9]+,.*exit code: 0\n")
+
+# motion-render: filmstrips, --curves and --loss charts; bad usage exits 2, bad data 1 and leaves no picture.
+set(render "$<TARGET_FILE:motion-render>")
+set(motion-render_args "${golden}/cmu_131_01.bvh -o ${work}/x.png")
+foreach(tool motion-render)
+  cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
+  cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
+  cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
+    "^error: The following arguments? (was|were) not expected: --bogus \\(see ${tool} --help\\)\nexit code: 2\n")
+endforeach()
+file(WRITE ${work}/bad_loss.csv "epoch,train_loss,validation_loss,seconds\n1,0.5,0.4,1.0\n2,abc,0.3,1.0\n")
+cli_test(motion-render_bad_extension "${render} ${golden}/cmu_131_01.bvh -o ${work}/strip.jpg"
+  "^error: --output: the output '[^']*strip\\.jpg' must end in \\.png or \\.svg .*exit code: 2\n")
+cli_test(motion-render_no_file "${render} -o ${work}/strip.png" "^error: FILE is required, or --loss CSV.*exit code: 2\n")
+cli_test(motion-render_times_zero "${render} ${golden}/cmu_131_01.bvh --times 0 -o ${work}/strip.png"
+  "^error: --times: Value 0 not in range 1 to 100.*exit code: 2\n")
+cli_test(motion-render_bad_view "${render} ${golden}/cmu_131_01.bvh --view sideways -o ${work}/strip.png"
+  "^error: --view: unknown view 'sideways'.*exit code: 2\n")
+cli_test(motion-render_bad_colour "${render} ${golden}/cmu_131_01.bvh --colors green,puce -o ${work}/strip.png"
+  "^error: --colors: unknown colour 'puce'.*exit code: 2\n")
+cli_test(motion-render_missing_file "${render} ${work}/nonexistent.bvh -o ${work}/strip.png"
+  "^error: .*nonexistent\\.bvh: cannot open: No such file or directory\nexit code: 1\n")
+cli_test(motion-render_unknown_joint
+  "rm -f ${work}/never.png; ${render} ${golden}/cmu_131_01.bvh --curves Foot_L -o ${work}/never.png; ls ${work}/never.png"
+  "^error: cmu_131_01\\.bvh: no joint 'Foot_L' \\(joints: Hips, LHipJoint, [^\n]*\\)\nls: cannot access .*never\\.png.*exit code: 2\n")
+cli_test(motion-render_unknown_joint_exit "${render} ${golden}/cmu_131_01.bvh --curves Foot_L -o ${work}/never.png"
+  "^error: cmu_131_01\\.bvh: no joint 'Foot_L' .*exit code: 1\n")
+cli_test(motion-render_bad_loss_csv "${render} --loss ${work}/bad_loss.csv -o ${work}/loss.png"
+  "^error: .*bad_loss\\.csv:3: expected a number for train_loss, found 'abc'\nexit code: 1\n")
+cli_test(motion-render_filmstrip
+  "rm -f ${work}/strip.png; ${render} ${golden}/dataset-2_walk_normal_013.bvh ${golden}/cmu_131_01.bvh --times 4 -o ${work}/strip.png && test -s ${work}/strip.png && echo written"
+  "^written\nexit code: 0\n")
+cli_test(motion-render_stdin_svg
+  "${render} - --view front -o ${work}/stdin.svg < ${golden}/dataset-2_run_normal_001.bvh && grep -q 'profile bandai' ${work}/stdin.svg && grep -c '&lt;stdin&gt;' ${work}/stdin.svg"
+  "^2\nexit code: 0\n")
+cli_test(motion-render_no_profile "STRIDER_CONFIGS=${work} ${render} ${golden}/cmu_131_01.bvh -o ${work}/guessed.png"
+  "^strider: warning: cmu_131_01\\.bvh: no skeleton profile fits; units guessed from the height.*feet not marked\nexit code: 0\n")
+cli_test(motion-render_curves "${render} ${golden}/dataset-2_walk_normal_013.bvh ${golden}/dataset-2_walk_elderly_001.bvh --curves Foot_L -o ${work}/curves.svg && grep -c 'Foot_L: world position' ${work}/curves.svg"
+  "^1\nexit code: 0\n")
+cli_test(motion-render_loss "${render} --loss ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.autoencoder-loss.csv -o ${work}/loss.png && test -s ${work}/loss.png && echo written"
+  "^written\nexit code: 0\n")

@@ -123,3 +123,18 @@ TEST_CASE("on walking takes each foot is planted 40-75 % of the frames", "[featu
     }
   }
 }
+
+TEST_CASE("a skeleton profile goes through JSON unchanged", "[features]") {
+  for (const char* name : {"bandai", "cmu"}) {
+    const auto p = profile(name);
+    const auto q = profile_from_json(nlohmann::json::parse(profile_to_json(p).dump()), "test");
+    CHECK(q.name == p.name);
+    CHECK(q.metres_per_unit == p.metres_per_unit);
+    CHECK(q.joints == p.joints);
+    CHECK(q.parents == p.parents);
+    CHECK(q.contacts == p.contacts);
+    CHECK(q.left_hip == p.left_hip);
+    CHECK(q.right_shoulder == p.right_shoulder);
+  }
+  CHECK_THROWS_WITH(profile_from_json(nlohmann::json::object(), "x.json"), Catch::StartsWith("x.json: bad skeleton profile"));
+}

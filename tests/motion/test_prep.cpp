@@ -72,6 +72,13 @@ TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact ro
   }
   CHECK(back.stats.mean == clips.stats.mean);
   CHECK(back.profile == "bandai");
+  // The clip set carries its profile and the first take's skeleton (one frame at the set's rate).
+  CHECK(back.profile_definition == clips.profile_definition);
+  CHECK(profile_from_json(back.profile_definition, "clips").joints.size() == 21);
+  const auto skeleton = parse_bvh(back.skeleton, "skeleton");
+  CHECK(skeleton.frame_count == 1);
+  CHECK(skeleton.frame_time == Approx(1.0 / 60));
+  CHECK(skeleton.joint_count() == 22);
   auto bytes = read_text_file(path);
   bytes[bytes.size() / 3] ^= 1;
   write_file_atomic(path, bytes);

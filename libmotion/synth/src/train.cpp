@@ -16,6 +16,7 @@
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/loss.h"
 #include "strider/nn/modules.h"
+#include "strider/synth/gait.h"
 
 namespace strider::synth {
 
@@ -283,12 +284,29 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
     if (on_epoch) on_epoch(report);
   }
   if (regressor_stage && epoch == config.epochs) {
-    // The finished model gets its style bank once (a resumed, finished run adds a missing one).
+    // The finished model gets what synthesis needs besides the networks, once; resuming a
+    // finished run adds whatever a model written by an older build lacks.
     Checkpoint ck = Checkpoint::load(config.output);
+    bool changed = false;
     if (!ck.meta.contains("styles")) {
       add_style_bank(ck, ae, clips, train_idx, config.batch, rng);
-      ck.save(config.output);
+      changed = true;
     }
+    if (!ck.has("gait")) {
+      // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
+      // model; synthesis from a path spec then says so.
+      try {
+        put_gait(ck, fit_gait(load_clips(config.data), train_idx));
+        changed = true;
+      } catch (const std::runtime_error&) {
+      }
+    }
+    if (!ck.meta.contains("skeleton") && !clips.skeleton.empty()) {
+      ck.meta["profile_definition"] = clips.profile_definition;
+      ck.meta["skeleton"] = clips.skeleton;
+      changed = true;
+    }
+    if (changed) ck.save(config.output);
   }
 }
 

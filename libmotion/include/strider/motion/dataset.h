@@ -50,9 +50,15 @@ struct ClipLabel {
 // A prepared data set: windows in the network's layout with masks, labels and normalisation.
 // Stored as a tensor file (strider/common/tensor_file.h) with the magic "STRIDRCL": tensors
 // "windows" [N, channels, window] and "mask" [N, window] (not normalised), "stats.mean" and
-// "stats.std" [channels]; meta: profile, fps, window, stride, channels, config, labels.
+// "stats.std" [channels]; meta: profile, profile_definition, skeleton, fps, window, stride,
+// channels, config, labels.
 struct ClipSet {
   std::string profile;
+  // The profile itself (profile_to_json) and the first take's skeleton as BVH text (its first
+  // frame only), so a model trained on the set can write motion with no input file.
+  // Empty in clip sets written before they were stored.
+  nlohmann::ordered_json profile_definition;
+  std::string skeleton;
   double fps = 60;
   int window = 240, stride = 120, channels = 0;
   nlohmann::ordered_json config = nlohmann::ordered_json::object();

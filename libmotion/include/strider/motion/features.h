@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "strider/motion/bvh.h"
 
 namespace strider {
@@ -29,6 +31,10 @@ struct SkeletonProfile {
 // Reads a profile (configs/skeletons/*.json). Throws std::runtime_error naming the file and
 // what is wrong (unknown parent, a contact or facing joint not among the joints, ...).
 SkeletonProfile load_profile(const std::string& path);
+// The same from a parsed JSON object; `source` names it in errors.
+SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& source);
+// The profile as the JSON object load_profile reads (profile_from_json(profile_to_json(p)) == p).
+nlohmann::ordered_json profile_to_json(const SkeletonProfile& profile);
 
 // Indices into doc.joints of the profile's joints. Throws std::runtime_error listing every
 // profile joint the document lacks.

@@ -17,6 +17,17 @@ struct Transform {
 // the rotation channels composed in file order (degrees in the row).
 Transform local_transform(const BvhJoint& joint, const double* row);
 
+// Channel indices (within the joint) of its rotation channels, in file order.
+std::vector<int> rotation_channels(const BvhJoint& joint);
+// Writes the local rotation q into the joint's rotation channels of `row` (degrees, in the
+// joint's own order), picking among the equivalent angle triples the one closest to the
+// joint's angles in `near_row` (zeros when null; may be `row` itself) so curves stay
+// continuous. Returns false, leaving the row as it was, unless the joint has exactly three
+// rotation channels.
+bool set_local_rotation(const BvhJoint& joint, double* row, quat q, const double* near_row);
+// Writes the components of `translation` that the joint has position channels for.
+void set_local_translation(const BvhJoint& joint, double* row, vec3 translation);
+
 // World transforms of all nodes: frames x nodes, row-major (node index = document order).
 struct WorldMotion {
   int frames = 0;

@@ -36,6 +36,11 @@ struct EpochReport {
   double train_loss = 0, validation_loss = 0, seconds = 0;
 };
 
+// The regressor stage writes the model file: the frozen autoencoder, the regressor, the
+// normalisation stats, and, once the last epoch is done, the style bank ("style.<label>", the
+// mean Gram matrix of the encoded training windows per style label, meta.styles), the gait
+// model (gait.h) and the profile and rest skeleton of the clip set (meta.profile_definition,
+// meta.skeleton).
 // Trains (or, with `resume`, continues the run whose checkpoint is config.output) until
 // config.epochs, or stops after `stop_after` epochs of this call when it is positive. Calls
 // `on_batch(epoch, batch, batches, loss)` and `on_epoch(report)` from the calling thread.

@@ -1,0 +1,42 @@
+#pragma once
+// Motion-quality measures of a BVH take, alone or against a reference take (REFERENCE "How the
+// field measures"). Both takes are resampled to a common rate and seen through their skeleton
+// profiles, so the two may come from different skeleton families and frame rates.
+//
+//  - MPJPE: mean distance of the root-local positions (DESIGN §3) of the profile joints, cm.
+//  - Foot skate: mean horizontal speed (cm/s) of the four foot joints from frame t to t+1 over
+//    the frames t labelled as contacts (DESIGN §3 point 6: slower than 1 m/s and below 18 cm
+//    for an ankle, 10 cm for a toe), and the share of those frames sliding faster than
+//    skate_limit. Against a reference, the take's feet are measured on the reference's contact
+//    frames, so a foot that slides too fast to label itself planted still counts.
+//  - Bone-length error: mean |length - reference length| over the profile's bones and frames
+//    (cm, and relative), the reference length being the reference take's mean.
+//  - Jerk: mean norm of the third time difference of the profile joints' world positions, m/s^3.
+//  - Root path: the reference points (hips on the floor) of both takes, each from its own start,
+//    mean and largest distance (m); heading: |facing yaw difference|, mean and median (degrees).
+#include <nlohmann/json.hpp>
+
+#include "strider/motion/features.h"
+
+namespace strider {
+
+struct MetricsOptions {
+  double fps = 60;              // common rate of comparison
+  double skate_limit = 0.10;    // m/s
+};
+
+// Measures of one take alone: {"frames", "foot_skate_cm_s", "foot_skate_share", "contact_frames",
+// "jerk_m_s3"}.
+nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options = {});
+
+// `take` against `reference` over their common frames (the shorter of the two at options.fps):
+// {"frames", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
+// "root_path_error_m", "root_path_error_max_m", "heading_error_deg", "heading_error_median_deg",
+// "take" and "reference": the measures of motion_measures over the common frames, both on the
+// reference's contact frames}.
+// Throws std::runtime_error if either take does not fit its profile or has fewer than 4 frames.
+nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
+                                      const BvhDocument& reference, const SkeletonProfile& reference_profile,
+                                      const MetricsOptions& options = {});
+
+}  // namespace strider

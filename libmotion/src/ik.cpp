@@ -1,0 +1,188 @@
+#include "strider/motion/ik.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "strider/motion/kinematics.h"
+
+namespace strider {
+
+namespace {
+
+// The smallest rotation taking direction a onto direction b (neither needs unit length).
+quat swing(vec3 a, vec3 b) {
+  const double na = length(a), nb = length(b);
+  if (na < 1e-12 || nb < 1e-12) return {};
+  a = a * (1 / na);
+  b = b * (1 / nb);
+  const double c = dot(a, b);
+  if (c < -1 + 1e-12) {
+    // Opposite: a half turn about any axis orthogonal to a.
+    vec3 axis = std::abs(a.x) < 0.9 ? cross(a, {1, 0, 0}) : cross(a, {0, 1, 0});
+    axis = axis * (1 / length(axis));
+    return {0, axis.x, axis.y, axis.z};
+  }
+  const vec3 v = cross(a, b);
+  return normalize({1 + c, v.x, v.y, v.z});
+}
+
+// The rotation R minimising sum |R a_i - b_i|^2 (Kabsch, proper rotations only), pulled
+// slightly towards the identity: when the a_i are (nearly) collinear, as when some children sit
+// at the joint itself, the turn about their common line is left where it was instead of being
+// picked by rounding noise.
+quat best_fit(const std::vector<vec3>& a, const std::vector<vec3>& b) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) * Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
+    scale += length(a[i]) * length(b[i]);
+  }
+  h += 1e-3 * scale * Eigen::Matrix3d::Identity();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.m[std::size_t(i)][std::size_t(j)] = r(i, j);
+  return quat_from_mat3(m);
+}
+
+// A profile joint whose rotation is solved: its node, and per profile child the child's profile
+// index and the nodes from below the joint down to the child (the child last).
+struct Solved {
+  int node = -1;
+  std::vector<int> children;
+  std::vector<std::vector<int>> paths;
+};
+
+// Nodes strictly below `top` down to `bottom` (inclusive), top first; empty if `bottom` is not
+// below `top`.
+std::vector<int> path_between(const BvhDocument& doc, int top, int bottom) {
+  std::vector<int> path;
+  for (int n = bottom; n != top; n = doc.joints[std::size_t(n)].parent) {
+    if (n < 0) return {};
+    path.push_back(n);
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+// Position of the path's last node in the frame of the node above the path's first, and the
+// rotation of that frame composed with the rotations of the path's nodes but the last, given
+// the local transforms in `row`.
+Transform reach(const BvhDocument& doc, const std::vector<int>& path, const double* row) {
+  Transform out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Transform t = local_transform(doc.joints[std::size_t(path[i])], row);
+    out.translation = out.translation + rotate(out.rotation, t.translation);
+    if (i + 1 < path.size()) out.rotation = out.rotation * t.rotation;
+  }
+  return out;
+}
+
+}  // namespace
+
+IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile, const std::vector<vec3>& targets, int frames,
+                       double frame_time) {
+  const int J = int(profile.joints.size());
+  if (frames < 1 || targets.size() != std::size_t(frames) * J)
+    throw std::invalid_argument("fit_positions: need frames x joints target positions");
+  if (skeleton.frame_count < 1) throw std::invalid_argument("fit_positions: the skeleton has no frame to start from");
+  const auto map = map_profile(profile, skeleton, "the target skeleton");
+  const double unit = profile.metres_per_unit;
+  const int nodes = int(skeleton.joints.size());
+
+  // Which node carries the translation: nearest the root, with position channels, on the path
+  // from the root to the hips (the hips themselves if nothing above has any).
+  std::vector<int> to_hips = path_between(skeleton, -1, map[0]);
+  int mover = -1;
+  for (int n : to_hips)
+    if (std::any_of(skeleton.joints[std::size_t(n)].channels.begin(), skeleton.joints[std::size_t(n)].channels.end(), is_position)) {
+      mover = n;
+      break;
+    }
+  std::vector<int> mover_to_hips;
+  if (mover >= 0) mover_to_hips = path_between(skeleton, mover, map[0]);
+
+  std::vector<int> solved_at(static_cast<std::size_t>(nodes), -1);
+  std::vector<Solved> solved;
+  for (int j = 0; j < J; ++j) {
+    Solved s;
+    s.node = map[std::size_t(j)];
+    for (int c = 0; c < J; ++c) {
+      if (profile.parents[std::size_t(c)] != j) continue;
+      auto path = path_between(skeleton, s.node, map[std::size_t(c)]);
+      if (path.empty()) throw std::runtime_error("the target skeleton: profile joint '" + profile.joints[std::size_t(c)] +
+                                                 "' is not below '" + profile.joints[std::size_t(j)] + "'");
+      s.children.push_back(c);
+      s.paths.push_back(std::move(path));
+    }
+    if (s.children.empty()) continue;
+    solved_at[std::size_t(s.node)] = int(solved.size());
+    solved.push_back(std::move(s));
+  }
+
+  IkResult result;
+  BvhDocument& out = result.motion;
+  out = skeleton;
+  out.frame_count = frames;
+  out.frame_time = frame_time;
+  out.motion.assign(std::size_t(frames) * skeleton.channel_count, 0.0);
+  std::vector<quat> world_rotation(static_cast<std::size_t>(nodes));
+  std::vector<vec3> world_position(static_cast<std::size_t>(nodes));
+  std::vector<vec3> from, to;
+  for (int f = 0; f < frames; ++f) {
+    double* row = out.frame(f);
+    const double* source = skeleton.frame(std::min(f, skeleton.frame_count - 1));
+    std::copy(source, source + skeleton.channel_count, row);
+    const double* previous = f > 0 ? out.frame(f - 1) : source;
+    const vec3* target = targets.data() + std::size_t(f) * J;
+    auto goal = [&](int j) { return target[j] * (1 / unit); };  // file units
+
+    for (int n = 0; n < nodes; ++n) {
+      const BvhJoint& joint = skeleton.joints[std::size_t(n)];
+      const int parent = joint.parent;
+      const quat parent_rotation = parent >= 0 ? world_rotation[std::size_t(parent)] : quat{};
+      const vec3 parent_position = parent >= 0 ? world_position[std::size_t(parent)] : vec3{};
+      Transform local = local_transform(joint, row);
+      if (n == mover) {
+        // p_hips = P_parent + G_parent (t + R_local reach), solved for t.
+        const vec3 below = rotate(local.rotation, reach(skeleton, mover_to_hips, row).translation);
+        local.translation = rotate(conjugate(parent_rotation), goal(0) - parent_position) - below;
+        set_local_translation(joint, row, local.translation);
+        local = local_transform(joint, row);
+      }
+      world_position[std::size_t(n)] = parent_position + rotate(parent_rotation, local.translation);
+      quat world = parent_rotation * local.rotation;
+      if (const int s = solved_at[std::size_t(n)]; s >= 0) {
+        const Solved& sv = solved[std::size_t(s)];
+        from.clear();
+        to.clear();
+        for (std::size_t k = 0; k < sv.children.size(); ++k) {
+          const vec3 v = rotate(world, reach(skeleton, sv.paths[k], row).translation);
+          const vec3 d = goal(sv.children[k]) - world_position[std::size_t(n)];
+          const double nd = length(d);
+          from.push_back(v);
+          to.push_back(nd > 1e-12 ? d * (length(v) / nd) : v);
+        }
+        const quat turn = from.size() == 1 ? swing(from[0], to[0]) : best_fit(from, to);
+        world = normalize(turn * world);
+        set_local_rotation(joint, row, conjugate(parent_rotation) * world, previous);
+        world = parent_rotation * local_transform(joint, row).rotation;  // as written, to the last bit
+      }
+      world_rotation[std::size_t(n)] = world;
+    }
+    for (int j = 0; j < J; ++j) {
+      const double e = length(world_position[std::size_t(map[std::size_t(j)])] - goal(j)) * unit;
+      result.mean_error_m += e;
+      result.max_error_m = std::max(result.max_error_m, e);
+    }
+  }
+  result.mean_error_m /= double(frames) * J;
+  return result;
+}
+
+}  // namespace strider

@@ -1,0 +1,150 @@
+#include "strider/motion/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "strider/motion/edit.h"
+#include "strider/motion/kinematics.h"
+
+namespace strider {
+
+namespace {
+
+// A take at the comparison rate, its features and the world positions (m) of its profile joints.
+struct Seen {
+  Features features;
+  int frames = 0, joints = 0;  // frames of `world` (one more than feature rows)
+  std::vector<vec3> world;     // frames x joints
+  const vec3& at(int t, int j) const { return world[std::size_t(t) * joints + j]; }
+};
+
+Seen look(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options, const char* which) {
+  const BvhDocument doc = std::abs(take.frame_rate() - options.fps) < 1e-9 ? take : resample(take, options.fps);
+  if (doc.frame_count < 4) throw std::runtime_error(std::string("the ") + which + " take is too short to measure (fewer than 4 frames)");
+  const auto map = map_profile(profile, doc, std::string("the ") + which + " take");
+  Seen s;
+  s.features = compute_features(doc, profile, map);
+  s.frames = doc.frame_count;
+  s.joints = int(profile.joints.size());
+  const auto fk = forward_kinematics(doc);
+  s.world.resize(std::size_t(s.frames) * s.joints);
+  for (int t = 0; t < s.frames; ++t)
+    for (int j = 0; j < s.joints; ++j) s.world[std::size_t(t) * s.joints + j] = fk.positions_at(t)[map[std::size_t(j)]] * profile.metres_per_unit;
+  return s;
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::size_t(std::clamp(q * double(v.size() - 1), 0.0, double(v.size() - 1)))];
+}
+
+double angle_difference(double a, double b) { return std::abs(std::remainder(a - b, 2 * kPi)); }
+
+// Foot skate of `s` over the contact frames labelled in `labels` (the measured take's own
+// features, or the reference's), and jerk.
+// Over the first `frames` frames only.
+nlohmann::ordered_json measures(const Seen& s, const Features& labels, const SkeletonProfile& profile, const MetricsOptions& options,
+                                int frames) {
+  double skate = 0, jerk = 0;
+  int contacts = 0, sliding = 0, jerks = 0;
+  frames = std::min(frames, s.frames);
+  const int contact_channel = labels.channels - 4, rows = std::min(labels.frames, frames - 1);
+  for (int c = 0; c < 4; ++c) {
+    const int joint = profile.contacts[std::size_t(c)];
+    for (int t = 0; t < rows; ++t) {
+      if (labels.row(t)[contact_channel + c] < 0.5) continue;
+      vec3 d = s.at(t + 1, joint) - s.at(t, joint);
+      d.y = 0;
+      const double speed = length(d) * options.fps;
+      skate += speed;
+      ++contacts;
+      if (speed > options.skate_limit) ++sliding;
+    }
+  }
+  const double f3 = options.fps * options.fps * options.fps;
+  for (int t = 0; t + 3 < frames; ++t)
+    for (int j = 0; j < s.joints; ++j) {
+      const vec3 d = s.at(t + 3, j) - s.at(t + 2, j) * 3 + s.at(t + 1, j) * 3 - s.at(t, j);
+      jerk += length(d) * f3;
+      ++jerks;
+    }
+  nlohmann::ordered_json r;
+  r["frames"] = frames;
+  r["foot_skate_cm_s"] = contacts ? 100 * skate / contacts : 0.0;
+  r["foot_skate_share"] = contacts ? double(sliding) / contacts : 0.0;
+  r["contact_frames"] = contacts;
+  r["jerk_m_s3"] = jerks ? jerk / jerks : 0.0;
+  return r;
+}
+
+}  // namespace
+
+nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options) {
+  const Seen s = look(take, profile, options, "measured");
+  return measures(s, s.features, profile, options, s.frames);
+}
+
+nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile, const BvhDocument& reference,
+                                      const SkeletonProfile& reference_profile, const MetricsOptions& options) {
+  if (take_profile.joints.size() != reference_profile.joints.size())
+    throw std::runtime_error("the take's profile '" + take_profile.name + "' and the reference's '" + reference_profile.name +
+                             "' have different joint counts");
+  const Seen a = look(take, take_profile, options, "measured"), b = look(reference, reference_profile, options, "reference");
+  const int J = a.joints, rows = std::min(a.features.frames, b.features.frames), frames = rows + 1;
+
+  double mpjpe = 0;
+  for (int t = 0; t < rows; ++t)
+    for (int j = 1; j <= J; ++j) {
+      const double* p = a.features.row(t) + 3 * j;
+      const double* q = b.features.row(t) + 3 * j;
+      mpjpe += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+    }
+  mpjpe /= double(rows) * J;
+
+  double bone = 0, bone_relative = 0;
+  int bones = 0;
+  for (int j = 0; j < J; ++j) {
+    const int parent = take_profile.parents[std::size_t(j)];
+    if (parent < 0) continue;
+    double ref_length = 0;
+    for (int t = 0; t < b.frames; ++t) ref_length += length(b.at(t, j) - b.at(t, parent));
+    ref_length /= b.frames;
+    for (int t = 0; t < frames; ++t) {
+      const double e = std::abs(length(a.at(t, j) - a.at(t, parent)) - ref_length);
+      bone += e;
+      bone_relative += ref_length > 0 ? e / ref_length : 0;
+      ++bones;
+    }
+  }
+
+  double path = 0, path_max = 0;
+  std::vector<double> heading;
+  const vec3 a0 = a.features.reference[0], b0 = b.features.reference[0];
+  for (int t = 0; t < frames; ++t) {
+    const double d = length((a.features.reference[std::size_t(t)] - a0) - (b.features.reference[std::size_t(t)] - b0));
+    path += d;
+    path_max = std::max(path_max, d);
+    heading.push_back(angle_difference(a.features.yaw[std::size_t(t)], b.features.yaw[std::size_t(t)]) * 180 / kPi);
+  }
+  double heading_mean = 0;
+  for (double h : heading) heading_mean += h;
+
+  nlohmann::ordered_json r;
+  r["frames"] = frames;
+  r["fps"] = options.fps;
+  r["mpjpe_cm"] = 100 * mpjpe;
+  r["bone_length_error_cm"] = bones ? 100 * bone / bones : 0.0;
+  r["bone_length_error_relative"] = bones ? bone_relative / bones : 0.0;
+  r["root_path_error_m"] = path / frames;
+  r["root_path_error_max_m"] = path_max;
+  r["heading_error_deg"] = heading_mean / double(heading.size());
+  r["heading_error_median_deg"] = percentile(heading, 0.5);
+  // The take's feet are judged on the reference's contact frames: a foot that slides fast
+  // would not label itself as planted.
+  r["take"] = measures(a, b.features, take_profile, options, frames);
+  r["reference"] = measures(b, b.features, reference_profile, options, frames);
+  return r;
+}
+
+}  // namespace strider

@@ -1,0 +1,89 @@
+#include <catch2/catch.hpp>
+
+#include "strider/motion/edit.h"
+#include "strider/motion/kinematics.h"
+#include "strider/motion/metrics.h"
+#include "test_data.h"
+
+using namespace strider;
+
+namespace {
+
+SkeletonProfile profile(const char* name) {
+  return load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/" + name + ".json");
+}
+BvhDocument golden(const char* name) { return read_bvh_file(test::golden(name).string()); }
+
+// The first frame of the take held still for `frames` frames at 60 fps, its root moved by
+// x(t) = x0 + shift(t) (file units, t in seconds).
+template <class F>
+BvhDocument held_pose(const BvhDocument& take, int frames, F shift) {
+  BvhDocument doc = trim(take, 0, 1);
+  doc.frame_count = frames;
+  doc.frame_time = 1.0 / 60;
+  doc.motion.clear();
+  const BvhJoint& root = doc.joints[0];
+  for (int f = 0; f < frames; ++f) {
+    std::vector<double> row(take.frame(0), take.frame(0) + take.channel_count);
+    for (std::size_t c = 0; c < root.channels.size(); ++c)
+      if (root.channels[c] == Channel::Xposition) row[std::size_t(root.first_channel) + c] += shift(f / 60.0);
+    doc.motion.insert(doc.motion.end(), row.begin(), row.end());
+  }
+  return doc;
+}
+
+}  // namespace
+
+TEST_CASE("a take against itself and against a moved copy: no error", "[metrics][data]") {
+  const auto p = profile("bandai");
+  const auto take = golden("dataset-2_walk_normal_013.bvh");
+  const auto self = compare_motion(take, p, take, p);
+  CHECK(self["mpjpe_cm"].get<double>() < 1e-9);
+  CHECK(self["bone_length_error_cm"].get<double>() < 1e-6);
+  CHECK(self["root_path_error_m"].get<double>() < 1e-12);
+  CHECK(self["heading_error_deg"].get<double>() < 1e-9);
+  CHECK(self["take"]["foot_skate_cm_s"] == self["reference"]["foot_skate_cm_s"]);
+  // Clean mocap: little skate, and at 30 fps resampled to 60 the rate does not matter.
+  CHECK(self["take"]["foot_skate_cm_s"].get<double>() < 20);
+  CHECK(self["take"]["contact_frames"].get<int>() > 100);
+
+  BvhDocument shifted = take;
+  const BvhJoint& root = shifted.joints[0];
+  for (int f = 0; f < shifted.frame_count; ++f)
+    for (std::size_t c = 0; c < root.channels.size(); ++c)
+      if (root.channels[c] == Channel::Xposition || root.channels[c] == Channel::Zposition) shifted.frame(f)[root.first_channel + int(c)] += 123.0;
+  const auto moved = compare_motion(shifted, p, take, p);
+  CHECK(moved["mpjpe_cm"].get<double>() < 1e-6);
+  CHECK(moved["root_path_error_m"].get<double>() < 1e-9);
+  CHECK(moved["take"]["foot_skate_cm_s"].get<double>() == Approx(self["take"]["foot_skate_cm_s"].get<double>()).epsilon(1e-6));
+}
+
+TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cubic", "[metrics][data]") {
+  const auto p = profile("bandai");  // centimetres
+  const auto take = golden("dataset-2_walk_normal_013.bvh");
+  const auto still = motion_measures(held_pose(take, 120, [](double) { return 0.0; }), p);
+  CHECK(still["foot_skate_cm_s"].get<double>() == Approx(0).margin(1e-9));
+  CHECK(still["jerk_m_s3"].get<double>() == Approx(0).margin(1e-6));
+  // A planted joint of the held pose is planted in all 119 frame steps.
+  const int planted = still["contact_frames"].get<int>();
+  CHECK(planted > 0);
+  CHECK(planted % 119 == 0);
+  const auto sliding = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);  // 50 cm/s
+  CHECK(sliding["foot_skate_cm_s"].get<double>() == Approx(50).epsilon(1e-9));
+  CHECK(sliding["foot_skate_share"].get<double>() == 1.0);
+  CHECK(sliding["contact_frames"].get<int>() == planted);
+  CHECK(sliding["jerk_m_s3"].get<double>() == Approx(0).margin(1e-6));
+  // x = 50 t^3 cm: jerk 6 * 0.5 = 3 m/s^3 for every joint.
+  const auto cubic = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t * t * t; }), p);
+  CHECK(cubic["jerk_m_s3"].get<double>() == Approx(3).epsilon(1e-6));
+}
+
+TEST_CASE("takes of different skeleton families and rates compare; short takes are refused", "[metrics][data]") {
+  const auto r = compare_motion(golden("cmu_131_01.bvh"), profile("cmu"), golden("dataset-2_walk_normal_013.bvh"), profile("bandai"));
+  CHECK(r["fps"] == 60);
+  CHECK(r["mpjpe_cm"].get<double>() > 1);
+  CHECK(r["mpjpe_cm"].get<double>() < 100);
+  CHECK(std::isfinite(r["heading_error_median_deg"].get<double>()));
+  const auto take = golden("dataset-2_walk_normal_013.bvh");
+  CHECK_THROWS_WITH(motion_measures(trim(take, 0, 1), profile("bandai")), Catch::Contains("too short"));
+}
