@@ -1,7 +1,8 @@
 add_library(strider_cli STATIC cli.cpp)
 target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_version PRIVATE strider_warnings)
-target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
+target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
+  STRIDER_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt")
 
 function(strider_tool name source)
   add_executable(${name} ${source})
@@ -14,4 +15,5 @@ strider_tool(motion-bench motion_bench.cpp strider_nn)
 strider_tool(motion-prep motion_prep.cpp)
 strider_tool(motion-train motion_train.cpp strider_synth)
 strider_tool(motion-eval motion_eval.cpp strider_synth)
+strider_tool(motion-repair motion_repair.cpp strider_synth)
 strider_tool(motion-render motion_render.cpp strider_render)

@@ -3,11 +3,12 @@
 #include "strider/motion/edit.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Edit a BVH file: trim (in source frames), then resample, mirror, rescale. With no "
+  CLI::App app{"Edit a BVH file: trim (in source frames), then resample, mirror, rescale, corrupt. With no "
                "option the file is rewritten unchanged in meaning.", "bvh-edit"};
   std::string input, output, frames;
   double fps = 0, scale = 0;
   bool mirror = false;
+  strider::Corruption corruption;
   app.add_option("IN", input, "Input BVH ('-' reads stdin)")->required();
   app.add_option("-o,--output", output, "Output BVH ('-' writes stdout)")->required();
   app.add_option("--frames", frames, "Keep frames A:B of the input (zero-based, B excluded; "
@@ -24,6 +25,15 @@ int main(int argc, char** argv) {
   app.add_option("--fps", fps, "Resample to this frame rate")->check(CLI::PositiveNumber);
   app.add_flag("--mirror", mirror, "Mirror left/right (x -> -x, Left/Right joints swapped)");
   app.add_option("--scale", scale, "Multiply all lengths by this factor")->check(CLI::PositiveNumber);
+  auto* seed = app.add_option("--corrupt", corruption.seed,
+                               "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
+                               "and spikes on random joints in a share of the frames (the repair benchmark)");
+  app.add_option("--noise", corruption.noise_degrees, "With --corrupt: noise sigma in degrees")
+      ->check(CLI::NonNegativeNumber)->capture_default_str()->needs(seed);
+  app.add_option("--spikes", corruption.spike_share, "With --corrupt: share of frames with a spike")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str()->needs(seed);
+  app.add_option("--spike-degrees", corruption.spike_degrees, "With --corrupt: size of a spike in degrees")
+      ->check(CLI::NonNegativeNumber)->capture_default_str()->needs(seed);
   strider::cli::add_common(app, "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
   return strider::cli::run(app, argc, argv, [&] {
     strider::BvhDocument doc = strider::read_bvh_file(input);
@@ -39,6 +49,7 @@ int main(int argc, char** argv) {
     }
     if (mirror) doc = strider::mirror(doc);
     if (scale > 0) strider::scale_lengths(doc, scale);
+    if (*seed) doc = strider::corrupt(doc, corruption);
     strider::write_bvh_file(doc, output);
     return strider::cli::kOk;
   });

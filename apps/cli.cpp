@@ -29,6 +29,11 @@ std::string config_dir() {
   return env && *env ? env : STRIDER_CONFIG_DIR;
 }
 
+std::string default_model() {
+  const char* env = std::getenv("STRIDER_MODEL");
+  return env && *env ? env : STRIDER_DEFAULT_MODEL;
+}
+
 void print_error(const std::string& message) {
   std::fprintf(stderr, "error: %s\n", message.c_str());
   std::fflush(stderr);

@@ -21,6 +21,9 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 // The directory of the documented defaults (configs/: prep.json, skeletons/ ...): the
 // environment's STRIDER_CONFIGS if set, else the source tree's configs/.
 std::string config_dir();
+// The model the tools use when --model is not given: the environment's STRIDER_MODEL if set,
+// else the source tree's samples/models/bandai-locomotion.ckpt.
+std::string default_model();
 
 // Prints "error: message" on stderr.
 void print_error(const std::string& message);

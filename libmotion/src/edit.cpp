@@ -204,4 +204,50 @@ void scale_lengths(BvhDocument& doc, double factor) {
   }
 }
 
+namespace {
+
+// splitmix64: a tiny generator whose stream is fixed by its definition (no library
+// implementation differences across machines).
+struct SplitMix {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
+  std::uint64_t below(std::uint64_t n) { return next() % n; }
+  double normal() {  // Box-Muller, one value per call
+    const double u = 1.0 - uniform(), v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * kPi * v);
+  }
+};
+
+}  // namespace
+
+BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
+  BvhDocument out = doc;
+  SplitMix rng{c.seed};
+  std::vector<int> rotating;
+  for (std::size_t j = 0; j < doc.joints.size(); ++j)
+    if (!rotation_channels(doc.joints[j]).empty()) rotating.push_back(int(j));
+  for (int f = 0; f < out.frame_count; ++f)
+    for (int j : rotating)
+      for (int ch : rotation_channels(out.joints[std::size_t(j)])) out.frame(f)[out.joints[std::size_t(j)].first_channel + ch] += c.noise_degrees * rng.normal();
+  if (rotating.empty() || out.frame_count == 0) return out;
+  const int spikes = std::min(out.frame_count, int(std::lround(c.spike_share * out.frame_count)));
+  std::vector<int> frames(std::size_t(out.frame_count));
+  for (int f = 0; f < out.frame_count; ++f) frames[std::size_t(f)] = f;
+  for (int i = 0; i < spikes; ++i) {  // a partial Fisher-Yates shuffle: distinct frames
+    std::swap(frames[std::size_t(i)], frames[std::size_t(i) + rng.below(std::uint64_t(out.frame_count - i))]);
+    const BvhJoint& joint = out.joints[std::size_t(rotating[rng.below(rotating.size())])];
+    const auto channels = rotation_channels(joint);
+    const int ch = channels[rng.below(channels.size())];
+    const double sign = rng.below(2) ? 1.0 : -1.0;
+    out.frame(frames[std::size_t(i)])[joint.first_channel + ch] += sign * c.spike_degrees;
+  }
+  return out;
+}
+
 }  // namespace strider

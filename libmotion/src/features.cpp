@@ -131,6 +131,15 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
   std::vector<vec3> p(std::size_t(T) * J);
   for (int t = 0; t < T; ++t)
     for (int j = 0; j < J; ++j) p[std::size_t(t) * J + j] = world.positions_at(t)[joint_map[std::size_t(j)]] * unit;
+  if (options.position_sigma > 0) {
+    std::vector<double> track(static_cast<std::size_t>(T));
+    for (int j = 0; j < J; ++j)
+      for (int axis = 0; axis < 3; ++axis) {
+        for (int t = 0; t < T; ++t) track[std::size_t(t)] = strider::at(p[std::size_t(t) * J + j], axis);
+        track = smooth(track, options.position_sigma);
+        for (int t = 0; t < T; ++t) strider::at(p[std::size_t(t) * J + j], axis) = track[std::size_t(t)];
+      }
+  }
   auto at = [&](int t, int j) { return p[std::size_t(t) * J + j]; };
 
   // Reference point: the hips on the floor (y = 0 of the file), smoothed.

@@ -20,7 +20,7 @@ struct Seen {
 };
 
 Seen look(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options, const char* which) {
-  const BvhDocument doc = std::abs(take.frame_rate() - options.fps) < 1e-9 ? take : resample(take, options.fps);
+  const BvhDocument doc = std::abs(take.frame_rate() - options.fps) < 1e-6 * options.fps ? take : resample(take, options.fps);
   if (doc.frame_count < 4) throw std::runtime_error(std::string("the ") + which + " take is too short to measure (fewer than 4 frames)");
   const auto map = map_profile(profile, doc, std::string("the ") + which + " take");
   Seen s;
@@ -80,13 +80,21 @@ nlohmann::ordered_json measures(const Seen& s, const Features& labels, const Ske
 
 }  // namespace
 
-nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options) {
+// The options with the rate of comparison filled in.
+static MetricsOptions at_rate(MetricsOptions options, const BvhDocument& reference) {
+  if (!(options.fps > 0)) options.fps = 1 / source_frame_time(reference);
+  return options;
+}
+
+nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& given) {
+  const MetricsOptions options = at_rate(given, take);
   const Seen s = look(take, profile, options, "measured");
   return measures(s, s.features, profile, options, s.frames);
 }
 
 nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile, const BvhDocument& reference,
-                                      const SkeletonProfile& reference_profile, const MetricsOptions& options) {
+                                      const SkeletonProfile& reference_profile, const MetricsOptions& given) {
+  const MetricsOptions options = at_rate(given, reference);
   if (take_profile.joints.size() != reference_profile.joints.size())
     throw std::runtime_error("the take's profile '" + take_profile.name + "' and the reference's '" + reference_profile.name +
                              "' have different joint counts");

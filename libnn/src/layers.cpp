@@ -75,7 +75,12 @@ T row_sum(const T* x, int n) {
   return s;
 }
 
-bool batch_parallel(int batch) { return g_threads > 1 && batch >= g_threads; }
+// One sample per thread at a time when the batch splits evenly over the threads (or is so large
+// that the remainder hardly matters); otherwise, e.g. 3 windows on 2 threads, one thread would
+// wait a third of the time, and splitting each product's rows keeps both busy.
+bool batch_parallel(int batch) {
+  return g_threads > 1 && batch >= g_threads && (batch % g_threads == 0 || batch >= 4 * g_threads);
+}
 
 void check_shape(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("tensor shape mismatch in ") + what);

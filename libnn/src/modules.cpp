@@ -66,6 +66,7 @@ std::vector<Parameter<T>*> Autoencoder<T>::encoder_parameters() {
 
 template <class T>
 std::vector<Parameter<T>*> Autoencoder<T>::decoder_parameters() {
+  poly_fresh_ = false;
   return {&dec_.weight, &dec_.bias};
 }
 
@@ -94,8 +95,10 @@ template <class T>
 const Tensor<T>& Autoencoder<T>::decode(const Tensor<T>& h, bool train, Rng& rng) {
   fused_ = config_.unpool == UnpoolMode::Repeat && !(train && config_.dropout > 0);
   if (fused_) {
-    // Derived afresh each call: the decoder weights may have been stepped or loaded since.
-    derive_polyphase_weights();
+    // Derived afresh unless the decoder is frozen and its weights were not handed out since
+    // the last derivation (parameters() gives write access: a load or an optimizer step).
+    if (!(dec_.weight.frozen && poly_fresh_)) derive_polyphase_weights();
+    poly_fresh_ = dec_.weight.frozen;
     poly_.forward(h, d_poly_);
     const int C = config_.channels, S = h.frames;
     d_out_.reshape(h.batch, C, 2 * S);

@@ -80,7 +80,7 @@ TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cu
 
 TEST_CASE("takes of different skeleton families and rates compare; short takes are refused", "[metrics][data]") {
   const auto r = compare_motion(golden("cmu_131_01.bvh"), profile("cmu"), golden("dataset-2_walk_normal_013.bvh"), profile("bandai"));
-  CHECK(r["fps"] == 60);
+  CHECK(r["fps"] == 30);  // the reference's own rate
   CHECK(r["mpjpe_cm"].get<double>() > 1);
   CHECK(r["mpjpe_cm"].get<double>() < 100);
   CHECK(std::isfinite(r["heading_error_median_deg"].get<double>()));

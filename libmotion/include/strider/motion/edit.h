@@ -1,6 +1,7 @@
 #pragma once
 // Whole-document edits: resampling, left/right mirroring, trimming and unit scaling. Each
 // returns a document with the same joint tree and channel layout as its input.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -51,5 +52,18 @@ FrameRange parse_frame_range(const std::string& text, int frame_count);
 
 // Multiplies every length (OFFSETs and position channels) by `factor`.
 void scale_lengths(BvhDocument& doc, double factor);
+
+// The documented, seeded corruption the repair is measured against: Gaussian noise of
+// noise_degrees (sigma) on every rotation channel of every frame; then, in round(spike_share *
+// frames) distinct frames, one joint with rotation channels (chosen uniformly) gets
+// +-spike_degrees (sign chosen uniformly) on one of its rotation channels. Everything is drawn
+// from one splitmix64 stream seeded with `seed`, so a seed gives the same file on every machine.
+struct Corruption {
+  double noise_degrees = 3;
+  double spike_share = 0.02;
+  double spike_degrees = 30;
+  std::uint64_t seed = 1;
+};
+BvhDocument corrupt(const BvhDocument& doc, const Corruption& corruption);
 
 }  // namespace strider

@@ -43,6 +43,7 @@ std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& 
 struct FeatureOptions {
   double reference_sigma = 3;    // frames, Gaussian smoothing of the reference point
   double facing_sigma = 20;      // frames, Gaussian smoothing of the facing direction
+  double position_sigma = 0;     // frames, Gaussian smoothing of the joint positions first (noisy input)
   double contact_speed = 1.0;    // m/s: a foot joint slower than this ...
   double contact_height_ankle = 0.18, contact_height_toe = 0.10;  // ... and lower than this is planted
 };

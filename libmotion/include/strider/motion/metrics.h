@@ -21,7 +21,10 @@
 namespace strider {
 
 struct MetricsOptions {
-  double fps = 60;              // common rate of comparison
+  // Common rate of comparison; 0: the reference's own (the take's own when alone), so that a
+  // take is not judged on frames interpolated between its own (slerped joint rotations move a
+  // planted foot between two frames).
+  double fps = 0;
   double skate_limit = 0.10;    // m/s
 };
 

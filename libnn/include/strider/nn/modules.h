@@ -13,7 +13,9 @@
 // unpool + convolution is computed in polyphase form: output frame 2s+p only ever sees hidden
 // frames s-6..s+6 (width 25), with the weights of the taps that land on the same hidden frame
 // summed. That is the same function with half the multiply-adds; its backward pass maps the
-// gradients back onto the decoder's own weights.
+// gradients back onto the decoder's own weights. The polyphase weights are derived again on each
+// decode, except while the decoder is frozen and parameters() / decoder_parameters() (which
+// hand out write access) have not been called since the last decode.
 #include <string>
 #include <vector>
 
@@ -58,6 +60,7 @@ class Autoencoder {
   Conv1d<T> poly_;   // the polyphase decoder: hidden -> 2 x channels at the hidden rate
   int poly_half_;    // taps of poly_ reach hidden frames s - poly_half_ .. s + poly_half_
   bool fused_ = false;  // whether the last decode ran in polyphase form
+  bool poly_fresh_ = false;  // poly_ holds the current decoder weights (kept only while frozen)
   Tensor<T> d_poly_, g_poly_;
   void derive_polyphase_weights();
   MaxPool2<T> pool_;

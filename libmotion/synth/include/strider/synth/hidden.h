@@ -1,0 +1,66 @@
+#pragma once
+// Working in the manifold's hidden space (DESIGN §5, §6): a take's features cut into windows
+// and encoded, hidden units optimised against the constraint costs through the frozen decoder,
+// and decoded windows blended back into one take of features and world positions.
+#include <vector>
+
+#include "strider/synth/constraints.h"
+#include "strider/synth/model.h"
+
+namespace strider::synth {
+
+// A take's features cut for the network. The networks are convolutional, so a take is not cut
+// into training-sized windows: up to `max_frames` rows it is one segment (its length rounded
+// up to even), so nothing is computed twice and there is no seam at all; a longer take is cut
+// into segments of max_frames overlapping by `overlap` rows (which bounds the memory of the
+// convolutions' im2col buffers) and cross-faded linearly there.
+struct WindowSet {
+  std::vector<Window> windows;  // un-normalised segments (make_windows of dataset.h)
+  nn::Tensor<float> x;          // normalised, segments x channels x frames
+  int rows = 0;                 // feature rows of the take
+  int overlap = 0;              // rows shared by neighbouring segments
+};
+inline constexpr int kMaxSegmentFrames = 2048;
+WindowSet cut_windows(const Features& features, const Model& model, int max_frames = kMaxSegmentFrames);
+
+// Per window: the contact labels and trajectory channels of `windows` (the motion's own, or a
+// path's) as constraint targets.
+std::vector<ConstraintTargets> targets_of(const std::vector<Window>& windows);
+
+struct OptimiseOptions {
+  int iterations = 100;
+  double learning_rate = 0.05;
+  // Stop early once ten iterations improve the total cost by less than this share.
+  double tolerance = 1e-4;
+  ConstraintWeights weights{4, 1, 1, 4};
+};
+struct OptimiseResult {
+  ConstraintCosts before, after;  // mean over the windows
+  int iterations = 0;
+};
+
+// The constraint costs (mean over windows) of hidden units h (windows x hidden x frames/2).
+// `profile` is the motion's skeleton family (its contact joints and bones).
+ConstraintCosts costs_of(Model& model, const SkeletonProfile& profile, const nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                         const std::vector<double>& bone_lengths, const ConstraintWeights& weights);
+
+// Minimises the constraint costs of decode(h) over h with Adam (fresh moments), in place.
+OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile, nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options);
+
+// Contact labels of the decoded motion of h (DESIGN §3 point 6, the thresholds of `options`,
+// at `fps`): a foot joint is planted at frame t when its world speed from t to t+1, in the local
+// terms of the foot cost, and its height are below the thresholds. Replaces targets[b].contacts.
+void relabel_contacts(Model& model, const SkeletonProfile& profile, const nn::Tensor<float>& h, double fps,
+                      const FeatureOptions& options, std::vector<ConstraintTargets>& targets);
+
+// Decodes h and joins the segments of `set` back into its rows, cross-fading the overlaps.
+Features decode_blend(Model& model, const nn::Tensor<float>& h, const WindowSet& set);
+
+// World positions (metres) of the profile joints for rows + 1 frames: the features' rows
+// integrated from the start yaw and reference point, and the last row repeated for the frame
+// the features drop.
+std::vector<vec3> profile_world_positions(const Features& features, const SkeletonProfile& profile, double start_yaw,
+                                          vec3 start_reference);
+
+}  // namespace strider::synth

@@ -1,0 +1,43 @@
+#pragma once
+// A trained model file (motion-train's regressor stage, or an autoencoder checkpoint) loaded
+// for inference: the networks without dropout, the normalisation, the skeleton profile and
+// rest skeleton, the style bank and the gait model.
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strider/motion/dataset.h"
+#include "strider/nn/modules.h"
+#include "strider/synth/gait.h"
+
+namespace strider::synth {
+
+struct Model {
+  std::string source;  // the file
+  nlohmann::ordered_json meta;
+  nn::Autoencoder<float> autoencoder;
+  std::optional<nn::Regressor<float>> regressor;  // absent in an autoencoder checkpoint
+  Normalisation stats;
+  SkeletonProfile profile;
+  std::string skeleton;  // BVH text of the training skeleton (one frame); empty in older models
+  double fps = 60;
+  int window = 240, channels = 0;
+  std::map<std::string, std::vector<float>> styles;  // hidden x hidden mean Gram per style label
+  std::optional<GaitModel> gait;
+  int hidden() const { return autoencoder.config().hidden; }
+
+  explicit Model(const nn::AutoencoderConfig& config) : autoencoder(config) {}
+};
+
+// The autoencoder configuration a training config (as stored in a checkpoint's meta.config)
+// describes, for `channels` channels, with dropout off: inference never drops.
+nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& train_config, int channels);
+
+// Loads `path`. A model written before profiles were stored gets its profile by name from
+// `profiles_dir` (configs/skeletons). Throws TensorFileError naming the file for a damaged or
+// foreign file, std::runtime_error for a missing part.
+std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir);
+
+}  // namespace strider::synth

@@ -1,0 +1,193 @@
+#include "strider/synth/hidden.h"
+
+#include <cmath>
+
+#include "strider/nn/adam.h"
+
+namespace strider::synth {
+
+using namespace strider::nn;
+
+WindowSet cut_windows(const Features& features, const Model& model, int max_frames) {
+  WindowSet set;
+  set.rows = features.frames;
+  max_frames = std::max(max_frames - max_frames % 2, 2 * model.window);
+  if (features.frames <= max_frames) {
+    set.windows = make_windows(features, 0, features.frames + features.frames % 2, max_frames);
+  } else {
+    set.overlap = model.window;
+    set.windows = make_windows(features, 0, max_frames, max_frames - set.overlap);
+  }
+  const int B = int(set.windows.size()), C = model.channels, W = set.windows[0].frames;
+  set.x.reshape(B, C, W);
+  for (int b = 0; b < B; ++b) {
+    Window w = set.windows[std::size_t(b)];
+    normalise(w, model.stats);
+    std::copy(w.values.begin(), w.values.end(), set.x.sample(b));
+  }
+  return set;
+}
+
+std::vector<ConstraintTargets> targets_of(const std::vector<Window>& windows) {
+  std::vector<ConstraintTargets> out;
+  for (const Window& w : windows) {
+    const int F = w.frames, root = w.channels - 7;
+    ConstraintTargets t;
+    t.trajectory.assign(w.values.begin() + std::ptrdiff_t(root) * F, w.values.begin() + std::ptrdiff_t(root + 3) * F);
+    t.contacts.assign(w.values.begin() + std::ptrdiff_t(root + 3) * F, w.values.begin() + std::ptrdiff_t(root + 7) * F);
+    t.mask = w.mask;
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+namespace {
+
+// Decodes h, un-normalises into v (windows x channels x frames); returns the decoder output.
+const Tensor<float>& decode_motion(Model& model, const Tensor<float>& h, std::vector<float>& v) {
+  Rng rng(0);  // unused: no dropout, and repeat unpooling draws nothing
+  const Tensor<float>& y = model.autoencoder.decode(h, false, rng);
+  v.resize(y.data.size());
+  const int C = y.channels, F = y.frames;
+  for (int b = 0; b < y.batch; ++b)
+    for (int c = 0; c < C; ++c) {
+      const float s = float(model.stats.std[std::size_t(c)]), m = float(model.stats.mean[std::size_t(c)]);
+      const float* src = y.sample(b) + std::size_t(c) * F;
+      float* dst = v.data() + (std::size_t(b) * C + c) * F;
+      for (int t = 0; t < F; ++t) dst[t] = src[t] * s + m;
+    }
+  return y;
+}
+
+// Costs of every window, mean over windows; gradient (with respect to the normalised decoder
+// output, mean over windows) into dy when not null.
+ConstraintCosts window_costs(Model& model, const SkeletonProfile& profile, const std::vector<float>& v, int batch, const std::vector<ConstraintTargets>& targets,
+                             const std::vector<double>& bone_lengths, const ConstraintWeights& weights, Tensor<float>* dy) {
+  const int C = model.channels, F = int(v.size() / (std::size_t(batch) * C));
+  ConstraintCosts mean;
+  std::vector<ConstraintCosts> each(static_cast<std::size_t>(batch));
+  if (dy) dy->resize_zero(batch, C, F);
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < batch; ++b)
+    each[std::size_t(b)] = constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
+                                            targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
+  for (const auto& c : each) {
+    mean.foot += c.foot / batch;
+    mean.floor += c.floor / batch;
+    mean.bone += c.bone / batch;
+    mean.trajectory += c.trajectory / batch;
+    mean.bone_length_error_cm += c.bone_length_error_cm / batch;
+  }
+  if (dy)
+    for (int b = 0; b < batch; ++b)
+      for (int c = 0; c < C; ++c) {
+        const float s = float(model.stats.std[std::size_t(c)]) / float(batch);
+        float* g = dy->sample(b) + std::size_t(c) * F;
+        for (int t = 0; t < F; ++t) g[t] *= s;
+      }
+  return mean;
+}
+
+}  // namespace
+
+ConstraintCosts costs_of(Model& model, const SkeletonProfile& profile, const Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                         const std::vector<double>& bone_lengths, const ConstraintWeights& weights) {
+  std::vector<float> v;
+  decode_motion(model, h, v);
+  return window_costs(model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
+}
+
+OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile, Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options) {
+  OptimiseResult result;
+  Parameter<float> hidden("hidden", {h.batch, h.channels, h.frames});
+  hidden.value = h.data;
+  Adam<float> adam(AdamOptions{options.learning_rate, 0.9, 0.999, 1e-8});
+  std::vector<float> v;
+  Tensor<float> dy, dh;
+  std::vector<double> totals;
+  for (int it = 0;; ++it) {
+    h.data = hidden.value;
+    decode_motion(model, h, v);
+    const ConstraintCosts costs = window_costs(model, profile, v, h.batch, targets, bone_lengths, options.weights, &dy);
+    if (it == 0) result.before = costs;
+    result.after = costs;
+    result.iterations = it;
+    totals.push_back(costs.total());
+    if (it == options.iterations) break;
+    if (it >= 10 && totals[std::size_t(it) - 10] - costs.total() < options.tolerance * totals[std::size_t(it) - 10]) break;
+    dh.resize_zero(h.batch, h.channels, h.frames);
+    model.autoencoder.backward_decode(dy, &dh);
+    hidden.grad = dh.data;
+    adam.step({&hidden}, it + 1);
+  }
+  return result;
+}
+
+void relabel_contacts(Model& model, const SkeletonProfile& profile, const Tensor<float>& h, double fps,
+                      const FeatureOptions& options, std::vector<ConstraintTargets>& targets) {
+  std::vector<float> v;
+  decode_motion(model, h, v);
+  const int C = model.channels, F = h.frames * 2, root = C - 7;
+  for (int b = 0; b < h.batch; ++b) {
+    const float* m = v.data() + std::size_t(b) * C * F;
+    auto at = [&](int c, int t) { return double(m[std::size_t(c) * F + t]); };
+    auto& contacts = targets[std::size_t(b)].contacts;
+    for (int k = 0; k < 4; ++k) {
+      const int c = 3 * (profile.contacts[std::size_t(k)] + 1);
+      const double height = k % 2 == 0 ? options.contact_height_ankle : options.contact_height_toe;
+      for (int t = 0; t < F; ++t) {
+        const int u = std::min(t, F - 2);  // the last frame takes the speed of the one before
+        const double w = at(root + 2, u), cw = std::cos(w), sw = std::sin(w);
+        const double ex = at(c, u + 1) + at(root, u) - (cw * at(c, u) + sw * at(c + 2, u));
+        const double ez = at(c + 2, u + 1) + at(root + 1, u) - (-sw * at(c, u) + cw * at(c + 2, u));
+        const double ey = at(c + 1, u + 1) - at(c + 1, u);
+        const double speed = std::sqrt(ex * ex + ey * ey + ez * ez) * fps;
+        contacts[std::size_t(k) * F + t] = speed < options.contact_speed && at(c + 1, t) < height ? 1.f : 0.f;
+      }
+    }
+  }
+}
+
+Features decode_blend(Model& model, const Tensor<float>& h, const WindowSet& set) {
+  std::vector<float> v;
+  decode_motion(model, h, v);
+  const auto& windows = set.windows;
+  const int rows = set.rows, C = model.channels, F = windows[0].frames, overlap = set.overlap;
+  Features out;
+  out.frames = rows;
+  out.channels = C;
+  out.values.assign(std::size_t(rows) * C, 0.0);
+  std::vector<double> weight(std::size_t(rows), 0.0);
+  for (std::size_t b = 0; b < windows.size(); ++b) {
+    const Window& w = windows[b];
+    for (int t = 0; t < F; ++t) {
+      const int row = w.start + t;
+      if (w.mask[std::size_t(t)] == 0 || row >= rows) continue;
+      // Linear ramps over the overlaps; none at the take's own ends.
+      double k = 1;
+      if (b > 0) k = std::min(k, (t + 0.5) / overlap);
+      if (b + 1 < windows.size()) k = std::min(k, (F - t - 0.5) / overlap);
+      weight[std::size_t(row)] += k;
+      for (int c = 0; c < C; ++c) out.row(row)[c] += k * v[(b * C + std::size_t(c)) * F + std::size_t(t)];
+    }
+  }
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < C; ++c) out.row(r)[c] /= weight[std::size_t(r)];
+  return out;
+}
+
+std::vector<vec3> profile_world_positions(const Features& features, const SkeletonProfile& profile, double start_yaw,
+                                          vec3 start_reference) {
+  const int J = int(profile.joints.size());
+  const auto all = world_positions(features, J, start_yaw, start_reference);  // rows x (J + 1), reference first
+  std::vector<vec3> out;
+  out.reserve(std::size_t(features.frames + 1) * J);
+  for (int t = 0; t <= features.frames; ++t) {
+    const int row = std::min(t, features.frames - 1);
+    for (int j = 0; j < J; ++j) out.push_back(all[std::size_t(row) * (J + 1) + j + 1]);
+  }
+  return out;
+}
+
+}  // namespace strider::synth

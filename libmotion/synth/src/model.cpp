@@ -1,0 +1,58 @@
+#include "strider/synth/model.h"
+
+#include "strider/motion/prep.h"
+#include "strider/nn/checkpoint.h"
+
+namespace strider::synth {
+
+using namespace strider::nn;
+
+AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& c, int channels) {
+  return {channels, c.at("hidden").get<int>(), c.at("width").get<int>(), 0.0,
+          c.at("activation").get<std::string>() == "prelu" ? Activation::PReLU : Activation::ReLU,
+          c.at("unpool").get<std::string>() == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
+}
+
+std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir) {
+  const auto ck = Checkpoint::load(path);
+  try {
+    const int channels = ck.meta.at("channels").get<int>();
+    auto model = std::make_unique<Model>(inference_autoencoder_config(ck.meta.at("config"), channels));
+    model->source = path;
+    model->meta = ck.meta;
+    model->channels = channels;
+    model->fps = ck.meta.at("fps").get<double>();
+    model->window = ck.meta.at("window").get<int>();
+    ck.get_parameters(model->autoencoder.parameters());
+    model->autoencoder.set_frozen(true);
+    if (ck.has("reg.conv1.weight")) {
+      RegressorConfig rc;
+      rc.hidden = model->hidden();
+      rc.dropout = 0;
+      // The regressor's last activation is ReLU as in the seed unless the model holds PReLU slopes.
+      rc.activation = ck.has("reg.act.slope") ? Activation::PReLU : Activation::ReLU;
+      model->regressor.emplace(rc);
+      ck.get_parameters(model->regressor->parameters());
+      for (auto* p : model->regressor->parameters()) p->frozen = true;
+    }
+    model->stats.mean = ck.values<double>("stats.mean", {channels});
+    model->stats.std = ck.values<double>("stats.std", {channels});
+    if (ck.meta.contains("profile_definition") && ck.meta["profile_definition"].is_object())
+      model->profile = profile_from_json(ck.meta["profile_definition"], path + " (profile)");
+    else
+      model->profile = resolve_profile(ck.meta.at("profile").get<std::string>(), profiles_dir);
+    if (model->profile.channels() != channels)
+      throw std::runtime_error(path + ": the profile '" + model->profile.name + "' does not give the model's " +
+                               std::to_string(channels) + " channels");
+    model->skeleton = ck.meta.value("skeleton", "");
+    const int H = model->hidden();
+    if (ck.meta.contains("styles"))
+      for (const auto& [style, windows] : ck.meta["styles"].items()) model->styles[style] = ck.values<float>("style." + style, {H, H});
+    if (ck.has("gait")) model->gait = get_gait(ck);
+    return model;
+  } catch (const nlohmann::json::exception& e) {
+    throw TensorFileError(path + ": bad model header: " + e.what());
+  }
+}
+
+}  // namespace strider::synth

@@ -1,0 +1,180 @@
+#include "strider/synth/repair.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "strider/common/fileio.h"
+#include "strider/motion/edit.h"
+#include "strider/motion/ik.h"
+#include "strider/motion/prep.h"
+
+namespace strider::synth {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+nlohmann::ordered_json to_json(const ConstraintCosts& c) {
+  return {{"foot", c.foot},   {"floor", c.floor},           {"bone", c.bone},
+          {"trajectory", c.trajectory}, {"total", c.total()}, {"bone_length_error_cm", c.bone_length_error_cm}};
+}
+
+// The costs of the input's own features (no network involved), mean over its windows.
+ConstraintCosts input_costs(const WindowSet& set, const SkeletonProfile& profile,
+                            const std::vector<ConstraintTargets>& targets,
+                            const std::vector<double>& lengths, const ConstraintWeights& weights) {
+  ConstraintCosts mean;
+  const double n = double(set.windows.size());
+  for (std::size_t b = 0; b < set.windows.size(); ++b) {
+    const auto c = constraint_costs<float>(set.windows[b].values.data(), set.windows[b].frames, profile, lengths, targets[b], weights, nullptr);
+    mean.foot += c.foot / n;
+    mean.floor += c.floor / n;
+    mean.bone += c.bone / n;
+    mean.trajectory += c.trajectory / n;
+    mean.bone_length_error_cm += c.bone_length_error_cm / n;
+  }
+  return mean;
+}
+
+}  // namespace
+
+RepairOptions load_repair_options(const std::string& path) {
+  RepairOptions o;
+  const nlohmann::json j = read_json_object(path, "the repair config");
+  auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
+  try {
+    for (const auto& [key, v] : j.items()) {
+      if (key == "iterations") o.optimise.iterations = v.get<int>();
+      else if (key == "learning_rate") o.optimise.learning_rate = v.get<double>();
+      else if (key == "tolerance") o.optimise.tolerance = v.get<double>();
+      else if (key == "smoothing") o.smoothing = v.get<double>();
+      else if (key == "relabel_speed") o.relabel_speed = v.get<double>();
+      else if (key == "weights") {
+        for (const auto& [w, x] : v.items()) {
+          if (w == "foot") o.optimise.weights.foot = x.get<double>();
+          else if (w == "floor") o.optimise.weights.floor = x.get<double>();
+          else if (w == "bone") o.optimise.weights.bone = x.get<double>();
+          else if (w == "trajectory") o.optimise.weights.trajectory = x.get<double>();
+          else throw bad("unknown weight '" + w + "' (foot, floor, bone, trajectory)");
+        }
+      } else if (key == "comment" || key.rfind("_", 0) == 0) continue;
+      else throw bad("unknown key '" + key + "' in the repair config");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(e.what());
+  }
+  const auto& w = o.optimise.weights;
+  if (o.smoothing < 0 || !(o.relabel_speed > 0) || o.optimise.iterations < 0 || !(o.optimise.learning_rate > 0) || o.optimise.tolerance < 0 || w.foot < 0 || w.floor < 0 ||
+      w.bone < 0 || w.trajectory < 0)
+    throw bad("iterations >= 0, learning_rate > 0, tolerance >= 0, smoothing >= 0, relabel_speed > 0 and weights >= 0");
+  return o;
+}
+
+nlohmann::ordered_json to_json(const RepairOptions& o) {
+  const auto& w = o.optimise.weights;
+  return {{"iterations", o.optimise.iterations},
+          {"learning_rate", o.optimise.learning_rate},
+          {"tolerance", o.optimise.tolerance},
+          {"smoothing", o.smoothing},
+          {"relabel_speed", o.relabel_speed},
+          {"weights", {{"foot", w.foot}, {"floor", w.floor}, {"bone", w.bone}, {"trajectory", w.trajectory}}}};
+}
+
+SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
+                                 const std::string& name_or_file, const std::string& profiles_dir) {
+  if (!name_or_file.empty()) return resolve_profile(name_or_file, profiles_dir);
+  bool fits = true;
+  for (const auto& name : model.profile.joints) fits = fits && doc.find_joint(name) >= 0;
+  return fits ? model.profile : detect_profile(doc, source, profiles_dir);
+}
+
+RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfile& profile, const std::string& source,
+                    const RepairOptions& options) {
+  if (profile.channels() != model.channels)
+    throw std::runtime_error(source + ": profile '" + profile.name + "' gives " + std::to_string(profile.channels()) +
+                             " channels, the model has " + std::to_string(model.channels));
+  nlohmann::ordered_json ms;
+  auto t = Clock::now();
+  const BvhDocument take = std::abs(input.frame_rate() - model.fps) < 1e-9 ? input : resample(input, model.fps);
+  if (take.frame_count < 2) throw std::runtime_error(source + ": needs at least two frames");
+  const auto map = map_profile(profile, take, source);
+  FeatureOptions seen;
+  seen.position_sigma = options.smoothing;
+  const Features features = compute_features(take, profile, map, seen);
+  const auto lengths = profile_bone_lengths(take, profile);
+  const WindowSet set = cut_windows(features, model);
+  auto targets = targets_of(set.windows);
+  ms["features"] = ms_since(t);
+
+  t = Clock::now();
+  nn::Rng rng(0);
+  nn::Tensor<float> h = model.autoencoder.encode(set.x, false, rng);
+  ms["encode"] = ms_since(t);
+  t = Clock::now();
+  // Two passes: the first half of the steps pulls towards the input's own contact labels
+  // (unreliable on noisy input: a jittering foot is never slow), the second towards the labels
+  // of the motion the first pass made, with a more generous speed limit.
+  OptimiseOptions pass = options.optimise;
+  pass.iterations = options.optimise.iterations / 2;
+  OptimiseResult opt = optimise_constraints(model, profile, h, targets, lengths, pass);
+  if (options.optimise.iterations > 0) {
+    FeatureOptions relabel = seen;
+    relabel.contact_speed = options.relabel_speed;
+    relabel_contacts(model, profile, h, model.fps, relabel, targets);
+    pass.iterations = options.optimise.iterations - pass.iterations;
+    const OptimiseResult second = optimise_constraints(model, profile, h, targets, lengths, pass);
+    opt.after = second.after;
+    opt.iterations += second.iterations;
+  }
+  ms["optimise"] = ms_since(t);
+  t = Clock::now();
+  const Features repaired = decode_blend(model, h, set);
+  ms["decode"] = ms_since(t);
+
+  t = Clock::now();
+  const auto positions = profile_world_positions(repaired, profile, features.yaw[0], features.reference[0]);
+  IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
+  RepairResult result;
+  result.motion = std::abs(input.frame_rate() - model.fps) < 1e-9 ? std::move(ik.motion) : resample(ik.motion, 1 / source_frame_time(input));
+  // resample() keeps the duration; the input's own frame time is written back as it was.
+  result.motion.frame_time = input.frame_time;
+  ms["ik"] = ms_since(t);
+
+  auto& r = result.report;
+  r["input"] = source;
+  r["profile"] = profile.name;
+  r["model"] = model.source;
+  r["frames"] = input.frame_count;
+  r["fps"] = input.frame_rate();
+  r["segments"] = set.windows.size();
+  r["options"] = to_json(options);
+  r["iterations"] = opt.iterations;
+  r["costs"] = {{"input", to_json(input_costs(set, profile, targets, lengths, options.optimise.weights))},
+                {"projected", to_json(opt.before)},
+                {"repaired", to_json(opt.after)}};
+  r["ik"] = {{"mean_error_mm", 1000 * ik.mean_error_m}, {"max_error_mm", 1000 * ik.max_error_m}};
+  r["ms"] = ms;
+  return result;
+}
+
+nlohmann::ordered_json repair_file(Model& model, const std::string& input_path, const std::string& output_path,
+                                   const RepairOptions& options, const std::string& skeleton, const std::string& profiles_dir) {
+  auto t = Clock::now();
+  const BvhDocument input = read_bvh_file(input_path);
+  const double parse_ms = ms_since(t);
+  const std::string source = input_path == "-" ? "<stdin>" : input_path;
+  RepairResult result = repair(model, input, profile_for_take(model, input, source, skeleton, profiles_dir), source, options);
+  t = Clock::now();
+  write_bvh_file(result.motion, output_path);
+  auto& ms = result.report["ms"];
+  ms["parse"] = parse_ms;
+  ms["write"] = ms_since(t);
+  double total = 0;
+  for (const auto& [k, v] : ms.items()) total += v.get<double>();
+  ms["total"] = total;
+  result.report["output"] = output_path;
+  return result.report;
+}
+
+}  // namespace strider::synth
