@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Blender as the reference client: for every golden take, bvh-edit writes the identity rewrite,
-# a 60 fps resample and a mirror; fk_positions gives our joint positions at the first, middle
+# a 60 fps resample and a mirror, and motion-repair (with the default model) a repaired take;
+# fk_positions gives our joint positions at the first, middle
 # and last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with
 # the same frame and bone counts (tests/blender/check_import.py, one Blender run for all files).
 #
 # Usage: scripts/check-blender.sh [BUILD_DIR]      (default: build; nothing is built here)
 # Environment: STRIDER_DATA (default: ../shared/data from the repository root), BLENDER,
-#   BVH_EDIT, FK_POSITIONS (default: blender, BUILD_DIR/apps/bvh-edit,
-#   BUILD_DIR/tests/blender/fk_positions), KEEP_TMP=1 keeps the work directory.
+#   BVH_EDIT, MOTION_REPAIR, FK_POSITIONS (default: blender, BUILD_DIR/apps/bvh-edit,
+#   BUILD_DIR/apps/motion-repair, BUILD_DIR/tests/blender/fk_positions), KEEP_TMP=1 keeps the
+#   work directory.
 # Exit: 0 all passed, 1 a failure, 77 Blender is not installed (skip), 2 usage.
 set -euo pipefail
 
@@ -20,6 +22,7 @@ build="${1:-build}"
 data="${STRIDER_DATA:-$root/../shared/data}"
 blender="${BLENDER:-blender}"
 bvh_edit="${BVH_EDIT:-$build/apps/bvh-edit}"
+motion_repair="${MOTION_REPAIR:-$build/apps/motion-repair}"
 fk_positions="${FK_POSITIONS:-$build/tests/blender/fk_positions}"
 script="$root/tests/blender/check_import.py"
 
@@ -27,7 +30,7 @@ if ! command -v "$blender" >/dev/null 2>&1; then
   echo "check-blender: SKIP: Blender not found ('$blender'); install it (apt-get install blender) or set BLENDER" >&2
   exit 77
 fi
-for tool in "$bvh_edit" "$fk_positions"; do
+for tool in "$bvh_edit" "$motion_repair" "$fk_positions"; do
   if [[ ! -x $tool ]]; then
     echo "check-blender: error: $tool not found or not executable; build first (cmake --build $build)" >&2
     exit 1
@@ -48,7 +51,7 @@ else
   trap 'rm -rf "$tmp"' EXIT
 fi
 
-variants=(identity fps60 mirror)
+variants=(identity fps60 mirror repaired)
 rows=()          # "take variant file" for every case, in order
 declare -A early # file -> reason it failed before Blender
 blender_args=()
@@ -66,7 +69,12 @@ for take in "${takes[@]}"; do
     esac
     out="$tmp/$name.$variant.bvh"
     rows+=("$name $variant $out")
-    if ! "$bvh_edit" -q "$take" ${opts[@]+"${opts[@]}"} -o "$out" 2>"$out.err"; then
+    if [[ $variant == repaired ]]; then
+      if ! "$motion_repair" -q "$take" -o "$out" 2>"$out.err"; then
+        early[$out]="motion-repair failed: $(head -n 1 "$out.err")"
+        continue
+      fi
+    elif ! "$bvh_edit" -q "$take" ${opts[@]+"${opts[@]}"} -o "$out" 2>"$out.err"; then
       early[$out]="bvh-edit failed: $(head -n 1 "$out.err")"
       continue
     fi

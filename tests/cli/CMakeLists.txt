@@ -26,7 +26,10 @@ set(motion-train_args "--config ${work}/tiny_ae.json")
 set(motion-eval_args "--model ${work}/none.ckpt --clips ${work}/none.bin")
 set(train "$<TARGET_FILE:motion-train>")
 set(eval "$<TARGET_FILE:motion-eval>")
-foreach(tool bvh-info bvh-edit motion-bench motion-prep motion-train motion-eval)
+set(motion-render_args "${golden}/cmu_131_01.bvh -o ${work}/x.png")
+set(motion-repair_args "${golden}/dataset-2_run_normal_001.bvh -o ${work}/x.bvh")
+set(repair "$<TARGET_FILE:motion-repair>")
+foreach(tool bvh-info bvh-edit motion-bench motion-prep motion-train motion-eval motion-repair motion-render)
   cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
   cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
   cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
@@ -105,6 +108,94 @@ cli_test(motion-train_eval_chain
 cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --clips ${work}/tiny.bin"
   "^error: .*cmu_131_01\\.bvh: not a strider checkpoint \\(wrong magic\\); pass a \\.ckpt written by motion-train\nexit code: 1\n")
 
+# motion-eval on BVH takes, alone and against a reference.
+cli_test(motion-eval_take "${eval} ${golden}/dataset-2_walk_normal_013.bvh"
+  "^\\{
+  \"frames\": 210,
+  \"foot_skate_cm_s\": [0-9.]+,.*\"jerk_m_s3\": [0-9.]+
+\\}
+exit code: 0
+")
+cli_test(motion-eval_reference "${eval} ${golden}/cmu_131_01.bvh --reference ${golden}/dataset-2_walk_normal_013.bvh"
+  "\"fps\": 30[.]0,
+  \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"reference\": \\{.*exit code: 0
+")
+cli_test(motion-eval_usage "${eval}" "^error: give either TAKE \\[--reference REF\\] or --model and --clips.*exit code: 2
+")
+cli_test(motion-eval_both "${eval} ${golden}/cmu_131_01.bvh --model x.ckpt --clips y.bin" "^error: give either.*exit code: 2
+")
+cli_test(motion-eval_no_profile "${eval} ${work}/short.bvh"
+  "^error: .*short[.]bvh:12:1: the file ends after 2 of the 3 frames.*exit code: 1
+")
+
+# bvh-edit --corrupt: seeded, so the same seed gives the same bytes; options need --corrupt.
+cli_test(bvh-edit_corrupt_seeded
+  "${edit} ${golden}/dataset-2_run_normal_001.bvh --corrupt 7 -o ${work}/c1.bvh && ${edit} ${golden}/dataset-2_run_normal_001.bvh --corrupt 7 -o ${work}/c2.bvh && cmp ${work}/c1.bvh ${work}/c2.bvh && ! cmp -s ${work}/c1.bvh ${golden}/dataset-2_run_normal_001.bvh && echo same"
+  "^same
+exit code: 0
+")
+cli_test(bvh-edit_noise_needs_corrupt "${edit} ${golden}/dataset-2_run_normal_001.bvh --noise 2 -o ${work}/c3.bvh"
+  "^error: --noise requires --corrupt.*exit code: 2
+")
+
+# motion-repair: both skeleton families, the report, and the error paths.
+cli_test(motion-repair_bandai_report
+  "${repair} ${golden}/dataset-2_walk_normal_013.bvh -o ${work}/repaired.bvh --report - -q && ${info} ${work}/repaired.bvh"
+  "\"profile\": \"bandai\",.*\"iterations\": 100,.*\"projected\": \\{.*\"repaired\": \\{.*\"ms\": \\{.*\"total\": [0-9.]+.*frames 210 at 30 fps.*exit code: 0
+")
+cli_test(motion-repair_cmu
+  "${repair} -q ${golden}/cmu_131_01.bvh -o ${work}/repaired_cmu.bvh --iterations 20 && ${info} ${work}/repaired_cmu.bvh"
+  "joints 31 \\(root Hips\\), end sites 7, channels 96
+  frames 994 at 120 fps.*exit code: 0
+")
+cli_test(motion-repair_stdin_stdout
+  "${repair} -q - -o - --iterations 5 < ${golden}/dataset-2_run_normal_001.bvh | ${info} -" "^<stdin>
+  joints 22.*frames 68 at 30 fps.*exit code: 0
+")
+cli_test(motion-repair_no_output "${repair} ${golden}/cmu_131_01.bvh" "^error: INPUT and --output are required.*exit code: 2
+")
+cli_test(motion-repair_two_stdouts "${repair} ${golden}/cmu_131_01.bvh -o - --report -" "^error: --output and --report cannot both be stdout.*exit code: 2
+")
+cli_test(motion-repair_bad_iterations "${repair} ${golden}/cmu_131_01.bvh -o ${work}/x.bvh --iterations -3" "^error: --iterations.*exit code: 2
+")
+cli_test(motion-repair_missing_input "${repair} ${work}/nonexistent.bvh -o ${work}/never.bvh"
+  "^error: .*nonexistent[.]bvh: cannot open: No such file or directory
+exit code: 1
+")
+cli_test(motion-repair_not_a_model "${repair} --model ${golden}/cmu_131_01.bvh ${golden}/cmu_131_01.bvh -o ${work}/never.bvh"
+  "^error: .*cmu_131_01[.]bvh: not a strider checkpoint \\(wrong magic\\).*exit code: 1
+")
+file(WRITE ${work}/bad_repair.json "{\"iterations\": 10, \"speed\": 2}
+")
+cli_test(motion-repair_bad_config "${repair} --config ${work}/bad_repair.json ${golden}/cmu_131_01.bvh -o ${work}/never.bvh"
+  "^error: .*bad_repair[.]json: unknown key 'speed' in the repair config
+exit code: 1
+")
+file(WRITE ${work}/three_joints.bvh "HIERARCHY
+ROOT Hips
+{
+	OFFSET 0 0 0
+	CHANNELS 3 Xposition Yposition Zposition
+	End Site
+	{
+		OFFSET 0 1 0
+	}
+}
+MOTION
+Frames: 2
+Frame Time: 0.5
+1 2 3
+4 5 6
+")
+cli_test(motion-repair_no_profile "${repair} ${work}/three_joints.bvh -o ${work}/never.bvh"
+  "^error: .*three_joints[.]bvh: fits no skeleton profile in .*exit code: 1
+")
+cli_test(motion-repair_left_no_file "test ! -e ${work}/never.bvh && echo none" "^none
+exit code: 0
+")
+set_tests_properties(cli_motion-repair_left_no_file PROPERTIES DEPENDS
+  "cli_motion-repair_missing_input;cli_motion-repair_not_a_model;cli_motion-repair_bad_config;cli_motion-repair_no_profile")
+
 # The committed default model loads and reconstructs the golden Bandai takes.
 cli_test(default_model_loads
   "${prep} -q --skeleton bandai -o ${work}/golden4.bin ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk-turn-left_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${eval} --all-takes --model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt --clips ${work}/golden4.bin"
@@ -112,13 +203,6 @@ cli_test(default_model_loads
 
 # motion-render: filmstrips, --curves and --loss charts; bad usage exits 2, bad data 1 and leaves no picture.
 set(render "$<TARGET_FILE:motion-render>")
-set(motion-render_args "${golden}/cmu_131_01.bvh -o ${work}/x.png")
-foreach(tool motion-render)
-  cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
-  cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
-  cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
-    "^error: The following arguments? (was|were) not expected: --bogus \\(see ${tool} --help\\)\nexit code: 2\n")
-endforeach()
 file(WRITE ${work}/bad_loss.csv "epoch,train_loss,validation_loss,seconds\n1,0.5,0.4,1.0\n2,abc,0.3,1.0\n")
 cli_test(motion-render_bad_extension "${render} ${golden}/cmu_131_01.bvh -o ${work}/strip.jpg"
   "^error: --output: the output '[^']*strip\\.jpg' must end in \\.png or \\.svg .*exit code: 2\n")

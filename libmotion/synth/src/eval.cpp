@@ -1,6 +1,7 @@
 #include "strider/synth/eval.h"
 
 #include <cmath>
+#include <set>
 
 #include "strider/motion/dataset.h"
 #include "strider/nn/checkpoint.h"
@@ -86,6 +87,9 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   r["clips"] = clips_path;
   r["windows"] = idx.size();
   r["takes"] = all_takes ? "all" : "validation";
+  std::set<std::string> files;
+  for (int i : idx) files.insert(clips.labels[std::size_t(i)].file);
+  r["files"] = files;
   r["autoencoder_mpjpe_cm"] = 100 * ae_sum / n;
   if (has_regressor) r["regressor_mpjpe_cm"] = 100 * reg_sum / n2;
   r["mean_pose_mpjpe_cm"] = 100 * mean_sum / n3;

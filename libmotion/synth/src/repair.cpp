@@ -103,7 +103,7 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
   seen.position_sigma = options.smoothing;
   const Features features = compute_features(take, profile, map, seen);
   const auto lengths = profile_bone_lengths(take, profile);
-  const WindowSet set = cut_windows(features, model);
+  const WindowSet set = cut_windows(features, model, options.segment_frames);
   auto targets = targets_of(set.windows);
   ms["features"] = ms_since(t);
 
@@ -137,8 +137,15 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
   IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
   RepairResult result;
   result.motion = std::abs(input.frame_rate() - model.fps) < 1e-9 ? std::move(ik.motion) : resample(ik.motion, 1 / source_frame_time(input));
-  // resample() keeps the duration; the input's own frame time is written back as it was.
-  result.motion.frame_time = input.frame_time;
+  // resample() keeps the duration, which at the model's rate may end up to one source frame
+  // short (e.g. 994 frames at 120 fps): the last frame is held to give the input's count.
+  BvhDocument& out = result.motion;
+  while (out.frame_count < input.frame_count) {
+    out.motion.insert(out.motion.end(), out.motion.end() - out.channel_count, out.motion.end());
+    ++out.frame_count;
+  }
+  if (out.frame_count > input.frame_count) out = trim(out, 0, input.frame_count);
+  out.frame_time = input.frame_time;  // written back as it was
   ms["ik"] = ms_since(t);
 
   auto& r = result.report;

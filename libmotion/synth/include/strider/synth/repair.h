@@ -18,6 +18,7 @@ struct RepairOptions {
   double smoothing = 4;
   // m/s: the contact speed limit of the relabelling between the two halves of the steps.
   double relabel_speed = 1.5;
+  int segment_frames = kMaxSegmentFrames;  // longest piece the network sees at once (hidden.h)
 };
 
 // Loads defaults overridden by the keys of a JSON file (configs/repair.json): iterations,

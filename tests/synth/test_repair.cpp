@@ -1,0 +1,94 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "strider/motion/edit.h"
+#include "strider/motion/kinematics.h"
+#include "strider/motion/metrics.h"
+#include "strider/synth/repair.h"
+#include "../motion/test_data.h"
+
+using namespace strider;
+
+namespace {
+
+const std::string kConfigs = std::string(STRIDER_SOURCE_DIR) + "/configs";
+
+synth::Model& default_model() {
+  static auto model = synth::load_model(std::string(STRIDER_SOURCE_DIR) + "/samples/models/bandai-locomotion.ckpt",
+                                        kConfigs + "/skeletons");
+  return *model;
+}
+
+SkeletonProfile bandai() { return load_profile(kConfigs + "/skeletons/bandai.json"); }
+
+}  // namespace
+
+TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet planted, bones held", "[repair][data]") {
+  auto& model = default_model();
+  const auto clean = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const auto noisy = corrupt(clean, {});  // 3 degrees of noise, 30-degree spikes in 2 % of frames, seed 1
+  const auto r = synth::repair(model, noisy, bandai(), "noisy", synth::RepairOptions{});
+  REQUIRE(r.motion.frame_count == clean.frame_count);
+  REQUIRE(r.motion.channel_count == clean.channel_count);
+  CHECK(r.motion.frame_time == clean.frame_time);
+  const auto before = compare_motion(noisy, bandai(), clean, bandai());
+  const auto after = compare_motion(r.motion, bandai(), clean, bandai());
+  INFO(after.dump(1));
+  CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
+  CHECK(after["take"]["foot_skate_cm_s"].get<double>() <= after["reference"]["foot_skate_cm_s"].get<double>() + 2);
+  CHECK(after["root_path_error_m"].get<double>() < 0.15);
+  const auto& costs = r.report["costs"];
+  CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <= costs["projected"]["bone_length_error_cm"].get<double>());
+  CHECK(costs["repaired"]["total"].get<double>() < 0.1 * costs["projected"]["total"].get<double>());
+  CHECK(r.report["iterations"].get<int>() > 10);
+  CHECK(r.report["ik"]["mean_error_mm"].get<double>() < 5);
+  for (const char* stage : {"features", "encode", "optimise", "decode", "ik"}) CHECK(r.report["ms"][stage].get<double>() >= 0);
+}
+
+TEST_CASE("zero iterations is the plain projection; a clean take stays close to itself", "[repair][data]") {
+  auto& model = default_model();
+  const auto clean = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
+  synth::RepairOptions projection;
+  projection.optimise.iterations = 0;
+  projection.smoothing = 0;
+  const auto p = synth::repair(model, clean, bandai(), "clean", projection);
+  CHECK(p.report["iterations"] == 0);
+  CHECK(p.report["costs"]["projected"]["total"] == p.report["costs"]["repaired"]["total"]);
+  CHECK(compare_motion(p.motion, bandai(), clean, bandai())["mpjpe_cm"].get<double>() < 3);
+}
+
+TEST_CASE("a long take cut into overlapping segments repairs like one piece, without seams", "[repair][data]") {
+  auto& model = default_model();
+  const auto take = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());  // 826 rows at 60 fps
+  synth::RepairOptions whole, pieces;
+  pieces.segment_frames = 480;  // three segments overlapping by 240 rows
+  const auto a = synth::repair(model, take, bandai(), "whole", whole);
+  const auto b = synth::repair(model, take, bandai(), "pieces", pieces);
+  REQUIRE(a.report["segments"] == 1);
+  REQUIRE(b.report["segments"] == 3);
+  CHECK(compare_motion(b.motion, bandai(), a.motion, bandai())["mpjpe_cm"].get<double>() < 1.0);
+  // No seam: no joint jumps between frames by much more than anywhere in the one-piece result.
+  auto largest_step = [](const BvhDocument& d) {
+    const auto fk = forward_kinematics(d);
+    double worst = 0;
+    for (int f = 0; f + 1 < d.frame_count; ++f)
+      for (int n = 0; n < fk.nodes; ++n) worst = std::max(worst, length(fk.positions_at(f + 1)[n] - fk.positions_at(f)[n]));
+    return worst;
+  };
+  CHECK(largest_step(b.motion) < 1.25 * largest_step(a.motion));
+}
+
+TEST_CASE("repair options: the committed config loads; bad values name the file", "[repair]") {
+  const auto o = synth::load_repair_options(kConfigs + "/repair.json");
+  CHECK(o.optimise.iterations == 100);
+  CHECK(o.optimise.weights.foot == 4);
+  const auto dir = std::filesystem::temp_directory_path() / "strider-repair-test";
+  std::filesystem::create_directories(dir);
+  const auto bad = (dir / "bad.json").string();
+  std::ofstream(bad) << R"({"iterations": -1})";
+  CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::StartsWith(bad + ": iterations >= 0"));
+  std::ofstream(bad) << R"({"weights": {"feet": 1}})";
+  CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::Contains("unknown weight 'feet'"));
+}
