@@ -6,6 +6,7 @@
 #include "strider/motion/dataset.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/modules.h"
+#include "strider/synth/model.h"
 #include "strider/synth/train.h"
 
 namespace strider::synth {
@@ -52,9 +53,7 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   if (idx.empty()) throw std::runtime_error(clips_path + ": no validation windows for this model's split");
   set_threads(config.value("threads", 2));
   const int C = clips.channels, W = clips.window, J = (C - 7) / 3 - 1;
-  AutoencoderConfig ac{C, config.at("hidden").get<int>(), config.at("width").get<int>(), 0.0,
-                       config.at("activation").get<std::string>() == "prelu" ? Activation::PReLU : Activation::ReLU,
-                       config.at("unpool").get<std::string>() == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
+  const AutoencoderConfig ac = inference_autoencoder_config(config, C);
   Autoencoder<float> ae(ac);
   ck.get_parameters(ae.parameters());
   const bool has_regressor = ck.has("reg.conv1.weight");
