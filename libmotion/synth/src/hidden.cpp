@@ -98,7 +98,7 @@ ConstraintCosts costs_of(Model& model, const SkeletonProfile& profile, const Ten
 }
 
 OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile, Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
-                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options) {
+                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options, const HiddenTerm& extra) {
   OptimiseResult result;
   Parameter<float> hidden("hidden", {h.batch, h.channels, h.frames});
   hidden.value = h.data;
@@ -118,6 +118,7 @@ OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile
     if (it >= 10 && totals[std::size_t(it) - 10] - costs.total() < options.tolerance * totals[std::size_t(it) - 10]) break;
     dh.resize_zero(h.batch, h.channels, h.frames);
     model.autoencoder.backward_decode(dy, &dh);
+    if (extra) extra(h, dh);  // after: it may run the networks again, overwriting their buffers
     hidden.grad = dh.data;
     adam.step({&hidden}, it + 1);
   }

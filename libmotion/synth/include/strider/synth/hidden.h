@@ -2,6 +2,7 @@
 // Working in the manifold's hidden space (DESIGN §5, §6): a take's features cut into windows
 // and encoded, hidden units optimised against the constraint costs through the frozen decoder,
 // and decoded windows blended back into one take of features and world positions.
+#include <functional>
 #include <vector>
 
 #include "strider/synth/constraints.h"
@@ -44,9 +45,14 @@ struct OptimiseResult {
 ConstraintCosts costs_of(Model& model, const SkeletonProfile& profile, const nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                          const std::vector<double>& bone_lengths, const ConstraintWeights& weights);
 
-// Minimises the constraint costs of decode(h) over h with Adam (fresh moments), in place.
+// A further term of the objective: its value at h, its gradient accumulated into dh.
+using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<float>& dh)>;
+
+// Minimises the constraint costs of decode(h) (plus `extra` when given, e.g. synthesis's style
+// loss, which is not part of the reported costs) over h with Adam (fresh moments), in place.
 OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile, nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
-                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options);
+                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options,
+                                    const HiddenTerm& extra = {});
 
 // Contact labels of the decoded motion of h (DESIGN §3 point 6, the thresholds of `options`,
 // at `fps`): a foot joint is planted at frame t when its world speed from t to t+1, in the local

@@ -1,0 +1,90 @@
+// motion-synth: a new take with the style of a content clip (or a named style of the model)
+// following the path of another clip or of a path spec.
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli.h"
+#include "strider/common/fileio.h"
+#include "strider/synth/repair.h"
+#include "strider/synth/synth.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Synthesise motion: the style of a content clip (--content) or of a named style of the model "
+               "(--style) along the path of a clip or of a path spec (--path), on the content's skeleton, the "
+               "model's, or --skeleton. Written at the model's frame rate (60 fps).", "motion-synth"};
+  std::string model_path = strider::cli::default_model(), content, style, path, output, skeleton, report;
+  strider::synth::SynthOptions options;
+  int iterations = -1, threads = 2;
+  bool list_styles = false;
+  app.add_option("--model", model_path, "Model written by motion-train")->capture_default_str();
+  app.add_option("--content", content, "BVH clip whose style to keep");
+  app.add_option("--style", style, "A style of the model's style bank instead of --content (see --list-styles)");
+  app.add_option("--path", path, "BVH clip whose trajectory and foot contacts to follow, or a path spec FILE.json "
+                                 "(samples/paths/README.md)");
+  app.add_option("-o,--output", output, "BVH to write ('-' writes stdout)");
+  app.add_option("--skeleton", skeleton, "BVH whose skeleton to write (default: the content's, else the model's)");
+  app.add_option("--method", options.method, "seed (regressor, then style descent) or holden (noise, more steps)")
+      ->check(CLI::IsMember({"seed", "holden"}))->capture_default_str();
+  app.add_option("--iterations", iterations, "Adam steps of the constraint pass (default 100)")->check(CLI::NonNegativeNumber);
+  app.add_option("--style-iterations", options.style_iterations, "Adam steps of the style descent (default: 100 seed, 250 holden)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--alpha", options.alpha, "Weight of the style (Gram) loss")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--beta", options.beta, "Weight of the content loss")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--style-learning-rate", options.style_learning_rate, "Adam step size of the style descent")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("!--style-on-hidden", options.style_through_decoder, "Gram of H itself in the style loss (default: of encode(decode(H)))");
+  app.add_option("--constraint-style-share", options.constraint_style_share,
+                 "Weight of the style loss in the constraint pass, as a share of --alpha")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of Holden's starting noise")->capture_default_str();
+  app.add_option("--threads", threads, "Threads for the network")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--report", report, "Write a JSON report (times per stage, losses, scores); '-' for stdout");
+  app.add_flag("--list-styles", list_styles, "Print the model's style names and exit");
+  strider::cli::add_common(app, "motion-synth --style elderly --path samples/paths/circle.json -o out.bvh");
+  return strider::cli::run(app, argc, argv, [&] {
+    namespace synth = strider::synth;
+    strider::nn::set_threads(threads);
+    auto model = synth::load_model(model_path, strider::cli::config_dir() + "/skeletons");
+    if (list_styles) {
+      for (const auto& [name, gram] : model->styles) std::cout << name << '\n';
+      return strider::cli::kOk;
+    }
+    if (content.empty() == style.empty() || path.empty() || output.empty()) {
+      strider::cli::print_error("give --content or --style, --path and --output (see motion-synth --help)");
+      return strider::cli::kUsage;
+    }
+    if (output == "-" && report == "-") {
+      strider::cli::print_error("--output and --report cannot both be stdout");
+      return strider::cli::kUsage;
+    }
+    if (iterations >= 0) options.constraints.iterations = iterations;
+    const std::string profiles = strider::cli::config_dir() + "/skeletons";
+    auto profile_of = [&](const strider::BvhDocument& doc, const std::string& file) {
+      return synth::profile_for_take(*model, doc, file, "", profiles);
+    };
+    const bool spec = path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+    const synth::PathInput route = spec ? synth::path_from_spec(*model, synth::load_path_spec(path), path) : [&] {
+      const auto clip = strider::read_bvh_file(path);
+      return synth::path_from_clip(*model, clip, profile_of(clip, path), path);
+    }();
+    std::optional<strider::BvhDocument> content_clip;
+    if (!content.empty()) content_clip = strider::read_bvh_file(content);
+    const auto target = content_clip ? synth::style_of_clip(*model, *content_clip, profile_of(*content_clip, content))
+                                     : synth::style_of_name(*model, style);
+    strider::BvhDocument out_skeleton;
+    std::string skeleton_name;
+    if (!skeleton.empty()) out_skeleton = strider::read_bvh_file(skeleton), skeleton_name = skeleton;
+    else if (content_clip) out_skeleton = *content_clip, skeleton_name = content;
+    else if (!model->skeleton.empty()) out_skeleton = strider::parse_bvh(model->skeleton, model_path + " (skeleton)"), skeleton_name = "the model's";
+    else throw std::runtime_error(model_path + ": holds no skeleton; give --skeleton FILE.bvh");
+    const auto result = synth::synthesize(*model, route, target, out_skeleton, profile_of(out_skeleton, skeleton_name), options);
+    strider::write_bvh_file(result.motion, output);
+    const auto& r = result.report;
+    spdlog::info("{} frames ({} method): style distance {:.3f}, path error {:.3f} m, {:.0f} ms", r["frames"].get<int>(),
+                 options.method, r["scores"]["style_distance"].get<double>(), r["scores"]["path_error_m"].get<double>(),
+                 r["ms"]["total"].get<double>());
+    if (report == "-") std::cout << r.dump(2) << '\n';
+    else if (!report.empty()) strider::write_file_atomic(report, r.dump(2) + "\n");
+    return strider::cli::kOk;
+  });
+}
