@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Blender as the reference client: for every golden take, bvh-edit writes the identity rewrite,
-# a 60 fps resample and a mirror, and motion-repair (with the default model) a repaired take;
+# a 60 fps resample and a mirror, motion-repair (with the default model) a repaired take and
+# motion-synth the take's style along samples/paths/s-curve.json on the take's skeleton;
 # fk_positions gives our joint positions at the first, middle
 # and last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with
 # the same frame and bone counts (tests/blender/check_import.py, one Blender run for all files).
 #
 # Usage: scripts/check-blender.sh [BUILD_DIR]      (default: build; nothing is built here)
 # Environment: STRIDER_DATA (default: ../shared/data from the repository root), BLENDER,
-#   BVH_EDIT, MOTION_REPAIR, FK_POSITIONS (default: blender, BUILD_DIR/apps/bvh-edit,
-#   BUILD_DIR/apps/motion-repair, BUILD_DIR/tests/blender/fk_positions), KEEP_TMP=1 keeps the
-#   work directory.
+#   BVH_EDIT, MOTION_REPAIR, MOTION_SYNTH, FK_POSITIONS (default: blender,
+#   BUILD_DIR/apps/{bvh-edit,motion-repair,motion-synth}, BUILD_DIR/tests/blender/fk_positions),
+#   KEEP_TMP=1 keeps the work directory.
 # Exit: 0 all passed, 1 a failure, 77 Blender is not installed (skip), 2 usage.
 set -euo pipefail
 
@@ -23,6 +24,7 @@ data="${STRIDER_DATA:-$root/../shared/data}"
 blender="${BLENDER:-blender}"
 bvh_edit="${BVH_EDIT:-$build/apps/bvh-edit}"
 motion_repair="${MOTION_REPAIR:-$build/apps/motion-repair}"
+motion_synth="${MOTION_SYNTH:-$build/apps/motion-synth}"
 fk_positions="${FK_POSITIONS:-$build/tests/blender/fk_positions}"
 script="$root/tests/blender/check_import.py"
 
@@ -30,7 +32,7 @@ if ! command -v "$blender" >/dev/null 2>&1; then
   echo "check-blender: SKIP: Blender not found ('$blender'); install it (apt-get install blender) or set BLENDER" >&2
   exit 77
 fi
-for tool in "$bvh_edit" "$motion_repair" "$fk_positions"; do
+for tool in "$bvh_edit" "$motion_repair" "$motion_synth" "$fk_positions"; do
   if [[ ! -x $tool ]]; then
     echo "check-blender: error: $tool not found or not executable; build first (cmake --build $build)" >&2
     exit 1
@@ -51,7 +53,7 @@ else
   trap 'rm -rf "$tmp"' EXIT
 fi
 
-variants=(identity fps60 mirror repaired)
+variants=(identity fps60 mirror repaired synth)
 rows=()          # "take variant file" for every case, in order
 declare -A early # file -> reason it failed before Blender
 blender_args=()
@@ -69,7 +71,12 @@ for take in "${takes[@]}"; do
     esac
     out="$tmp/$name.$variant.bvh"
     rows+=("$name $variant $out")
-    if [[ $variant == repaired ]]; then
+    if [[ $variant == synth ]]; then
+      if ! "$motion_synth" -q --content "$take" --path "$root/samples/paths/s-curve.json" -o "$out" 2>"$out.err"; then
+        early[$out]="motion-synth failed: $(head -n 1 "$out.err")"
+        continue
+      fi
+    elif [[ $variant == repaired ]]; then
       if ! "$motion_repair" -q "$take" -o "$out" 2>"$out.err"; then
         early[$out]="motion-repair failed: $(head -n 1 "$out.err")"
         continue

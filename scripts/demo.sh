@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
-# The main job for now: set up, build, then repair a corrupted golden take with the committed
-# model and show it. Writes out/corrupted.bvh, out/repaired.bvh (loads in Blender),
-# out/repair-report.json, out/metrics.json and out/repair.png (clean, corrupted and repaired
-# side by side).
+# The main job: set up, build, then, with the committed model and no input data at all,
+# synthesise an elderly walk around samples/paths/circle.json: out.bvh (loads in Blender) and
+# out.png (a filmstrip of it). Then repair a corrupted golden take (needs the shared data):
+# out/repaired.bvh, out/repair.png (clean, corrupted and repaired side by side) and metrics.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh >/dev/null
-data="${STRIDER_DATA:-../shared/data}"
 bin="${BUILD_DIR:-build}/apps"
+"$bin/motion-synth" --style elderly --path samples/paths/circle.json -o out.bvh --report out.json
+"$bin/motion-render" out.bvh --times 8 -o out.png
+echo "wrote out.bvh and out.png (report: out.json)"
+
+data="${STRIDER_DATA:-../shared/data}"
 clean="$data/golden/dataset-2_walk_normal_013.bvh"
+[ -f "$clean" ] || { echo "no shared data at $data: skipping the repair demo (set STRIDER_DATA)"; exit 0; }
 mkdir -p out
 "$bin/bvh-edit" "$clean" --corrupt 1 -o out/corrupted.bvh
 "$bin/motion-repair" out/corrupted.bvh -o out/repaired.bvh --report out/repair-report.json
@@ -19,7 +24,7 @@ mkdir -p out
 python3 - <<'PY' 2>/dev/null || true
 import json
 c = json.load(open("out/metrics-corrupted.json")); r = json.load(open("out/metrics.json"))
-print(f"MPJPE to the clean take: corrupted {c['mpjpe_cm']:.1f} cm -> repaired {r['mpjpe_cm']:.1f} cm; "
+print(f"repair: MPJPE to the clean take {c['mpjpe_cm']:.1f} cm -> {r['mpjpe_cm']:.1f} cm; "
       f"foot skate {c['take']['foot_skate_cm_s']:.0f} -> {r['take']['foot_skate_cm_s']:.1f} cm/s "
       f"(clean {r['reference']['foot_skate_cm_s']:.1f})")
 PY

@@ -29,7 +29,9 @@ set(eval "$<TARGET_FILE:motion-eval>")
 set(motion-render_args "${golden}/cmu_131_01.bvh -o ${work}/x.png")
 set(motion-repair_args "${golden}/dataset-2_run_normal_001.bvh -o ${work}/x.bvh")
 set(repair "$<TARGET_FILE:motion-repair>")
-foreach(tool bvh-info bvh-edit motion-bench motion-prep motion-train motion-eval motion-repair motion-render)
+set(motion-synth_args "--style elderly --path ${CMAKE_SOURCE_DIR}/samples/paths/circle.json -o ${work}/x.bvh")
+set(synth "$<TARGET_FILE:motion-synth>")
+foreach(tool bvh-info bvh-edit motion-bench motion-prep motion-train motion-eval motion-repair motion-synth motion-render)
   cli_test(${tool}_help "$<TARGET_FILE:${tool}> --help" "Usage: .*Example:.*exit code: 0\n")
   cli_test(${tool}_version "$<TARGET_FILE:${tool}> --version" "^${tool} \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
   cli_test(${tool}_unknown_option "$<TARGET_FILE:${tool}> ${${tool}_args} --bogus"
@@ -195,6 +197,36 @@ exit code: 0
 ")
 set_tests_properties(cli_motion-repair_left_no_file PROPERTIES DEPENDS
   "cli_motion-repair_missing_input;cli_motion-repair_not_a_model;cli_motion-repair_bad_config;cli_motion-repair_no_profile")
+
+# motion-synth: the README's main command, a clip's path, the style list, and the error paths.
+set(paths ${CMAKE_SOURCE_DIR}/samples/paths)
+cli_test(motion-synth_main_command
+  "${synth} -q --style elderly --path ${paths}/circle.json -o ${work}/out.bvh && ${info} ${work}/out.bvh"
+  "joints 22 \\(root joint_Root\\).*frames 924 at 60 fps.*exit code: 0\n")
+cli_test(motion-synth_clip_path
+  "${synth} -q --content ${golden}/dataset-2_walk_elderly_001.bvh --path ${golden}/cmu_131_01.bvh -o - --style-iterations 10 --iterations 10 | ${info} -"
+  "^<stdin>\n  joints 22.*frames 497 at 60 fps.*exit code: 0\n")
+cli_test(motion-synth_list_styles "${synth} --list-styles" "^active\nelderly\nexhausted\nmasculine\nnormal\nexit code: 0\n")
+cli_test(motion-synth_no_path "${synth} --style elderly -o ${work}/x.bvh" "^error: give --content or --style, --path and --output.*exit code: 2\n")
+cli_test(motion-synth_both_styles "${synth} --style elderly --content ${golden}/cmu_131_01.bvh --path ${paths}/circle.json -o ${work}/x.bvh"
+  "^error: give --content or --style.*exit code: 2\n")
+cli_test(motion-synth_bad_method "${synth} --style elderly --path ${paths}/circle.json -o ${work}/x.bvh --method fast" "^error: --method.*exit code: 2\n")
+cli_test(motion-synth_unknown_style "${synth} --style zombie --path ${paths}/circle.json -o ${work}/never_synth.bvh"
+  "^error: .*no style 'zombie' in the style bank \\(active, elderly, exhausted, masculine, normal\\)\nexit code: 1\n")
+cli_test(motion-synth_holden_spec "${synth} --style elderly --path ${paths}/circle.json -o ${work}/never_synth.bvh --method holden"
+  "^error: Holden's method takes its content from a path clip's motion.*exit code: 1\n")
+file(WRITE ${work}/path_unknown.json "{\"segments\": [{\"line\": 2, \"speed\": 1}, {\"spiral\": 3, \"speed\": 1}]}\n")
+file(WRITE ${work}/path_negative.json "{\"segments\": [{\"line\": 2, \"speed\": -1}]}\n")
+file(WRITE ${work}/path_empty.json "{\"segments\": []}\n")
+cli_test(motion-synth_path_unknown_segment "${synth} --style elderly --path ${work}/path_unknown.json -o ${work}/never_synth.bvh"
+  "^error: .*path_unknown[.]json: segment 2: .*spiral.*\nexit code: 1\n")
+cli_test(motion-synth_path_negative_speed "${synth} --style elderly --path ${work}/path_negative.json -o ${work}/never_synth.bvh"
+  "^error: .*path_negative[.]json: segment 1: negative speed -1\nexit code: 1\n")
+cli_test(motion-synth_path_empty "${synth} --style elderly --path ${work}/path_empty.json -o ${work}/never_synth.bvh"
+  "^error: .*path_empty[.]json: .*segments.*\nexit code: 1\n")
+cli_test(motion-synth_left_no_file "test ! -e ${work}/never_synth.bvh && echo none" "^none\nexit code: 0\n")
+set_tests_properties(cli_motion-synth_left_no_file PROPERTIES DEPENDS
+  "cli_motion-synth_unknown_style;cli_motion-synth_holden_spec;cli_motion-synth_path_unknown_segment;cli_motion-synth_path_negative_speed;cli_motion-synth_path_empty")
 
 # The committed default model loads and reconstructs the golden Bandai takes.
 cli_test(default_model_loads

@@ -1,0 +1,89 @@
+#include <catch2/catch.hpp>
+
+#include "strider/motion/edit.h"
+#include "strider/motion/kinematics.h"
+#include "strider/motion/metrics.h"
+#include "strider/synth/synth.h"
+#include "../motion/test_data.h"
+
+using namespace strider;
+
+namespace {
+
+const std::string kSource = STRIDER_SOURCE_DIR;
+
+synth::Model& default_model() {
+  static auto model = synth::load_model(kSource + "/samples/models/bandai-locomotion.ckpt", kSource + "/configs/skeletons");
+  return *model;
+}
+
+SkeletonProfile bandai() { return load_profile(kSource + "/configs/skeletons/bandai.json"); }
+
+}  // namespace
+
+TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the style and the path", "[synth][data]") {
+  auto& model = default_model();
+  const auto content = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
+  const auto path_clip = read_bvh_file(test::golden("dataset-2_walk-turn-left_normal_001.bvh").string());
+  const auto path = synth::path_from_clip(model, path_clip, bandai(), "path");
+  const auto style = synth::style_of_clip(model, content, bandai());
+  for (const char* method : {"seed", "holden"}) {
+    INFO(method);
+    synth::SynthOptions options;
+    options.method = method;
+    const auto r = synth::synthesize(model, path, style, content, bandai(), options);
+    const auto& scores = r.report["scores"];
+    INFO(r.report.dump(1));
+    // Style: at most half as far from the content's style as the path clip is.
+    CHECK(scores["style_distance"].get<double>() <= 0.5 * scores["path_clip_style_distance"].get<double>());
+    const auto m = compare_motion(r.motion, bandai(), path_clip, bandai());
+    CHECK(m["root_path_error_m"].get<double>() <= 0.15);
+    CHECK(m["heading_error_median_deg"].get<double>() <= 10);
+    CHECK(m["take"]["foot_skate_cm_s"].get<double>() <= m["reference"]["foot_skate_cm_s"].get<double>() + 2);
+    CHECK(r.report["ik"]["mean_error_mm"].get<double>() < 5);
+    // On the content's skeleton: its joints, channels and bone lengths.
+    REQUIRE(r.motion.channel_count == content.channel_count);
+    for (std::size_t j = 0; j < content.joints.size(); ++j) CHECK(r.motion.joints[j].offset.y == content.joints[j].offset.y);
+    CHECK(r.motion.frame_count == path.trajectory.frames + 1);
+  }
+}
+
+TEST_CASE("synthesis along a path spec in a named style follows its geometry and speed", "[synth][data]") {
+  auto& model = default_model();
+  const auto spec = synth::load_path_spec(kSource + "/samples/paths/straight.json");
+  const auto planned = synth::trajectory_of(spec, model.fps);
+  const auto path = synth::path_from_spec(model, spec, "straight.json");
+  const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
+  const auto r = synth::synthesize(model, path, synth::style_of_name(model, "elderly"), skeleton, bandai(), {});
+  // The output's reference point (hips on the floor, as features see it) against the plan.
+  const auto f = compute_features(r.motion, bandai(), map_profile(bandai(), r.motion, "out"));
+  double distance = 0, cruise = 0, planned_cruise = 0;
+  int cruising = 0;
+  const double top = *std::max_element(planned.speed.begin(), planned.speed.end());
+  for (int t = 0; t < f.frames; ++t) {
+    vec3 d = f.reference[std::size_t(t)] - planned.reference[std::size_t(t)];
+    d.y = 0;
+    distance += length(d) / f.frames;
+    if (planned.speed[std::size_t(t)] > 0.99 * top) {
+      cruise += length(f.reference[std::size_t(t) + 1] - f.reference[std::size_t(t)]) * model.fps;
+      planned_cruise += planned.speed[std::size_t(t)];
+      ++cruising;
+    }
+  }
+  REQUIRE(cruising > 60);
+  CHECK(distance <= 0.2);
+  CHECK(cruise / cruising == Approx(planned_cruise / cruising).epsilon(0.10));
+  CHECK(r.report["scores"]["style_distance"].get<double>() < 1.0);
+}
+
+TEST_CASE("synthesis errors: Holden's method needs a clip, styles are listed, a spec needs a gait model", "[synth][data]") {
+  auto& model = default_model();
+  const auto spec = synth::load_path_spec(kSource + "/samples/paths/circle.json");
+  const auto path = synth::path_from_spec(model, spec, "circle.json");
+  synth::SynthOptions holden;
+  holden.method = "holden";
+  const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
+  CHECK_THROWS_WITH(synth::synthesize(model, path, synth::style_of_name(model, "normal"), skeleton, bandai(), holden),
+                    Catch::Contains("use --method seed"));
+  CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"), Catch::Contains("no style 'zombie' in the style bank (active, elderly"));
+}
