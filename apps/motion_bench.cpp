@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "strider/motion/bench.h"
 #include "strider/nn/bench.h"
+#include "strider/synth/bench.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Measure strider's throughput on this machine.", "motion-bench"};
@@ -30,8 +31,39 @@ int main(int argc, char** argv) {
   nn_cmd->add_option("--repeats", nn.repeats, "Timed training steps; the median is reported")
       ->check(CLI::PositiveNumber);
   nn_cmd->add_flag("--json", json, "JSON output");
-  strider::cli::add_common(app, "motion-bench bvh --json; motion-bench nn --threads 2");
+  strider::synth::SynthBenchOptions sb;
+  sb.model = strider::cli::default_model();
+  sb.profiles_dir = strider::cli::config_dir() + "/skeletons";
+  sb.content = bvh.data_dir + "/golden/dataset-2_walk_elderly_001.bvh";
+  sb.path = bvh.data_dir + "/golden/dataset-2_walk-turn-left_normal_001.bvh";
+  auto* synth_cmd = app.add_subcommand("synth", "The seed's Table 2: style, content and constraint times of Holden's "
+                                                "method and the seed's on the same inputs, with their style and path scores");
+  synth_cmd->add_option("--model", sb.model, "Model written by motion-train")->capture_default_str();
+  synth_cmd->add_option("--content", sb.content, "Content clip (default: the golden elderly walk)");
+  synth_cmd->add_option("--path", sb.path, "Path clip (default: the golden normal walk turning left)");
+  synth_cmd->add_option("--repeats", sb.repeats, "Runs per method; medians are reported")->check(CLI::PositiveNumber)->capture_default_str();
+  synth_cmd->add_option("--threads", sb.threads, "Threads")->check(CLI::PositiveNumber)->capture_default_str();
+  synth_cmd->add_flag("--json", json, "JSON output");
+  strider::cli::add_common(app, "motion-bench bvh --json; motion-bench nn --threads 2; motion-bench synth");
   return strider::cli::run(app, argc, argv, [&] {
+    if (synth_cmd->parsed()) {
+      const auto r = strider::synth::bench_synth(sb);
+      if (json) {
+        std::cout << r.dump(2) << '\n';
+        return strider::cli::kOk;
+      }
+      std::printf("%-7s %9s %11s %15s %9s %11s %10s %14s %13s %10s\n", "method", "style ms", "content ms", "constraints ms",
+                  "total ms", "style iter", "style dist", "(path clip's)", "root path m", "heading °");
+      for (const char* m : {"holden", "seed"}) {
+        const auto& x = r["methods"][m];
+        std::printf("%-7s %9.1f %11.1f %15.1f %9.1f %11d %10.3f %14.3f %13.3f %10.2f\n", m, x["style_ms"].get<double>(),
+                    x["content_ms"].get<double>(), x["constraints_ms"].get<double>(), x["total_ms"].get<double>(),
+                    x["style_iterations"].get<int>(), x["style_distance"].get<double>(), x["path_clip_style_distance"].get<double>(),
+                    x["root_path_error_m"].get<double>(), x["heading_error_median_deg"].get<double>());
+      }
+      std::printf("seed total / holden total = %.3f (the paper: 16.7 / 29.2 ms = 0.572)\n", r["seed_to_holden_total"].get<double>());
+      return strider::cli::kOk;
+    }
     if (nn_cmd->parsed()) {
       const auto r = strider::nn::bench_nn(nn);
       if (json) {

@@ -1,5 +1,7 @@
 // motion-synth: a new take with the style of a content clip (or a named style of the model)
 // following the path of another clip or of a path spec.
+#include <unistd.h>
+
 #include <iostream>
 
 #include <spdlog/spdlog.h>
@@ -13,10 +15,18 @@ int main(int argc, char** argv) {
   CLI::App app{"Synthesise motion: the style of a content clip (--content) or of a named style of the model "
                "(--style) along the path of a clip or of a path spec (--path), on the content's skeleton, the "
                "model's, or --skeleton. Written at the model's frame rate (60 fps).", "motion-synth"};
-  std::string model_path = strider::cli::default_model(), content, style, path, output, skeleton, report;
+  std::string model_path = strider::cli::default_model(), content, style, path, output, skeleton, report, config;
+  // Defaults from configs/synth.json when it is there, so --help shows the settings in force.
+  const std::string default_config = strider::cli::config_dir() + "/synth.json";
   strider::synth::SynthOptions options;
+  try {
+    if (access(default_config.c_str(), R_OK) == 0) options = strider::synth::load_synth_options(default_config);
+  } catch (const std::exception& e) {
+    strider::cli::print_error(e.what());
+    return strider::cli::kFailed;
+  }
   int iterations = -1, threads = 2;
-  bool list_styles = false;
+  bool list_styles = false, print_config = false;
   app.add_option("--model", model_path, "Model written by motion-train")->capture_default_str();
   app.add_option("--content", content, "BVH clip whose style to keep");
   app.add_option("--style", style, "A style of the model's style bank instead of --content (see --list-styles)");
@@ -27,7 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--method", options.method, "seed (regressor, then style descent) or holden (noise, more steps)")
       ->check(CLI::IsMember({"seed", "holden"}))->capture_default_str();
   app.add_option("--iterations", iterations, "Adam steps of the constraint pass (default 100)")->check(CLI::NonNegativeNumber);
-  app.add_option("--style-iterations", options.style_iterations, "Adam steps of the style descent (default: 100 seed, 250 holden)")
+  app.add_option("--style-iterations", options.style_iterations, "Adam steps of the style descent (default: 50 seed, 250 holden)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--alpha", options.alpha, "Weight of the style (Gram) loss")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--beta", options.beta, "Weight of the content loss")->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -40,9 +50,33 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Threads for the network")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--report", report, "Write a JSON report (times per stage, losses, scores); '-' for stdout");
   app.add_flag("--list-styles", list_styles, "Print the model's style names and exit");
+  app.add_option("--config", config, "Synthesis settings (default: configs/synth.json); options given here override it");
+  app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
   strider::cli::add_common(app, "motion-synth --style elderly --path samples/paths/circle.json -o out.bvh");
+  // Options given on the command line win over --config's values.
+  const auto given = options;
   return strider::cli::run(app, argc, argv, [&] {
     namespace synth = strider::synth;
+    if (!config.empty()) {
+      const auto file = synth::load_synth_options(config);
+      auto keep = [&](auto member) {
+        if (options.*member == given.*member) options.*member = file.*member;
+      };
+      keep(&synth::SynthOptions::method);
+      keep(&synth::SynthOptions::style_iterations);
+      keep(&synth::SynthOptions::style_learning_rate);
+      keep(&synth::SynthOptions::alpha);
+      keep(&synth::SynthOptions::beta);
+      keep(&synth::SynthOptions::style_through_decoder);
+      keep(&synth::SynthOptions::constraint_style_share);
+      keep(&synth::SynthOptions::seed);
+      options.constraints = file.constraints;
+    }
+    if (iterations >= 0) options.constraints.iterations = iterations;
+    if (print_config) {
+      std::cout << synth::to_json(options).dump(2) << '\n';
+      return strider::cli::kOk;
+    }
     strider::nn::set_threads(threads);
     auto model = synth::load_model(model_path, strider::cli::config_dir() + "/skeletons");
     if (list_styles) {
@@ -57,7 +91,6 @@ int main(int argc, char** argv) {
       strider::cli::print_error("--output and --report cannot both be stdout");
       return strider::cli::kUsage;
     }
-    if (iterations >= 0) options.constraints.iterations = iterations;
     const std::string profiles = strider::cli::config_dir() + "/skeletons";
     auto profile_of = [&](const strider::BvhDocument& doc, const std::string& file) {
       return synth::profile_for_take(*model, doc, file, "", profiles);

@@ -41,6 +41,28 @@ double percentile(std::vector<double> v, double q) {
 
 double angle_difference(double a, double b) { return std::abs(std::remainder(a - b, 2 * kPi)); }
 
+// Style statistics of a take's poses: per profile joint the mean and the standard deviation of
+// its root-local x, y, z over the take, divided by the take's height (the mean local height of
+// the topmost joint), so that people of different sizes compare.
+std::vector<double> pose_statistics(const Features& f, int joints) {
+  int top = 1;
+  for (int j = 1; j <= joints; ++j)
+    if (f.row(0)[3 * j + 1] > f.row(0)[3 * top + 1]) top = j;
+  double height = 0;
+  for (int t = 0; t < f.frames; ++t) height += f.row(t)[3 * top + 1] / f.frames;
+  std::vector<double> s;
+  for (int c = 3; c < 3 * (joints + 1); ++c) {
+    double mean = 0, square = 0;
+    for (int t = 0; t < f.frames; ++t) {
+      mean += f.row(t)[c] / f.frames;
+      square += f.row(t)[c] * f.row(t)[c] / f.frames;
+    }
+    s.push_back(mean / height);
+    s.push_back(std::sqrt(std::max(0.0, square - mean * mean)) / height);
+  }
+  return s;
+}
+
 // Foot skate of `s` over the contact frames labelled in `labels` (the measured take's own
 // features, or the reference's), and jerk.
 // Over the first `frames` frames only.
@@ -148,6 +170,10 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
   r["root_path_error_max_m"] = path_max;
   r["heading_error_deg"] = heading_mean / double(heading.size());
   r["heading_error_median_deg"] = percentile(heading, 0.5);
+  const auto sa = pose_statistics(a.features, J), sb = pose_statistics(b.features, J);
+  double stats = 0;
+  for (std::size_t i = 0; i < sa.size(); ++i) stats += (sa[i] - sb[i]) * (sa[i] - sb[i]);
+  r["pose_statistics_distance"] = std::sqrt(stats);
   // The take's feet are judged on the reference's contact frames: a foot that slides fast
   // would not label itself as planted.
   r["take"] = measures(a, b.features, take_profile, options, frames);

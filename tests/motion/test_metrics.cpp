@@ -42,6 +42,7 @@ TEST_CASE("a take against itself and against a moved copy: no error", "[metrics]
   CHECK(self["bone_length_error_cm"].get<double>() < 1e-6);
   CHECK(self["root_path_error_m"].get<double>() < 1e-12);
   CHECK(self["heading_error_deg"].get<double>() < 1e-9);
+  CHECK(self["pose_statistics_distance"].get<double>() < 1e-12);
   CHECK(self["take"]["foot_skate_cm_s"] == self["reference"]["foot_skate_cm_s"]);
   // Clean mocap: little skate, and at 30 fps resampled to 60 the rate does not matter.
   CHECK(self["take"]["foot_skate_cm_s"].get<double>() < 20);
@@ -55,6 +56,12 @@ TEST_CASE("a take against itself and against a moved copy: no error", "[metrics]
   const auto moved = compare_motion(shifted, p, take, p);
   CHECK(moved["mpjpe_cm"].get<double>() < 1e-6);
   CHECK(moved["root_path_error_m"].get<double>() < 1e-9);
+  CHECK(moved["pose_statistics_distance"].get<double>() < 1e-9);
+  // An elderly walk is further from a normal walk in pose statistics than the normal walk is
+  // from another normal walk.
+  const auto elderly = compare_motion(golden("dataset-2_walk_elderly_001.bvh"), p, take, p);
+  const auto normal = compare_motion(golden("dataset-2_walk-turn-left_normal_001.bvh"), p, take, p);
+  CHECK(elderly["pose_statistics_distance"].get<double>() > 1.5 * normal["pose_statistics_distance"].get<double>());
   CHECK(moved["take"]["foot_skate_cm_s"].get<double>() == Approx(self["take"]["foot_skate_cm_s"].get<double>()).epsilon(1e-6));
 }
 

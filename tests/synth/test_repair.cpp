@@ -89,6 +89,8 @@ TEST_CASE("repair options: the committed config loads; bad values name the file"
   const auto bad = (dir / "bad.json").string();
   std::ofstream(bad) << R"({"iterations": -1})";
   CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::StartsWith(bad + ": iterations >= 0"));
+  std::ofstream(bad) << R"({"smoothing": -1})";
+  CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::StartsWith(bad + ": smoothing >= 0"));
   std::ofstream(bad) << R"({"weights": {"feet": 1}})";
   CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::Contains("unknown weight 'feet'"));
 }

@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
@@ -86,4 +89,20 @@ TEST_CASE("synthesis errors: Holden's method needs a clip, styles are listed, a 
   CHECK_THROWS_WITH(synth::synthesize(model, path, synth::style_of_name(model, "normal"), skeleton, bandai(), holden),
                     Catch::Contains("use --method seed"));
   CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"), Catch::Contains("no style 'zombie' in the style bank (active, elderly"));
+}
+
+TEST_CASE("synthesis options: the committed config loads; bad values name the file", "[synth]") {
+  const auto o = synth::load_synth_options(kSource + "/configs/synth.json");
+  CHECK(o.method == "seed");
+  CHECK(o.alpha == 100);
+  CHECK(o.constraints.weights.foot == 4);
+  const auto dir = std::filesystem::temp_directory_path() / "strider-synth-test";
+  std::filesystem::create_directories(dir);
+  const auto bad = (dir / "bad.json").string();
+  std::ofstream(bad) << R"({"method": "fast"})";
+  CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::StartsWith(bad + ": method must be"));
+  std::ofstream(bad) << R"({"constraints": {"steps": 3}})";
+  CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::Contains("unknown key 'constraints.steps'"));
+  std::ofstream(bad) << R"({"alpha": -1})";
+  CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::Contains("alpha, beta"));
 }

@@ -41,6 +41,38 @@ std::vector<ConstraintTargets> targets_of(const std::vector<Window>& windows) {
   return out;
 }
 
+bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& v, const std::string& source) {
+  if (key == "iterations") o.iterations = v.get<int>();
+  else if (key == "learning_rate") o.learning_rate = v.get<double>();
+  else if (key == "tolerance") o.tolerance = v.get<double>();
+  else if (key == "weights") {
+    for (const auto& [w, x] : v.items()) {
+      if (w == "foot") o.weights.foot = x.get<double>();
+      else if (w == "floor") o.weights.floor = x.get<double>();
+      else if (w == "bone") o.weights.bone = x.get<double>();
+      else if (w == "trajectory") o.weights.trajectory = x.get<double>();
+      else throw std::runtime_error(source + ": unknown weight '" + w + "' (foot, floor, bone, trajectory)");
+    }
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void check_optimise_options(const OptimiseOptions& o, const std::string& source) {
+  const auto& w = o.weights;
+  if (o.iterations < 0 || !(o.learning_rate > 0) || o.tolerance < 0 || w.foot < 0 || w.floor < 0 || w.bone < 0 || w.trajectory < 0)
+    throw std::runtime_error(source + ": iterations >= 0, learning_rate > 0, tolerance >= 0 and weights >= 0");
+}
+
+nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o) {
+  const auto& w = o.weights;
+  return {{"iterations", o.iterations},
+          {"learning_rate", o.learning_rate},
+          {"tolerance", o.tolerance},
+          {"weights", {{"foot", w.foot}, {"floor", w.floor}, {"bone", w.bone}, {"trajectory", w.trajectory}}}};
+}
+
 namespace {
 
 // Decodes h, un-normalises into v (windows x channels x frames); returns the decoder output.

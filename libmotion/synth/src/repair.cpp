@@ -45,40 +45,25 @@ RepairOptions load_repair_options(const std::string& path) {
   auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
   try {
     for (const auto& [key, v] : j.items()) {
-      if (key == "iterations") o.optimise.iterations = v.get<int>();
-      else if (key == "learning_rate") o.optimise.learning_rate = v.get<double>();
-      else if (key == "tolerance") o.optimise.tolerance = v.get<double>();
-      else if (key == "smoothing") o.smoothing = v.get<double>();
+      if (read_optimise_option(o.optimise, key, v, path)) continue;
+      if (key == "smoothing") o.smoothing = v.get<double>();
       else if (key == "relabel_speed") o.relabel_speed = v.get<double>();
-      else if (key == "weights") {
-        for (const auto& [w, x] : v.items()) {
-          if (w == "foot") o.optimise.weights.foot = x.get<double>();
-          else if (w == "floor") o.optimise.weights.floor = x.get<double>();
-          else if (w == "bone") o.optimise.weights.bone = x.get<double>();
-          else if (w == "trajectory") o.optimise.weights.trajectory = x.get<double>();
-          else throw bad("unknown weight '" + w + "' (foot, floor, bone, trajectory)");
-        }
-      } else if (key == "comment" || key.rfind("_", 0) == 0) continue;
+      else if (key == "comment" || key.rfind("_", 0) == 0) continue;
       else throw bad("unknown key '" + key + "' in the repair config");
     }
   } catch (const nlohmann::json::exception& e) {
     throw bad(e.what());
   }
-  const auto& w = o.optimise.weights;
-  if (o.smoothing < 0 || !(o.relabel_speed > 0) || o.optimise.iterations < 0 || !(o.optimise.learning_rate > 0) || o.optimise.tolerance < 0 || w.foot < 0 || w.floor < 0 ||
-      w.bone < 0 || w.trajectory < 0)
-    throw bad("iterations >= 0, learning_rate > 0, tolerance >= 0, smoothing >= 0, relabel_speed > 0 and weights >= 0");
+  check_optimise_options(o.optimise, path);
+  if (o.smoothing < 0 || !(o.relabel_speed > 0)) throw bad("smoothing >= 0 and relabel_speed > 0");
   return o;
 }
 
 nlohmann::ordered_json to_json(const RepairOptions& o) {
-  const auto& w = o.optimise.weights;
-  return {{"iterations", o.optimise.iterations},
-          {"learning_rate", o.optimise.learning_rate},
-          {"tolerance", o.optimise.tolerance},
-          {"smoothing", o.smoothing},
-          {"relabel_speed", o.relabel_speed},
-          {"weights", {{"foot", w.foot}, {"floor", w.floor}, {"bone", w.bone}, {"trajectory", w.trajectory}}}};
+  auto j = optimise_options_json(o.optimise);
+  j["smoothing"] = o.smoothing;
+  j["relabel_speed"] = o.relabel_speed;
+  return j;
 }
 
 SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/ik.h"
 #include "strider/nn/adam.h"
@@ -60,6 +61,48 @@ double relative_distance(const std::vector<float>& a, const std::vector<float>& 
 }
 
 }  // namespace
+
+SynthOptions load_synth_options(const std::string& path) {
+  SynthOptions o;
+  const nlohmann::json j = read_json_object(path, "the synthesis config");
+  auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
+  try {
+    for (const auto& [key, v] : j.items()) {
+      if (key == "method") o.method = v.get<std::string>();
+      else if (key == "style_iterations") o.style_iterations = v.get<int>();
+      else if (key == "style_learning_rate") o.style_learning_rate = v.get<double>();
+      else if (key == "alpha") o.alpha = v.get<double>();
+      else if (key == "beta") o.beta = v.get<double>();
+      else if (key == "style_through_decoder") o.style_through_decoder = v.get<bool>();
+      else if (key == "constraint_style_share") o.constraint_style_share = v.get<double>();
+      else if (key == "seed") o.seed = v.get<std::uint64_t>();
+      else if (key == "constraints") {
+        for (const auto& [k, x] : v.items())
+          if (!read_optimise_option(o.constraints, k, x, path)) throw bad("unknown key 'constraints." + k + "'");
+      } else if (key == "comment" || key.rfind("_", 0) == 0) continue;
+      else throw bad("unknown key '" + key + "' in the synthesis config");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(e.what());
+  }
+  check_optimise_options(o.constraints, path);
+  if (o.method != "seed" && o.method != "holden") throw bad("method must be \"seed\" or \"holden\"");
+  if (o.style_iterations < -1 || !(o.style_learning_rate > 0) || o.alpha < 0 || o.beta < 0 || o.constraint_style_share < 0)
+    throw bad("style_iterations >= 0 (or -1), style_learning_rate > 0, alpha, beta, constraint_style_share >= 0");
+  return o;
+}
+
+nlohmann::ordered_json to_json(const SynthOptions& o) {
+  return {{"method", o.method},
+          {"style_iterations", o.style_iterations},
+          {"style_learning_rate", o.style_learning_rate},
+          {"alpha", o.alpha},
+          {"beta", o.beta},
+          {"style_through_decoder", o.style_through_decoder},
+          {"constraint_style_share", o.constraint_style_share},
+          {"seed", o.seed},
+          {"constraints", optimise_options_json(o.constraints)}};
+}
 
 PathInput path_from_clip(const Model& model, const BvhDocument& clip, const SkeletonProfile& profile, const std::string& source) {
   PathInput p;
@@ -134,7 +177,7 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
   } else {
     hidden.value = hc.data;
   }
-  const int steps = options.style_iterations >= 0 ? options.style_iterations : holden ? 250 : 100;
+  const int steps = options.style_iterations >= 0 ? options.style_iterations : holden ? 250 : 50;
   Adam<float> adam(AdamOptions{options.style_learning_rate, 0.9, 0.999, 1e-8});
   Tensor<float> h(hc.batch, hc.channels, hc.frames), dh;
   double style_before = 0, style_after = 0;
@@ -216,6 +259,19 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
 
   SynthResult result;
   result.motion = std::move(ik.motion);
+  // The written take's own root path (hips on the floor, as features see it) against the
+  // path's, and its mean speed against the path's.
+  const Features written = compute_features(result.motion, skeleton_profile, map_profile(skeleton_profile, result.motion, "output"));
+  double written_error = 0, written_distance = 0, planned_distance = 0;
+  for (int f = 0; f < written.frames; ++f) {
+    vec3 d = written.reference[std::size_t(f)] - path.trajectory.reference[std::size_t(f)];
+    d.y = 0;
+    written_error += length(d) / written.frames;
+    written_distance += length(written.reference[std::size_t(f) + 1] - written.reference[std::size_t(f)]);
+    vec3 p = path.trajectory.reference[std::size_t(f) + 1] - path.trajectory.reference[std::size_t(f)];
+    p.y = 0;
+    planned_distance += length(p);
+  }
   auto& r = result.report;
   r["method"] = options.method;
   r["path"] = path.source;
@@ -227,7 +283,10 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
   r["style_loss"] = {{"before", style_before}, {"after", style_after}};
   r["constraint_costs"] = {{"before", constrained.before.total()}, {"after", constrained.after.total()},
                            {"bone_length_error_cm", constrained.after.bone_length_error_cm}};
-  r["scores"] = {{"style_distance", relative_distance(out_style, style)}, {"path_error_m", path_error}};
+  r["scores"] = {{"style_distance", relative_distance(out_style, style)},
+                 {"path_error_m", path_error},
+                 {"written_path_error_m", written_error},
+                 {"written_speed_ratio", planned_distance > 0 ? written_distance / planned_distance : 1.0}};
   if (path.motion.frames > 0) {
     // The baseline: how far the path clip's own style is from the target.
     Rng r0(0);

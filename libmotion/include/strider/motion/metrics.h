@@ -12,6 +12,10 @@
 //  - Bone-length error: mean |length - reference length| over the profile's bones and frames
 //    (cm, and relative), the reference length being the reference take's mean.
 //  - Jerk: mean norm of the third time difference of the profile joints' world positions, m/s^3.
+//  - Pose statistics distance: per profile joint the mean and spread (standard deviation) of
+//    its root-local position over the whole take, divided by the take's height (the mean local
+//    height of its topmost joint); the Euclidean distance between the two takes' statistics. A
+//    measure of style that does not depend on timing or on the path.
 //  - Root path: the reference points (hips on the floor) of both takes, each from its own start,
 //    mean and largest distance (m); heading: |facing yaw difference|, mean and median (degrees).
 #include <nlohmann/json.hpp>
@@ -35,6 +39,7 @@ nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonPr
 // `take` against `reference` over their common frames (the shorter of the two at options.fps):
 // {"frames", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
 // "root_path_error_m", "root_path_error_max_m", "heading_error_deg", "heading_error_median_deg",
+// "pose_statistics_distance",
 // "take" and "reference": the measures of motion_measures over the common frames, both on the
 // reference's contact frames}.
 // Throws std::runtime_error if either take does not fit its profile or has fewer than 4 frames.

@@ -3,6 +3,7 @@
 // and encoded, hidden units optimised against the constraint costs through the frozen decoder,
 // and decoded windows blended back into one take of features and world positions.
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "strider/synth/constraints.h"
@@ -35,6 +36,16 @@ struct OptimiseOptions {
   double tolerance = 1e-4;
   ConstraintWeights weights{4, 1, 1, 4};
 };
+// Reads one key of a config into `o` (iterations, learning_rate, tolerance, weights {foot,
+// floor, bone, trajectory}); returns false for a key that is not one of them. Throws
+// std::runtime_error naming `source` for an unknown weight or a bad value.
+bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& value, const std::string& source);
+// Throws std::runtime_error naming `source` unless iterations >= 0, learning_rate > 0,
+// tolerance >= 0 and every weight >= 0.
+void check_optimise_options(const OptimiseOptions& o, const std::string& source);
+// The keys read_optimise_option reads, as JSON.
+nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o);
+
 struct OptimiseResult {
   ConstraintCosts before, after;  // mean over the windows
   int iterations = 0;

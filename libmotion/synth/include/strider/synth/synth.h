@@ -22,7 +22,7 @@ namespace strider::synth {
 
 struct SynthOptions {
   std::string method = "seed";  // or "holden"
-  int style_iterations = -1;    // Adam steps of the style/content descent; -1: 100 (seed), 250 (holden)
+  int style_iterations = -1;    // Adam steps of the style/content descent; -1: 50 (seed), 250 (holden)
   double style_learning_rate = 0.01;
   // Style and content weights. The seed's eq. 11-13 use alpha 0.01, beta 0.1 with Holden's Gram
   // summed over frames; with the Gram a mean over frames (clips of any length compare) the style
@@ -34,6 +34,13 @@ struct SynthOptions {
   OptimiseOptions constraints;      // the constraint pass
   std::uint64_t seed = 1;           // Holden's starting noise
 };
+
+// Defaults overridden by the keys of a JSON file (configs/synth.json): method,
+// style_iterations, style_learning_rate, alpha, beta, style_through_decoder,
+// constraint_style_share, seed, constraints {iterations, learning_rate, tolerance, weights}.
+// Throws std::runtime_error naming the file for unknown keys or bad values.
+SynthOptions load_synth_options(const std::string& path);
+nlohmann::ordered_json to_json(const SynthOptions& options);
 
 // The path to follow, in feature terms at the model's rate: per row the 7 trajectory channels
 // (root vx, vz, turning, 4 contacts), the start yaw and reference point, and for Holden's
@@ -63,8 +70,11 @@ struct SynthResult {
 // Synthesises a take that follows `path` in style `style`, on `skeleton` (seen through
 // `skeleton_profile`; its own frames give the joints outside the profile, frame by frame, the
 // last one held). The report's "scores": style_distance (relative Frobenius distance of the
-// output's encoder Gram to the style target), path_error_m (mean distance of the output's root
-// path to the path's, both from the same start).
+// output's encoder Gram to the style target), path_error_m (mean distance of the decoded root
+// path to the path's, both from the same start), written_path_error_m and written_speed_ratio
+// (the written take's hips on the floor against the path: mean distance, and distance covered
+// over the path's), and for a path clip path_clip_style_distance (the clip's own Gram distance
+// to the target: the baseline).
 SynthResult synthesize(Model& model, const PathInput& path, const std::vector<float>& style, const BvhDocument& skeleton,
                        const SkeletonProfile& skeleton_profile, const SynthOptions& options);
 
