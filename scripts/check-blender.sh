@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Blender as the reference client: for every golden take, bvh-edit writes the identity rewrite,
 # a 60 fps resample and a mirror, motion-repair (with the default model) a repaired take and
-# motion-synth the take's style along samples/paths/s-curve.json on the take's skeleton;
+# motion-synth the take's style along samples/paths/s-curve.json on the take's skeleton (and,
+# once, the README's main command: --style elderly along samples/paths/circle.json);
 # fk_positions gives our joint positions at the first, middle
 # and last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with
 # the same frame and bone counts (tests/blender/check_import.py, one Blender run for all files).
@@ -92,6 +93,17 @@ for take in "${takes[@]}"; do
     blender_args+=(--unit "$unit" "$out" "$out.json")
   done
 done
+
+# The README's main command: a style of the model along a path spec, on the model's skeleton.
+out="$tmp/main-command.bvh"
+rows+=("main-command elderly-circle $out")
+if ! "$motion_synth" -q --style elderly --path "$root/samples/paths/circle.json" -o "$out" 2>"$out.err"; then
+  early[$out]="motion-synth failed: $(head -n 1 "$out.err")"
+elif ! "$fk_positions" "$out" 0 middle -1 >"$out.json" 2>"$out.err"; then
+  early[$out]="fk_positions failed: $(head -n 1 "$out.err")"
+else
+  blender_args+=(--unit 0.01 "$out" "$out.json")
+fi
 
 log="$tmp/blender.log"
 blender_rc=0

@@ -228,6 +228,11 @@ cli_test(motion-synth_left_no_file "test ! -e ${work}/never_synth.bvh && echo no
 set_tests_properties(cli_motion-synth_left_no_file PROPERTIES DEPENDS
   "cli_motion-synth_unknown_style;cli_motion-synth_holden_spec;cli_motion-synth_path_unknown_segment;cli_motion-synth_path_negative_speed;cli_motion-synth_path_empty")
 
+# motion-bench synth: Table 2 on the golden pair, one run per method.
+cli_test(motion-bench_synth "${bench} synth --repeats 1 --json"
+  "\"holden\": \\{\n      \"style_ms\": [0-9.]+,.*\"seed\": \\{\n      \"style_ms\": [0-9.]+,.*\"seed_to_holden_total\": [0-9.]+\n\\}\nexit code: 0\n")
+set_tests_properties(cli_motion-bench_synth PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+
 # The committed default model loads and reconstructs the golden Bandai takes.
 cli_test(default_model_loads
   "${prep} -q --skeleton bandai -o ${work}/golden4.bin ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk-turn-left_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${eval} --all-takes --model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt --clips ${work}/golden4.bin"
