@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   const std::string configs = strider::cli::config_dir();
   std::string config_path, output, skeleton, export_dir;
   std::vector<std::string> inputs;
-  bool stats = false, print_config = false;
+  bool stats = false, print_config = false, json = false;
   app.add_option("INPUT", inputs, "BVH files or directories (searched recursively)");
   app.add_option("-o,--output", output, "Clip set to write (clips.bin)");
   app.add_option("--config", config_path, "Prep settings (default: configs/prep.json, else built-in defaults)");
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--export-bvh", export_dir, "Also write every window as a BVH into this directory");
   app.add_flag("--stats", stats, "Print per-channel statistics and contact shares");
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
+  app.add_flag("--json", json, "Print a JSON summary (takes, windows, padding share, profile, output) on stdout");
   strider::cli::add_common(app, "motion-prep -o clips.bin ../shared/data/bandai-locomotion --stats");
   return strider::cli::run(app, argc, argv, [&] {
     const std::string default_config = configs + "/prep.json";
@@ -54,6 +55,16 @@ int main(int argc, char** argv) {
     if (!export_dir.empty())
       spdlog::info("wrote {} BVH files to {}", strider::export_window_bvh(clips, export_dir), export_dir);
     if (stats) std::fputs(strider::clip_statistics(clips).c_str(), stdout);
+    if (json) {
+      double real = 0, all = 0;
+      for (const auto& w : clips.windows)
+        for (float m : w.mask) real += m, all += 1;
+      const nlohmann::ordered_json r = {{"output", output},           {"takes", files.size()},
+                                        {"windows", clips.windows.size()}, {"padding_share", all > 0 ? 1 - real / all : 0.0},
+                                        {"profile", clips.profile},  {"fps", clips.fps},
+                                        {"window", clips.window},    {"channels", clips.channels}};
+      std::cout << r.dump(2) << '\n';
+    }
     return strider::cli::kOk;
   });
 }

@@ -7,12 +7,13 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/synth/train.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Train the motion manifold (autoencoder stage) or the trajectory regressor through the "
                "frozen decoder (regressor stage), from a JSON config.", "motion-train"};
-  std::string config_path;
+  std::string config_path, report;
   bool resume = false, print_config = false;
   int stop_after = 0;
   app.add_option("--config", config_path, "Training config (configs/autoencoder.json, configs/regressor.json)")->required();
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--stop-after", stop_after, "Stop after this many epochs of this run (to split a long run)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
+  app.add_option("--report", report, "Write a JSON report (the epochs of this run with their losses and seconds); '-' for stdout");
   strider::cli::add_common(app, "motion-train --config configs/autoencoder.json && motion-train --config configs/regressor.json");
   return strider::cli::run(app, argc, argv, [&] {
     const auto config = strider::synth::load_train_config(config_path);
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
     const auto start = std::chrono::steady_clock::now();
     long long batches_run = 0;
+    nlohmann::ordered_json epochs = nlohmann::ordered_json::array();
     strider::synth::train(
         config, resume, stop_after,
         [&](int epoch, int b, int batches, double loss) {
@@ -44,10 +47,16 @@ int main(int argc, char** argv) {
         },
         [&](const strider::synth::EpochReport& r) {
           if (bar) std::fputc('\r', stderr);
+          epochs.push_back({{"epoch", r.epoch}, {"train_loss", r.train_loss}, {"validation_loss", r.validation_loss}, {"seconds", r.seconds}});
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)", r.epoch, r.epochs,
                        r.train_loss, r.validation_loss, r.seconds, elapsed);
         });
+    if (!report.empty()) {
+      const nlohmann::ordered_json r = {{"config", config.to_json()}, {"resumed", resume}, {"output", config.output}, {"epochs", epochs}};
+      if (report == "-") std::printf("%s\n", r.dump(2).c_str());
+      else strider::write_file_atomic(report, r.dump(2) + "\n");
+    }
     return strider::cli::kOk;
   });
 }

@@ -228,6 +228,14 @@ cli_test(motion-synth_left_no_file "test ! -e ${work}/never_synth.bvh && echo no
 set_tests_properties(cli_motion-synth_left_no_file PROPERTIES DEPENDS
   "cli_motion-synth_unknown_style;cli_motion-synth_holden_spec;cli_motion-synth_path_unknown_segment;cli_motion-synth_path_negative_speed;cli_motion-synth_path_empty")
 
+# Machine-readable summaries of motion-prep and motion-train.
+cli_test(motion-prep_json "${prep} -q --json --skeleton bandai -o ${work}/json.bin ${golden}/dataset-2_run_normal_001.bvh"
+  "^\\{\n  \"output\": \"[^\"]*json[.]bin\",\n  \"takes\": 1,\n  \"windows\": 2,.*\"channels\": 73\n\\}\nexit code: 0\n")
+file(WRITE ${work}/report_ae.json "{\"stage\": \"autoencoder\", \"data\": \"${work}/report.bin\", \"output\": \"${work}/report_ae.ckpt\", \"hidden\": 16, \"width\": 9, \"epochs\": 2, \"batch\": 4}")
+cli_test(motion-train_report
+  "${prep} -q --skeleton bandai -o ${work}/report.bin ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${train} -q --config ${work}/report_ae.json --report -"
+  "\"epochs\": \\[\n    \\{\n      \"epoch\": 1,\n      \"train_loss\": [0-9.e-]+,.*exit code: 0\n")
+
 # motion-bench synth: Table 2 on the golden pair, one run per method.
 cli_test(motion-bench_synth "${bench} synth --repeats 1 --json"
   "\"holden\": \\{\n      \"style_ms\": [0-9.]+,.*\"seed\": \\{\n      \"style_ms\": [0-9.]+,.*\"seed_to_holden_total\": [0-9.]+\n\\}\nexit code: 0\n")
