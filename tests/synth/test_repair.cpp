@@ -8,20 +8,15 @@
 #include "strider/motion/metrics.h"
 #include "strider/synth/repair.h"
 #include "../motion/test_data.h"
+#include "default_model.h"
 
 using namespace strider;
 
 namespace {
 
-const std::string kConfigs = std::string(STRIDER_SOURCE_DIR) + "/configs";
-
-synth::Model& default_model() {
-  static auto model = synth::load_model(std::string(STRIDER_SOURCE_DIR) + "/samples/models/bandai-locomotion.ckpt",
-                                        kConfigs + "/skeletons");
-  return *model;
-}
-
-SkeletonProfile bandai() { return load_profile(kConfigs + "/skeletons/bandai.json"); }
+const std::string& kConfigs = test::kConfigsDir;
+using test::default_model;
+SkeletonProfile bandai() { return test::bandai_profile(); }
 
 }  // namespace
 

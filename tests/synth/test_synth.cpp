@@ -8,19 +8,15 @@
 #include "strider/motion/metrics.h"
 #include "strider/synth/synth.h"
 #include "../motion/test_data.h"
+#include "default_model.h"
 
 using namespace strider;
 
 namespace {
 
-const std::string kSource = STRIDER_SOURCE_DIR;
-
-synth::Model& default_model() {
-  static auto model = synth::load_model(kSource + "/samples/models/bandai-locomotion.ckpt", kSource + "/configs/skeletons");
-  return *model;
-}
-
-SkeletonProfile bandai() { return load_profile(kSource + "/configs/skeletons/bandai.json"); }
+const std::string& kSource = test::kSourceDir;
+using test::default_model;
+SkeletonProfile bandai() { return test::bandai_profile(); }
 
 }  // namespace
 

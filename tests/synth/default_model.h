@@ -1,0 +1,20 @@
+#pragma once
+// The committed default model and the Bandai profile, shared by the synthesis-layer tests.
+#include <string>
+
+#include "strider/synth/model.h"
+
+namespace strider::test {
+
+inline const std::string kSourceDir = STRIDER_SOURCE_DIR;
+inline const std::string kConfigsDir = kSourceDir + "/configs";
+
+// Loaded once per test run (its networks keep scratch buffers, so tests share one instance).
+inline synth::Model& default_model() {
+  static auto model = synth::load_model(kSourceDir + "/samples/models/bandai-locomotion.ckpt", kConfigsDir + "/skeletons");
+  return *model;
+}
+
+inline SkeletonProfile bandai_profile() { return load_profile(kConfigsDir + "/skeletons/bandai.json"); }
+
+}  // namespace strider::test
