@@ -8,13 +8,14 @@
 
 #include "cli.h"
 #include "strider/common/fileio.h"
+#include "strider/motion/edit.h"
 #include "strider/synth/repair.h"
 #include "strider/synth/synth.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Synthesise motion: the style of a content clip (--content) or of a named style of the model "
                "(--style) along the path of a clip or of a path spec (--path), on the content's skeleton, the "
-               "model's, or --skeleton. Written at the model's frame rate (60 fps).", "motion-synth"};
+               "model's, or --skeleton. Written at the model's frame rate (60 fps) unless --fps.", "motion-synth"};
   std::string model_path = strider::cli::default_model(), content, style, path, output, skeleton, report, config;
   // Defaults from configs/synth.json when it is there, so --help shows the settings in force.
   const std::string default_config = strider::cli::config_dir() + "/synth.json";
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     return strider::cli::kFailed;
   }
   int iterations = -1, threads = 2;
+  double fps = 0;
   bool list_styles = false, print_config = false;
   app.add_option("--model", model_path, "Model written by motion-train")->capture_default_str();
   app.add_option("--content", content, "BVH clip whose style to keep");
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
                                  "(samples/paths/README.md)");
   app.add_option("-o,--output", output, "BVH to write ('-' writes stdout)");
   app.add_option("--skeleton", skeleton, "BVH whose skeleton to write (default: the content's, else the model's)");
+  app.add_option("--fps", fps, "Frame rate to write (default: the model's, 60)")->check(CLI::PositiveNumber);
   app.add_option("--method", options.method, "seed (regressor, then style descent) or holden (noise, more steps)")
       ->check(CLI::IsMember({"seed", "holden"}))->capture_default_str();
   app.add_option("--iterations", iterations, "Adam steps of the constraint pass (default 100)")->check(CLI::NonNegativeNumber);
@@ -111,7 +114,7 @@ int main(int argc, char** argv) {
     else if (!model->skeleton.empty()) out_skeleton = strider::parse_bvh(model->skeleton, model_path + " (skeleton)"), skeleton_name = "the model's";
     else throw std::runtime_error(model_path + ": holds no skeleton; give --skeleton FILE.bvh");
     const auto result = synth::synthesize(*model, route, target, out_skeleton, profile_of(out_skeleton, skeleton_name), options);
-    strider::write_bvh_file(result.motion, output);
+    strider::write_bvh_file(fps > 0 ? strider::resample(result.motion, fps) : result.motion, output);
     const auto& r = result.report;
     spdlog::info("{} frames ({} method): style distance {:.3f}, path error {:.3f} m, {:.0f} ms", r["frames"].get<int>(),
                  options.method, r["scores"]["style_distance"].get<double>(), r["scores"]["path_error_m"].get<double>(),

@@ -206,6 +206,9 @@ cli_test(motion-synth_main_command
 cli_test(motion-synth_clip_path
   "${synth} -q --content ${golden}/dataset-2_walk_elderly_001.bvh --path ${golden}/cmu_131_01.bvh -o - --style-iterations 10 --iterations 10 | ${info} -"
   "^<stdin>\n  joints 22.*frames 497 at 60 fps.*exit code: 0\n")
+cli_test(motion-synth_fps
+  "${synth} -q --style normal --path ${paths}/straight.json -o - --fps 30 --style-iterations 5 --iterations 5 | ${info} -"
+  "^<stdin>\n  joints 22.* at 30 fps.*exit code: 0\n")
 cli_test(motion-synth_list_styles "${synth} --list-styles" "^active\nelderly\nexhausted\nmasculine\nnormal\nexit code: 0\n")
 cli_test(motion-synth_no_path "${synth} --style elderly -o ${work}/x.bvh" "^error: give --content or --style, --path and --output.*exit code: 2\n")
 cli_test(motion-synth_both_styles "${synth} --style elderly --content ${golden}/cmu_131_01.bvh --path ${paths}/circle.json -o ${work}/x.bvh"
