@@ -9,7 +9,6 @@
 #include "cli.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
-#include "strider/synth/repair.h"
 #include "strider/synth/synth.h"
 
 int main(int argc, char** argv) {

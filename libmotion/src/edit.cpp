@@ -66,6 +66,10 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
   return out;
 }
 
+BvhDocument at_frame_rate(const BvhDocument& doc, double fps) {
+  return std::abs(doc.frame_rate() - fps) < 1e-6 * fps ? doc : resample(doc, fps);
+}
+
 std::vector<std::string> counterpart_names(const std::string& name) {
   std::vector<std::string> out;
   static const std::pair<const char*, const char*> words[] = {

@@ -20,7 +20,7 @@ struct Seen {
 };
 
 Seen look(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options, const char* which) {
-  const BvhDocument doc = std::abs(take.frame_rate() - options.fps) < 1e-6 * options.fps ? take : resample(take, options.fps);
+  const BvhDocument doc = at_frame_rate(take, options.fps);
   if (doc.frame_count < 4) throw std::runtime_error(std::string("the ") + which + " take is too short to measure (fewer than 4 frames)");
   const auto map = map_profile(profile, doc, std::string("the ") + which + " take");
   Seen s;

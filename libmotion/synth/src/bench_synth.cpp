@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "strider/motion/metrics.h"
-#include "strider/synth/repair.h"
 #include "strider/synth/synth.h"
 
 namespace strider::synth {

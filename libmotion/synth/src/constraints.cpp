@@ -35,9 +35,8 @@ ConstraintCosts constraint_costs(const T* v, int F, const SkeletonProfile& profi
         if (!(targets.contacts[std::size_t(k) * F + t] > 0.5f && real(t) && real(t + 1))) continue;
         const double w = at(root + 2, t), cw = std::cos(w), sw = std::sin(w);
         const double x0 = at(c, t), z0 = at(c + 2, t);
-        const double ex = kCm * (at(c, t + 1) + at(root, t) - (cw * x0 + sw * z0));
-        const double ez = kCm * (at(c + 2, t + 1) + at(root + 1, t) - (-sw * x0 + cw * z0));
-        const double ey = kCm * (at(c + 1, t + 1) - at(c + 1, t));
+        const vec3 e = foot_step(v, F, c, root, t) * kCm;
+        const double ex = e.x, ey = e.y, ez = e.z;
         sum += ex * ex + ey * ey + ez * ez;
         const double gx = 2 * scale * kCm * ex, gz = 2 * scale * kCm * ez, gy = 2 * scale * kCm * ey;
         add(c, t + 1, gx);
@@ -122,6 +121,19 @@ ConstraintCosts constraint_costs(const T* v, int F, const SkeletonProfile& profi
     costs.trajectory = scale * sum;
   }
   return costs;
+}
+
+ConstraintCosts mean_costs(const std::vector<ConstraintCosts>& each) {
+  ConstraintCosts mean;
+  const double n = double(each.size());
+  for (const auto& c : each) {
+    mean.foot += c.foot / n;
+    mean.floor += c.floor / n;
+    mean.bone += c.bone / n;
+    mean.trajectory += c.trajectory / n;
+    mean.bone_length_error_cm += c.bone_length_error_cm / n;
+  }
+  return mean;
 }
 
 std::vector<double> profile_bone_lengths(const BvhDocument& skeleton, const SkeletonProfile& profile) {

@@ -96,20 +96,13 @@ const Tensor<float>& decode_motion(Model& model, const Tensor<float>& h, std::ve
 ConstraintCosts window_costs(Model& model, const SkeletonProfile& profile, const std::vector<float>& v, int batch, const std::vector<ConstraintTargets>& targets,
                              const std::vector<double>& bone_lengths, const ConstraintWeights& weights, Tensor<float>* dy) {
   const int C = model.channels, F = int(v.size() / (std::size_t(batch) * C));
-  ConstraintCosts mean;
   std::vector<ConstraintCosts> each(static_cast<std::size_t>(batch));
   if (dy) dy->resize_zero(batch, C, F);
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < batch; ++b)
     each[std::size_t(b)] = constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
                                             targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
-  for (const auto& c : each) {
-    mean.foot += c.foot / batch;
-    mean.floor += c.floor / batch;
-    mean.bone += c.bone / batch;
-    mean.trajectory += c.trajectory / batch;
-    mean.bone_length_error_cm += c.bone_length_error_cm / batch;
-  }
+  const ConstraintCosts mean = mean_costs(each);
   if (dy)
     for (int b = 0; b < batch; ++b)
       for (int c = 0; c < C; ++c) {
@@ -164,19 +157,15 @@ void relabel_contacts(Model& model, const SkeletonProfile& profile, const Tensor
   const int C = model.channels, F = h.frames * 2, root = C - 7;
   for (int b = 0; b < h.batch; ++b) {
     const float* m = v.data() + std::size_t(b) * C * F;
-    auto at = [&](int c, int t) { return double(m[std::size_t(c) * F + t]); };
     auto& contacts = targets[std::size_t(b)].contacts;
     for (int k = 0; k < 4; ++k) {
       const int c = 3 * (profile.contacts[std::size_t(k)] + 1);
       const double height = k % 2 == 0 ? options.contact_height_ankle : options.contact_height_toe;
       for (int t = 0; t < F; ++t) {
         const int u = std::min(t, F - 2);  // the last frame takes the speed of the one before
-        const double w = at(root + 2, u), cw = std::cos(w), sw = std::sin(w);
-        const double ex = at(c, u + 1) + at(root, u) - (cw * at(c, u) + sw * at(c + 2, u));
-        const double ez = at(c + 2, u + 1) + at(root + 1, u) - (-sw * at(c, u) + cw * at(c + 2, u));
-        const double ey = at(c + 1, u + 1) - at(c + 1, u);
-        const double speed = std::sqrt(ex * ex + ey * ey + ez * ez) * fps;
-        contacts[std::size_t(k) * F + t] = speed < options.contact_speed && at(c + 1, t) < height ? 1.f : 0.f;
+        const double speed = length(foot_step(m, F, c, root, u)) * fps;
+        const double y = m[std::size_t(c + 1) * F + t];
+        contacts[std::size_t(k) * F + t] = speed < options.contact_speed && y < height ? 1.f : 0.f;
       }
     }
   }

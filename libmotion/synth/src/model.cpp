@@ -55,4 +55,12 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
   }
 }
 
+SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
+                                 const std::string& name_or_file, const std::string& profiles_dir) {
+  if (!name_or_file.empty()) return resolve_profile(name_or_file, profiles_dir);
+  bool fits = true;
+  for (const auto& name : model.profile.joints) fits = fits && doc.find_joint(name) >= 0;
+  return fits ? model.profile : detect_profile(doc, source, profiles_dir);
+}
+
 }  // namespace strider::synth

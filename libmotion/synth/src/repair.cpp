@@ -6,7 +6,6 @@
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/ik.h"
-#include "strider/motion/prep.h"
 
 namespace strider::synth {
 
@@ -24,17 +23,10 @@ nlohmann::ordered_json to_json(const ConstraintCosts& c) {
 ConstraintCosts input_costs(const WindowSet& set, const SkeletonProfile& profile,
                             const std::vector<ConstraintTargets>& targets,
                             const std::vector<double>& lengths, const ConstraintWeights& weights) {
-  ConstraintCosts mean;
-  const double n = double(set.windows.size());
-  for (std::size_t b = 0; b < set.windows.size(); ++b) {
-    const auto c = constraint_costs<float>(set.windows[b].values.data(), set.windows[b].frames, profile, lengths, targets[b], weights, nullptr);
-    mean.foot += c.foot / n;
-    mean.floor += c.floor / n;
-    mean.bone += c.bone / n;
-    mean.trajectory += c.trajectory / n;
-    mean.bone_length_error_cm += c.bone_length_error_cm / n;
-  }
-  return mean;
+  std::vector<ConstraintCosts> each;
+  for (std::size_t b = 0; b < set.windows.size(); ++b)
+    each.push_back(constraint_costs<float>(set.windows[b].values.data(), set.windows[b].frames, profile, lengths, targets[b], weights, nullptr));
+  return mean_costs(each);
 }
 
 }  // namespace
@@ -66,14 +58,6 @@ nlohmann::ordered_json to_json(const RepairOptions& o) {
   return j;
 }
 
-SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
-                                 const std::string& name_or_file, const std::string& profiles_dir) {
-  if (!name_or_file.empty()) return resolve_profile(name_or_file, profiles_dir);
-  bool fits = true;
-  for (const auto& name : model.profile.joints) fits = fits && doc.find_joint(name) >= 0;
-  return fits ? model.profile : detect_profile(doc, source, profiles_dir);
-}
-
 RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options) {
   if (profile.channels() != model.channels)
@@ -81,7 +65,7 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
                              " channels, the model has " + std::to_string(model.channels));
   nlohmann::ordered_json ms;
   auto t = Clock::now();
-  const BvhDocument take = std::abs(input.frame_rate() - model.fps) < 1e-9 ? input : resample(input, model.fps);
+  const BvhDocument take = at_frame_rate(input, model.fps);
   if (take.frame_count < 2) throw std::runtime_error(source + ": needs at least two frames");
   const auto map = map_profile(profile, take, source);
   FeatureOptions seen;
@@ -121,7 +105,7 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
   const auto positions = profile_world_positions(repaired, profile, features.yaw[0], features.reference[0]);
   IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
   RepairResult result;
-  result.motion = std::abs(input.frame_rate() - model.fps) < 1e-9 ? std::move(ik.motion) : resample(ik.motion, 1 / source_frame_time(input));
+  result.motion = at_frame_rate(ik.motion, 1 / source_frame_time(input));
   // resample() keeps the duration, which at the model's rate may end up to one source frame
   // short (e.g. 994 frames at 120 fps): the last frame is held to give the input's count.
   BvhDocument& out = result.motion;

@@ -19,14 +19,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
-BvhDocument at_rate(const BvhDocument& doc, double fps) {
-  return std::abs(doc.frame_rate() - fps) < 1e-6 * fps ? doc : resample(doc, fps);
-}
-
 Features features_of(const Model& model, const BvhDocument& clip, const SkeletonProfile& profile, const std::string& source) {
   if (profile.channels() != model.channels)
     throw std::runtime_error(source + ": profile '" + profile.name + "' does not give the model's channels");
-  const BvhDocument doc = at_rate(clip, model.fps);
+  const BvhDocument doc = at_frame_rate(clip, model.fps);
   if (doc.frame_count < 2) throw std::runtime_error(source + ": needs at least two frames");
   return compute_features(doc, profile, map_profile(profile, doc, source));
 }
@@ -210,8 +206,8 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
 
   // Constraints: the path's trajectory and contacts, the output skeleton's bone lengths.
   t = Clock::now();
-  const auto targets = targets_of(cut_windows(path.trajectory, model).windows);
-  const BvhDocument source = at_rate(skeleton, model.fps);
+  const auto targets = targets_of(set.windows);  // the trajectory channels are the path's either way
+  const BvhDocument source = at_frame_rate(skeleton, model.fps);
   const auto lengths = profile_bone_lengths(source, skeleton_profile);
   // The style is held during the constraint pass, which would otherwise undo it (eq. 14).
   HiddenTerm hold_style;
@@ -224,6 +220,18 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
 
   t = Clock::now();
   Features out = decode_blend(model, h, set);
+  // The decoded root path against the path's, both from the path's start (before the poses are
+  // put on the path's own root motion below).
+  const auto ref = world_positions(out, int(skeleton_profile.joints.size()), path.start_yaw, path.start_reference);
+  const auto want = world_positions(path.trajectory, int(skeleton_profile.joints.size()), path.start_yaw, path.start_reference);
+  double path_error = 0;
+  const int J1 = int(skeleton_profile.joints.size()) + 1;
+  for (int f = 0; f < out.frames; ++f) {
+    vec3 d = ref[std::size_t(f) * J1] - want[std::size_t(f) * J1];
+    d.y = 0;
+    path_error += length(d) / out.frames;
+  }
+
   // The constraint pass brings the root motion within a hair of the path's, but a hair per
   // frame adds up over a long take: the path's own root motion places the poses.
   const int root = model.channels - 7;
@@ -245,17 +253,6 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
   double total = 0;
   for (const auto& [k, v] : ms.items()) total += v.get<double>();
   ms["total"] = total;
-
-  // The output's root path against the path's, both from the path's start.
-  const auto ref = world_positions(out, int(skeleton_profile.joints.size()), path.start_yaw, path.start_reference);
-  const auto want = world_positions(path.trajectory, int(skeleton_profile.joints.size()), path.start_yaw, path.start_reference);
-  double path_error = 0;
-  const int J1 = int(skeleton_profile.joints.size()) + 1;
-  for (int f = 0; f < out.frames; ++f) {
-    vec3 d = ref[std::size_t(f) * J1] - want[std::size_t(f) * J1];
-    d.y = 0;
-    path_error += length(d) / out.frames;
-  }
 
   SynthResult result;
   result.motion = std::move(ik.motion);

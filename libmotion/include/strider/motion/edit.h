@@ -20,6 +20,8 @@ double source_frame_time(const BvhDocument& doc);
 // linearly. A new frame that falls on a source frame copies it exactly. Throws
 // std::invalid_argument for fps <= 0 or a document without frames.
 BvhDocument resample(const BvhDocument& doc, double fps);
+// The document itself when it already runs at `fps` (within 1e-6 relative), else resample().
+BvhDocument at_frame_rate(const BvhDocument& doc, double fps);
 
 // Candidate names of the left/right counterpart of a joint name, in order of preference
 // (the spellings listed at mirror_pairs). Only names that exist should be taken.

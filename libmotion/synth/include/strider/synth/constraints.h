@@ -11,6 +11,7 @@
 //  bone:       (|l_j - l_parent(j)| - L_j)^2 over the profile's bones and real frames.
 //  trajectory: (vx, vz, w) against the target's, squared, on real frames.
 // Each cost is the mean of its squared terms, times its weight; the total is their sum.
+#include <cmath>
 #include <vector>
 
 #include "strider/motion/features.h"
@@ -33,6 +34,21 @@ struct ConstraintCosts {
   double total() const { return foot + floor + bone + trajectory; }
   double bone_length_error_cm = 0;  // mean |length - L| over bones and real frames (unweighted)
 };
+// The mean of each cost (and of the bone-length error) over several windows.
+ConstraintCosts mean_costs(const std::vector<ConstraintCosts>& each);
+
+// How far a joint moves in the world from frame t to t+1 (metres, in the local frame of t+1):
+// for the joint whose local x channel is c, with the root channels from `root` (vx, vz,
+// turning), (l[t+1] + v[t] - turn(w[t]) l[t]) in x and z and l[t+1] - l[t] in y. Zero for a
+// planted foot; the foot cost's residual and the relabelling's speed test.
+template <class T>
+vec3 foot_step(const T* v, int frames, int c, int root, int t) {
+  auto at = [&](int ch, int f) { return double(v[std::size_t(ch) * frames + f]); };
+  const double w = at(root + 2, t), cw = std::cos(w), sw = std::sin(w);
+  const double x0 = at(c, t), z0 = at(c + 2, t);
+  return {at(c, t + 1) + at(root, t) - (cw * x0 + sw * z0), at(c + 1, t + 1) - at(c + 1, t),
+          at(c + 2, t + 1) + at(root + 1, t) - (-sw * x0 + cw * z0)};
+}
 
 // The costs of motion `v` (profile.channels() x frames). `bone_lengths` has one entry per
 // profile joint (metres; the first, the hips', unused). Accumulates the gradient of the total

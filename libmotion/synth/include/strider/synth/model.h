@@ -40,4 +40,11 @@ nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json&
 // foreign file, std::runtime_error for a missing part.
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir);
 
+// The profile to see `doc` through: `name_or_file` if given (a name in `profiles_dir` or a
+// .json file), else the model's own profile if the take fits it, else the first profile in
+// `profiles_dir` that fits (throws std::runtime_error listing what each lacks).
+SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
+                                 const std::string& name_or_file, const std::string& profiles_dir);
+
+
 }  // namespace strider::synth

@@ -39,12 +39,6 @@ struct RepairResult {
 RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options);
 
-// The profile to see `doc` through: `name_or_file` if given (a name in `profiles_dir` or a
-// .json file), else the model's own profile if the take fits it, else the first profile in
-// `profiles_dir` that fits (throws std::runtime_error listing what each lacks).
-SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
-                                 const std::string& name_or_file, const std::string& profiles_dir);
-
 // Reads `input_path` ("-" for stdin), repairs it and writes `output_path` ("-" for stdout)
 // atomically; the report's "ms" gains "parse" and "write".
 nlohmann::ordered_json repair_file(Model& model, const std::string& input_path, const std::string& output_path,
