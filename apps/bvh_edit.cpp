@@ -3,54 +3,68 @@
 #include "strider/motion/edit.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Edit a BVH file: trim (in source frames), then resample, mirror, rescale, corrupt. With no "
-               "option the file is rewritten unchanged in meaning.", "bvh-edit"};
+  CLI::App app{
+      "Edit a BVH file: trim (in source frames), then resample, mirror, rescale, corrupt. With no "
+      "option the file is rewritten unchanged in meaning.",
+      "bvh-edit"};
   std::string input, output, frames;
   double fps = 0, scale = 0;
   bool mirror = false;
-  strider::Corruption corruption;
+  strider::motion::Corruption corruption;
   app.add_option("IN", input, "Input BVH ('-' reads stdin)")->required();
   app.add_option("-o,--output", output, "Output BVH ('-' writes stdout)")->required();
-  app.add_option("--frames", frames, "Keep frames A:B of the input (zero-based, B excluded; "
-                                     "negative counts from the end)")
+  app.add_option("--frames", frames,
+                 "Keep frames A:B of the input (zero-based, B excluded; "
+                 "negative counts from the end)")
       ->check(CLI::Validator(
           [](std::string& v) {
             const auto colon = v.find(':');
             const bool ok = colon != std::string::npos &&
                             v.find_first_not_of("-0123456789:") == std::string::npos &&
                             v.find(':', colon + 1) == std::string::npos;
-            return ok ? std::string() : "'" + v + "' is not of the form A:B (e.g. 0:120, 30:, -60:)";
+            return ok ? std::string()
+                      : "'" + v + "' is not of the form A:B (e.g. 0:120, 30:, -60:)";
           },
           "A:B"));
   app.add_option("--fps", fps, "Resample to this frame rate")->check(CLI::PositiveNumber);
   app.add_flag("--mirror", mirror, "Mirror left/right (x -> -x, Left/Right joints swapped)");
-  app.add_option("--scale", scale, "Multiply all lengths by this factor")->check(CLI::PositiveNumber);
-  auto* seed = app.add_option("--corrupt", corruption.seed,
-                               "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
-                               "and spikes on random joints in a share of the frames (the repair benchmark)");
+  app.add_option("--scale", scale, "Multiply all lengths by this factor")
+      ->check(CLI::PositiveNumber);
+  auto* seed = app.add_option(
+      "--corrupt", corruption.seed,
+      "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
+      "and spikes on random joints in a share of the frames (the repair benchmark)");
   app.add_option("--noise", corruption.noise_degrees, "With --corrupt: noise sigma in degrees")
-      ->check(CLI::NonNegativeNumber)->capture_default_str()->needs(seed);
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->needs(seed);
   app.add_option("--spikes", corruption.spike_share, "With --corrupt: share of frames with a spike")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str()->needs(seed);
-  app.add_option("--spike-degrees", corruption.spike_degrees, "With --corrupt: size of a spike in degrees")
-      ->check(CLI::NonNegativeNumber)->capture_default_str()->needs(seed);
-  strider::cli::add_common(app, "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str()
+      ->needs(seed);
+  app.add_option("--spike-degrees", corruption.spike_degrees,
+                 "With --corrupt: size of a spike in degrees")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->needs(seed);
+  strider::cli::add_common(app,
+                           "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
   return strider::cli::run(app, argc, argv, [&] {
-    strider::BvhDocument doc = strider::read_bvh_file(input);
+    strider::motion::BvhDocument doc = strider::motion::read_bvh_file(input);
     const std::string name = input == "-" ? "<stdin>" : input;
     try {
       if (!frames.empty()) {
-        const auto r = strider::parse_frame_range(frames, doc.frame_count);
-        doc = strider::trim(doc, r.begin, r.end);
+        const auto r = strider::motion::parse_frame_range(frames, doc.frame_count);
+        doc = strider::motion::trim(doc, r.begin, r.end);
       }
-      if (fps > 0) doc = strider::resample(doc, fps);
+      if (fps > 0) doc = strider::motion::resample(doc, fps);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
-    if (mirror) doc = strider::mirror(doc);
-    if (scale > 0) strider::scale_lengths(doc, scale);
-    if (*seed) doc = strider::corrupt(doc, corruption);
-    strider::write_bvh_file(doc, output);
+    if (mirror) doc = strider::motion::mirror(doc);
+    if (scale > 0) strider::motion::scale_lengths(doc, scale);
+    if (*seed) doc = strider::motion::corrupt(doc, corruption);
+    strider::motion::write_bvh_file(doc, output);
     return strider::cli::kOk;
   });
 }

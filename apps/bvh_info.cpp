@@ -6,8 +6,10 @@
 #include "strider/motion/info.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Summarise BVH files: joints, end sites, channels, frames, frame rate, duration, "
-               "standing height in metres and bounding box.", "bvh-info"};
+  CLI::App app{
+      "Summarise BVH files: joints, end sites, channels, frames, frame rate, duration, "
+      "standing height in metres and bounding box.",
+      "bvh-info"};
   std::vector<std::string> files;
   bool json = false;
   double scale = 0;
@@ -21,11 +23,14 @@ int main(int argc, char** argv) {
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
     for (const auto& file : files) {
       try {
-        const auto doc = strider::read_bvh_file(file);
-        const auto summary = strider::summarize(doc, file == "-" ? "<stdin>" : file,
-                                                scale > 0 ? std::optional<double>(scale) : std::nullopt);
-        if (json) all.push_back(strider::to_json(summary));
-        else std::fputs(strider::to_text(summary).c_str(), stdout);
+        const auto doc = strider::motion::read_bvh_file(file);
+        const auto summary =
+            strider::motion::summarize(doc, file == "-" ? "<stdin>" : file,
+                                       scale > 0 ? std::optional<double>(scale) : std::nullopt);
+        if (json)
+          all.push_back(strider::motion::to_json(summary));
+        else
+          std::fputs(strider::motion::to_text(summary).c_str(), stdout);
       } catch (const std::exception& e) {
         strider::cli::print_error(e.what());
         status = strider::cli::kFailed;

@@ -17,10 +17,12 @@ int verbosity = 0;
 
 void add_common(CLI::App& app, const std::string& example) {
   app.set_version_flag("--version", std::string(app.get_name()) + " (strider) " + kVersion);
-  app.add_flag_function("-v,--verbose", [](std::int64_t n) { verbosity += static_cast<int>(n); },
-                        "More log output on stderr (repeatable)");
-  app.add_flag_function("-q,--quiet", [](std::int64_t n) { verbosity -= static_cast<int>(n); },
-                        "Only errors on stderr");
+  app.add_flag_function(
+      "-v,--verbose", [](std::int64_t n) { verbosity += static_cast<int>(n); },
+      "More log output on stderr (repeatable)");
+  app.add_flag_function(
+      "-q,--quiet", [](std::int64_t n) { verbosity -= static_cast<int>(n); },
+      "Only errors on stderr");
   app.footer("Example:\n  " + example);
 }
 
@@ -55,8 +57,9 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   auto logger = spdlog::stderr_logger_st("strider");
   logger->set_pattern("%n: %l: %v");
   spdlog::set_default_logger(logger);
-  spdlog::set_level(verbosity > 0 ? spdlog::level::debug
-                                  : verbosity < 0 ? spdlog::level::err : spdlog::level::info);
+  spdlog::set_level(verbosity > 0   ? spdlog::level::debug
+                    : verbosity < 0 ? spdlog::level::err
+                                    : spdlog::level::info);
   try {
     return body();
   } catch (const std::exception& e) {

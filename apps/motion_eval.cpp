@@ -8,23 +8,30 @@
 #include "strider/synth/eval.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Measure motion quality as JSON. With --model and --clips: MPJPE (cm) of root-local joint "
-               "positions for the autoencoder's reconstruction, the regressor (from the trajectory channels "
-               "alone) and the mean pose, on the validation takes of a clip set. With a BVH take: foot skate "
-               "and jerk, and with --reference also MPJPE, bone-length, root-path and heading errors.", "motion-eval"};
+  CLI::App app{
+      "Measure motion quality as JSON. With --model and --clips: MPJPE (cm) of root-local joint "
+      "positions for the autoencoder's reconstruction, the regressor (from the trajectory channels "
+      "alone) and the mean pose, on the validation takes of a clip set. With a BVH take: foot "
+      "skate "
+      "and jerk, and with --reference also MPJPE, bone-length, root-path and heading errors.",
+      "motion-eval"};
   std::string model, clips, take, reference, skeleton, reference_skeleton;
   bool all = false;
   app.add_option("TAKE", take, "BVH take to measure ('-' reads stdin)");
   app.add_option("--reference", reference, "Reference BVH take to compare TAKE with");
-  app.add_option("--skeleton", skeleton, "Skeleton profile NAME or FILE.json of TAKE (default: detected)");
-  app.add_option("--reference-skeleton", reference_skeleton, "Skeleton profile of the reference (default: detected)");
+  app.add_option("--skeleton", skeleton,
+                 "Skeleton profile NAME or FILE.json of TAKE (default: detected)");
+  app.add_option("--reference-skeleton", reference_skeleton,
+                 "Skeleton profile of the reference (default: detected)");
   app.add_option("--model", model, "Checkpoint written by motion-train");
   app.add_option("--clips", clips, "Clip set written by motion-prep");
-  app.add_flag("--all-takes", all, "With --model: evaluate every take, not only the model's validation takes");
+  app.add_flag("--all-takes", all,
+               "With --model: evaluate every take, not only the model's validation takes");
   strider::cli::add_common(app, "motion-eval repaired.bvh --reference clean.bvh | jq .mpjpe_cm");
   return strider::cli::run(app, argc, argv, [&] {
     if (take.empty() == (model.empty() && clips.empty()) || model.empty() != clips.empty()) {
-      strider::cli::print_error("give either TAKE [--reference REF] or --model and --clips (see motion-eval --help)");
+      strider::cli::print_error(
+          "give either TAKE [--reference REF] or --model and --clips (see motion-eval --help)");
       return strider::cli::kUsage;
     }
     if (!model.empty()) {
@@ -32,17 +39,20 @@ int main(int argc, char** argv) {
       return strider::cli::kOk;
     }
     const std::string profiles = strider::cli::config_dir() + "/skeletons";
-    auto profile_of = [&](const strider::BvhDocument& doc, const std::string& file, const std::string& name) {
-      return name.empty() ? strider::detect_profile(doc, file, profiles) : strider::resolve_profile(name, profiles);
+    auto profile_of = [&](const strider::motion::BvhDocument& doc, const std::string& file,
+                          const std::string& name) {
+      return name.empty() ? strider::motion::detect_profile(doc, file, profiles)
+                          : strider::motion::resolve_profile(name, profiles);
     };
-    const auto doc = strider::read_bvh_file(take);
+    const auto doc = strider::motion::read_bvh_file(take);
     const auto profile = profile_of(doc, take, skeleton);
     if (reference.empty()) {
-      std::cout << strider::motion_measures(doc, profile).dump(2) << '\n';
+      std::cout << strider::motion::motion_measures(doc, profile).dump(2) << '\n';
       return strider::cli::kOk;
     }
-    const auto ref = strider::read_bvh_file(reference);
-    auto r = strider::compare_motion(doc, profile, ref, profile_of(ref, reference, reference_skeleton));
+    const auto ref = strider::motion::read_bvh_file(reference);
+    auto r = strider::motion::compare_motion(doc, profile, ref,
+                                             profile_of(ref, reference, reference_skeleton));
     std::cout << r.dump(2) << '\n';
     return strider::cli::kOk;
   });

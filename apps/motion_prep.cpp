@@ -10,27 +10,36 @@
 #include "strider/motion/prep.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Prepare BVH takes for training: resample, features, contacts, windows (and mirrored "
-               "windows), labels from file names, normalisation statistics.", "motion-prep"};
+  CLI::App app{
+      "Prepare BVH takes for training: resample, features, contacts, windows (and mirrored "
+      "windows), labels from file names, normalisation statistics.",
+      "motion-prep"};
   const std::string configs = strider::cli::config_dir();
   std::string config_path, output, skeleton, export_dir;
   std::vector<std::string> inputs;
   bool stats = false, print_config = false, json = false;
   app.add_option("INPUT", inputs, "BVH files or directories (searched recursively)");
   app.add_option("-o,--output", output, "Clip set to write (clips.bin)");
-  app.add_option("--config", config_path, "Prep settings (default: configs/prep.json, else built-in defaults)");
-  app.add_option("--skeleton", skeleton, "Skeleton profile NAME (configs/skeletons/NAME.json) or FILE.json "
-                                         "(default: detected from the first file)");
-  app.add_option("--export-bvh", export_dir, "Also write every window as a BVH into this directory");
+  app.add_option("--config", config_path,
+                 "Prep settings (default: configs/prep.json, else built-in defaults)");
+  app.add_option("--skeleton", skeleton,
+                 "Skeleton profile NAME (configs/skeletons/NAME.json) or FILE.json "
+                 "(default: detected from the first file)");
+  app.add_option("--export-bvh", export_dir,
+                 "Also write every window as a BVH into this directory");
   app.add_flag("--stats", stats, "Print per-channel statistics and contact shares");
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
-  app.add_flag("--json", json, "Print a JSON summary (takes, windows, padding share, profile, output) on stdout");
-  strider::cli::add_common(app, "motion-prep -o clips.bin ../shared/data/bandai-locomotion --stats");
+  app.add_flag("--json", json,
+               "Print a JSON summary (takes, windows, padding share, profile, output) on stdout");
+  strider::cli::add_common(app,
+                           "motion-prep -o clips.bin ../shared/data/bandai-locomotion --stats");
   return strider::cli::run(app, argc, argv, [&] {
     const std::string default_config = configs + "/prep.json";
-    strider::PrepConfig config;
-    if (!config_path.empty()) config = strider::load_prep_config(config_path);
-    else if (access(default_config.c_str(), R_OK) == 0) config = strider::load_prep_config(default_config);
+    strider::motion::PrepConfig config;
+    if (!config_path.empty())
+      config = strider::motion::load_prep_config(config_path);
+    else if (access(default_config.c_str(), R_OK) == 0)
+      config = strider::motion::load_prep_config(default_config);
     if (print_config) {
       std::cout << config.to_json().dump(2) << '\n';
       return strider::cli::kOk;
@@ -39,30 +48,37 @@ int main(int argc, char** argv) {
       strider::cli::print_error("INPUT and --output are required (see motion-prep --help)");
       return strider::cli::kUsage;
     }
-    const auto files = strider::collect_bvh_files(inputs);
+    const auto files = strider::motion::collect_bvh_files(inputs);
     if (files.empty()) throw std::runtime_error("no .bvh files in the inputs");
-    const auto profile = skeleton.empty()
-                             ? strider::detect_profile(strider::read_bvh_file(files[0]), files[0], configs + "/skeletons")
-                             : strider::resolve_profile(skeleton, configs + "/skeletons");
+    const auto profile =
+        skeleton.empty() ? strider::motion::detect_profile(strider::motion::read_bvh_file(files[0]),
+                                                           files[0], configs + "/skeletons")
+                         : strider::motion::resolve_profile(skeleton, configs + "/skeletons");
     spdlog::info("{} takes, skeleton profile '{}'", files.size(), profile.name);
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
-    const auto clips = strider::prepare_clips(files, profile, config, [&](int done, int total) {
-      if (bar) std::fprintf(stderr, "\rmotion-prep: %d/%d takes", done, total);
-    });
+    const auto clips =
+        strider::motion::prepare_clips(files, profile, config, [&](int done, int total) {
+          if (bar) std::fprintf(stderr, "\rmotion-prep: %d/%d takes", done, total);
+        });
     if (bar) std::fputc('\n', stderr);
-    strider::save_clips(clips, output);
+    strider::motion::save_clips(clips, output);
     spdlog::info("wrote {} windows to {}", clips.windows.size(), output);
     if (!export_dir.empty())
-      spdlog::info("wrote {} BVH files to {}", strider::export_window_bvh(clips, export_dir), export_dir);
-    if (stats) std::fputs(strider::clip_statistics(clips).c_str(), stdout);
+      spdlog::info("wrote {} BVH files to {}",
+                   strider::motion::export_window_bvh(clips, export_dir), export_dir);
+    if (stats) std::fputs(strider::motion::clip_statistics(clips).c_str(), stdout);
     if (json) {
       double real = 0, all = 0;
       for (const auto& w : clips.windows)
         for (float m : w.mask) real += m, all += 1;
-      const nlohmann::ordered_json r = {{"output", output},           {"takes", files.size()},
-                                        {"windows", clips.windows.size()}, {"padding_share", all > 0 ? 1 - real / all : 0.0},
-                                        {"profile", clips.profile},  {"fps", clips.fps},
-                                        {"window", clips.window},    {"channels", clips.channels}};
+      const nlohmann::ordered_json r = {{"output", output},
+                                        {"takes", files.size()},
+                                        {"windows", clips.windows.size()},
+                                        {"padding_share", all > 0 ? 1 - real / all : 0.0},
+                                        {"profile", clips.profile},
+                                        {"fps", clips.fps},
+                                        {"window", clips.window},
+                                        {"channels", clips.channels}};
       std::cout << r.dump(2) << '\n';
     }
     return strider::cli::kOk;

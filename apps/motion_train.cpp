@@ -11,18 +11,27 @@
 #include "strider/synth/train.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Train the motion manifold (autoencoder stage) or the trajectory regressor through the "
-               "frozen decoder (regressor stage), from a JSON config.", "motion-train"};
+  CLI::App app{
+      "Train the motion manifold (autoencoder stage) or the trajectory regressor through the "
+      "frozen decoder (regressor stage), from a JSON config.",
+      "motion-train"};
   std::string config_path, report;
   bool resume = false, print_config = false;
   int stop_after = 0;
-  app.add_option("--config", config_path, "Training config (configs/autoencoder.json, configs/regressor.json)")->required();
+  app.add_option("--config", config_path,
+                 "Training config (configs/autoencoder.json, configs/regressor.json)")
+      ->required();
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
-  app.add_option("--stop-after", stop_after, "Stop after this many epochs of this run (to split a long run)")
+  app.add_option("--stop-after", stop_after,
+                 "Stop after this many epochs of this run (to split a long run)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
-  app.add_option("--report", report, "Write a JSON report (the epochs of this run with their losses and seconds); '-' for stdout");
-  strider::cli::add_common(app, "motion-train --config configs/autoencoder.json && motion-train --config configs/regressor.json");
+  app.add_option(
+      "--report", report,
+      "Write a JSON report (the epochs of this run with their losses and seconds); '-' for stdout");
+  strider::cli::add_common(app,
+                           "motion-train --config configs/autoencoder.json && motion-train "
+                           "--config configs/regressor.json");
   return strider::cli::run(app, argc, argv, [&] {
     const auto config = strider::synth::load_train_config(config_path);
     if (print_config) {
@@ -39,23 +48,33 @@ int main(int argc, char** argv) {
           if (!bar) return;
           // ETA from this run's pace: batches left in all remaining epochs times seconds per batch.
           ++batches_run;
-          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           const double left = double(config.epochs - epoch) * batches + (batches - b);
           const int eta = int(left * elapsed / double(batches_run));
-          std::fprintf(stderr, "\repoch %d/%d  batch %d/%d  loss %.5f  ETA %d:%02d   ", epoch, config.epochs, b, batches, loss,
-                       eta / 60, eta % 60);
+          std::fprintf(stderr, "\repoch %d/%d  batch %d/%d  loss %.5f  ETA %d:%02d   ", epoch,
+                       config.epochs, b, batches, loss, eta / 60, eta % 60);
         },
         [&](const strider::synth::EpochReport& r) {
           if (bar) std::fputc('\r', stderr);
-          epochs.push_back({{"epoch", r.epoch}, {"train_loss", r.train_loss}, {"validation_loss", r.validation_loss}, {"seconds", r.seconds}});
-          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)", r.epoch, r.epochs,
-                       r.train_loss, r.validation_loss, r.seconds, elapsed);
+          epochs.push_back({{"epoch", r.epoch},
+                            {"train_loss", r.train_loss},
+                            {"validation_loss", r.validation_loss},
+                            {"seconds", r.seconds}});
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)",
+                       r.epoch, r.epochs, r.train_loss, r.validation_loss, r.seconds, elapsed);
         });
     if (!report.empty()) {
-      const nlohmann::ordered_json r = {{"config", config.to_json()}, {"resumed", resume}, {"output", config.output}, {"epochs", epochs}};
-      if (report == "-") std::printf("%s\n", r.dump(2).c_str());
-      else strider::write_file_atomic(report, r.dump(2) + "\n");
+      const nlohmann::ordered_json r = {{"config", config.to_json()},
+                                        {"resumed", resume},
+                                        {"output", config.output},
+                                        {"epochs", epochs}};
+      if (report == "-")
+        std::printf("%s\n", r.dump(2).c_str());
+      else
+        strider::write_file_atomic(report, r.dump(2) + "\n");
     }
     return strider::cli::kOk;
   });

@@ -35,7 +35,8 @@ std::string read_text_file(const std::string& path) {
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
   if (path == "-") {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
+    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() ||
+        std::fflush(stdout) != 0)
       throw std::runtime_error("cannot write standard output");
     return;
   }
@@ -49,7 +50,8 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
     const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-    if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    if (std::fclose(f) != 0 || !ok)
+      throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
     return;
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -58,7 +60,8 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   hidden.append(target.filename().string()).append(".tmp-XXXXXX");
   std::string tmpl = (dir / hidden).string();
   const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file: " + std::strerror(errno));
+  if (fd < 0)
+    throw std::runtime_error(path + ": cannot create a temporary file: " + std::strerror(errno));
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);

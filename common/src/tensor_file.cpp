@@ -15,11 +15,14 @@ void append_le(std::string& out, U v) {
 template <class U>
 U read_le(const std::string& in, std::size_t at) {
   std::uint64_t v = 0;
-  for (std::size_t i = 0; i < sizeof(U); ++i) v |= std::uint64_t(static_cast<unsigned char>(in[at + i])) << (8 * i);
+  for (std::size_t i = 0; i < sizeof(U); ++i)
+    v |= std::uint64_t(static_cast<unsigned char>(in[at + i])) << (8 * i);
   return U(v);
 }
 
-std::size_t dtype_size(const std::string& dtype) { return dtype == "f32" ? 4 : dtype == "f64" ? 8 : 0; }
+std::size_t dtype_size(const std::string& dtype) {
+  return dtype == "f32" ? 4 : dtype == "f64" ? 8 : 0;
+}
 
 std::string shape_text(const std::vector<std::int64_t>& s) {
   std::string t = "[";
@@ -44,7 +47,8 @@ NamedTensor& TensorFile::slot(const std::string& name) {
 
 namespace {
 template <class U>
-void fill(NamedTensor& t, const char* dtype, const std::vector<std::int64_t>& shape, const U* data) {
+void fill(NamedTensor& t, const char* dtype, const std::vector<std::int64_t>& shape,
+          const U* data) {
   t.dtype = dtype;
   t.shape = shape;
   t.bytes.resize(t.count() * sizeof(U));
@@ -52,11 +56,13 @@ void fill(NamedTensor& t, const char* dtype, const std::vector<std::int64_t>& sh
 }
 }  // namespace
 
-void TensorFile::put(const std::string& name, const std::vector<std::int64_t>& shape, const float* data) {
+void TensorFile::put(const std::string& name, const std::vector<std::int64_t>& shape,
+                     const float* data) {
   fill(slot(name), "f32", shape, data);
 }
 
-void TensorFile::put(const std::string& name, const std::vector<std::int64_t>& shape, const double* data) {
+void TensorFile::put(const std::string& name, const std::vector<std::int64_t>& shape,
+                     const double* data) {
   fill(slot(name), "f64", shape, data);
 }
 
@@ -69,15 +75,17 @@ bool TensorFile::has(const std::string& name) const {
 const NamedTensor& TensorFile::tensor(const std::string& name) const {
   for (const auto& t : tensors_)
     if (t.name == name) return t;
-  throw TensorFileError(source_ + ": has no tensor '" + name + "' (was it written by another kind of model?)");
+  throw TensorFileError(source_ + ": has no tensor '" + name +
+                        "' (was it written by another kind of model?)");
 }
 
 template <class T>
-std::vector<T> TensorFile::values(const std::string& name, const std::vector<std::int64_t>& shape) const {
+std::vector<T> TensorFile::values(const std::string& name,
+                                  const std::vector<std::int64_t>& shape) const {
   const NamedTensor& t = tensor(name);
   if (!shape.empty() && shape != t.shape)
-    throw TensorFileError(source_ + ": tensor '" + name + "' has shape " + shape_text(t.shape) + ", expected " +
-                          shape_text(shape) + " (the model configuration differs)");
+    throw TensorFileError(source_ + ": tensor '" + name + "' has shape " + shape_text(t.shape) +
+                          ", expected " + shape_text(shape) + " (the model configuration differs)");
   std::vector<T> out(t.count());
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (t.dtype == "f32") {
@@ -99,8 +107,11 @@ std::string TensorFile::serialize() const {
   header["tensors"] = nlohmann::ordered_json::array();
   std::size_t offset = 0;
   for (const auto& t : tensors_) {
-    header["tensors"].push_back({{"name", t.name}, {"dtype", t.dtype}, {"shape", t.shape},
-                                 {"offset", offset}, {"bytes", t.bytes.size()}});
+    header["tensors"].push_back({{"name", t.name},
+                                 {"dtype", t.dtype},
+                                 {"shape", t.shape},
+                                 {"offset", offset},
+                                 {"bytes", t.bytes.size()}});
     offset += t.bytes.size();
   }
   const std::string json = header.dump();
@@ -109,7 +120,8 @@ std::string TensorFile::serialize() const {
   append_le<std::uint64_t>(out, json.size());
   out += json;
   out.reserve(out.size() + offset + 4);
-  for (const auto& t : tensors_) out.append(reinterpret_cast<const char*>(t.bytes.data()), t.bytes.size());
+  for (const auto& t : tensors_)
+    out.append(reinterpret_cast<const char*>(t.bytes.data()), t.bytes.size());
   append_le<std::uint32_t>(out, crc32(out.data(), out.size()));
   return out;
 }
@@ -127,15 +139,19 @@ void TensorFile::load(const std::string& path) {
 }
 
 void TensorFile::parse(const std::string& bytes, const std::string& source) {
-  auto fail = [&](const std::string& what) -> TensorFileError { return TensorFileError(source + ": " + what); };
+  auto fail = [&](const std::string& what) -> TensorFileError {
+    return TensorFileError(source + ": " + what);
+  };
   const std::string noun = kind_.noun;
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kind_.magic, 8) != 0)
     throw fail("not a strider " + noun + " (wrong magic); " + kind_.hint);
-  if (bytes.size() < 24) throw fail("truncated " + noun + " (" + std::to_string(bytes.size()) + " bytes); re-create it");
+  if (bytes.size() < 24)
+    throw fail("truncated " + noun + " (" + std::to_string(bytes.size()) + " bytes); re-create it");
   const auto version = read_le<std::uint32_t>(bytes, 8);
   if (version > kind_.version)
-    throw fail(noun + " format " + std::to_string(version) + " is newer than this build reads (format " +
-               std::to_string(kind_.version) + "); upgrade strider");
+    throw fail(noun + " format " + std::to_string(version) +
+               " is newer than this build reads (format " + std::to_string(kind_.version) +
+               "); upgrade strider");
   if (version == 0) throw fail("invalid " + noun + " format 0");
   const std::size_t body = bytes.size() - 4;
   const auto stored_crc = read_le<std::uint32_t>(bytes, body);
@@ -145,7 +161,8 @@ void TensorFile::parse(const std::string& bytes, const std::string& source) {
   if (header_len > body - 20) throw fail("header length exceeds the file; the file is corrupted");
   nlohmann::ordered_json header;
   try {
-    header = nlohmann::ordered_json::parse(bytes.begin() + 20, bytes.begin() + 20 + std::ptrdiff_t(header_len));
+    header = nlohmann::ordered_json::parse(bytes.begin() + 20,
+                                           bytes.begin() + 20 + std::ptrdiff_t(header_len));
   } catch (const std::exception& e) {
     throw fail(std::string("bad JSON header: ") + e.what());
   }
@@ -181,7 +198,9 @@ void TensorFile::parse(const std::string& bytes, const std::string& source) {
   }
 }
 
-template std::vector<float> TensorFile::values<float>(const std::string&, const std::vector<std::int64_t>&) const;
-template std::vector<double> TensorFile::values<double>(const std::string&, const std::vector<std::int64_t>&) const;
+template std::vector<float> TensorFile::values<float>(const std::string&,
+                                                      const std::vector<std::int64_t>&) const;
+template std::vector<double> TensorFile::values<double>(const std::string&,
+                                                        const std::vector<std::int64_t>&) const;
 
 }  // namespace strider

@@ -11,7 +11,7 @@
 #include "strider/motion/bvh.h"
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
@@ -58,7 +58,8 @@ nlohmann::ordered_json bench_corpus(const Corpus& corpus, int repeats) {
   volatile double sink = 0;
   std::vector<BvhDocument> docs(corpus.texts.size());
   const double parse_s = median_seconds(repeats, [&] {
-    for (std::size_t i = 0; i < corpus.texts.size(); ++i) docs[i] = parse_bvh(corpus.texts[i], corpus.names[i]);
+    for (std::size_t i = 0; i < corpus.texts.size(); ++i)
+      docs[i] = parse_bvh(corpus.texts[i], corpus.names[i]);
   });
   const double base_s = median_seconds(repeats, [&] {
     double s = 0;
@@ -110,7 +111,8 @@ nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options) {
   const fs::path root(options.data_dir);
   const fs::path bandai = root / "bandai-locomotion", cmu = root / "golden" / "cmu_131_01.bvh";
   if (!fs::is_directory(bandai) || !fs::is_regular_file(cmu))
-    throw std::runtime_error(options.data_dir + ": expected bandai-locomotion/ and golden/cmu_131_01.bvh "
+    throw std::runtime_error(options.data_dir +
+                             ": expected bandai-locomotion/ and golden/cmu_131_01.bvh "
                              "(set STRIDER_DATA or --data)");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(bandai))
@@ -123,4 +125,4 @@ nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options) {
           {"cmu_131_01", bench_corpus(load({cmu}), std::max(options.repeats, 20))}};
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -5,16 +5,22 @@
 
 #include "strider/common/fileio.h"
 
-namespace strider {
+namespace strider::motion {
 
 const char* to_string(Channel c) {
   switch (c) {
-    case Channel::Xposition: return "Xposition";
-    case Channel::Yposition: return "Yposition";
-    case Channel::Zposition: return "Zposition";
-    case Channel::Xrotation: return "Xrotation";
-    case Channel::Yrotation: return "Yrotation";
-    case Channel::Zrotation: return "Zrotation";
+    case Channel::Xposition:
+      return "Xposition";
+    case Channel::Yposition:
+      return "Yposition";
+    case Channel::Zposition:
+      return "Zposition";
+    case Channel::Xrotation:
+      return "Xrotation";
+    case Channel::Yrotation:
+      return "Yrotation";
+    case Channel::Zrotation:
+      return "Zrotation";
   }
   return "?";
 }
@@ -28,7 +34,9 @@ std::string located(const std::string& file, int line, int column, const std::st
 
 BvhError::BvhError(std::string file, int line, int column, const std::string& message)
     : std::runtime_error(located(file, line, column, message)),
-      file_(std::move(file)), line_(line), column_(column) {}
+      file_(std::move(file)),
+      line_(line),
+      column_(column) {}
 
 int BvhDocument::joint_count() const {
   int n = 0;
@@ -36,9 +44,7 @@ int BvhDocument::joint_count() const {
   return n;
 }
 
-int BvhDocument::end_site_count() const {
-  return static_cast<int>(joints.size()) - joint_count();
-}
+int BvhDocument::end_site_count() const { return static_cast<int>(joints.size()) - joint_count(); }
 
 int BvhDocument::find_joint(std::string_view name) const {
   for (std::size_t i = 0; i < joints.size(); ++i)
@@ -142,4 +148,4 @@ void write_bvh_file(const BvhDocument& doc, const std::string& path) {
   write_file_atomic(path, write_bvh(doc));
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -8,11 +8,13 @@
 #include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
 bool is_inline_space(char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; }
 
 bool iequals(std::string_view a, std::string_view b) {
@@ -49,8 +51,12 @@ std::string describe(std::string_view token) {
 class Parser {
  public:
   Parser(std::string_view text, const std::string& name, const BvhLimits& limits)
-      : begin_(text.data()), p_(text.data()), end_(text.data() + text.size()),
-        line_start_(text.data()), name_(name), limits_(limits) {}
+      : begin_(text.data()),
+        p_(text.data()),
+        end_(text.data() + text.size()),
+        line_start_(text.data()),
+        name_(name),
+        limits_(limits) {}
 
   BvhDocument parse() {
     check_encoding();
@@ -83,8 +89,10 @@ class Parser {
 
   void skip_space() {
     while (p_ < end_ && is_space(*p_)) {
-      if (*p_ == '\n') newline_at(p_);
-      else if (*p_ == '\r' && (p_ + 1 >= end_ || p_[1] != '\n')) newline_at(p_);
+      if (*p_ == '\n')
+        newline_at(p_);
+      else if (*p_ == '\r' && (p_ + 1 >= end_ || p_[1] != '\n'))
+        newline_at(p_);
       ++p_;
     }
   }
@@ -95,7 +103,8 @@ class Parser {
   // Consumes one line break if present.
   void consume_line_end() {
     if (p_ < end_ && *p_ == '\r') {
-      if (p_ + 1 < end_ && p_[1] == '\n') ++p_;
+      if (p_ + 1 < end_ && p_[1] == '\n')
+        ++p_;
       else {
         newline_at(p_);
         ++p_;
@@ -179,11 +188,15 @@ class Parser {
     double v = 0;
     auto [ptr, ec] = std::from_chars(q, end_, v);
     if (ec == std::errc::result_out_of_range)
-      fail_at(start, std::string("number out of range for ") + what + ": " + describe(peek_token()));
-    if (ec != std::errc() || (ptr < end_ && !is_space(*ptr)) || (q != start && q < end_ && *q == '-'))
-      fail_at(start, std::string("expected a number for ") + what + ", found " + describe(peek_token()));
+      fail_at(start,
+              std::string("number out of range for ") + what + ": " + describe(peek_token()));
+    if (ec != std::errc() || (ptr < end_ && !is_space(*ptr)) ||
+        (q != start && q < end_ && *q == '-'))
+      fail_at(start,
+              std::string("expected a number for ") + what + ", found " + describe(peek_token()));
     if (!std::isfinite(v))
-      fail_at(start, std::string("expected a finite number for ") + what + ", found " + describe(peek_token()));
+      fail_at(start, std::string("expected a finite number for ") + what + ", found " +
+                         describe(peek_token()));
     p_ = ptr;
     return v;
   }
@@ -219,12 +232,14 @@ class Parser {
     }
     if (stop == start) fail_at(start, std::string("expected a joint name after ") + keyword);
     if (static_cast<std::size_t>(stop - start) > limits_.max_name_length)
-      fail_at(start, "joint name longer than " + std::to_string(limits_.max_name_length) + " bytes");
+      fail_at(start,
+              "joint name longer than " + std::to_string(limits_.max_name_length) + " bytes");
     std::string name(start, stop);
     for (char c : name) {
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
         fail_at(start, "control character in joint name " + describe(name));
-      if (c == '{' || c == '}') fail_at(start, "joint name " + describe(name) + " contains a brace");
+      if (c == '{' || c == '}')
+        fail_at(start, "joint name " + describe(name) + " contains a brace");
     }
     p_ = after;
     return name;
@@ -257,11 +272,14 @@ class Parser {
       for (int c = 0; c < 6; ++c)
         if (iequals(t, to_string(static_cast<Channel>(c)))) found = c;
       if (found < 0) {
-        if (t.empty() || iequals(t, "JOINT") || iequals(t, "End") || t == "}" || iequals(t, "OFFSET"))
+        if (t.empty() || iequals(t, "JOINT") || iequals(t, "End") || t == "}" ||
+            iequals(t, "OFFSET"))
           fail_at(at, "CHANNELS " + std::to_string(n) + " lists only " + std::to_string(i) +
                           " channel names, found " + describe(t));
-        fail_at(at, "unknown channel name " + describe(t) +
-                        " (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
+        fail_at(
+            at,
+            "unknown channel name " + describe(t) +
+                " (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
       }
       if (seen[found]) fail_at(at, "channel " + describe(t) + " repeated in one joint");
       seen[found] = true;
@@ -317,7 +335,8 @@ class Parser {
           return;
         }
         if (!iequals(t, "ROOT"))
-          fail_at(at, std::string(doc_.joints.empty() ? "expected 'ROOT'" : "expected 'ROOT' or 'MOTION'") +
+          fail_at(at, std::string(doc_.joints.empty() ? "expected 'ROOT'"
+                                                      : "expected 'ROOT' or 'MOTION'") +
                           ", found " + describe(t));
         BvhJoint root;
         root.name = parse_name("ROOT");
@@ -360,7 +379,8 @@ class Parser {
     const char* frames_at = p_;
     const long long frames = parse_count("Frames", 100000000);
     if (doc_.channel_count == 0 && frames > 0)
-      fail_at(frames_at, "Frames: " + std::to_string(frames) + " but no joint has CHANNELS, so there is no motion data");
+      fail_at(frames_at, "Frames: " + std::to_string(frames) +
+                             " but no joint has CHANNELS, so there is no motion data");
     skip_space();
     const char* at = p_;
     if (!iequals(next_token(), "Frame")) {
@@ -371,7 +391,8 @@ class Parser {
     skip_space();
     at = p_;
     const double frame_time = parse_number("Frame Time");
-    if (!(frame_time > 0)) fail_at(at, "Frame Time must be positive, found " + describe(std::string_view(at, p_ - at)));
+    if (!(frame_time > 0))
+      fail_at(at, "Frame Time must be positive, found " + describe(std::string_view(at, p_ - at)));
     skip_inline_space();
     if (!at_line_end()) fail("unexpected " + describe(peek_token()) + " after the frame time");
     consume_line_end();
@@ -397,8 +418,10 @@ class Parser {
       if (p_ >= end_)
         fail("the file ends after " + std::to_string(f) + " of the " + std::to_string(frames) +
              " frames that 'Frames:' declares");
-      if (*p_ == '\n' || *p_ == '\r') consume_line_end();
-      else break;
+      if (*p_ == '\n' || *p_ == '\r')
+        consume_line_end();
+      else
+        break;
     }
     const int expected = doc_.channel_count;
     int count = 0;
@@ -415,24 +438,26 @@ class Parser {
       auto [ptr, ec] = std::from_chars(q, end_, v);
       if (ec != std::errc() || (ptr < end_ && !is_space(*ptr)) || (q != start && *q == '-') ||
           !std::isfinite(v))
-        fail_at(start, std::string(ec == std::errc::result_out_of_range ? "number out of range"
-                                   : ec == std::errc() && !std::isfinite(v) ? "expected a finite number"
-                                                                           : "expected a number") +
-                           " in frame " + std::to_string(f + 1) + ", found " + describe(peek_token()));
+        fail_at(start,
+                std::string(ec == std::errc::result_out_of_range     ? "number out of range"
+                            : ec == std::errc() && !std::isfinite(v) ? "expected a finite number"
+                                                                     : "expected a number") +
+                    " in frame " + std::to_string(f + 1) + ", found " + describe(peek_token()));
       doc_.motion.push_back(v);
       p_ = ptr;
       ++count;
     }
     if (count < expected)
-      fail("frame " + std::to_string(f + 1) + " has " + std::to_string(count) + " values, expected " +
-           std::to_string(expected));
+      fail("frame " + std::to_string(f + 1) + " has " + std::to_string(count) +
+           " values, expected " + std::to_string(expected));
     consume_line_end();
   }
 };
 
 }  // namespace
 
-BvhDocument parse_bvh(std::string_view text, const std::string& source_name, const BvhLimits& limits) {
+BvhDocument parse_bvh(std::string_view text, const std::string& source_name,
+                      const BvhLimits& limits) {
   return Parser(text, source_name, limits).parse();
 }
 
@@ -446,4 +471,4 @@ BvhDocument read_bvh_file(const std::string& path, const BvhLimits& limits) {
   return parse_bvh(text, path == "-" ? "<stdin>" : path, limits);
 }
 
-}  // namespace strider
+}  // namespace strider::motion

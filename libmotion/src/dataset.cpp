@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace strider {
+namespace strider::motion {
 
 std::vector<Window> make_windows(const Features& f, int source, int window, int stride) {
   if (window <= 0 || stride <= 0) throw std::invalid_argument("window and stride must be positive");
@@ -56,13 +56,15 @@ Normalisation compute_normalisation(const std::vector<Window>& windows) {
   std::vector<double> var(static_cast<std::size_t>(C));
   for (int c = 0; c < C; ++c) {
     n.mean[std::size_t(c)] = sum[std::size_t(c)] / count;
-    var[std::size_t(c)] = std::max(0.0, sq[std::size_t(c)] / count - n.mean[std::size_t(c)] * n.mean[std::size_t(c)]);
+    var[std::size_t(c)] =
+        std::max(0.0, sq[std::size_t(c)] / count - n.mean[std::size_t(c)] * n.mean[std::size_t(c)]);
   }
   double shared = 0;
   for (int c = 0; c < root; ++c) shared += var[std::size_t(c)];
   shared = std::sqrt(shared / root);
   for (int c = 0; c < root; ++c) n.std[std::size_t(c)] = shared > 0 ? shared : 1.0;
-  for (int c = root; c < root + 3; ++c) n.std[std::size_t(c)] = var[std::size_t(c)] > 0 ? std::sqrt(var[std::size_t(c)]) : 1.0;
+  for (int c = root; c < root + 3; ++c)
+    n.std[std::size_t(c)] = var[std::size_t(c)] > 0 ? std::sqrt(var[std::size_t(c)]) : 1.0;
   for (int c = root + 3; c < C; ++c) {
     n.mean[std::size_t(c)] = 0.5;
     n.std[std::size_t(c)] = 0.5;
@@ -86,20 +88,23 @@ void denormalise(Window& w, const Normalisation& n) {
     }
 }
 
-}  // namespace strider
+}  // namespace strider::motion
 
 #include "strider/common/tensor_file.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
-constexpr TensorFileKind kClipsKind{{'S', 'T', 'R', 'I', 'D', 'R', 'C', 'L'}, 1, "clip set",
+constexpr TensorFileKind kClipsKind{{'S', 'T', 'R', 'I', 'D', 'R', 'C', 'L'},
+                                    1,
+                                    "clip set",
                                     "pass a clips.bin written by motion-prep"};
 }
 
 void save_clips(const ClipSet& clips, const std::string& path) {
   TensorFile file(kClipsKind);
-  const auto n = std::int64_t(clips.windows.size()), c = std::int64_t(clips.channels), w = std::int64_t(clips.window);
+  const auto n = std::int64_t(clips.windows.size()), c = std::int64_t(clips.channels),
+             w = std::int64_t(clips.window);
   std::vector<float> values, mask;
   values.reserve(std::size_t(n * c * w));
   mask.reserve(std::size_t(n * w));
@@ -111,12 +116,23 @@ void save_clips(const ClipSet& clips, const std::string& path) {
     values.insert(values.end(), win.values.begin(), win.values.end());
     mask.insert(mask.end(), win.mask.begin(), win.mask.end());
     const ClipLabel& l = clips.labels.at(i);
-    labels.push_back({{"file", l.file}, {"content", l.content}, {"style", l.style}, {"start", l.start},
-                      {"mirrored", l.mirrored}, {"source", win.source}});
+    labels.push_back({{"file", l.file},
+                      {"content", l.content},
+                      {"style", l.style},
+                      {"start", l.start},
+                      {"mirrored", l.mirrored},
+                      {"source", win.source}});
   }
-  file.meta = {{"kind", "clips"}, {"profile", clips.profile}, {"profile_definition", clips.profile_definition},
-               {"skeleton", clips.skeleton}, {"fps", clips.fps}, {"window", clips.window},
-               {"stride", clips.stride}, {"channels", clips.channels}, {"config", clips.config}, {"labels", labels}};
+  file.meta = {{"kind", "clips"},
+               {"profile", clips.profile},
+               {"profile_definition", clips.profile_definition},
+               {"skeleton", clips.skeleton},
+               {"fps", clips.fps},
+               {"window", clips.window},
+               {"stride", clips.stride},
+               {"channels", clips.channels},
+               {"config", clips.config},
+               {"labels", labels}};
   file.put("windows", {n, c, w}, values.data());
   file.put("mask", {n, w}, mask.data());
   file.put("stats.mean", {c}, clips.stats.mean.data());
@@ -138,7 +154,8 @@ ClipSet load_clips(const std::string& path) {
     clips.channels = file.meta.at("channels").get<int>();
     clips.config = file.meta.at("config");
     const auto& labels = file.meta.at("labels");
-    const auto n = std::int64_t(labels.size()), c = std::int64_t(clips.channels), w = std::int64_t(clips.window);
+    const auto n = std::int64_t(labels.size()), c = std::int64_t(clips.channels),
+               w = std::int64_t(clips.window);
     const auto values = file.values<float>("windows", {n, c, w});
     const auto mask = file.values<float>("mask", {n, w});
     clips.stats.mean = file.values<double>("stats.mean", {c});
@@ -146,7 +163,8 @@ ClipSet load_clips(const std::string& path) {
     for (std::int64_t i = 0; i < n; ++i) {
       const auto& l = labels.at(std::size_t(i));
       clips.labels.push_back({l.at("file").get<std::string>(), l.at("content").get<std::string>(),
-                              l.at("style").get<std::string>(), l.at("start").get<int>(), l.at("mirrored").get<bool>()});
+                              l.at("style").get<std::string>(), l.at("start").get<int>(),
+                              l.at("mirrored").get<bool>()});
       Window win;
       win.source = l.at("source").get<int>();
       win.start = clips.labels.back().start;
@@ -162,4 +180,4 @@ ClipSet load_clips(const std::string& path) {
   return clips;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -6,7 +6,7 @@
 
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
@@ -24,7 +24,8 @@ double source_frame_time(const BvhDocument& doc) {
 
 BvhDocument resample(const BvhDocument& doc, double fps) {
   if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("frame rate must be positive");
-  if (doc.frame_count == 0) throw std::invalid_argument("cannot resample a document without frames");
+  if (doc.frame_count == 0)
+    throw std::invalid_argument("cannot resample a document without frames");
   BvhDocument out = doc;
   const double dt = source_frame_time(doc);
   const double duration = (doc.frame_count - 1) * dt;
@@ -78,16 +79,22 @@ std::vector<std::string> counterpart_names(const std::string& name) {
     for (int side = 0; side < 2; ++side) {
       const std::string from = side ? r : l, to = side ? l : r;
       const auto pos = name.find(from);
-      if (pos != std::string::npos) out.push_back(name.substr(0, pos) + to + name.substr(pos + from.size()));
+      if (pos != std::string::npos)
+        out.push_back(name.substr(0, pos) + to + name.substr(pos + from.size()));
     }
   }
   auto swap_letter = [](char c) {
     switch (c) {
-      case 'L': return 'R';
-      case 'R': return 'L';
-      case 'l': return 'r';
-      case 'r': return 'l';
-      default: return '\0';
+      case 'L':
+        return 'R';
+      case 'R':
+        return 'L';
+      case 'l':
+        return 'r';
+      case 'r':
+        return 'l';
+      default:
+        return '\0';
     }
   };
   // A swapped first or last letter ("LHip", "lhand", "Hand_L", "HandR"); mirror_pairs only
@@ -140,7 +147,8 @@ BvhDocument mirror(const BvhDocument& doc) {
   // Reflection S = diag(-1, 1, 1): S R_x(a) S = R_x(a), S R_y(b) S = R_y(-b), S R_z(c) S = R_z(-c),
   // and S t = (-x, y, z). So with identical channel layouts a value maps by a sign alone.
   auto mirrored_sign = [](Channel c) {
-    return (c == Channel::Xposition || c == Channel::Yrotation || c == Channel::Zrotation) ? -1.0 : 1.0;
+    return (c == Channel::Xposition || c == Channel::Yrotation || c == Channel::Zrotation) ? -1.0
+                                                                                           : 1.0;
   };
   for (int f = 0; f < doc.frame_count; ++f) {
     const double* src = doc.frame(f);
@@ -186,15 +194,16 @@ FrameRange parse_frame_range(const std::string& text, int frame_count) {
     long long v = 0;
     auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || ptr != s.data() + s.size() || v < -1000000000LL || v > 1000000000LL)
-      throw std::invalid_argument("frame range '" + text + "': '" + std::string(s) + "' is not an integer");
+      throw std::invalid_argument("frame range '" + text + "': '" + std::string(s) +
+                                  "' is not an integer");
     if (v < 0) v += frame_count;
     return static_cast<int>(v);
   };
   const std::string_view all(text);
   FrameRange r{parse_side(all.substr(0, colon), 0), parse_side(all.substr(colon + 1), frame_count)};
   if (r.begin < 0 || r.end > frame_count || r.begin >= r.end)
-    throw std::invalid_argument("frame range '" + text + "' is empty or outside 0:" +
-                                std::to_string(frame_count));
+    throw std::invalid_argument("frame range '" + text +
+                                "' is empty or outside 0:" + std::to_string(frame_count));
   return r;
 }
 
@@ -238,13 +247,16 @@ BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
     if (!rotation_channels(doc.joints[j]).empty()) rotating.push_back(int(j));
   for (int f = 0; f < out.frame_count; ++f)
     for (int j : rotating)
-      for (int ch : rotation_channels(out.joints[std::size_t(j)])) out.frame(f)[out.joints[std::size_t(j)].first_channel + ch] += c.noise_degrees * rng.normal();
+      for (int ch : rotation_channels(out.joints[std::size_t(j)]))
+        out.frame(f)[out.joints[std::size_t(j)].first_channel + ch] +=
+            c.noise_degrees * rng.normal();
   if (rotating.empty() || out.frame_count == 0) return out;
   const int spikes = std::min(out.frame_count, int(std::lround(c.spike_share * out.frame_count)));
   std::vector<int> frames(std::size_t(out.frame_count));
   for (int f = 0; f < out.frame_count; ++f) frames[std::size_t(f)] = f;
   for (int i = 0; i < spikes; ++i) {  // a partial Fisher-Yates shuffle: distinct frames
-    std::swap(frames[std::size_t(i)], frames[std::size_t(i) + rng.below(std::uint64_t(out.frame_count - i))]);
+    std::swap(frames[std::size_t(i)],
+              frames[std::size_t(i) + rng.below(std::uint64_t(out.frame_count - i))]);
     const BvhJoint& joint = out.joints[std::size_t(rotating[rng.below(rotating.size())])];
     const auto channels = rotation_channels(joint);
     const int ch = channels[rng.below(channels.size())];
@@ -254,4 +266,4 @@ BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
   return out;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

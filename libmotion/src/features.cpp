@@ -10,7 +10,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
@@ -26,13 +26,15 @@ std::vector<double> smooth(const std::vector<double>& x, double sigma) {
   const int radius = int(std::ceil(4 * sigma));
   std::vector<double> kernel(std::size_t(2 * radius + 1));
   double sum = 0;
-  for (int i = -radius; i <= radius; ++i) sum += kernel[std::size_t(i + radius)] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (int i = -radius; i <= radius; ++i)
+    sum += kernel[std::size_t(i + radius)] = std::exp(-0.5 * i * i / (sigma * sigma));
   for (auto& k : kernel) k /= sum;
   const int n = int(x.size());
   std::vector<double> y(x.size());
   for (int t = 0; t < n; ++t) {
     double acc = 0;
-    for (int i = -radius; i <= radius; ++i) acc += kernel[std::size_t(i + radius)] * x[std::size_t(std::clamp(t + i, 0, n - 1))];
+    for (int i = -radius; i <= radius; ++i)
+      acc += kernel[std::size_t(i + radius)] * x[std::size_t(std::clamp(t + i, 0, n - 1))];
     y[std::size_t(t)] = acc;
   }
   return y;
@@ -60,7 +62,9 @@ SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& so
       int parent = -1;
       if (!entry.at(1).is_null()) {
         parent = index_of(p.joints, entry.at(1).get<std::string>());
-        if (parent < 0) throw fail("parent '" + entry.at(1).get<std::string>() + "' of '" + name + "' must be listed before it");
+        if (parent < 0)
+          throw fail("parent '" + entry.at(1).get<std::string>() + "' of '" + name +
+                     "' must be listed before it");
       } else if (!p.joints.empty()) {
         throw fail("only the first joint may have no parent ('" + name + "')");
       }
@@ -73,7 +77,8 @@ SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& so
       return i;
     };
     const auto contacts = j.at("contacts").get<std::vector<std::string>>();
-    if (contacts.size() != 4) throw fail("'contacts' must name left ankle, left toe, right ankle, right toe");
+    if (contacts.size() != 4)
+      throw fail("'contacts' must name left ankle, left toe, right ankle, right toe");
     for (int i = 0; i < 4; ++i) p.contacts[std::size_t(i)] = joint(contacts[std::size_t(i)]);
     const auto& facing = j.at("facing");
     p.left_hip = joint(facing.at("left_hip").get<std::string>());
@@ -95,7 +100,9 @@ SkeletonProfile load_profile(const std::string& path) {
 nlohmann::ordered_json profile_to_json(const SkeletonProfile& p) {
   nlohmann::ordered_json joints = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < p.joints.size(); ++i)
-    joints.push_back({p.joints[i], p.parents[i] < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(p.joints[std::size_t(p.parents[i])])});
+    joints.push_back({p.joints[i], p.parents[i] < 0 ? nlohmann::ordered_json()
+                                                    : nlohmann::ordered_json(
+                                                          p.joints[std::size_t(p.parents[i])])});
   nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
   for (int c : p.contacts) contacts.push_back(p.joints[std::size_t(c)]);
   return {{"name", p.name},
@@ -109,7 +116,8 @@ nlohmann::ordered_json profile_to_json(const SkeletonProfile& p) {
             {"right_shoulder", p.joints[std::size_t(p.right_shoulder)]}}}};
 }
 
-std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc, const std::string& source) {
+std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc,
+                             const std::string& source) {
   std::vector<int> map;
   std::string missing;
   for (const auto& name : profile.joints) {
@@ -118,26 +126,28 @@ std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& 
     map.push_back(i);
   }
   if (!missing.empty())
-    throw std::runtime_error(source + ": does not fit skeleton profile '" + profile.name + "': no joint " + missing);
+    throw std::runtime_error(source + ": does not fit skeleton profile '" + profile.name +
+                             "': no joint " + missing);
   return map;
 }
 
-Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile, const std::vector<int>& joint_map,
-                          const FeatureOptions& options) {
+Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile,
+                          const std::vector<int>& joint_map, const FeatureOptions& options) {
   const int J = int(profile.joints.size()), T = doc.frame_count;
   if (T < 2) throw std::invalid_argument("features need at least two frames");
   const auto world = forward_kinematics(doc);
   const double unit = profile.metres_per_unit, fps = 1.0 / doc.frame_time;
   std::vector<vec3> p(std::size_t(T) * J);
   for (int t = 0; t < T; ++t)
-    for (int j = 0; j < J; ++j) p[std::size_t(t) * J + j] = world.positions_at(t)[joint_map[std::size_t(j)]] * unit;
+    for (int j = 0; j < J; ++j)
+      p[std::size_t(t) * J + j] = world.positions_at(t)[joint_map[std::size_t(j)]] * unit;
   if (options.position_sigma > 0) {
     std::vector<double> track(static_cast<std::size_t>(T));
     for (int j = 0; j < J; ++j)
       for (int axis = 0; axis < 3; ++axis) {
-        for (int t = 0; t < T; ++t) track[std::size_t(t)] = strider::at(p[std::size_t(t) * J + j], axis);
+        for (int t = 0; t < T; ++t) track[std::size_t(t)] = at(p[std::size_t(t) * J + j], axis);
         track = smooth(track, options.position_sigma);
-        for (int t = 0; t < T; ++t) strider::at(p[std::size_t(t) * J + j], axis) = track[std::size_t(t)];
+        for (int t = 0; t < T; ++t) at(p[std::size_t(t) * J + j], axis) = track[std::size_t(t)];
       }
   }
   auto at = [&](int t, int j) { return p[std::size_t(t) * J + j]; };
@@ -148,7 +158,8 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
   for (int t = 0; t < T; ++t) {
     rx[std::size_t(t)] = at(t, 0).x;
     rz[std::size_t(t)] = at(t, 0).z;
-    vec3 across = (at(t, profile.left_shoulder) - at(t, profile.right_shoulder)) + (at(t, profile.left_hip) - at(t, profile.right_hip));
+    vec3 across = (at(t, profile.left_shoulder) - at(t, profile.right_shoulder)) +
+                  (at(t, profile.left_hip) - at(t, profile.right_hip));
     across.y = 0;
     const double n = length(across);
     across = n > 0 ? across * (1 / n) : vec3{1, 0, 0};
@@ -168,7 +179,8 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
   f.yaw.resize(std::size_t(T));
   f.reference.resize(std::size_t(T));
   for (int t = 0; t < T; ++t) {
-    f.yaw[std::size_t(t)] = -std::atan2(fx[std::size_t(t)], fz[std::size_t(t)]);  // turns forward onto +Z
+    f.yaw[std::size_t(t)] =
+        -std::atan2(fx[std::size_t(t)], fz[std::size_t(t)]);  // turns forward onto +Z
     f.reference[std::size_t(t)] = {rx[std::size_t(t)], 0, rz[std::size_t(t)]};
   }
   const int root = 3 * (J + 1);
@@ -194,14 +206,16 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
     for (int c = 0; c < 4; ++c) {
       const int j = profile.contacts[std::size_t(c)];
       const double speed = length(at(t + 1, j) - at(t, j)) * fps;
-      const double height_limit = (c % 2 == 0) ? options.contact_height_ankle : options.contact_height_toe;
+      const double height_limit =
+          (c % 2 == 0) ? options.contact_height_ankle : options.contact_height_toe;
       row[root + 3 + c] = (speed < options.contact_speed && at(t, j).y < height_limit) ? 1.0 : 0.0;
     }
   }
   return f;
 }
 
-std::vector<vec3> world_positions(const Features& f, int joints, double start_yaw, vec3 start_reference) {
+std::vector<vec3> world_positions(const Features& f, int joints, double start_yaw,
+                                  vec3 start_reference) {
   std::vector<vec3> out(std::size_t(f.frames) * (joints + 1));
   const int root = 3 * (joints + 1);
   double yaw = start_yaw;
@@ -209,7 +223,8 @@ std::vector<vec3> world_positions(const Features& f, int joints, double start_ya
   for (int t = 0; t < f.frames; ++t) {
     const double* row = f.row(t);
     for (int j = 0; j <= joints; ++j)
-      out[std::size_t(t) * (joints + 1) + j] = turn(-yaw, {row[3 * j], row[3 * j + 1], row[3 * j + 2]}) + r;
+      out[std::size_t(t) * (joints + 1) + j] =
+          turn(-yaw, {row[3 * j], row[3 * j + 1], row[3 * j + 2]}) + r;
     yaw += row[root + 2];
     r = r + turn(-yaw, {row[root], 0, row[root + 1]});
   }
@@ -243,4 +258,4 @@ void mirror_features(Features& f, const std::vector<std::pair<int, int>>& pairs)
   }
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -7,7 +7,7 @@
 
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
@@ -36,7 +36,8 @@ quat best_fit(const std::vector<vec3>& a, const std::vector<vec3>& b) {
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) * Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
+    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) *
+         Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
     scale += length(a[i]) * length(b[i]);
   }
   h += 1e-3 * scale * Eigen::Matrix3d::Identity();
@@ -85,12 +86,13 @@ Transform reach(const BvhDocument& doc, const std::vector<int>& path, const doub
 
 }  // namespace
 
-IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile, const std::vector<vec3>& targets, int frames,
-                       double frame_time) {
+IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile,
+                       const std::vector<vec3>& targets, int frames, double frame_time) {
   const int J = int(profile.joints.size());
   if (frames < 1 || targets.size() != std::size_t(frames) * J)
     throw std::invalid_argument("fit_positions: need frames x joints target positions");
-  if (skeleton.frame_count < 1) throw std::invalid_argument("fit_positions: the skeleton has no frame to start from");
+  if (skeleton.frame_count < 1)
+    throw std::invalid_argument("fit_positions: the skeleton has no frame to start from");
   const auto map = map_profile(profile, skeleton, "the target skeleton");
   const double unit = profile.metres_per_unit;
   const int nodes = int(skeleton.joints.size());
@@ -100,7 +102,8 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   std::vector<int> to_hips = path_between(skeleton, -1, map[0]);
   int mover = -1;
   for (int n : to_hips)
-    if (std::any_of(skeleton.joints[std::size_t(n)].channels.begin(), skeleton.joints[std::size_t(n)].channels.end(), is_position)) {
+    if (std::any_of(skeleton.joints[std::size_t(n)].channels.begin(),
+                    skeleton.joints[std::size_t(n)].channels.end(), is_position)) {
       mover = n;
       break;
     }
@@ -115,8 +118,10 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
     for (int c = 0; c < J; ++c) {
       if (profile.parents[std::size_t(c)] != j) continue;
       auto path = path_between(skeleton, s.node, map[std::size_t(c)]);
-      if (path.empty()) throw std::runtime_error("the target skeleton: profile joint '" + profile.joints[std::size_t(c)] +
-                                                 "' is not below '" + profile.joints[std::size_t(j)] + "'");
+      if (path.empty())
+        throw std::runtime_error("the target skeleton: profile joint '" +
+                                 profile.joints[std::size_t(c)] + "' is not below '" +
+                                 profile.joints[std::size_t(j)] + "'");
       s.children.push_back(c);
       s.paths.push_back(std::move(path));
     }
@@ -171,7 +176,8 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
         const quat turn = from.size() == 1 ? swing(from[0], to[0]) : best_fit(from, to);
         world = normalize(turn * world);
         set_local_rotation(joint, row, conjugate(parent_rotation) * world, previous);
-        world = parent_rotation * local_transform(joint, row).rotation;  // as written, to the last bit
+        world =
+            parent_rotation * local_transform(joint, row).rotation;  // as written, to the last bit
       }
       world_rotation[std::size_t(n)] = world;
     }
@@ -185,4 +191,4 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   return result;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -7,11 +7,11 @@
 
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 LengthUnit guess_length_unit(double height_in_units) {
-  static const LengthUnit units[] = {{"m", 1.0},         {"cm", 0.01},      {"mm", 0.001},
-                                     {"in", 0.0254},     {"ft", 0.3048},    {"cmu", 0.0254 / 0.45}};
+  static const LengthUnit units[] = {{"m", 1.0},     {"cm", 0.01},   {"mm", 0.001},
+                                     {"in", 0.0254}, {"ft", 0.3048}, {"cmu", 0.0254 / 0.45}};
   LengthUnit best = units[0];
   double best_cost = std::numeric_limits<double>::infinity();
   for (const auto& u : units) {
@@ -46,18 +46,23 @@ BvhSummary summarize(const BvhDocument& doc, const std::string& source,
   const int frames = std::max(doc.frame_count, 1);  // no frames: the rest pose
   extents.reserve(static_cast<std::size_t>(frames));
   for (int f = 0; f < frames; ++f) {
-    if (doc.frame_count > 0) forward_kinematics_frame(doc, f, rot.data(), pos.data());
-    else pos = rest_positions(doc);
+    if (doc.frame_count > 0)
+      forward_kinematics_frame(doc, f, rot.data(), pos.data());
+    else
+      pos = rest_positions(doc);
     double lo = inf, hi = -inf;
     for (const vec3& p : pos) {
-      s.box_min = {std::min(s.box_min.x, p.x), std::min(s.box_min.y, p.y), std::min(s.box_min.z, p.z)};
-      s.box_max = {std::max(s.box_max.x, p.x), std::max(s.box_max.y, p.y), std::max(s.box_max.z, p.z)};
+      s.box_min = {std::min(s.box_min.x, p.x), std::min(s.box_min.y, p.y),
+                   std::min(s.box_min.z, p.z)};
+      s.box_max = {std::max(s.box_max.x, p.x), std::max(s.box_max.y, p.y),
+                   std::max(s.box_max.z, p.z)};
       lo = std::min(lo, p.y);
       hi = std::max(hi, p.y);
     }
     extents.push_back(hi - lo);
   }
-  std::nth_element(extents.begin(), extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
+  std::nth_element(extents.begin(),
+                   extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
                    extents.end());
   s.height_units = extents[extents.size() / 2];
   if (metres_per_unit) {
@@ -107,4 +112,4 @@ std::string to_text(const BvhSummary& s) {
   return buf;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -1,6 +1,6 @@
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
@@ -14,24 +14,48 @@ inline void sincos_half_degrees(double degrees, double& s, double& c) {
   constexpr double kHi = 1.5707963267341256e+00, kLo = 6.0771005065061922e-11;
   const double r = (x - k * kHi) - k * kLo;
   const double r2 = r * r;
-  const double sr = r * (1 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
-                    r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0))))))));
-  const double cr = 1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
-                    r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0)))))));
+  const double sr =
+      r * (1 + r2 * (-1.0 / 6 +
+                     r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
+                                             r2 * (1.0 / 362880 +
+                                                   r2 * (-1.0 / 39916800 +
+                                                         r2 * (1.0 / 6227020800.0 +
+                                                               r2 * (-1.0 / 1307674368000.0))))))));
+  const double cr =
+      1 + r2 * (-0.5 + r2 * (1.0 / 24 +
+                             r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
+                                                      r2 * (-1.0 / 3628800 +
+                                                            r2 * (1.0 / 479001600.0 +
+                                                                  r2 * (-1.0 / 87178291200.0)))))));
   switch (static_cast<long long>(k) & 3) {
-    case 0: s = sr; c = cr; break;
-    case 1: s = cr; c = -sr; break;
-    case 2: s = -sr; c = -cr; break;
-    default: s = -cr; c = sr; break;
+    case 0:
+      s = sr;
+      c = cr;
+      break;
+    case 1:
+      s = cr;
+      c = -sr;
+      break;
+    case 2:
+      s = -sr;
+      c = -cr;
+      break;
+    default:
+      s = -cr;
+      c = sr;
+      break;
   }
 }
 
 // q * (c + s * e_axis), written out for each axis.
 inline quat mul_axis(const quat& q, int axis, double c, double s) {
   switch (axis) {
-    case 0: return {q.w * c - q.x * s, q.w * s + q.x * c, q.y * c + q.z * s, q.z * c - q.y * s};
-    case 1: return {q.w * c - q.y * s, q.x * c - q.z * s, q.w * s + q.y * c, q.z * c + q.x * s};
-    default: return {q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.w * s + q.z * c};
+    case 0:
+      return {q.w * c - q.x * s, q.w * s + q.x * c, q.y * c + q.z * s, q.z * c - q.y * s};
+    case 1:
+      return {q.w * c - q.y * s, q.x * c - q.z * s, q.w * s + q.y * c, q.z * c + q.x * s};
+    default:
+      return {q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.w * s + q.z * c};
   }
 }
 
@@ -47,19 +71,23 @@ std::vector<int> rotation_channels(const BvhJoint& joint) {
 bool set_local_rotation(const BvhJoint& joint, double* row, quat q, const double* near_row) {
   const auto rot = rotation_channels(joint);
   if (rot.size() != 3) return false;
-  const auto order = euler_order_from_axes(axis_of(joint.channels[std::size_t(rot[0])]), axis_of(joint.channels[std::size_t(rot[1])]),
+  const auto order = euler_order_from_axes(axis_of(joint.channels[std::size_t(rot[0])]),
+                                           axis_of(joint.channels[std::size_t(rot[1])]),
                                            axis_of(joint.channels[std::size_t(rot[2])]));
   std::array<double, 3> near{};
   if (near_row)
-    for (int k = 0; k < 3; ++k) near[std::size_t(k)] = deg_to_rad(near_row[joint.first_channel + rot[std::size_t(k)]]);
+    for (int k = 0; k < 3; ++k)
+      near[std::size_t(k)] = deg_to_rad(near_row[joint.first_channel + rot[std::size_t(k)]]);
   const auto e = euler_from_quat_near(order, q, near);
-  for (int k = 0; k < 3; ++k) row[joint.first_channel + rot[std::size_t(k)]] = rad_to_deg(e[std::size_t(k)]);
+  for (int k = 0; k < 3; ++k)
+    row[joint.first_channel + rot[std::size_t(k)]] = rad_to_deg(e[std::size_t(k)]);
   return true;
 }
 
 void set_local_translation(const BvhJoint& joint, double* row, vec3 translation) {
   for (std::size_t c = 0; c < joint.channels.size(); ++c)
-    if (is_position(joint.channels[c])) row[joint.first_channel + int(c)] = at(translation, axis_of(joint.channels[c]));
+    if (is_position(joint.channels[c]))
+      row[joint.first_channel + int(c)] = at(translation, axis_of(joint.channels[c]));
 }
 
 Transform local_transform(const BvhJoint& joint, const double* row) {
@@ -119,4 +147,4 @@ std::vector<vec3> rest_positions(const BvhDocument& doc) {
   return p;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

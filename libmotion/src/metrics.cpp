@@ -7,7 +7,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 
-namespace strider {
+namespace strider::motion {
 
 namespace {
 
@@ -19,9 +19,12 @@ struct Seen {
   const vec3& at(int t, int j) const { return world[std::size_t(t) * joints + j]; }
 };
 
-Seen look(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options, const char* which) {
+Seen look(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options,
+          const char* which) {
   const BvhDocument doc = at_frame_rate(take, options.fps);
-  if (doc.frame_count < 4) throw std::runtime_error(std::string("the ") + which + " take is too short to measure (fewer than 4 frames)");
+  if (doc.frame_count < 4)
+    throw std::runtime_error(std::string("the ") + which +
+                             " take is too short to measure (fewer than 4 frames)");
   const auto map = map_profile(profile, doc, std::string("the ") + which + " take");
   Seen s;
   s.features = compute_features(doc, profile, map);
@@ -30,7 +33,9 @@ Seen look(const BvhDocument& take, const SkeletonProfile& profile, const Metrics
   const auto fk = forward_kinematics(doc);
   s.world.resize(std::size_t(s.frames) * s.joints);
   for (int t = 0; t < s.frames; ++t)
-    for (int j = 0; j < s.joints; ++j) s.world[std::size_t(t) * s.joints + j] = fk.positions_at(t)[map[std::size_t(j)]] * profile.metres_per_unit;
+    for (int j = 0; j < s.joints; ++j)
+      s.world[std::size_t(t) * s.joints + j] =
+          fk.positions_at(t)[map[std::size_t(j)]] * profile.metres_per_unit;
   return s;
 }
 
@@ -66,7 +71,8 @@ std::vector<double> pose_statistics(const Features& f, int joints) {
 // Foot skate of `s` over the contact frames labelled in `labels` (the measured take's own
 // features, or the reference's), and jerk.
 // Over the first `frames` frames only.
-nlohmann::ordered_json measures(const Seen& s, const Features& labels, const SkeletonProfile& profile, const MetricsOptions& options,
+nlohmann::ordered_json measures(const Seen& s, const Features& labels,
+                                const SkeletonProfile& profile, const MetricsOptions& options,
                                 int frames) {
   double skate = 0, jerk = 0;
   int contacts = 0, sliding = 0, jerks = 0;
@@ -108,19 +114,24 @@ static MetricsOptions at_rate(MetricsOptions options, const BvhDocument& referen
   return options;
 }
 
-nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& given) {
+nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
+                                       const MetricsOptions& given) {
   const MetricsOptions options = at_rate(given, take);
   const Seen s = look(take, profile, options, "measured");
   return measures(s, s.features, profile, options, s.frames);
 }
 
-nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile, const BvhDocument& reference,
-                                      const SkeletonProfile& reference_profile, const MetricsOptions& given) {
+nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
+                                      const BvhDocument& reference,
+                                      const SkeletonProfile& reference_profile,
+                                      const MetricsOptions& given) {
   const MetricsOptions options = at_rate(given, reference);
   if (take_profile.joints.size() != reference_profile.joints.size())
-    throw std::runtime_error("the take's profile '" + take_profile.name + "' and the reference's '" + reference_profile.name +
+    throw std::runtime_error("the take's profile '" + take_profile.name +
+                             "' and the reference's '" + reference_profile.name +
                              "' have different joint counts");
-  const Seen a = look(take, take_profile, options, "measured"), b = look(reference, reference_profile, options, "reference");
+  const Seen a = look(take, take_profile, options, "measured"),
+             b = look(reference, reference_profile, options, "reference");
   const int J = a.joints, rows = std::min(a.features.frames, b.features.frames), frames = rows + 1;
 
   double mpjpe = 0;
@@ -128,7 +139,8 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
     for (int j = 1; j <= J; ++j) {
       const double* p = a.features.row(t) + 3 * j;
       const double* q = b.features.row(t) + 3 * j;
-      mpjpe += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+      mpjpe += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                         (p[2] - q[2]) * (p[2] - q[2]));
     }
   mpjpe /= double(rows) * J;
 
@@ -152,10 +164,13 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
   std::vector<double> heading;
   const vec3 a0 = a.features.reference[0], b0 = b.features.reference[0];
   for (int t = 0; t < frames; ++t) {
-    const double d = length((a.features.reference[std::size_t(t)] - a0) - (b.features.reference[std::size_t(t)] - b0));
+    const double d = length((a.features.reference[std::size_t(t)] - a0) -
+                            (b.features.reference[std::size_t(t)] - b0));
     path += d;
     path_max = std::max(path_max, d);
-    heading.push_back(angle_difference(a.features.yaw[std::size_t(t)], b.features.yaw[std::size_t(t)]) * 180 / kPi);
+    heading.push_back(
+        angle_difference(a.features.yaw[std::size_t(t)], b.features.yaw[std::size_t(t)]) * 180 /
+        kPi);
   }
   double heading_mean = 0;
   for (double h : heading) heading_mean += h;
@@ -181,4 +196,4 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
   return r;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

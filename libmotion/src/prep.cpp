@@ -13,7 +13,7 @@
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 
-namespace strider {
+namespace strider::motion {
 
 nlohmann::ordered_json PrepConfig::to_json() const {
   return {{"fps", fps},
@@ -35,20 +35,34 @@ PrepConfig load_prep_config(const std::string& path) {
   const nlohmann::json j = read_json_object(path, "the prep config");
   try {
     for (const auto& [key, value] : j.items()) {
-      if (key == "fps") c.fps = value.get<double>();
-      else if (key == "window") c.window = value.get<int>();
-      else if (key == "stride") c.stride = value.get<int>();
-      else if (key == "mirror") c.mirror = value.get<bool>();
-      else if (key == "reference_sigma_frames") c.features.reference_sigma = value.get<double>();
-      else if (key == "facing_sigma_frames") c.features.facing_sigma = value.get<double>();
-      else if (key == "contact_speed_m_s") c.features.contact_speed = value.get<double>();
-      else if (key == "contact_height_ankle_m") c.features.contact_height_ankle = value.get<double>();
-      else if (key == "contact_height_toe_m") c.features.contact_height_toe = value.get<double>();
-      else if (key == "label_regex") c.label_regex = value.get<std::string>();
-      else if (key == "content_group") c.content_group = value.get<int>();
-      else if (key == "style_group") c.style_group = value.get<int>();
-      else if (key == "comment" || key.rfind("_", 0) == 0) continue;
-      else throw std::runtime_error(path + ": unknown key '" + key + "' in the prep config");
+      if (key == "fps")
+        c.fps = value.get<double>();
+      else if (key == "window")
+        c.window = value.get<int>();
+      else if (key == "stride")
+        c.stride = value.get<int>();
+      else if (key == "mirror")
+        c.mirror = value.get<bool>();
+      else if (key == "reference_sigma_frames")
+        c.features.reference_sigma = value.get<double>();
+      else if (key == "facing_sigma_frames")
+        c.features.facing_sigma = value.get<double>();
+      else if (key == "contact_speed_m_s")
+        c.features.contact_speed = value.get<double>();
+      else if (key == "contact_height_ankle_m")
+        c.features.contact_height_ankle = value.get<double>();
+      else if (key == "contact_height_toe_m")
+        c.features.contact_height_toe = value.get<double>();
+      else if (key == "label_regex")
+        c.label_regex = value.get<std::string>();
+      else if (key == "content_group")
+        c.content_group = value.get<int>();
+      else if (key == "style_group")
+        c.style_group = value.get<int>();
+      else if (key == "comment" || key.rfind("_", 0) == 0)
+        continue;
+      else
+        throw std::runtime_error(path + ": unknown key '" + key + "' in the prep config");
     }
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
@@ -71,7 +85,8 @@ std::vector<std::string> collect_bvh_files(const std::vector<std::string>& input
     if (fs::is_directory(in, ec)) {
       std::vector<std::string> found;
       for (const auto& e : fs::recursive_directory_iterator(in))
-        if (e.is_regular_file() && e.path().extension() == ".bvh") found.push_back(e.path().string());
+        if (e.is_regular_file() && e.path().extension() == ".bvh")
+          found.push_back(e.path().string());
       std::sort(found.begin(), found.end());
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::exists(in, ec)) {
@@ -84,18 +99,21 @@ std::vector<std::string> collect_bvh_files(const std::vector<std::string>& input
 }
 
 SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir) {
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json");
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json");
   return load_profile(is_path ? name_or_path : profiles_dir + "/" + name_or_path + ".json");
 }
 
-SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source, const std::string& profiles_dir) {
+SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source,
+                               const std::string& profiles_dir) {
   namespace fs = std::filesystem;
   std::vector<std::string> paths;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(profiles_dir, ec))
     if (e.path().extension() == ".json") paths.push_back(e.path().string());
-  if (ec) throw std::runtime_error(profiles_dir + ": cannot list the skeleton profiles: " + ec.message());
+  if (ec)
+    throw std::runtime_error(profiles_dir + ": cannot list the skeleton profiles: " + ec.message());
   std::sort(paths.begin(), paths.end());
   std::string why;
   for (const auto& p : paths) {
@@ -107,7 +125,8 @@ SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source
       why += std::string("\n  ") + e.what();
     }
   }
-  throw std::runtime_error(source + ": fits no skeleton profile in " + profiles_dir + " (use --skeleton FILE.json):" + why);
+  throw std::runtime_error(source + ": fits no skeleton profile in " + profiles_dir +
+                           " (use --skeleton FILE.json):" + why);
 }
 
 namespace {
@@ -118,8 +137,9 @@ struct TakeResult {
   std::string error;
 };
 
-TakeResult prepare_take(const std::string& file, int index, const SkeletonProfile& profile, const PrepConfig& config,
-                        const std::regex& labels, const std::vector<std::pair<int, int>>& pairs) {
+TakeResult prepare_take(const std::string& file, int index, const SkeletonProfile& profile,
+                        const PrepConfig& config, const std::regex& labels,
+                        const std::vector<std::pair<int, int>>& pairs) {
   TakeResult r;
   try {
     const BvhDocument doc = resample(read_bvh_file(file), config.fps);
@@ -131,8 +151,10 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonProfil
     std::smatch m;
     const std::string name = std::filesystem::path(file).filename().string();
     if (std::regex_match(name, m, labels)) {
-      if (config.content_group < int(m.size())) label.content = m[std::size_t(config.content_group)].str();
-      if (config.style_group < int(m.size())) label.style = m[std::size_t(config.style_group)].str();
+      if (config.content_group < int(m.size()))
+        label.content = m[std::size_t(config.content_group)].str();
+      if (config.style_group < int(m.size()))
+        label.style = m[std::size_t(config.style_group)].str();
     }
     for (int pass = 0; pass < (config.mirror ? 2 : 1); ++pass) {
       if (pass == 1) mirror_features(f, pairs);
@@ -151,8 +173,8 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonProfil
 
 }  // namespace
 
-ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile, const PrepConfig& config,
-                      const std::function<void(int, int)>& progress) {
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
+                      const PrepConfig& config, const std::function<void(int, int)>& progress) {
   if (files.empty()) throw std::runtime_error("no BVH files to prepare");
   const std::regex labels(config.label_regex);
   const auto pairs = profile_mirror_pairs(profile);
@@ -161,7 +183,8 @@ ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfi
   int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i) {
-    results[std::size_t(i)] = prepare_take(files[std::size_t(i)], i, profile, config, labels, pairs);
+    results[std::size_t(i)] =
+        prepare_take(files[std::size_t(i)], i, profile, config, labels, pairs);
 #pragma omp atomic
     ++done;
     if (progress && omp_get_thread_num() == 0) {
@@ -203,13 +226,15 @@ std::string clip_statistics(const ClipSet& clips) {
   for (const auto& w : clips.windows)
     for (float m : w.mask) real += m;
   const double total = double(clips.windows.size()) * clips.window;
-  std::snprintf(line, sizeof line, "%zu takes, %zu windows of %d frames at %g fps, %.1f %% padding, profile %s\n",
-                takes.size(), clips.windows.size(), clips.window, clips.fps, total > 0 ? 100 * (1 - real / total) : 0.0,
-                clips.profile.c_str());
+  std::snprintf(line, sizeof line,
+                "%zu takes, %zu windows of %d frames at %g fps, %.1f %% padding, profile %s\n",
+                takes.size(), clips.windows.size(), clips.window, clips.fps,
+                total > 0 ? 100 * (1 - real / total) : 0.0, clips.profile.c_str());
   out += line;
   out += "channel      mean        std\n";
   for (int c = 0; c < clips.channels; ++c) {
-    std::snprintf(line, sizeof line, "%7d %10.5f %10.5f\n", c, clips.stats.mean[std::size_t(c)], clips.stats.std[std::size_t(c)]);
+    std::snprintf(line, sizeof line, "%7d %10.5f %10.5f\n", c, clips.stats.mean[std::size_t(c)],
+                  clips.stats.std[std::size_t(c)]);
     out += line;
   }
   // Contact shares per content label (real frames of unmirrored windows).
@@ -221,22 +246,23 @@ std::string clip_statistics(const ClipSet& clips) {
     const Window& w = clips.windows[i];
     for (int t = 0; t < w.frames; ++t) {
       if (w.mask[std::size_t(t)] == 0) continue;
-      for (int k = 0; k < 4; ++k) s[std::size_t(k)] += w.values[std::size_t(first_contact + k) * w.frames + t];
+      for (int k = 0; k < 4; ++k)
+        s[std::size_t(k)] += w.values[std::size_t(first_contact + k) * w.frames + t];
       s[4] += 1;
     }
   }
   out += "contact share   L ankle  L toe  R ankle  R toe\n";
   for (const auto& [content, s] : share) {
-    std::snprintf(line, sizeof line, "%-15s %7.2f %6.2f %8.2f %6.2f\n", content.c_str(), s[0] / s[4], s[1] / s[4],
-                  s[2] / s[4], s[3] / s[4]);
+    std::snprintf(line, sizeof line, "%-15s %7.2f %6.2f %8.2f %6.2f\n", content.c_str(),
+                  s[0] / s[4], s[1] / s[4], s[2] / s[4], s[3] / s[4]);
     out += line;
   }
   return out;
 }
 
-}  // namespace strider
+}  // namespace strider::motion
 
-namespace strider {
+namespace strider::motion {
 
 int export_window_bvh(const ClipSet& clips, const std::string& dir) {
   namespace fs = std::filesystem;
@@ -255,11 +281,12 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
     const int end = std::min(doc.frame_count, l.start + real);
     BvhDocument part = trim(doc, l.start, end);
     if (l.mirrored) part = mirror(part);
-    const std::string name = fs::path(l.file).stem().string() + "_" + std::to_string(l.start) + (l.mirrored ? "_mirrored" : "") + ".bvh";
+    const std::string name = fs::path(l.file).stem().string() + "_" + std::to_string(l.start) +
+                             (l.mirrored ? "_mirrored" : "") + ".bvh";
     write_bvh_file(part, (fs::path(dir) / name).string());
     ++written;
   }
   return written;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

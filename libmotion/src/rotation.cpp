@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace strider {
+namespace strider::motion {
 
 quat normalize(quat q) {
   const double n = std::sqrt(dot(q, q));
@@ -13,9 +13,12 @@ quat normalize(quat q) {
 quat quat_from_axis(int axis, double angle) {
   const double s = std::sin(0.5 * angle), c = std::cos(0.5 * angle);
   quat q{c, 0, 0, 0};
-  if (axis == 0) q.x = s;
-  else if (axis == 1) q.y = s;
-  else q.z = s;
+  if (axis == 0)
+    q.x = s;
+  else if (axis == 1)
+    q.y = s;
+  else
+    q.z = s;
   return q;
 }
 
@@ -111,12 +114,18 @@ mat3 mat3_from_axis(int axis, double angle) {
 
 std::array<int, 3> axes_of(EulerOrder order) {
   switch (order) {
-    case EulerOrder::XYZ: return {0, 1, 2};
-    case EulerOrder::XZY: return {0, 2, 1};
-    case EulerOrder::YXZ: return {1, 0, 2};
-    case EulerOrder::YZX: return {1, 2, 0};
-    case EulerOrder::ZXY: return {2, 0, 1};
-    case EulerOrder::ZYX: return {2, 1, 0};
+    case EulerOrder::XYZ:
+      return {0, 1, 2};
+    case EulerOrder::XZY:
+      return {0, 2, 1};
+    case EulerOrder::YXZ:
+      return {1, 0, 2};
+    case EulerOrder::YZX:
+      return {1, 2, 0};
+    case EulerOrder::ZXY:
+      return {2, 0, 1};
+    case EulerOrder::ZYX:
+      return {2, 1, 0};
   }
   return {0, 1, 2};
 }
@@ -131,12 +140,18 @@ EulerOrder euler_order_from_axes(int a0, int a1, int a2) {
 
 const char* to_string(EulerOrder order) {
   switch (order) {
-    case EulerOrder::XYZ: return "XYZ";
-    case EulerOrder::XZY: return "XZY";
-    case EulerOrder::YXZ: return "YXZ";
-    case EulerOrder::YZX: return "YZX";
-    case EulerOrder::ZXY: return "ZXY";
-    case EulerOrder::ZYX: return "ZYX";
+    case EulerOrder::XYZ:
+      return "XYZ";
+    case EulerOrder::XZY:
+      return "XZY";
+    case EulerOrder::YXZ:
+      return "YXZ";
+    case EulerOrder::YZX:
+      return "YZX";
+    case EulerOrder::ZXY:
+      return "ZXY";
+    case EulerOrder::ZYX:
+      return "ZYX";
   }
   return "?";
 }
@@ -202,4 +217,4 @@ std::array<double, 3> euler_from_quat_near(EulerOrder order, quat q,
   return best;
 }
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -93,8 +93,10 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
   });
 
   const auto x1 = random_tensor(1, D, N, rng), t1 = random_tensor(1, T, N, rng);
-  const double content_ms = median_ms(50, 3, [&] { ae.decode(reg.forward(t1, false, rng), false, rng); });
-  const double roundtrip_ms = median_ms(50, 3, [&] { ae.decode(ae.encode(x1, false, rng), false, rng); });
+  const double content_ms =
+      median_ms(50, 3, [&] { ae.decode(reg.forward(t1, false, rng), false, rng); });
+  const double roundtrip_ms =
+      median_ms(50, 3, [&] { ae.decode(ae.encode(x1, false, rng), false, rng); });
 
   auto style_transfer = [&] {
     std::vector<float> gs;
@@ -131,7 +133,8 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
   const double ae_flops = ae_fwd + conv_flops(B, D, H, 25, N) + 2 * conv_flops(B, H, D, 25, N);
   const double r1 = conv_flops(B, T, 64, 45, N), r2 = conv_flops(B, 64, 128, 25, N),
                r3 = conv_flops(B, 128, H, 15, N), dec = conv_flops(B, H, D, 25, N);
-  const double reg_flops = (r1 + r2 + r3 + dec) + (r1 + 2 * r2 + 2 * r3) + dec;  // decoder: input grad only
+  const double reg_flops =
+      (r1 + r2 + r3 + dec) + (r1 + 2 * r2 + 2 * r3) + dec;  // decoder: input grad only
   const double roof = gemm_gflops(o.threads);
   set_threads(o.threads);
   nlohmann::ordered_json r;

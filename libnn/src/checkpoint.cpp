@@ -40,16 +40,18 @@ void Checkpoint::put_optimizer(const std::string& prefix, const Adam<T>& adam, l
     put(prefix + ".v." + name, shape, m.v.data());
     names.push_back(name);
   }
-  meta[prefix] = {{"lr", o.lr}, {"beta1", o.beta1}, {"beta2", o.beta2}, {"eps", o.eps}, {"step", step}, {"parameters", names}};
+  meta[prefix] = {{"lr", o.lr},   {"beta1", o.beta1}, {"beta2", o.beta2},
+                  {"eps", o.eps}, {"step", step},     {"parameters", names}};
 }
 
 template <class T>
 long long Checkpoint::get_optimizer(const std::string& prefix, Adam<T>& adam) const {
-  if (!meta.contains(prefix)) throw CheckpointError(source_ + ": has no optimizer state '" + prefix + "'");
+  if (!meta.contains(prefix))
+    throw CheckpointError(source_ + ": has no optimizer state '" + prefix + "'");
   try {
     const auto& m = meta.at(prefix);
-    adam.options() = AdamOptions{m.at("lr").get<double>(), m.at("beta1").get<double>(), m.at("beta2").get<double>(),
-                                 m.at("eps").get<double>()};
+    adam.options() = AdamOptions{m.at("lr").get<double>(), m.at("beta1").get<double>(),
+                                 m.at("beta2").get<double>(), m.at("eps").get<double>()};
     adam.moments().clear();
     for (const auto& name : m.at("parameters")) {
       const auto n = name.get<std::string>();

@@ -103,10 +103,14 @@ template <class T>
 Conv1d<T>::Conv1d(const std::string& name, int in_channels, int out_channels, int width)
     : weight(name + ".weight", {out_channels, in_channels, width}),
       bias(name + ".bias", {out_channels}),
-      in_(in_channels), out_(out_channels), width_(width), left_((width - 1) / 2) {}
+      in_(in_channels),
+      out_(out_channels),
+      width_(width),
+      left_((width - 1) / 2) {}
 
 template <class T>
-typename Conv1d<T>::Scratch& Conv1d<T>::scratch(int thread, std::size_t col_size, bool weight_grads) {
+typename Conv1d<T>::Scratch& Conv1d<T>::scratch(int thread, std::size_t col_size,
+                                                bool weight_grads) {
   if (scratch_.size() < std::size_t(g_threads)) scratch_.resize(std::size_t(g_threads));
   Scratch& s = scratch_[thread];
   if (s.col.size() < col_size) s.col.resize(col_size);
@@ -135,7 +139,8 @@ void Conv1d<T>::forward(const Tensor<T>& x, Tensor<T>& y) {
   const ConstVecMap<T> bias_v(bias.value.data(), out_);
   auto rows = [&](int b, const T* col, int r0, int r1) {
     MatMap<T> Y(y.sample(b), out_, F);
-    Y.middleRows(r0, r1 - r0).noalias() = W.middleRows(r0, r1 - r0) * ConstMatMap<T>(col, in_ * K, F);
+    Y.middleRows(r0, r1 - r0).noalias() =
+        W.middleRows(r0, r1 - r0) * ConstMatMap<T>(col, in_ * K, F);
     Y.middleRows(r0, r1 - r0).colwise() += bias_v.segment(r0, r1 - r0);
   };
   if (batch_parallel(B)) {
@@ -155,8 +160,9 @@ void Conv1d<T>::forward(const Tensor<T>& x, Tensor<T>& y) {
 
 template <class T>
 void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx) {
-  check_shape(x.channels == in_ && dy.channels == out_ && dy.batch == x.batch && dy.frames == x.frames,
-              "Conv1d::backward");
+  check_shape(
+      x.channels == in_ && dy.channels == out_ && dy.batch == x.batch && dy.frames == x.frames,
+      "Conv1d::backward");
   if (dx) check_shape(dx->same_shape(x), "Conv1d::backward (dx)");
   const int B = x.batch, F = x.frames, K = width_;
   const bool weight_grads = !weight.frozen;
@@ -168,7 +174,8 @@ void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx)
     for (int o = 0; o < out_; ++o)
       for (int c = 0; c < in_; ++c)
         for (int k = 0; k < K; ++k)
-          flipped_[(std::size_t(c) * out_ + o) * K + k] = weight.value[(std::size_t(o) * in_ + c) * K + (K - 1 - k)];
+          flipped_[(std::size_t(c) * out_ + o) * K + k] =
+              weight.value[(std::size_t(o) * in_ + c) * K + (K - 1 - k)];
   }
   const bool parallel = batch_parallel(B);
   const int used = parallel ? g_threads : 1;
@@ -186,7 +193,8 @@ void Conv1d<T>::backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx)
         MatMap<T> dW(weight.grad.data(), out_, in_ * K);
         split_rows(out_, [&](int r0, int r1) {
           dW.middleRows(r0, r1 - r0).noalias() += dY.middleRows(r0, r1 - r0) * c.transpose();
-          for (int o = r0; o < r1; ++o) bias.grad[o] += row_sum(dy.sample(b) + std::size_t(o) * F, F);
+          for (int o = r0; o < r1; ++o)
+            bias.grad[o] += row_sum(dy.sample(b) + std::size_t(o) * F, F);
         });
       }
       if (dx) {

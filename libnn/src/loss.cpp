@@ -12,14 +12,16 @@ using RowMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
 }
 
 template <class T>
-double masked_mse(const Tensor<T>& y, const Tensor<T>& target, const std::vector<Same<T>>& mask, Tensor<Same<T>>* dy) {
+double masked_mse(const Tensor<T>& y, const Tensor<T>& target, const std::vector<Same<T>>& mask,
+                  Tensor<Same<T>>* dy) {
   if (!y.same_shape(target)) throw std::invalid_argument("masked_mse: shapes differ");
   const bool masked = !mask.empty();
   if (masked && mask.size() != std::size_t(y.batch) * y.frames)
     throw std::invalid_argument("masked_mse: mask must have batch x frames entries");
   double weight = 0;
   for (int b = 0; b < y.batch; ++b)
-    for (int t = 0; t < y.frames; ++t) weight += masked ? double(mask[std::size_t(b) * y.frames + t]) : 1.0;
+    for (int t = 0; t < y.frames; ++t)
+      weight += masked ? double(mask[std::size_t(b) * y.frames + t]) : 1.0;
   const double denom = weight * y.channels;
   if (dy) dy->reshape(y.batch, y.channels, y.frames);
   double sum = 0;
@@ -68,9 +70,11 @@ void gram(const Tensor<T>& h, std::vector<T>& g) {
 }
 
 template <class T>
-double gram_loss(const Tensor<T>& h, const std::vector<T>& target, double alpha, Tensor<Same<T>>* dh) {
+double gram_loss(const Tensor<T>& h, const std::vector<T>& target, double alpha,
+                 Tensor<Same<T>>* dh) {
   const int C = h.channels, F = h.frames;
-  if (target.size() != std::size_t(C) * C) throw std::invalid_argument("gram_loss: target must be C x C");
+  if (target.size() != std::size_t(C) * C)
+    throw std::invalid_argument("gram_loss: target must be C x C");
   std::vector<T> g;
   gram(h, g);
   double loss = 0;
@@ -93,7 +97,8 @@ double gram_loss(const Tensor<T>& h, const std::vector<T>& target, double alpha,
 }
 
 template <class T>
-double squared_distance(const Tensor<T>& h, const Tensor<T>& target, double beta, Tensor<Same<T>>* dh) {
+double squared_distance(const Tensor<T>& h, const Tensor<T>& target, double beta,
+                        Tensor<Same<T>>* dh) {
   if (!h.same_shape(target)) throw std::invalid_argument("squared_distance: shapes differ");
   double sum = 0;
   for (std::size_t i = 0; i < h.size(); ++i) {
@@ -104,11 +109,12 @@ double squared_distance(const Tensor<T>& h, const Tensor<T>& target, double beta
   return beta * sum;
 }
 
-#define STRIDER_LOSS_INSTANTIATE(T)                                                                 \
-  template double masked_mse<T>(const Tensor<T>&, const Tensor<T>&, const std::vector<T>&, Tensor<T>*); \
-  template double l1_penalty<T>(const std::vector<Parameter<T>*>&, double);                         \
-  template void gram<T>(const Tensor<T>&, std::vector<T>&);                                         \
-  template double gram_loss<T>(const Tensor<T>&, const std::vector<T>&, double, Tensor<T>*);        \
+#define STRIDER_LOSS_INSTANTIATE(T)                                                          \
+  template double masked_mse<T>(const Tensor<T>&, const Tensor<T>&, const std::vector<T>&,   \
+                                Tensor<T>*);                                                 \
+  template double l1_penalty<T>(const std::vector<Parameter<T>*>&, double);                  \
+  template void gram<T>(const Tensor<T>&, std::vector<T>&);                                  \
+  template double gram_loss<T>(const Tensor<T>&, const std::vector<T>&, double, Tensor<T>*); \
   template double squared_distance<T>(const Tensor<T>&, const Tensor<T>&, double, Tensor<T>*);
 STRIDER_LOSS_INSTANTIATE(float)
 STRIDER_LOSS_INSTANTIATE(double)

@@ -27,10 +27,14 @@ int poly_half(int width) {
 
 template <class T>
 Autoencoder<T>::Autoencoder(const AutoencoderConfig& c)
-    : config_(c), drop_in_(c.dropout), drop_hidden_(c.dropout),
-      enc_("ae.enc", c.channels, c.hidden, c.width), dec_("ae.dec", c.hidden, c.channels, c.width),
+    : config_(c),
+      drop_in_(c.dropout),
+      drop_hidden_(c.dropout),
+      enc_("ae.enc", c.channels, c.hidden, c.width),
+      dec_("ae.dec", c.hidden, c.channels, c.width),
       poly_("ae.dec.poly", c.hidden, 2 * c.channels, 2 * poly_half(c.width) + 1),
-      poly_half_(poly_half(c.width)), act_("ae.act", c.hidden, c.activation == Activation::PReLU),
+      poly_half_(poly_half(c.width)),
+      act_("ae.act", c.hidden, c.activation == Activation::PReLU),
       unpool_(c.unpool) {}
 
 template <class T>
@@ -187,7 +191,10 @@ void Autoencoder<T>::backward_decode(const Tensor<T>& dy, Tensor<T>* dh) {
 
 template <class T>
 Regressor<T>::Regressor(const RegressorConfig& c)
-    : config_(c), drop1_(c.dropout), drop2_(c.dropout), drop3_(c.dropout),
+    : config_(c),
+      drop1_(c.dropout),
+      drop2_(c.dropout),
+      drop3_(c.dropout),
       conv1_("reg.conv1", c.inputs, c.channels.at(0), c.widths.at(0)),
       conv2_("reg.conv2", c.channels.at(0), c.channels.at(1), c.widths.at(1)),
       conv3_("reg.conv3", c.channels.at(1), c.hidden, c.widths.at(2)),
@@ -203,7 +210,7 @@ void Regressor<T>::init(Rng& rng) {
 
 template <class T>
 std::vector<Parameter<T>*> Regressor<T>::parameters() {
-  std::vector<Parameter<T>*> p = {&conv1_.weight, &conv1_.bias, &conv2_.weight,
+  std::vector<Parameter<T>*> p = {&conv1_.weight, &conv1_.bias,   &conv2_.weight,
                                   &conv2_.bias,   &conv3_.weight, &conv3_.bias};
   for (auto* q : act_.parameters()) p.push_back(q);
   return p;
@@ -226,7 +233,7 @@ const Tensor<T>& Regressor<T>::forward(const Tensor<T>& t, bool train, Rng& rng)
 
 template <class T>
 void Regressor<T>::backward(const Tensor<T>& dh, Tensor<T>* dt) {
-  Tensor<T> &ga = g_a_, &gb = g_b_;
+  Tensor<T>&ga = g_a_, &gb = g_b_;
   zeroed_like(ga, p3_);
   act_.backward(p3_, dh, &ga);
   zeroed_like(gb, c3_);

@@ -28,7 +28,8 @@ int parse_frame(const std::string& text, int frame_count) {
     if (frame < 0) frame += frame_count;
   }
   if (frame < 0 || frame >= frame_count)
-    throw std::invalid_argument("FRAME '" + text + "' outside 0.." + std::to_string(frame_count - 1));
+    throw std::invalid_argument("FRAME '" + text + "' outside 0.." +
+                                std::to_string(frame_count - 1));
   return frame;
 }
 
@@ -36,11 +37,12 @@ int parse_frame(const std::string& text, int frame_count) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: fk_positions FILE.bvh FRAME...  (FRAME: index, -1 = last, or middle)\n");
+    std::fprintf(stderr,
+                 "usage: fk_positions FILE.bvh FRAME...  (FRAME: index, -1 = last, or middle)\n");
     return 1;
   }
   try {
-    const strider::BvhDocument doc = strider::read_bvh_file(argv[1]);
+    const strider::motion::BvhDocument doc = strider::motion::read_bvh_file(argv[1]);
     nlohmann::json out;
     out["file"] = argv[1];
     out["frame_count"] = doc.frame_count;
@@ -51,12 +53,12 @@ int main(int argc, char** argv) {
       if (!j.end_site) names.push_back(j.name);
     out["joints"] = names;  // file order
 
-    std::vector<strider::quat> rotations(doc.joints.size());
-    std::vector<strider::vec3> positions(doc.joints.size());
+    std::vector<strider::motion::quat> rotations(doc.joints.size());
+    std::vector<strider::motion::vec3> positions(doc.joints.size());
     nlohmann::json frames = nlohmann::json::array();
     for (int a = 2; a < argc; ++a) {
       const int f = parse_frame(argv[a], doc.frame_count);
-      strider::forward_kinematics_frame(doc, f, rotations.data(), positions.data());
+      strider::motion::forward_kinematics_frame(doc, f, rotations.data(), positions.data());
       nlohmann::json by_name = nlohmann::json::object();
       for (std::size_t n = 0; n < doc.joints.size(); ++n)
         if (!doc.joints[n].end_site)

@@ -52,9 +52,12 @@ void read_suppressions() {
     const std::string_view name = rest.substr(0, comma);
     rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
     if (name.empty()) continue;
-    if (name == "nul-column") g_suppress.nul_column = true;
-    else if (name == "brace-name") g_suppress.brace_name = true;
-    else if (name == "lying-frames") g_suppress.lying_frames = true;
+    if (name == "nul-column")
+      g_suppress.nul_column = true;
+    else if (name == "brace-name")
+      g_suppress.brace_name = true;
+    else if (name == "lying-frames")
+      g_suppress.lying_frames = true;
     else {
       std::fprintf(stderr, "fuzz_bvh_parse: unknown name '%.*s' in STRIDER_FUZZ_SUPPRESS\n",
                    static_cast<int>(name.size()), name.data());
@@ -101,7 +104,7 @@ std::string escaped(std::string_view s, std::size_t limit = 200) {
   return out;
 }
 
-void check_document(const strider::BvhDocument& d, const char* which) {
+void check_document(const strider::motion::BvhDocument& d, const char* which) {
   const std::string w = which;
   int next_channel = 0;
   for (std::size_t i = 0; i < d.joints.size(); ++i) {
@@ -129,24 +132,31 @@ void check_document(const strider::BvhDocument& d, const char* which) {
   if (d.joints[0].parent != -1) fail("first node is not a ROOT", w);
   if (d.channel_count != next_channel)
     fail("channel_count differs from the channel lists",
-         w + " channel_count " + std::to_string(d.channel_count) + " sum " + std::to_string(next_channel));
+         w + " channel_count " + std::to_string(d.channel_count) + " sum " +
+             std::to_string(next_channel));
   if (d.frame_count < 0) fail("negative frame count", w);
-  if (d.motion.size() != static_cast<std::size_t>(d.frame_count) * static_cast<std::size_t>(d.channel_count))
+  if (d.motion.size() !=
+      static_cast<std::size_t>(d.frame_count) * static_cast<std::size_t>(d.channel_count))
     fail("motion size is not frame_count x channel_count",
-         w + " size " + std::to_string(d.motion.size()) + " frames " + std::to_string(d.frame_count) +
-             " channels " + std::to_string(d.channel_count));
-  if (!(d.frame_time > 0) || !std::isfinite(d.frame_time)) fail("frame time not positive and finite", w + " " + num(d.frame_time));
+         w + " size " + std::to_string(d.motion.size()) + " frames " +
+             std::to_string(d.frame_count) + " channels " + std::to_string(d.channel_count));
+  if (!(d.frame_time > 0) || !std::isfinite(d.frame_time))
+    fail("frame time not positive and finite", w + " " + num(d.frame_time));
   for (std::size_t k = 0; k < d.motion.size(); ++k)
-    if (!std::isfinite(d.motion[k])) fail("non-finite motion value", w + " index " + std::to_string(k));
+    if (!std::isfinite(d.motion[k]))
+      fail("non-finite motion value", w + " index " + std::to_string(k));
 }
 
-void compare_vec3(const strider::vec3& a, const strider::vec3& b, const std::string& at) {
+void compare_vec3(const strider::motion::vec3& a, const strider::motion::vec3& b,
+                  const std::string& at) {
   if (bits(a.x) != bits(b.x) || bits(a.y) != bits(b.y) || bits(a.z) != bits(b.z))
     fail("round trip changed an OFFSET", at + ": " + num(a.x) + " " + num(a.y) + " " + num(a.z) +
-                                             " became " + num(b.x) + " " + num(b.y) + " " + num(b.z));
+                                             " became " + num(b.x) + " " + num(b.y) + " " +
+                                             num(b.z));
 }
 
-void compare_documents(const strider::BvhDocument& a, const strider::BvhDocument& b) {
+void compare_documents(const strider::motion::BvhDocument& a,
+                       const strider::motion::BvhDocument& b) {
   if (a.joints.size() != b.joints.size())
     fail("round trip changed the number of joints",
          std::to_string(a.joints.size()) + " became " + std::to_string(b.joints.size()));
@@ -155,9 +165,11 @@ void compare_documents(const strider::BvhDocument& a, const strider::BvhDocument
     const auto& y = b.joints[i];
     const std::string at = "joint " + std::to_string(i);
     if (x.name != y.name)
-      fail("round trip changed a joint name", at + ": '" + escaped(x.name) + "' became '" + escaped(y.name) + "'");
+      fail("round trip changed a joint name",
+           at + ": '" + escaped(x.name) + "' became '" + escaped(y.name) + "'");
     if (x.parent != y.parent)
-      fail("round trip changed a parent", at + ": " + std::to_string(x.parent) + " became " + std::to_string(y.parent));
+      fail("round trip changed a parent",
+           at + ": " + std::to_string(x.parent) + " became " + std::to_string(y.parent));
     if (x.end_site != y.end_site) fail("round trip changed an End Site flag", at);
     compare_vec3(x.offset, y.offset, at);
     if (x.channels != y.channels) fail("round trip changed a channel list", at);
@@ -180,8 +192,10 @@ void compare_documents(const strider::BvhDocument& a, const strider::BvhDocument
 long long count_lines(std::string_view s) {
   long long lines = 1;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '\n') ++lines;
-    else if (s[i] == '\r' && (i + 1 >= s.size() || s[i + 1] != '\n')) ++lines;
+    if (s[i] == '\n')
+      ++lines;
+    else if (s[i] == '\r' && (i + 1 >= s.size() || s[i + 1] != '\n'))
+      ++lines;
   }
   return lines;
 }
@@ -210,12 +224,13 @@ long long line_length(std::string_view s, long long line) {
 long long parse_positive(const std::string& s, std::size_t& pos) {
   const std::size_t start = pos;
   long long v = 0;
-  while (pos < s.size() && s[pos] >= '0' && s[pos] <= '9' && pos - start < 12) v = v * 10 + (s[pos++] - '0');
+  while (pos < s.size() && s[pos] >= '0' && s[pos] <= '9' && pos - start < 12)
+    v = v * 10 + (s[pos++] - '0');
   if (pos == start || s[start] == '0') return -1;
   return v;
 }
 
-void check_error(const strider::BvhError& e, std::string_view input) {
+void check_error(const strider::motion::BvhError& e, std::string_view input) {
   const std::string what = e.what();
   const std::string detail = "what(): " + escaped(what, 400);
   if (what.compare(0, kSourceName.size(), kSourceName) != 0 || what.size() <= kSourceName.size() ||
@@ -223,16 +238,20 @@ void check_error(const strider::BvhError& e, std::string_view input) {
     fail("BvhError::what() does not begin with 'SOURCE:'", detail);
   std::size_t pos = kSourceName.size() + 1;
   const long long line = parse_positive(what, pos);
-  if (line < 1 || pos >= what.size() || what[pos] != ':') fail("BvhError::what() lacks a LINE >= 1", detail);
+  if (line < 1 || pos >= what.size() || what[pos] != ':')
+    fail("BvhError::what() lacks a LINE >= 1", detail);
   ++pos;
   const long long column = parse_positive(what, pos);
-  if (column < 1 || pos >= what.size() || what[pos] != ':') fail("BvhError::what() lacks a COL >= 1", detail);
+  if (column < 1 || pos >= what.size() || what[pos] != ':')
+    fail("BvhError::what() lacks a COL >= 1", detail);
   ++pos;
-  if (pos + 1 >= what.size() || what[pos] != ' ') fail("BvhError::what() has no message after 'SOURCE:LINE:COL: '", detail);
+  if (pos + 1 >= what.size() || what[pos] != ' ')
+    fail("BvhError::what() has no message after 'SOURCE:LINE:COL: '", detail);
   if (e.file() != kSourceName) fail("BvhError::file() is not the source name", detail);
   if (e.line() != line || e.column() != column)
-    fail("BvhError::line()/column() disagree with what()",
-         detail + " line() " + std::to_string(e.line()) + " column() " + std::to_string(e.column()));
+    fail(
+        "BvhError::line()/column() disagree with what()",
+        detail + " line() " + std::to_string(e.line()) + " column() " + std::to_string(e.column()));
   if (line > count_lines(input))
     fail("BvhError LINE beyond the last line of the input",
          detail + " (input has " + std::to_string(count_lines(input)) + " lines)");
@@ -253,10 +272,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view input(reinterpret_cast<const char*>(data), size);
-  strider::BvhDocument doc;
+  strider::motion::BvhDocument doc;
   try {
-    doc = strider::parse_bvh(input, kSourceName);
-  } catch (const strider::BvhError& e) {
+    doc = strider::motion::parse_bvh(input, kSourceName);
+  } catch (const strider::motion::BvhError& e) {
     check_error(e, input);
     return 0;
   } catch (const std::exception& e) {
@@ -271,14 +290,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (static_cast<long long>(doc.frame_count) > count_lines(input)) {
     if (g_suppress.lying_frames && doc.channel_count == 0) return 0;
     fail("frame count larger than the number of input lines (Frames count not backed by data)",
-         "frames " + std::to_string(doc.frame_count) + ", channels " + std::to_string(doc.channel_count) +
-             ", input lines " + std::to_string(count_lines(input)));
+         "frames " + std::to_string(doc.frame_count) + ", channels " +
+             std::to_string(doc.channel_count) + ", input lines " +
+             std::to_string(count_lines(input)));
   }
 
-  const std::string text = strider::write_bvh(doc);
-  strider::BvhDocument again;
+  const std::string text = strider::motion::write_bvh(doc);
+  strider::motion::BvhDocument again;
   try {
-    again = strider::parse_bvh(text, "written.bvh");
+    again = strider::motion::parse_bvh(text, "written.bvh");
   } catch (const std::exception& e) {
     if (g_suppress.brace_name)
       for (const auto& j : doc.joints)

@@ -6,6 +6,7 @@
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -67,9 +68,11 @@ TEST_CASE("golden takes have the layouts the design describes", "[bvh][data]") {
 
 TEST_CASE("writer keeps names with spaces and colons, and extreme numbers exactly", "[bvh]") {
   const std::string text =
-      "HIERARCHY\nROOT mixamorig:Hips\n{\n\tOFFSET 1e-300 -0 .5\n\tCHANNELS 3 Xposition Yposition Zposition\n"
+      "HIERARCHY\nROOT mixamorig:Hips\n{\n\tOFFSET 1e-300 -0 .5\n\tCHANNELS 3 Xposition Yposition "
+      "Zposition\n"
       "\tJOINT Left Up Leg\n\t{\n\t\tOFFSET 0 0 0\n\t\tCHANNELS 1 Zrotation\n\t}\n}\n"
-      "MOTION\nFrames: 1\nFrame Time: 0.0083333\n1.7976931348623157e308 4.9e-324 0.1 0.30000000000000004\n";
+      "MOTION\nFrames: 1\nFrame Time: 0.0083333\n1.7976931348623157e308 4.9e-324 0.1 "
+      "0.30000000000000004\n";
   const auto doc = parse_bvh(text, "names");
   CHECK(doc.joints[0].name == "mixamorig:Hips");
   CHECK(doc.joints[1].name == "Left Up Leg");

@@ -21,6 +21,8 @@ inline std::vector<std::filesystem::path> all_bvh_files() {
   return files;
 }
 
-inline std::filesystem::path golden(const std::string& name) { return data_dir() / "golden" / name; }
+inline std::filesystem::path golden(const std::string& name) {
+  return data_dir() / "golden" / name;
+}
 
 }  // namespace strider::test

@@ -5,6 +5,7 @@
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 BvhDocument golden(const char* name) { return read_bvh_file(test::golden(name).string()); }
@@ -51,7 +52,8 @@ TEST_CASE("resampling 30 -> 60 fps keeps source frames and slerps between them",
   for (int f = 0; f + 1 < doc.frame_count; ++f) {
     for (const auto& j : doc.joints) {
       if (j.end_site) continue;
-      const quat want = slerp(local_transform(j, doc.frame(f)).rotation, local_transform(j, doc.frame(f + 1)).rotation, 0.5);
+      const quat want = slerp(local_transform(j, doc.frame(f)).rotation,
+                              local_transform(j, doc.frame(f + 1)).rotation, 0.5);
       const quat got = local_transform(j, r.frame(2 * f + 1)).rotation;
       worst_rotation = std::max(worst_rotation, angle_of(conjugate(want) * got));
     }
@@ -65,7 +67,8 @@ TEST_CASE("resampling 30 -> 60 fps keeps source frames and slerps between them",
   // Euler curves stay continuous: an in-between frame is spelt near its preceding source frame,
   // never 180 or 360 degrees away (rotations change by far less than 90 degrees in 1/30 s).
   for (int f = 0; f + 1 < doc.frame_count; ++f)
-    for (int c = 0; c < r.channel_count; ++c) REQUIRE(std::fabs(r.frame(2 * f + 1)[c] - doc.frame(f)[c]) < 90);
+    for (int c = 0; c < r.channel_count; ++c)
+      REQUIRE(std::fabs(r.frame(2 * f + 1)[c] - doc.frame(f)[c]) < 90);
 }
 
 TEST_CASE("resampling 120 -> 60 and to a rate that does not divide", "[edit][data]") {
@@ -99,7 +102,8 @@ TEST_CASE("mirror pairs joints by their names", "[edit][data]") {
   CHECK(paired == 2 * (12 + 3));
 }
 
-TEST_CASE("mirror reflects world positions onto the counterpart and is an involution", "[edit][data]") {
+TEST_CASE("mirror reflects world positions onto the counterpart and is an involution",
+          "[edit][data]") {
   for (const char* name : {"dataset-2_walk-turn-left_normal_001.bvh", "cmu_131_01.bvh"}) {
     CAPTURE(name);
     const auto doc = golden(name);
@@ -122,12 +126,17 @@ TEST_CASE("mirror reflects world positions onto the counterpart and is an involu
   }
 }
 
-TEST_CASE("mirroring between joints of different channel layouts goes through rotations", "[edit]") {
+TEST_CASE("mirroring between joints of different channel layouts goes through rotations",
+          "[edit]") {
   const auto doc = parse_bvh(
       "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n"
-      "JOINT LeftArm\n{\nOFFSET 2 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 3 1 0\n}\n}\n"
-      "JOINT RightArm\n{\nOFFSET -2 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\nEnd Site\n{\nOFFSET -3 1 0\n}\n}\n}\n"
-      "MOTION\nFrames: 2\nFrame Time: 0.5\n1 2 3 10 20 30 -40 50 60\n1 2 3 170 -20 175 -40 50 -170\n", "layouts");
+      "JOINT LeftArm\n{\nOFFSET 2 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd "
+      "Site\n{\nOFFSET 3 1 0\n}\n}\n"
+      "JOINT RightArm\n{\nOFFSET -2 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\nEnd "
+      "Site\n{\nOFFSET -3 1 0\n}\n}\n}\n"
+      "MOTION\nFrames: 2\nFrame Time: 0.5\n1 2 3 10 20 30 -40 50 60\n1 2 3 170 -20 175 -40 50 "
+      "-170\n",
+      "layouts");
   const auto m = mirror(doc);
   const auto pair = mirror_pairs(doc);
   const auto w = forward_kinematics(doc), wm = forward_kinematics(m);

@@ -6,13 +6,16 @@
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
 SkeletonProfile profile(const char* name) {
   return load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/" + name + ".json");
 }
-BvhDocument golden60(const char* name) { return resample(read_bvh_file(test::golden(name).string()), 60); }
+BvhDocument golden60(const char* name) {
+  return resample(read_bvh_file(test::golden(name).string()), 60);
+}
 
 Features features_of(const BvhDocument& doc, const SkeletonProfile& p) {
   return compute_features(doc, p, map_profile(p, doc, "test"), {});
@@ -21,7 +24,8 @@ Features features_of(const BvhDocument& doc, const SkeletonProfile& p) {
 double max_difference(const Features& a, const Features& b) {
   REQUIRE(a.values.size() == b.values.size());
   double d = 0;
-  for (std::size_t i = 0; i < a.values.size(); ++i) d = std::max(d, std::fabs(a.values[i] - b.values[i]));
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    d = std::max(d, std::fabs(a.values[i] - b.values[i]));
   return d;
 }
 
@@ -29,11 +33,13 @@ double max_difference(const Features& a, const Features& b) {
 BvhDocument moved(BvhDocument doc, double yaw, vec3 shift) {
   const BvhJoint& root = doc.joints[0];
   std::vector<int> rot, pos;
-  for (std::size_t c = 0; c < root.channels.size(); ++c) (is_position(root.channels[c]) ? pos : rot).push_back(int(c));
+  for (std::size_t c = 0; c < root.channels.size(); ++c)
+    (is_position(root.channels[c]) ? pos : rot).push_back(int(c));
   REQUIRE(rot.size() == 3);
   REQUIRE(pos.size() == 3);
-  const auto order = euler_order_from_axes(axis_of(root.channels[rot[0]]), axis_of(root.channels[rot[1]]),
-                                           axis_of(root.channels[rot[2]]));
+  const auto order =
+      euler_order_from_axes(axis_of(root.channels[rot[0]]), axis_of(root.channels[rot[1]]),
+                            axis_of(root.channels[rot[2]]));
   const quat turn = quat_from_axis(1, yaw);
   for (int f = 0; f < doc.frame_count; ++f) {
     double* row = doc.frame(f) + root.first_channel;
@@ -56,13 +62,16 @@ TEST_CASE("skeleton profiles load, give 73 channels and name what a file lacks",
   CHECK(cmu.joints.size() == 21);
   CHECK(bandai.channels() == 73);
   const auto doc = read_bvh_file(test::golden("dataset-2_run_normal_001.bvh").string());
-  CHECK_THROWS_WITH(map_profile(cmu, doc, "run.bvh"),
-                    Catch::StartsWith("run.bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2,"));
+  CHECK_THROWS_WITH(
+      map_profile(cmu, doc, "run.bvh"),
+      Catch::StartsWith(
+          "run.bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2,"));
   CHECK(profile_mirror_pairs(bandai).size() == 8);
   CHECK(profile_mirror_pairs(cmu).size() == 8);
 }
 
-TEST_CASE("features do not change when the take is moved or turned about the vertical", "[features][data]") {
+TEST_CASE("features do not change when the take is moved or turned about the vertical",
+          "[features][data]") {
   for (const char* name : {"dataset-2_walk-turn-left_normal_001.bvh", "cmu_131_01.bvh"}) {
     CAPTURE(name);
     const auto p = profile(name[0] == 'c' ? "cmu" : "bandai");
@@ -74,7 +83,8 @@ TEST_CASE("features do not change when the take is moved or turned about the ver
   }
 }
 
-TEST_CASE("mirroring features matches the features of the mirrored take; twice is the identity", "[features][data]") {
+TEST_CASE("mirroring features matches the features of the mirrored take; twice is the identity",
+          "[features][data]") {
   const auto p = profile("bandai");
   const auto doc = golden60("dataset-2_walk-turn-left_normal_001.bvh");
   const auto pairs = profile_mirror_pairs(p);
@@ -115,7 +125,8 @@ TEST_CASE("on walking takes each foot is planted 40-75 % of the frames", "[featu
     const int c = 3 * 22 + 3;
     for (int side = 0; side < 2; ++side) {
       int planted = 0;
-      for (int t = 0; t < f.frames; ++t) planted += (f.row(t)[c + 2 * side] > 0 || f.row(t)[c + 2 * side + 1] > 0);
+      for (int t = 0; t < f.frames; ++t)
+        planted += (f.row(t)[c + 2 * side] > 0 || f.row(t)[c + 2 * side + 1] > 0);
       const double share = double(planted) / f.frames;
       CAPTURE(side, share);
       CHECK(share >= 0.40);
@@ -136,5 +147,6 @@ TEST_CASE("a skeleton profile goes through JSON unchanged", "[features]") {
     CHECK(q.left_hip == p.left_hip);
     CHECK(q.right_shoulder == p.right_shoulder);
   }
-  CHECK_THROWS_WITH(profile_from_json(nlohmann::json::object(), "x.json"), Catch::StartsWith("x.json: bad skeleton profile"));
+  CHECK_THROWS_WITH(profile_from_json(nlohmann::json::object(), "x.json"),
+                    Catch::StartsWith("x.json: bad skeleton profile"));
 }

@@ -1,17 +1,19 @@
 #include <catch2/catch.hpp>
 
+#include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/ik.h"
 #include "strider/motion/kinematics.h"
-#include "strider/common/fileio.h"
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
 SkeletonProfile profile_for(const std::string& file) {
-  return load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/" + (file.rfind("cmu", 0) == 0 ? "cmu" : "bandai") + ".json");
+  return load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/" +
+                      (file.rfind("cmu", 0) == 0 ? "cmu" : "bandai") + ".json");
 }
 
 // World positions (m) of the profile joints in every frame.
@@ -32,7 +34,8 @@ BvhDocument noisy(BvhDocument doc, const SkeletonProfile& p, double degrees, uns
     for (int c : rotation_channels(doc.joints[std::size_t(n)]))
       for (int f = 0; f < doc.frame_count; ++f) {
         s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-        doc.frame(f)[doc.joints[std::size_t(n)].first_channel + c] += degrees * (double(s >> 11) / double(1ULL << 53) * 2 - 1);
+        doc.frame(f)[doc.joints[std::size_t(n)].first_channel + c] +=
+            degrees * (double(s >> 11) / double(1ULL << 53) * 2 - 1);
       }
   return doc;
 }
@@ -64,7 +67,8 @@ ExtraTurn worst_extra_turn(const BvhDocument& out, const BvhDocument& truth) {
     if (j.channels.empty()) continue;
     for (int f = 0; f + 1 < out.frame_count; ++f) {
       auto change = [&](const BvhDocument& d) {
-        return rad_to_deg(angle_of(conjugate(local_transform(j, d.frame(f)).rotation) * local_transform(j, d.frame(f + 1)).rotation));
+        return rad_to_deg(angle_of(conjugate(local_transform(j, d.frame(f)).rotation) *
+                                   local_transform(j, d.frame(f + 1)).rotation));
       };
       const double extra = change(out) - change(truth);
       if (extra > worst.degrees) worst = {extra, j.name, f};
@@ -76,8 +80,9 @@ ExtraTurn worst_extra_turn(const BvhDocument& out, const BvhDocument& truth) {
 }  // namespace
 
 TEST_CASE("IK onto the same skeleton reproduces every golden take's profile joints", "[ik][data]") {
-  for (const char* name : {"cmu_131_01.bvh", "dataset-2_run_normal_001.bvh", "dataset-2_walk-turn-left_normal_001.bvh",
-                           "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"}) {
+  for (const char* name :
+       {"cmu_131_01.bvh", "dataset-2_run_normal_001.bvh", "dataset-2_walk-turn-left_normal_001.bvh",
+        "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"}) {
     INFO(name);
     const auto take = read_bvh_file(test::golden(name).string());
     const auto p = profile_for(name);
@@ -110,13 +115,16 @@ TEST_CASE("IK onto the same skeleton reproduces every golden take's profile join
   }
 }
 
-TEST_CASE("IK onto a skeleton with other bone lengths keeps the target's lengths exactly", "[ik][data]") {
+TEST_CASE("IK onto a skeleton with other bone lengths keeps the target's lengths exactly",
+          "[ik][data]") {
   const auto take = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
   const auto p = profile_for("dataset-2");
   BvhDocument bigger = trim(take, 0, 1);
   scale_lengths(bigger, 1.1);
-  const auto r = fit_positions(bigger, p, profile_positions(take, p), take.frame_count, take.frame_time);
-  for (std::size_t j = 0; j < bigger.joints.size(); ++j) CHECK(r.motion.joints[j].offset.x == bigger.joints[j].offset.x);
+  const auto r =
+      fit_positions(bigger, p, profile_positions(take, p), take.frame_count, take.frame_time);
+  for (std::size_t j = 0; j < bigger.joints.size(); ++j)
+    CHECK(r.motion.joints[j].offset.x == bigger.joints[j].offset.x);
   const auto map = map_profile(p, bigger, "test");
   const auto rest = forward_kinematics(bigger);
   const auto fk = forward_kinematics(r.motion);
@@ -125,7 +133,8 @@ TEST_CASE("IK onto a skeleton with other bone lengths keeps the target's lengths
     for (std::size_t j = 1; j < map.size(); ++j) {
       const int a = map[j], b = map[std::size_t(p.parents[j])];
       const double want = length(rest.positions_at(0)[a] - rest.positions_at(0)[b]);
-      worst = std::max(worst, std::abs(length(fk.positions_at(f)[a] - fk.positions_at(f)[b]) - want));
+      worst =
+          std::max(worst, std::abs(length(fk.positions_at(f)[a] - fk.positions_at(f)[b]) - want));
     }
   CHECK(worst < 1e-9);
   // The hips follow the targets; the limbs, 10 % longer, point at theirs.
@@ -137,5 +146,6 @@ TEST_CASE("IK rejects targets of the wrong size and skeletons that do not fit", 
   const auto p = profile_for("dataset-2");
   CHECK_THROWS_AS(fit_positions(take, p, std::vector<vec3>(5), 2, 1.0 / 60), std::invalid_argument);
   const auto cmu = read_bvh_file(test::golden("cmu_131_01.bvh").string());
-  CHECK_THROWS_WITH(fit_positions(cmu, p, std::vector<vec3>(21), 1, 1.0 / 60), Catch::Contains("no joint"));
+  CHECK_THROWS_WITH(fit_positions(cmu, p, std::vector<vec3>(21), 1, 1.0 / 60),
+                    Catch::Contains("no joint"));
 }

@@ -4,6 +4,7 @@
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 TEST_CASE("unit guess from height", "[info]") {
   CHECK(std::string(guess_length_unit(170).name) == "cm");
@@ -14,7 +15,8 @@ TEST_CASE("unit guess from height", "[info]") {
 }
 
 TEST_CASE("summaries of the golden takes", "[info][data]") {
-  const auto bandai = summarize(read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string()), "b");
+  const auto bandai =
+      summarize(read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string()), "b");
   CHECK(bandai.joints == 22);
   CHECK(bandai.end_sites == 5);
   CHECK(bandai.channels == 132);
@@ -24,7 +26,7 @@ TEST_CASE("summaries of the golden takes", "[info][data]") {
   CHECK(bandai.unit == "cm");
   CHECK(bandai.height_m > 1.2);
   CHECK(bandai.height_m < 1.8);
-  CHECK(bandai.box_min.y >= -1.0);  // feet on the floor at y = 0 (cm)
+  CHECK(bandai.box_min.y >= -1.0);                   // feet on the floor at y = 0 (cm)
   CHECK(bandai.box_max.z - bandai.box_min.z > 500);  // walks about 9 m
 
   const auto cmu = summarize(read_bvh_file(test::golden("cmu_131_01.bvh").string()), "c");

@@ -6,6 +6,7 @@
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -26,7 +27,8 @@ BvhDocument held_pose(const BvhDocument& take, int frames, F shift) {
   for (int f = 0; f < frames; ++f) {
     std::vector<double> row(take.frame(0), take.frame(0) + take.channel_count);
     for (std::size_t c = 0; c < root.channels.size(); ++c)
-      if (root.channels[c] == Channel::Xposition) row[std::size_t(root.first_channel) + c] += shift(f / 60.0);
+      if (root.channels[c] == Channel::Xposition)
+        row[std::size_t(root.first_channel) + c] += shift(f / 60.0);
     doc.motion.insert(doc.motion.end(), row.begin(), row.end());
   }
   return doc;
@@ -52,7 +54,8 @@ TEST_CASE("a take against itself and against a moved copy: no error", "[metrics]
   const BvhJoint& root = shifted.joints[0];
   for (int f = 0; f < shifted.frame_count; ++f)
     for (std::size_t c = 0; c < root.channels.size(); ++c)
-      if (root.channels[c] == Channel::Xposition || root.channels[c] == Channel::Zposition) shifted.frame(f)[root.first_channel + int(c)] += 123.0;
+      if (root.channels[c] == Channel::Xposition || root.channels[c] == Channel::Zposition)
+        shifted.frame(f)[root.first_channel + int(c)] += 123.0;
   const auto moved = compare_motion(shifted, p, take, p);
   CHECK(moved["mpjpe_cm"].get<double>() < 1e-6);
   CHECK(moved["root_path_error_m"].get<double>() < 1e-9);
@@ -61,11 +64,14 @@ TEST_CASE("a take against itself and against a moved copy: no error", "[metrics]
   // from another normal walk.
   const auto elderly = compare_motion(golden("dataset-2_walk_elderly_001.bvh"), p, take, p);
   const auto normal = compare_motion(golden("dataset-2_walk-turn-left_normal_001.bvh"), p, take, p);
-  CHECK(elderly["pose_statistics_distance"].get<double>() > 1.5 * normal["pose_statistics_distance"].get<double>());
-  CHECK(moved["take"]["foot_skate_cm_s"].get<double>() == Approx(self["take"]["foot_skate_cm_s"].get<double>()).epsilon(1e-6));
+  CHECK(elderly["pose_statistics_distance"].get<double>() >
+        1.5 * normal["pose_statistics_distance"].get<double>());
+  CHECK(moved["take"]["foot_skate_cm_s"].get<double>() ==
+        Approx(self["take"]["foot_skate_cm_s"].get<double>()).epsilon(1e-6));
 }
 
-TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cubic", "[metrics][data]") {
+TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cubic",
+          "[metrics][data]") {
   const auto p = profile("bandai");  // centimetres
   const auto take = golden("dataset-2_walk_normal_013.bvh");
   const auto still = motion_measures(held_pose(take, 120, [](double) { return 0.0; }), p);
@@ -75,22 +81,27 @@ TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cu
   const int planted = still["contact_frames"].get<int>();
   CHECK(planted > 0);
   CHECK(planted % 119 == 0);
-  const auto sliding = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);  // 50 cm/s
+  const auto sliding =
+      motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);  // 50 cm/s
   CHECK(sliding["foot_skate_cm_s"].get<double>() == Approx(50).epsilon(1e-9));
   CHECK(sliding["foot_skate_share"].get<double>() == 1.0);
   CHECK(sliding["contact_frames"].get<int>() == planted);
   CHECK(sliding["jerk_m_s3"].get<double>() == Approx(0).margin(1e-6));
   // x = 50 t^3 cm: jerk 6 * 0.5 = 3 m/s^3 for every joint.
-  const auto cubic = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t * t * t; }), p);
+  const auto cubic =
+      motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t * t * t; }), p);
   CHECK(cubic["jerk_m_s3"].get<double>() == Approx(3).epsilon(1e-6));
 }
 
-TEST_CASE("takes of different skeleton families and rates compare; short takes are refused", "[metrics][data]") {
-  const auto r = compare_motion(golden("cmu_131_01.bvh"), profile("cmu"), golden("dataset-2_walk_normal_013.bvh"), profile("bandai"));
+TEST_CASE("takes of different skeleton families and rates compare; short takes are refused",
+          "[metrics][data]") {
+  const auto r = compare_motion(golden("cmu_131_01.bvh"), profile("cmu"),
+                                golden("dataset-2_walk_normal_013.bvh"), profile("bandai"));
   CHECK(r["fps"] == 30);  // the reference's own rate
   CHECK(r["mpjpe_cm"].get<double>() > 1);
   CHECK(r["mpjpe_cm"].get<double>() < 100);
   CHECK(std::isfinite(r["heading_error_median_deg"].get<double>()));
   const auto take = golden("dataset-2_walk_normal_013.bvh");
-  CHECK_THROWS_WITH(motion_measures(trim(take, 0, 1), profile("bandai")), Catch::Contains("too short"));
+  CHECK_THROWS_WITH(motion_measures(trim(take, 0, 1), profile("bandai")),
+                    Catch::Contains("too short"));
 }

@@ -8,6 +8,7 @@
 #include "test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 const std::string kConfigs = std::string(STRIDER_SOURCE_DIR) + "/configs";
@@ -43,12 +44,15 @@ TEST_CASE("profiles are detected from joint names; a misfit lists what it lacks"
   for (auto& j : odd.joints)
     if (j.name == "Head") j.name = "Skull";
   CHECK_THROWS_WITH(detect_profile(odd, "odd.bvh", kConfigs + "/skeletons"),
-                    Catch::Contains("odd.bvh: fits no skeleton profile") && Catch::Contains("'bandai': no joint Head"));
+                    Catch::Contains("odd.bvh: fits no skeleton profile") &&
+                        Catch::Contains("'bandai': no joint Head"));
 }
 
-TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact round trip", "[prep][data]") {
+TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact round trip",
+          "[prep][data]") {
   const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
-  const auto clips = prepare_clips(golden_bandai(), profile, load_prep_config(kConfigs + "/prep.json"));
+  const auto clips =
+      prepare_clips(golden_bandai(), profile, load_prep_config(kConfigs + "/prep.json"));
   // 134, 202, 826 and 418 feature rows -> 1 + 1 + 6 + 3 windows, twice with mirroring.
   REQUIRE(clips.windows.size() == 22);
   CHECK(clips.labels[0].content == "run");
@@ -58,7 +62,8 @@ TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact ro
   CHECK(clips.labels[1].mirrored);
   CHECK(!clips.labels[0].mirrored);
   CHECK(clips.stats.std[0] == clips.stats.std[10]);
-  const auto path = (std::filesystem::temp_directory_path() / "strider-prep-test" / "clips.bin").string();
+  const auto path =
+      (std::filesystem::temp_directory_path() / "strider-prep-test" / "clips.bin").string();
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   save_clips(clips, path);
   const auto back = load_clips(path);

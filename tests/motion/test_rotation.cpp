@@ -5,6 +5,7 @@
 #include "strider/motion/rotation.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 double quat_distance(quat a, quat b) {  // 0 when a and b are the same rotation
@@ -71,12 +72,14 @@ TEST_CASE("gimbal lock still yields the same rotation", "[rotation]") {
   }
 }
 
-TEST_CASE("euler_from_quat_near picks the equivalent triple closest to the previous one", "[rotation]") {
+TEST_CASE("euler_from_quat_near picks the equivalent triple closest to the previous one",
+          "[rotation]") {
   for (EulerOrder order : kAllEulerOrders) {
     // Angles beyond +-180 as animation curves have them; the nearest solution must give them back.
     const std::array<double, 3> e{deg_to_rad(350), deg_to_rad(20), deg_to_rad(-200)};
     const quat q = quat_from_euler(order, e);
-    const auto near = euler_from_quat_near(order, q, {deg_to_rad(349), deg_to_rad(21), deg_to_rad(-199)});
+    const auto near =
+        euler_from_quat_near(order, q, {deg_to_rad(349), deg_to_rad(21), deg_to_rad(-199)});
     for (int k = 0; k < 3; ++k) CHECK(near[k] == Approx(e[k]).margin(1e-9));
     // The second branch (a0 + pi, pi - a1, a2 + pi) is the same rotation.
     const std::array<double, 3> other{e[0] + kPi, kPi - e[1], e[2] + kPi};

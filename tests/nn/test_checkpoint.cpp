@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "strider/common/fileio.h"
 #include <cstring>
+#include "strider/common/fileio.h"
 
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/loss.h"
@@ -45,12 +45,14 @@ Checkpoint make_golden() {
 void expect_error(const std::string& bytes, const std::string& name, const std::string& what) {
   const auto path = temp_path(name);
   strider::write_file_atomic(path, bytes);
-  CHECK_THROWS_WITH(Checkpoint::load(path), Catch::StartsWith(path + ": ") && Catch::Contains(what));
+  CHECK_THROWS_WITH(Checkpoint::load(path),
+                    Catch::StartsWith(path + ": ") && Catch::Contains(what));
 }
 
 }  // namespace
 
-TEST_CASE("checkpoint round trip: identical weights and identical forward outputs", "[nn][checkpoint]") {
+TEST_CASE("checkpoint round trip: identical weights and identical forward outputs",
+          "[nn][checkpoint]") {
   Autoencoder<float> ae;
   Rng rng(7);
   ae.init(rng);
@@ -87,17 +89,21 @@ TEST_CASE("damaged checkpoints give clear errors naming the file", "[nn][checkpo
   expect_error("HIERARCHY\nROOT x\n", "bvh.ckpt", "wrong magic");
   std::string future = good;
   future[8] = 2;  // format 2; the CRC would also fail, but the version is checked first
-  expect_error(future, "future.ckpt", "checkpoint format 2 is newer than this build reads (format 1)");
-  CHECK_THROWS_WITH(Checkpoint::load(temp_path("missing.ckpt")), Catch::Contains("missing.ckpt: cannot open"));
+  expect_error(future, "future.ckpt",
+               "checkpoint format 2 is newer than this build reads (format 1)");
+  CHECK_THROWS_WITH(Checkpoint::load(temp_path("missing.ckpt")),
+                    Catch::Contains("missing.ckpt: cannot open"));
 
   Checkpoint ck = Checkpoint::parse(good, "golden");
   Autoencoder<float> wrong(AutoencoderConfig{7, 4, 3});
-  CHECK_THROWS_WITH(ck.get_parameters(wrong.parameters()),
-                    Catch::Contains("golden: tensor 'ae.enc.weight' has shape [4,6,3], expected [4,7,3]"));
+  CHECK_THROWS_WITH(
+      ck.get_parameters(wrong.parameters()),
+      Catch::Contains("golden: tensor 'ae.enc.weight' has shape [4,6,3], expected [4,7,3]"));
   CHECK_THROWS_WITH(ck.tensor("nope"), Catch::Contains("golden: has no tensor 'nope'"));
 }
 
-TEST_CASE("the committed golden checkpoint of format 1 still loads and computes the same", "[nn][checkpoint]") {
+TEST_CASE("the committed golden checkpoint of format 1 still loads and computes the same",
+          "[nn][checkpoint]") {
   const auto ck = Checkpoint::load(STRIDER_GOLDEN_CHECKPOINT);
   CHECK(ck.meta["kind"] == "autoencoder");
   Autoencoder<float> ae(kSmall);
@@ -118,10 +124,12 @@ TEST_CASE("write the golden checkpoint (run by hand only)", "[.generate-golden]"
   make_golden().save(STRIDER_GOLDEN_CHECKPOINT);
 }
 
-TEST_CASE("training resumed from a checkpoint ends with the very weights of an uninterrupted run", "[nn][checkpoint]") {
+TEST_CASE("training resumed from a checkpoint ends with the very weights of an uninterrupted run",
+          "[nn][checkpoint]") {
   set_threads(2);
   const AutoencoderConfig cfg{6, 8, 5, 0.25, Activation::PReLU, UnpoolMode::RandomSlot};
-  auto step = [](Autoencoder<float>& ae, Adam<float>& adam, Rng& rng, const Tensor<float>& x, long long s) {
+  auto step = [](Autoencoder<float>& ae, Adam<float>& adam, Rng& rng, const Tensor<float>& x,
+                 long long s) {
     auto params = ae.parameters();
     zero_grad(params);
     const Tensor<float> h = ae.encode(x, true, rng);
@@ -169,6 +177,7 @@ TEST_CASE("training resumed from a checkpoint ends with the very weights of an u
 
   const auto a = straight.parameters(), c = resumed.parameters();
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i]->value == c[i]->value);
-  CHECK_THROWS_WITH(loaded.get_optimizer("sgd", adam_c), Catch::Contains("has no optimizer state 'sgd'"));
+  CHECK_THROWS_WITH(loaded.get_optimizer("sgd", adam_c),
+                    Catch::Contains("has no optimizer state 'sgd'"));
   set_threads(1);
 }

@@ -48,7 +48,8 @@ TEST_CASE("Conv1d computes a same-padded cross-correlation, by hand", "[nn]") {
   x.data = {1, 10, 100, 1000};
   conv.forward(x, y);
   // y[t] = 1*x[t-1] + 2*x[t] + 3*x[t+1] + 0.5
-  CHECK(y.data == std::vector<double>{0 + 2 + 30 + 0.5, 1 + 20 + 300 + 0.5, 10 + 200 + 3000 + 0.5, 100 + 2000 + 0 + 0.5});
+  CHECK(y.data == std::vector<double>{0 + 2 + 30 + 0.5, 1 + 20 + 300 + 0.5, 10 + 200 + 3000 + 0.5,
+                                      100 + 2000 + 0 + 0.5});
 }
 
 TEST_CASE("backward accumulates instead of overwriting", "[nn]") {
@@ -65,7 +66,8 @@ TEST_CASE("backward accumulates instead of overwriting", "[nn]") {
   const auto once_w = conv.weight.grad;
   const auto once_x = dx.data;
   conv.backward(x, r, &dx);
-  for (std::size_t i = 0; i < once_w.size(); ++i) CHECK(conv.weight.grad[i] == Approx(2 * once_w[i]));
+  for (std::size_t i = 0; i < once_w.size(); ++i)
+    CHECK(conv.weight.grad[i] == Approx(2 * once_w[i]));
   for (std::size_t i = 0; i < once_x.size(); ++i) CHECK(dx.data[i] == Approx(2 * once_x[i]));
 }
 
@@ -90,7 +92,12 @@ TEST_CASE("MaxPool2 gradient check", "[nn][grad]") {
   const auto r = random_tensor(2, 3, 4, rng);
   Tensor<double> dx(2, 3, 8);
   pool.backward(r, &dx);
-  CHECK(gradient_error(x.data, dx.data, [&] { Tensor<double> o; MaxPool2<double> p; p.forward(x, o); return dot(o, r); }) < kTolerance);
+  CHECK(gradient_error(x.data, dx.data, [&] {
+          Tensor<double> o;
+          MaxPool2<double> p;
+          p.forward(x, o);
+          return dot(o, r);
+        }) < kTolerance);
 }
 
 TEST_CASE("Unpool2 repeats or picks one slot, and sends gradients back from those slots", "[nn]") {
@@ -129,7 +136,13 @@ TEST_CASE("Unpool2, ReLU, PReLU and Dropout gradient checks", "[nn][grad]") {
       const auto r = random_tensor(2, 3, 12, rng);
       Tensor<double> dx(2, 3, 6);
       u.backward(r, &dx);
-      CHECK(gradient_error(x.data, dx.data, [&] { Tensor<double> o; Rng s(4); Unpool2<double> v(mode); v.forward(x, o, s); return dot(o, r); }) < kTolerance);
+      CHECK(gradient_error(x.data, dx.data, [&] {
+              Tensor<double> o;
+              Rng s(4);
+              Unpool2<double> v(mode);
+              v.forward(x, o, s);
+              return dot(o, r);
+            }) < kTolerance);
     }
   }
   SECTION("ReLU") {
@@ -139,7 +152,11 @@ TEST_CASE("Unpool2, ReLU, PReLU and Dropout gradient checks", "[nn][grad]") {
     const auto r = random_tensor(2, 3, 6, rng);
     Tensor<double> dx(2, 3, 6);
     relu.backward(x, r, &dx);
-    CHECK(gradient_error(x.data, dx.data, [&] { Tensor<double> o; relu.forward(x, o); return dot(o, r); }) < kTolerance);
+    CHECK(gradient_error(x.data, dx.data, [&] {
+            Tensor<double> o;
+            relu.forward(x, o);
+            return dot(o, r);
+          }) < kTolerance);
   }
   SECTION("PReLU to input and slopes") {
     PReLU<double> prelu("p", 3);
@@ -149,7 +166,11 @@ TEST_CASE("Unpool2, ReLU, PReLU and Dropout gradient checks", "[nn][grad]") {
     const auto r = random_tensor(2, 3, 6, rng);
     Tensor<double> dx(2, 3, 6);
     prelu.backward(x, r, &dx);
-    auto loss = [&] { Tensor<double> o; prelu.forward(x, o); return dot(o, r); };
+    auto loss = [&] {
+      Tensor<double> o;
+      prelu.forward(x, o);
+      return dot(o, r);
+    };
     CHECK(gradient_error(x.data, dx.data, loss) < kTolerance);
     CHECK(gradient_error(prelu.slope.value, prelu.slope.grad, loss) < kTolerance);
   }
@@ -160,14 +181,22 @@ TEST_CASE("Unpool2, ReLU, PReLU and Dropout gradient checks", "[nn][grad]") {
     drop.forward(x, y, true, masks);
     int zeros = 0;
     for (std::size_t i = 0; i < y.size(); ++i) {
-      if (y.data[i] == 0) ++zeros;
-      else CHECK(y.data[i] == Approx(x.data[i] / 0.75));
+      if (y.data[i] == 0)
+        ++zeros;
+      else
+        CHECK(y.data[i] == Approx(x.data[i] / 0.75));
     }
     CHECK(zeros > 0);
     const auto r = random_tensor(2, 3, 6, rng);
     Tensor<double> dx(2, 3, 6);
     drop.backward(r, &dx);
-    CHECK(gradient_error(x.data, dx.data, [&] { Tensor<double> o; Rng m(8); Dropout<double> d(0.25); d.forward(x, o, true, m); return dot(o, r); }) < kTolerance);
+    CHECK(gradient_error(x.data, dx.data, [&] {
+            Tensor<double> o;
+            Rng m(8);
+            Dropout<double> d(0.25);
+            d.forward(x, o, true, m);
+            return dot(o, r);
+          }) < kTolerance);
     drop.forward(x, y, false, masks);
     CHECK(y.data == x.data);
   }

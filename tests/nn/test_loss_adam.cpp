@@ -34,7 +34,10 @@ TEST_CASE("L1 penalty: value and gradient", "[nn][grad]") {
   CHECK(value == Approx(0.1 * (8.25 / 6 + 1.0)));
   CHECK(f.grad == std::vector<double>{0, 0});  // frozen: no gradient
   std::vector<double> analytic = w.grad;
-  CHECK(gradient_error(w.value, analytic, [&] { Parameter<double> g = w; return l1_penalty<double>({&g}, 0.1); }) < 1e-6);
+  CHECK(gradient_error(w.value, analytic, [&] {
+          Parameter<double> g = w;
+          return l1_penalty<double>({&g}, 0.1);
+        }) < 1e-6);
 }
 
 TEST_CASE("Gram style loss and content loss gradient checks", "[nn][grad]") {
@@ -44,12 +47,14 @@ TEST_CASE("Gram style loss and content loss gradient checks", "[nn][grad]") {
   for (auto& v : target) v = rng.normal();
   Tensor<double> dh(2, 4, 7);
   gram_loss(h, target, 0.01, &dh);
-  CHECK(gradient_error(h.data, dh.data, [&] { return gram_loss(h, target, 0.01, nullptr); }) < 1e-6);
+  CHECK(gradient_error(h.data, dh.data, [&] { return gram_loss(h, target, 0.01, nullptr); }) <
+        1e-6);
 
   const auto c = random_tensor(2, 4, 7, rng);
   Tensor<double> dc(2, 4, 7);
   squared_distance(h, c, 0.1, &dc);
-  CHECK(gradient_error(h.data, dc.data, [&] { return squared_distance(h, c, 0.1, nullptr); }) < 1e-6);
+  CHECK(gradient_error(h.data, dc.data, [&] { return squared_distance(h, c, 0.1, nullptr); }) <
+        1e-6);
 
   std::vector<double> g;
   Tensor<double> one(1, 2, 2);

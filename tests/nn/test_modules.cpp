@@ -11,7 +11,9 @@ using namespace strider::nn;
 using namespace strider::nn::test;
 
 namespace {
-std::vector<double> grads_of(const std::vector<Parameter<double>*>& ps, std::size_t i) { return ps[i]->grad; }
+std::vector<double> grads_of(const std::vector<Parameter<double>*>& ps, std::size_t i) {
+  return ps[i]->grad;
+}
 }  // namespace
 
 TEST_CASE("composed autoencoder: gradients to every parameter and to the input", "[nn][grad]") {
@@ -119,7 +121,8 @@ TEST_CASE("the seed's shapes and parameter counts", "[nn]") {
 
 namespace {
 std::vector<float> train_autoencoder(std::uint64_t seed, int steps) {
-  Autoencoder<float> ae(AutoencoderConfig{8, 16, 5, 0.25, Activation::PReLU, UnpoolMode::RandomSlot});
+  Autoencoder<float> ae(
+      AutoencoderConfig{8, 16, 5, 0.25, Activation::PReLU, UnpoolMode::RandomSlot});
   Rng rng(seed);
   ae.init(rng);
   Tensor<float> x(4, 8, 32), dy;
@@ -146,7 +149,8 @@ std::vector<float> train_autoencoder(std::uint64_t seed, int steps) {
 
 TEST_CASE("the same seed gives bit-identical weights after 20 steps", "[nn]") {
   set_threads(2);
-  const auto a = train_autoencoder(42, 20), b = train_autoencoder(42, 20), c = train_autoencoder(43, 20);
+  const auto a = train_autoencoder(42, 20), b = train_autoencoder(42, 20),
+             c = train_autoencoder(43, 20);
   REQUIRE(a.size() == b.size());
   CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
   CHECK(std::memcmp(a.data(), c.data(), a.size() * sizeof(float)) != 0);
@@ -156,7 +160,8 @@ TEST_CASE("the same seed gives bit-identical weights after 20 steps", "[nn]") {
 TEST_CASE("the polyphase decoder equals unpool + convolution, forward and backward", "[nn][grad]") {
   for (int width : {25, 3, 4, 7}) {
     CAPTURE(width);
-    // Dropout 0 so that training mode (explicit unpool + conv) and inference (polyphase) must agree.
+    // Dropout 0 so that training mode (explicit unpool + conv) and inference (polyphase) must
+    // agree.
     AutoencoderConfig cfg{5, 6, width, 0.0, Activation::PReLU, UnpoolMode::Repeat};
     Autoencoder<double> ae(cfg);
     Rng rng(31);
@@ -169,14 +174,17 @@ TEST_CASE("the polyphase decoder equals unpool + convolution, forward and backwa
     zero_grad(ae.parameters());
     Tensor<double> dh_plain(2, 6, 9);
     ae.backward_decode(r, &dh_plain);
-    const auto dw_plain = ae.decoder_parameters()[0]->grad, db_plain = ae.decoder_parameters()[1]->grad;
+    const auto dw_plain = ae.decoder_parameters()[0]->grad,
+               db_plain = ae.decoder_parameters()[1]->grad;
 
     const Tensor<double> fused = ae.decode(h, false, rng);
-    for (std::size_t i = 0; i < plain.size(); ++i) REQUIRE(fused.data[i] == Approx(plain.data[i]).margin(1e-12));
+    for (std::size_t i = 0; i < plain.size(); ++i)
+      REQUIRE(fused.data[i] == Approx(plain.data[i]).margin(1e-12));
     zero_grad(ae.parameters());
     Tensor<double> dh_fused(2, 6, 9);
     ae.backward_decode(r, &dh_fused);
-    for (std::size_t i = 0; i < dh_plain.size(); ++i) REQUIRE(dh_fused.data[i] == Approx(dh_plain.data[i]).margin(1e-12));
+    for (std::size_t i = 0; i < dh_plain.size(); ++i)
+      REQUIRE(dh_fused.data[i] == Approx(dh_plain.data[i]).margin(1e-12));
     const auto& dw = ae.decoder_parameters()[0]->grad;
     for (std::size_t i = 0; i < dw.size(); ++i) REQUIRE(dw[i] == Approx(dw_plain[i]).margin(1e-12));
     CHECK(ae.decoder_parameters()[1]->grad == db_plain);

@@ -15,6 +15,7 @@
 #include "strider/render/render.h"
 
 using namespace strider;
+using namespace strider::motion;
 using namespace strider::render;
 namespace fs = std::filesystem;
 
@@ -29,12 +30,15 @@ fs::path scratch(const std::string& name) {
   return path;
 }
 
-Take golden_take(const std::string& name) { return {name, read_bvh_file(test::golden(name).string())}; }
+Take golden_take(const std::string& name) {
+  return {name, read_bvh_file(test::golden(name).string())};
+}
 
 // A decoded PNG (cairo reads it back, as a viewer would).
 class Image {
  public:
-  explicit Image(const fs::path& path) : surface_(cairo_image_surface_create_from_png(path.c_str())) {}
+  explicit Image(const fs::path& path)
+      : surface_(cairo_image_surface_create_from_png(path.c_str())) {}
   ~Image() { cairo_surface_destroy(surface_); }
   Image(const Image&) = delete;
   Image& operator=(const Image&) = delete;
@@ -42,7 +46,8 @@ class Image {
   int width() const { return cairo_image_surface_get_width(surface_); }
   int height() const { return cairo_image_surface_get_height(surface_); }
   std::uint32_t raw(int x, int y) const {
-    const unsigned char* row = cairo_image_surface_get_data(surface_) + std::ptrdiff_t(y) * cairo_image_surface_get_stride(surface_);
+    const unsigned char* row = cairo_image_surface_get_data(surface_) +
+                               std::ptrdiff_t(y) * cairo_image_surface_get_stride(surface_);
     return reinterpret_cast<const std::uint32_t*>(row)[x];
   }
   Rgb pixel(int x, int y) const {
@@ -68,14 +73,16 @@ bool shows(Rgb p, Rgb colour) {
 int pixels_showing(const Image& image, const Rect& r, Rgb colour) {
   int n = 0;
   for (int y = int(r.y); y < int(r.y + r.h) && y < image.height(); ++y)
-    for (int x = int(r.x); x < int(r.x + r.w) && x < image.width(); ++x) n += shows(image.pixel(x, y), colour);
+    for (int x = int(r.x); x < int(r.x + r.w) && x < image.width(); ++x)
+      n += shows(image.pixel(x, y), colour);
   return n;
 }
 
 int pixels_differing(const Image& a, const Image& b, const Rect& r) {
   int n = 0;
   for (int y = int(r.y); y < int(r.y + r.h); ++y)
-    for (int x = int(r.x); x < int(r.x + r.w); ++x) n += (a.raw(x, y) & 0xFFFFFF) != (b.raw(x, y) & 0xFFFFFF);
+    for (int x = int(r.x); x < int(r.x + r.w); ++x)
+      n += (a.raw(x, y) & 0xFFFFFF) != (b.raw(x, y) & 0xFFFFFF);
   return n;
 }
 
@@ -93,7 +100,10 @@ std::string xml_problem(const std::string& xml, std::string* root = nullptr) {
   std::vector<std::string> open;
   int roots = 0;
   std::size_t i = 0;
-  const auto name_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == ':' || c == '_' || c == '-' || c == '.'; };
+  const auto name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == ':' || c == '_' || c == '-' ||
+           c == '.';
+  };
   const auto read_name = [&]() {
     const std::size_t start = i;
     while (i < xml.size() && name_char(xml[i])) ++i;
@@ -108,8 +118,9 @@ std::string xml_problem(const std::string& xml, std::string* root = nullptr) {
     const std::string e = xml.substr(at + 1, semi - at - 1);
     if (e == "amp" || e == "lt" || e == "gt" || e == "quot" || e == "apos") return true;
     if (e.size() > 1 && e[0] == '#')
-      return e.find_first_not_of(e[1] == 'x' ? "0123456789abcdefABCDEF" : "0123456789", e[1] == 'x' ? 2 : 1) ==
-                 std::string::npos && e.size() > (e[1] == 'x' ? 2u : 1u);
+      return e.find_first_not_of(e[1] == 'x' ? "0123456789abcdefABCDEF" : "0123456789",
+                                 e[1] == 'x' ? 2 : 1) == std::string::npos &&
+             e.size() > (e[1] == 'x' ? 2u : 1u);
     return false;
   };
   const auto skip_past = [&](const std::string& end) {
@@ -124,7 +135,8 @@ std::string xml_problem(const std::string& xml, std::string* root = nullptr) {
       if (!entity_ok(i)) return "a bare '&' at byte " + std::to_string(i);
       ++i;
     } else if (c != '<') {
-      if (open.empty() && !std::isspace(static_cast<unsigned char>(c))) return "text outside the root at byte " + std::to_string(i);
+      if (open.empty() && !std::isspace(static_cast<unsigned char>(c)))
+        return "text outside the root at byte " + std::to_string(i);
       ++i;
     } else if (xml.compare(i, 4, "<!--") == 0) {
       if (!skip_past("-->")) return "an unclosed comment";
@@ -138,7 +150,8 @@ std::string xml_problem(const std::string& xml, std::string* root = nullptr) {
       skip_space();
       if (i >= xml.size() || xml[i] != '>') return "a malformed end tag </" + name;
       if (open.empty() || open.back() != name)
-        return "</" + name + "> closes " + (open.empty() ? std::string("nothing") : "<" + open.back() + ">");
+        return "</" + name + "> closes " +
+               (open.empty() ? std::string("nothing") : "<" + open.back() + ">");
       open.pop_back();
       ++i;
     } else {
@@ -154,10 +167,12 @@ std::string xml_problem(const std::string& xml, std::string* root = nullptr) {
         if (xml[i] == '>' || xml.compare(i, 2, "/>") == 0) break;
         const std::string attribute = read_name();
         skip_space();
-        if (attribute.empty() || i >= xml.size() || xml[i] != '=') return "a malformed attribute in <" + name;
+        if (attribute.empty() || i >= xml.size() || xml[i] != '=')
+          return "a malformed attribute in <" + name;
         ++i;
         skip_space();
-        if (i >= xml.size() || (xml[i] != '"' && xml[i] != '\'')) return "an unquoted attribute " + attribute;
+        if (i >= xml.size() || (xml[i] != '"' && xml[i] != '\''))
+          return "an unquoted attribute " + attribute;
         const char quote = xml[i++];
         const auto end = xml.find(quote, i);
         if (end == std::string::npos) return "an unclosed attribute value " + attribute;
@@ -204,7 +219,8 @@ TEST_CASE("option values: colours, output formats, views", "[render]") {
   CHECK_THROWS_AS(parse_view("sideways"), OptionError);
 }
 
-TEST_CASE("tracks: units, the path node, bones and planted feet of the golden takes", "[render][data]") {
+TEST_CASE("tracks: units, the path node, bones and planted feet of the golden takes",
+          "[render][data]") {
   const FigureTrack walk = make_track(golden_take("dataset-2_walk_normal_013.bvh"), kProfiles);
   const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
   CHECK(walk.profile == "bandai");
@@ -242,7 +258,8 @@ TEST_CASE("tracks: units, the path node, bones and planted feet of the golden ta
   CHECK(guessed.path_node == doc.find_joint("Hips"));
 }
 
-TEST_CASE("filmstrip PNG: decodes at the asked size with a figure in every cell", "[render][data]") {
+TEST_CASE("filmstrip PNG: decodes at the asked size with a figure in every cell",
+          "[render][data]") {
   const std::vector<Take> takes = {golden_take("dataset-2_walk_normal_013.bvh"),
                                    golden_take("dataset-2_walk_elderly_001.bvh")};
   FilmstripOptions options;
@@ -265,7 +282,8 @@ TEST_CASE("filmstrip PNG: decodes at the asked size with a figure in every cell"
   REQUIRE(layout.times.size() == 5);
   CHECK(layout.times.back() == Approx(413 / 30.0).epsilon(1e-4));
   // The 7 s take has ended by the last two times of the 13.8 s one.
-  CHECK(std::vector<int>(layout.ended.begin(), layout.ended.begin() + 5) == std::vector<int>{0, 0, 0, 1, 1});
+  CHECK(std::vector<int>(layout.ended.begin(), layout.ended.begin() + 5) ==
+        std::vector<int>{0, 0, 0, 1, 1});
   for (std::size_t column = 0; column < 5; ++column) {
     int in_column = 0;
     for (std::size_t row = 0; row < takes.size(); ++row) {
@@ -293,7 +311,8 @@ TEST_CASE("the figure-pixel check fails on a blank picture and on the wrong colo
   }
   const Image blank(path);
   REQUIRE(blank.ok());
-  for (std::size_t k = 0; k < 3; ++k) CHECK(pixels_showing(blank, {0, 0, 200, 100}, default_color(k)) == 0);
+  for (std::size_t k = 0; k < 3; ++k)
+    CHECK(pixels_showing(blank, {0, 0, 200, 100}, default_color(k)) == 0);
 
   // A figure drawn in cyan shows no green anywhere, and cyan in every cell.
   FilmstripOptions options;
@@ -304,18 +323,22 @@ TEST_CASE("the figure-pixel check fails on a blank picture and on the wrong colo
   render_filmstrip({walk}, options, cyan.string());
   const Image image(cyan);
   REQUIRE(image.ok());
-  CHECK(pixels_showing(image, {0, 0, double(image.width()), double(image.height())}, default_color(0)) < 20);
+  CHECK(pixels_showing(image, {0, 0, double(image.width()), double(image.height())},
+                       default_color(0)) < 20);
   const auto layout = filmstrip_layout({make_track(walk, "")}, options);
-  for (const Rect& cell : layout.cells) CHECK(pixels_showing(image, cell, options.colors[0]) >= 300);
+  for (const Rect& cell : layout.cells)
+    CHECK(pixels_showing(image, cell, options.colors[0]) >= 300);
 }
 
-TEST_CASE("the filmstrip of two different takes differs from the same take twice", "[render][data]") {
+TEST_CASE("the filmstrip of two different takes differs from the same take twice",
+          "[render][data]") {
   FilmstripOptions options;
   options.times = 4;
   options.profiles_dir = kProfiles;
   const Take walk = golden_take("dataset-2_walk_normal_013.bvh");
   const Take turn = golden_take("dataset-2_walk-turn-left_normal_001.bvh");
-  const auto same = scratch("same.png"), different = scratch("different.png"), one = scratch("one.png");
+  const auto same = scratch("same.png"), different = scratch("different.png"),
+             one = scratch("one.png");
   render_filmstrip({walk, walk}, options, same.string());
   render_filmstrip({walk, turn}, options, different.string());
   render_filmstrip({walk}, options, one.string());
@@ -327,19 +350,23 @@ TEST_CASE("the filmstrip of two different takes differs from the same take twice
   REQUIRE(a.height() == b.height());
   CHECK(single.height() < a.height());  // one row fewer
 
-  const auto layout = filmstrip_layout({make_track(walk, kProfiles), make_track(turn, kProfiles)}, options);
+  const auto layout =
+      filmstrip_layout({make_track(walk, kProfiles), make_track(turn, kProfiles)}, options);
   for (std::size_t column = 0; column < 4; ++column) {
     // The first row (the walk in both) is drawn identically; the second shows another take.
     CHECK(pixels_differing(a, b, layout.cells[layout.index(0, column)]) == 0);
     CHECK(pixels_differing(a, b, layout.cells[layout.index(1, column)]) > 500);
   }
   // The one-take strip has no second (yellow) figure anywhere.
-  CHECK(pixels_showing(single, {0, 0, double(single.width()), double(single.height())}, default_color(1)) < 20);
+  CHECK(pixels_showing(single, {0, 0, double(single.width()), double(single.height())},
+                       default_color(1)) < 20);
 }
 
 TEST_CASE("the XML check catches what is not well-formed", "[render]") {
   std::string root;
-  CHECK(xml_problem("<?xml version=\"1.0\"?>\n<svg a=\"1\"><g/><text>x &amp; y</text></svg>\n", &root).empty());
+  CHECK(
+      xml_problem("<?xml version=\"1.0\"?>\n<svg a=\"1\"><g/><text>x &amp; y</text></svg>\n", &root)
+          .empty());
   CHECK(root == "svg");
   CHECK(xml_problem("<svg><g></svg>") != "");
   CHECK(xml_problem("<svg><g/>") != "");
@@ -390,7 +417,8 @@ TEST_CASE("curves chart: a foot joint of two golden takes on one chart", "[rende
   CHECK(text.find("time (s)") != std::string::npos);
 }
 
-TEST_CASE("curves of an unknown joint fails naming it, and leaves the old picture", "[render][data]") {
+TEST_CASE("curves of an unknown joint fails naming it, and leaves the old picture",
+          "[render][data]") {
   const auto path = scratch("kept/kept.png");  // its own directory: no other test writes there
   write_file_atomic(path.string(), "old");
   CHECK_THROWS_WITH(render_curves({golden_take("cmu_131_01.bvh")}, "Foot_L", {}, path.string()),
@@ -398,15 +426,16 @@ TEST_CASE("curves of an unknown joint fails naming it, and leaves the old pictur
   CHECK(read_all(path) == "old");
   for (const auto& e : fs::directory_iterator(path.parent_path()))
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
-  CHECK_THROWS_WITH(render_loss({read_loss_csv(std::string(STRIDER_SOURCE_DIR) +
-                                               "/samples/models/bandai-locomotion.autoencoder-loss.csv")},
-                                {}, (path.parent_path() / "missing" / "x.png").string()),
-                    Catch::Contains("x.png: cannot create a temporary file"));
+  CHECK_THROWS_WITH(
+      render_loss({read_loss_csv(std::string(STRIDER_SOURCE_DIR) +
+                                 "/samples/models/bandai-locomotion.autoencoder-loss.csv")},
+                  {}, (path.parent_path() / "missing" / "x.png").string()),
+      Catch::Contains("x.png: cannot create a temporary file"));
 }
 
 TEST_CASE("loss chart: the committed autoencoder loss, on a log axis", "[render][data]") {
-  const auto curve =
-      read_loss_csv(std::string(STRIDER_SOURCE_DIR) + "/samples/models/bandai-locomotion.autoencoder-loss.csv");
+  const auto curve = read_loss_csv(std::string(STRIDER_SOURCE_DIR) +
+                                   "/samples/models/bandai-locomotion.autoencoder-loss.csv");
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");
   REQUIRE(curve.epoch.size() == 40);
   CHECK(curve.epoch[0] == 1);
@@ -426,12 +455,17 @@ TEST_CASE("loss chart: the committed autoencoder loss, on a log axis", "[render]
 
 TEST_CASE("malformed loss CSVs fail with the file and line", "[render]") {
   const auto path = scratch("bad.csv").string();
-  write_file_atomic(path, "epoch,train_loss,validation_loss,seconds\n1,0.5,0.4,1.0\n2,abc,0.3,1.0\n");
-  CHECK_THROWS_WITH(read_loss_csv(path), Catch::Contains("bad.csv:3: expected a number for train_loss, found 'abc'"));
+  write_file_atomic(path,
+                    "epoch,train_loss,validation_loss,seconds\n1,0.5,0.4,1.0\n2,abc,0.3,1.0\n");
+  CHECK_THROWS_WITH(read_loss_csv(path),
+                    Catch::Contains("bad.csv:3: expected a number for train_loss, found 'abc'"));
   write_file_atomic(path, "epoch,train_loss,validation_loss,seconds\n1,0.5,0.4\n");
-  CHECK_THROWS_WITH(read_loss_csv(path), Catch::Contains("bad.csv:2: expected 4 comma-separated values, found 3"));
+  CHECK_THROWS_WITH(read_loss_csv(path),
+                    Catch::Contains("bad.csv:2: expected 4 comma-separated values, found 3"));
   write_file_atomic(path, "step,loss\n1,0.5\n");
-  CHECK_THROWS_WITH(read_loss_csv(path), Catch::Contains("bad.csv:1: expected a header naming the columns epoch and train_loss"));
+  CHECK_THROWS_WITH(
+      read_loss_csv(path),
+      Catch::Contains("bad.csv:1: expected a header naming the columns epoch and train_loss"));
   write_file_atomic(path, "epoch,train_loss\n\n");
   CHECK_THROWS_WITH(read_loss_csv(path), Catch::Contains("bad.csv: no loss rows"));
   // An empty validation field is a missing value, not an error.
@@ -442,7 +476,8 @@ TEST_CASE("malformed loss CSVs fail with the file and line", "[render]") {
 }
 
 TEST_CASE("bad filmstrip options are option errors", "[render][data]") {
-  const std::vector<FigureTrack> tracks = {make_track(golden_take("dataset-2_run_normal_001.bvh"), kProfiles)};
+  const std::vector<FigureTrack> tracks = {
+      make_track(golden_take("dataset-2_run_normal_001.bvh"), kProfiles)};
   FilmstripOptions options;
   options.times = 0;
   CHECK_THROWS_AS(filmstrip_layout(tracks, options), OptionError);

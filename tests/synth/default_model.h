@@ -11,10 +11,13 @@ inline const std::string kConfigsDir = kSourceDir + "/configs";
 
 // Loaded once per test run (its networks keep scratch buffers, so tests share one instance).
 inline synth::Model& default_model() {
-  static auto model = synth::load_model(kSourceDir + "/samples/models/bandai-locomotion.ckpt", kConfigsDir + "/skeletons");
+  static auto model = synth::load_model(kSourceDir + "/samples/models/bandai-locomotion.ckpt",
+                                        kConfigsDir + "/skeletons");
   return *model;
 }
 
-inline SkeletonProfile bandai_profile() { return load_profile(kConfigsDir + "/skeletons/bandai.json"); }
+inline motion::SkeletonProfile bandai_profile() {
+  return motion::load_profile(kConfigsDir + "/skeletons/bandai.json");
+}
 
 }  // namespace strider::test

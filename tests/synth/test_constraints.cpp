@@ -1,10 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include "../nn/gradcheck.h"
 #include "strider/nn/rng.h"
 #include "strider/synth/constraints.h"
-#include "../nn/gradcheck.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -31,7 +32,8 @@ struct Still {
     for (int j = 1; j < J; ++j) {
       const int p = profile.parents[std::size_t(j)];
       double d2 = 0;
-      for (int k = 0; k < 3; ++k) d2 += std::pow(get(3 * (j + 1) + k, 0) - get(3 * (p + 1) + k, 0), 2);
+      for (int k = 0; k < 3; ++k)
+        d2 += std::pow(get(3 * (j + 1) + k, 0) - get(3 * (p + 1) + k, 0), 2);
       lengths[std::size_t(j)] = std::sqrt(d2);
     }
     targets.contacts.assign(std::size_t(4) * F, 1.f);
@@ -41,13 +43,15 @@ struct Still {
   void set(int c, int t, double x) { v[std::size_t(c) * F + t] = x; }
   double get(int c, int t) const { return v[std::size_t(c) * F + t]; }
   synth::ConstraintCosts costs(std::vector<double>* grad = nullptr) const {
-    return synth::constraint_costs<double>(v.data(), F, profile, lengths, targets, {}, grad ? grad->data() : nullptr);
+    return synth::constraint_costs<double>(v.data(), F, profile, lengths, targets, {},
+                                           grad ? grad->data() : nullptr);
   }
 };
 
 }  // namespace
 
-TEST_CASE("constraint costs by hand: still motion costs nothing; each violation its square", "[constraints]") {
+TEST_CASE("constraint costs by hand: still motion costs nothing; each violation its square",
+          "[constraints]") {
   Still s;
   const auto zero = s.costs();
   CHECK(zero.total() == Approx(0).margin(1e-18));
@@ -84,12 +88,15 @@ TEST_CASE("constraint costs by hand: still motion costs nothing; each violation 
   CHECK(longer.costs().bone_length_error_cm == Approx(1).epsilon(1e-9));
 }
 
-TEST_CASE("constraint costs: analytic gradient matches central differences (double)", "[constraints][gradcheck]") {
+TEST_CASE("constraint costs: analytic gradient matches central differences (double)",
+          "[constraints][gradcheck]") {
   Still s;
   nn::Rng rng(3);
   for (auto& x : s.v) x += 0.05 * rng.normal();
-  for (int t = 0; t < s.F; ++t) s.set(s.root + 2, t, 0.3 * rng.normal());  // turning matters in the foot cost
-  for (std::size_t i = 0; i < s.targets.contacts.size(); ++i) s.targets.contacts[i] = rng.uniform(0, 1) < 0.6 ? 1.f : 0.f;
+  for (int t = 0; t < s.F; ++t)
+    s.set(s.root + 2, t, 0.3 * rng.normal());  // turning matters in the foot cost
+  for (std::size_t i = 0; i < s.targets.contacts.size(); ++i)
+    s.targets.contacts[i] = rng.uniform(0, 1) < 0.6 ? 1.f : 0.f;
   for (auto& x : s.targets.trajectory) x = float(0.01 * rng.normal());
   s.targets.mask[std::size_t(s.F) - 1] = 0;  // a padded frame
   // Feet partly below the floor, so the floor term is active.
@@ -105,5 +112,6 @@ TEST_CASE("constraint costs: analytic gradient matches central differences (doub
   // The gradient accumulates.
   std::vector<double> twice = grad;
   s.costs(&twice);
-  for (std::size_t i = 0; i < grad.size(); ++i) CHECK(twice[i] == Approx(2 * grad[i]).margin(1e-12));
+  for (std::size_t i = 0; i < grad.size(); ++i)
+    CHECK(twice[i] == Approx(2 * grad[i]).margin(1e-12));
 }

@@ -2,12 +2,13 @@
 
 #include <filesystem>
 
+#include "../motion/test_data.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/synth/gait.h"
-#include "../motion/test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -17,7 +18,8 @@ ClipSet golden_clip_set() {
                         "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"})
     files.push_back(test::golden(n).string());
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
-  return prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"), load_prep_config(configs + "/prep.json"));
+  return prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"),
+                       load_prep_config(configs + "/prep.json"));
 }
 
 std::vector<int> all_windows(const ClipSet& c) {
@@ -28,7 +30,8 @@ std::vector<int> all_windows(const ClipSet& c) {
 
 }  // namespace
 
-TEST_CASE("the gait model of the golden takes: walks step slower and stand longer than runs", "[gait][data]") {
+TEST_CASE("the gait model of the golden takes: walks step slower and stand longer than runs",
+          "[gait][data]") {
   const ClipSet clips = golden_clip_set();
   const auto gait = synth::fit_gait(clips, all_windows(clips), 0.25, 1);
   REQUIRE(gait.bins.size() >= 2);
@@ -39,7 +42,8 @@ TEST_CASE("the gait model of the golden takes: walks step slower and stand longe
   CHECK(walk.duty_ankle < 0.75);
   CHECK(run.cadence > walk.cadence);
   CHECK(run.duty_ankle < walk.duty_ankle - 0.15);
-  for (std::size_t i = 1; i < gait.bins.size(); ++i) CHECK(gait.bins[i].speed > gait.bins[i - 1].speed);
+  for (std::size_t i = 1; i < gait.bins.size(); ++i)
+    CHECK(gait.bins[i].speed > gait.bins[i - 1].speed);
   // Interpolation between two bins and clamping outside them.
   const auto& a = gait.bins[0];
   const auto& b = gait.bins[1];
@@ -48,7 +52,8 @@ TEST_CASE("the gait model of the golden takes: walks step slower and stand longe
   CHECK(gait.at(100).cadence == gait.bins.back().cadence);
 }
 
-TEST_CASE("contacts from the gait model step at its cadence and duty, feet half a cycle apart", "[gait]") {
+TEST_CASE("contacts from the gait model step at its cadence and duty, feet half a cycle apart",
+          "[gait]") {
   synth::GaitModel gait;
   gait.bins = {{1.0, 1.0, 0.6, 0.65, 0.1, 10}, {2.0, 1.5, 0.3, 0.35, 0.05, 10}};
   const double fps = 60;

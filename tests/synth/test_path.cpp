@@ -3,18 +3,20 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../motion/test_data.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/features.h"
 #include "strider/synth/path.h"
-#include "../motion/test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 using synth::PathTrajectory;
 
 namespace {
 
-
-synth::PathSpec spec_of(const char* text) { return synth::parse_path_spec(nlohmann::json::parse(text), "p.json"); }
+synth::PathSpec spec_of(const char* text) {
+  return synth::parse_path_spec(nlohmann::json::parse(text), "p.json");
+}
 PathTrajectory trajectory(const char* text) { return synth::trajectory_of(spec_of(text)); }
 
 vec3 turn(double yaw, vec3 v) {
@@ -65,24 +67,30 @@ TEST_CASE("bad path specs fail with one line naming the file and the segment", "
   using Catch::Matchers::StartsWith;
   CHECK_THROWS_WITH(spec_of(R"({"acceleration": 1})"), Equals("p.json: no segments"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": []})"), Equals("p.json: empty segments"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": {"line": 1, "speed": 1}})"), Equals("p.json: segments must be an array"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": {"line": 1, "speed": 1}})"),
+                    Equals("p.json: segments must be an array"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 1, "speed": 1}], "segmnts": []})"),
                     StartsWith("p.json: unknown key 'segmnts'"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 1, "speed": 1}, {"spiral": 3, "speed": 1}]})"),
-                    StartsWith("p.json: segment 2: unknown key 'spiral'"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"speed": 1}]})"), StartsWith("p.json: segment 1: no kind"));
+  CHECK_THROWS_WITH(
+      spec_of(R"({"segments": [{"line": 1, "speed": 1}, {"spiral": 3, "speed": 1}]})"),
+      StartsWith("p.json: segment 2: unknown key 'spiral'"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"speed": 1}]})"),
+                    StartsWith("p.json: segment 1: no kind"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 1, "arc": 90, "radius": 1, "speed": 1}]})"),
                     Equals("p.json: segment 1: two kinds: arc and line"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": 1.2}, {"line": 2, "speed": -1}]})"),
-                    Equals("p.json: segment 2: negative speed -1"));
+  CHECK_THROWS_WITH(
+      spec_of(R"({"segments": [{"line": 3, "speed": 1.2}, {"line": 2, "speed": -1}]})"),
+      Equals("p.json: segment 2: negative speed -1"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": 0}]})"),
                     Equals("p.json: segment 1: speed must be > 0, not 0"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3}]})"), Equals("p.json: segment 1: line needs a speed (m/s)"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3}]})"),
+                    Equals("p.json: segment 1: line needs a speed (m/s)"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 90, "radius": 0, "speed": 1}]})"),
                     Equals("p.json: segment 1: arc radius must be > 0, not 0"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 90, "radius": -2, "speed": 1}]})"),
                     Equals("p.json: segment 1: arc radius must be > 0, not -2"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 90, "speed": 1}]})"), Equals("p.json: segment 1: arc needs a radius (m)"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 90, "speed": 1}]})"),
+                    Equals("p.json: segment 1: arc needs a radius (m)"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 0, "radius": 2, "speed": 1}]})"),
                     Equals("p.json: segment 1: arc angle must not be 0"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 0, "speed": 1}]})"),
@@ -97,20 +105,26 @@ TEST_CASE("bad path specs fail with one line naming the file and the segment", "
                     Equals("p.json: segment 1: line must be a number, not \"3\""));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": true}]})"),
                     Equals("p.json: segment 1: speed must be a number, not true"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [3]})"), Equals("p.json: segment 1: must be an object, not 3"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": [3]})"),
+                    Equals("p.json: segment 1: must be an object, not 3"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": 1}], "acceleration": 0})"),
                     Equals("p.json: acceleration must be > 0, not 0"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": 1}], "start": {"y": 1}})"),
                     StartsWith("p.json: start: unknown key 'y'"));
-  CHECK_THROWS_WITH(synth::load_path_spec("/nonexistent/q.json"), StartsWith("/nonexistent/q.json: "));
+  CHECK_THROWS_WITH(synth::load_path_spec("/nonexistent/q.json"),
+                    StartsWith("/nonexistent/q.json: "));
   // Paths too long to sample fail before sampling.
-  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e13, "speed": 1e9}, {"stop": 1}]})")),
-                    Equals("path: lasts at least 10001 s, more than the 3600 s limit"));
-  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e12, "speed": 1e9}]})")),
-                    StartsWith("path: lasts 2e+06 s, more than the 3600 s limit"));
-  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(R"({"segments": [{"stop": 1}]})"), 0), StartsWith("path: fps must be > 0"));
+  CHECK_THROWS_WITH(
+      synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e13, "speed": 1e9}, {"stop": 1}]})")),
+      Equals("path: lasts at least 10001 s, more than the 3600 s limit"));
+  CHECK_THROWS_WITH(
+      synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e12, "speed": 1e9}]})")),
+      StartsWith("path: lasts 2e+06 s, more than the 3600 s limit"));
+  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(R"({"segments": [{"stop": 1}]})"), 0),
+                    StartsWith("path: fps must be > 0"));
   // A good one reads back what it says.
-  const auto ok = spec_of(R"({"segments": [{"line": 3.0, "speed": 1.2}, {"arc": -45, "radius": 2.0, "speed": 1.0},
+  const auto ok = spec_of(
+      R"({"segments": [{"line": 3.0, "speed": 1.2}, {"arc": -45, "radius": 2.0, "speed": 1.0},
                               {"stop": 1.5}], "acceleration": 0.5, "start": {"x": 1, "z": -2, "heading": 30}})");
   REQUIRE(ok.segments.size() == 3);
   CHECK(ok.segments[1].kind == synth::PathSegment::Kind::arc);
@@ -143,7 +157,8 @@ TEST_CASE("a straight line: 6 m ahead, cruising at its speed, from and to standi
     top = std::max(top, p.speed[std::size_t(t)]);
     CHECK(std::fabs(p.turning[std::size_t(t)]) < 1e-12);
     CHECK(std::fabs(p.vx[std::size_t(t)]) < 1e-9);
-    if (t + 1 < p.frames) CHECK(std::fabs(p.speed[std::size_t(t) + 1] - p.speed[std::size_t(t)]) * 60 < 1.05);
+    if (t + 1 < p.frames)
+      CHECK(std::fabs(p.speed[std::size_t(t) + 1] - p.speed[std::size_t(t)]) * 60 < 1.05);
     if (time > 1.3 && time < p.duration - 1.3) {
       ++cruising;
       CHECK(p.speed[std::size_t(t)] == Approx(1.2).epsilon(0.01));
@@ -164,12 +179,14 @@ TEST_CASE("a 90-degree left arc of radius 2 ends at the exact point, facing +X",
   CHECK(p.reference[30].x > 0);
   CHECK(p.reference[30].z > 0);
   // A start heading and position move and turn it all: heading 90 faces +X, and left of +X is -Z.
-  const auto q = trajectory(R"({"segments": [{"arc": 90, "radius": 2, "speed": 1}], "start": {"x": 1, "z": 1, "heading": 90}})");
+  const auto q = trajectory(
+      R"({"segments": [{"arc": 90, "radius": 2, "speed": 1}], "start": {"x": 1, "z": 1, "heading": 90}})");
   CHECK(length(q.reference.back() - vec3{3, 0, -1}) < 1e-3);
   CHECK(length(integrate(q).back() - vec3{3, 0, -1}) < 1e-3);
 }
 
-TEST_CASE("a full left circle returns to its start, 2 m from the centre all the way, turning -2 pi", "[path]") {
+TEST_CASE("a full left circle returns to its start, 2 m from the centre all the way, turning -2 pi",
+          "[path]") {
   const auto p = trajectory(R"({"segments": [{"arc": 360, "radius": 2, "speed": 1}]})");
   const vec3 centre{2, 0, 0};  // on the left of the start (facing +Z)
   const auto path = integrate(p);
@@ -190,9 +207,13 @@ TEST_CASE("a full left circle returns to its start, 2 m from the centre all the 
   CHECK(r.reference[std::size_t(r.frames / 2)].x == Approx(-4).margin(0.01));
 }
 
-TEST_CASE("the turning sign matches real data: the golden walk-turn-left take turns like a left arc", "[path][data]") {
-  const auto profile = load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/bandai.json");
-  const auto doc = resample(read_bvh_file(test::golden("dataset-2_walk-turn-left_normal_001.bvh").string()), 60);
+TEST_CASE(
+    "the turning sign matches real data: the golden walk-turn-left take turns like a left arc",
+    "[path][data]") {
+  const auto profile =
+      load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/bandai.json");
+  const auto doc =
+      resample(read_bvh_file(test::golden("dataset-2_walk-turn-left_normal_001.bvh").string()), 60);
   const auto f = compute_features(doc, profile, map_profile(profile, doc, "turn-left"), {});
   REQUIRE(f.frames > 100);
   const int turning = 3 * (int(profile.joints.size()) + 1) + 2;
@@ -207,7 +228,8 @@ TEST_CASE("the turning sign matches real data: the golden walk-turn-left take tu
   CHECK((mean < 0) == (arc_mean < 0));
 }
 
-TEST_CASE("a stop holds position and heading for its seconds, with ramps down and up around it", "[path]") {
+TEST_CASE("a stop holds position and heading for its seconds, with ramps down and up around it",
+          "[path]") {
   const auto p = trajectory(R"({"segments": [{"arc": 90, "radius": 2, "speed": 1.2}, {"stop": 1.5},
                                               {"arc": 90, "radius": 2, "speed": 1.2}]})");
   const auto [first, count] = longest_stand(p);
@@ -219,7 +241,8 @@ TEST_CASE("a stop holds position and heading for its seconds, with ramps down an
   CHECK(p.yaw[std::size_t(first) + 1] == Approx(-kPi / 2).margin(1e-9));
   // Slowing into the stop and speeding up out of it within the acceleration.
   CHECK(p.speed[std::size_t(first) - 1] < 0.05);
-  CHECK(p.speed[std::size_t(first) - 60] == Approx(1.0).margin(0.05));  // 1 s before standing: 1 m/s
+  CHECK(p.speed[std::size_t(first) - 60] ==
+        Approx(1.0).margin(0.05));  // 1 s before standing: 1 m/s
   CHECK(p.speed[std::size_t(first + count)] < 0.05);
   // The whole: half a circle, then back to standing.
   CHECK(length(p.reference.back() - vec3{4, 0, 0}) < 1e-3);
@@ -227,8 +250,11 @@ TEST_CASE("a stop holds position and heading for its seconds, with ramps down an
   CHECK(p.speed.back() < 0.05);
 }
 
-TEST_CASE("a path of stops only stands still; a very fast long line is sampled coarsely but ends right", "[path]") {
-  const auto p = trajectory(R"({"segments": [{"stop": 2}], "start": {"x": 1, "z": 2, "heading": 45}})");
+TEST_CASE(
+    "a path of stops only stands still; a very fast long line is sampled coarsely but ends right",
+    "[path]") {
+  const auto p =
+      trajectory(R"({"segments": [{"stop": 2}], "start": {"x": 1, "z": 2, "heading": 45}})");
   CHECK(p.frames == 120);
   CHECK(longest_stand(p).second == 120);
   CHECK(length(p.reference.back() - vec3{1, 0, 2}) < 1e-12);
@@ -238,8 +264,10 @@ TEST_CASE("a path of stops only stands still; a very fast long line is sampled c
   CHECK(length(q.reference.back() - vec3{0, 0, 5e6}) < 1e-3);
 }
 
-TEST_CASE("a slower segment is entered slowed down, a faster one left at the slower speed", "[path]") {
-  const auto p = trajectory(R"({"segments": [{"line": 5, "speed": 1.5}, {"line": 5, "speed": 0.8}]})");
+TEST_CASE("a slower segment is entered slowed down, a faster one left at the slower speed",
+          "[path]") {
+  const auto p =
+      trajectory(R"({"segments": [{"line": 5, "speed": 1.5}, {"line": 5, "speed": 0.8}]})");
   // Past z = 5 it moves at most 0.8 m/s (it slowed before), the frame across z = 5 barely more ...
   int past = 0;
   for (int t = 0; t < p.frames; ++t) {
@@ -285,7 +313,8 @@ TEST_CASE("the samples in samples/paths load and give walkable trajectories", "[
       CHECK(sum(p.turning) == Approx(-2 * kPi).margin(1e-6));
     }
     if (n == "s-curve") {
-      CHECK(length(path.back() - vec3{6, 0, 9}) < 0.01);  // 1.5 ahead, left 90 r 3, right 90 r 3, 1.5 ahead
+      CHECK(length(path.back() - vec3{6, 0, 9}) <
+            0.01);  // 1.5 ahead, left 90 r 3, right 90 r 3, 1.5 ahead
       CHECK(sum(p.turning) == Approx(0).margin(1e-9));
     }
     if (n == "stop-and-go") {

@@ -3,14 +3,15 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../motion/test_data.h"
+#include "default_model.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
 #include "strider/synth/repair.h"
-#include "../motion/test_data.h"
-#include "default_model.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -20,10 +21,12 @@ SkeletonProfile bandai() { return test::bandai_profile(); }
 
 }  // namespace
 
-TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet planted, bones held", "[repair][data]") {
+TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet planted, bones held",
+          "[repair][data]") {
   auto& model = default_model();
   const auto clean = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
-  const auto noisy = corrupt(clean, {});  // 3 degrees of noise, 30-degree spikes in 2 % of frames, seed 1
+  const auto noisy =
+      corrupt(clean, {});  // 3 degrees of noise, 30-degree spikes in 2 % of frames, seed 1
   const auto r = synth::repair(model, noisy, bandai(), "noisy", synth::RepairOptions{});
   REQUIRE(r.motion.frame_count == clean.frame_count);
   REQUIRE(r.motion.channel_count == clean.channel_count);
@@ -32,17 +35,21 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   const auto after = compare_motion(r.motion, bandai(), clean, bandai());
   INFO(after.dump(1));
   CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
-  CHECK(after["take"]["foot_skate_cm_s"].get<double>() <= after["reference"]["foot_skate_cm_s"].get<double>() + 2);
+  CHECK(after["take"]["foot_skate_cm_s"].get<double>() <=
+        after["reference"]["foot_skate_cm_s"].get<double>() + 2);
   CHECK(after["root_path_error_m"].get<double>() < 0.15);
   const auto& costs = r.report["costs"];
-  CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <= costs["projected"]["bone_length_error_cm"].get<double>());
+  CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <=
+        costs["projected"]["bone_length_error_cm"].get<double>());
   CHECK(costs["repaired"]["total"].get<double>() < 0.1 * costs["projected"]["total"].get<double>());
   CHECK(r.report["iterations"].get<int>() > 10);
   CHECK(r.report["ik"]["mean_error_mm"].get<double>() < 5);
-  for (const char* stage : {"features", "encode", "optimise", "decode", "ik"}) CHECK(r.report["ms"][stage].get<double>() >= 0);
+  for (const char* stage : {"features", "encode", "optimise", "decode", "ik"})
+    CHECK(r.report["ms"][stage].get<double>() >= 0);
 }
 
-TEST_CASE("zero iterations is the plain projection; a clean take stays close to itself", "[repair][data]") {
+TEST_CASE("zero iterations is the plain projection; a clean take stays close to itself",
+          "[repair][data]") {
   auto& model = default_model();
   const auto clean = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
   synth::RepairOptions projection;
@@ -54,9 +61,11 @@ TEST_CASE("zero iterations is the plain projection; a clean take stays close to 
   CHECK(compare_motion(p.motion, bandai(), clean, bandai())["mpjpe_cm"].get<double>() < 3);
 }
 
-TEST_CASE("a long take cut into overlapping segments repairs like one piece, without seams", "[repair][data]") {
+TEST_CASE("a long take cut into overlapping segments repairs like one piece, without seams",
+          "[repair][data]") {
   auto& model = default_model();
-  const auto take = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());  // 826 rows at 60 fps
+  const auto take =
+      read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());  // 826 rows at 60 fps
   synth::RepairOptions whole, pieces;
   pieces.segment_frames = 480;  // three segments overlapping by 240 rows
   const auto a = synth::repair(model, take, bandai(), "whole", whole);
@@ -69,7 +78,8 @@ TEST_CASE("a long take cut into overlapping segments repairs like one piece, wit
     const auto fk = forward_kinematics(d);
     double worst = 0;
     for (int f = 0; f + 1 < d.frame_count; ++f)
-      for (int n = 0; n < fk.nodes; ++n) worst = std::max(worst, length(fk.positions_at(f + 1)[n] - fk.positions_at(f)[n]));
+      for (int n = 0; n < fk.nodes; ++n)
+        worst = std::max(worst, length(fk.positions_at(f + 1)[n] - fk.positions_at(f)[n]));
     return worst;
   };
   CHECK(largest_step(b.motion) < 1.25 * largest_step(a.motion));

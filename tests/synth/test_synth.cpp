@@ -3,14 +3,15 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../motion/test_data.h"
+#include "default_model.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
 #include "strider/synth/synth.h"
-#include "../motion/test_data.h"
-#include "default_model.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -20,10 +21,12 @@ SkeletonProfile bandai() { return test::bandai_profile(); }
 
 }  // namespace
 
-TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the style and the path", "[synth][data]") {
+TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the style and the path",
+          "[synth][data]") {
   auto& model = default_model();
   const auto content = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
-  const auto path_clip = read_bvh_file(test::golden("dataset-2_walk-turn-left_normal_001.bvh").string());
+  const auto path_clip =
+      read_bvh_file(test::golden("dataset-2_walk-turn-left_normal_001.bvh").string());
   const auto path = synth::path_from_clip(model, path_clip, bandai(), "path");
   const auto style = synth::style_of_clip(model, content, bandai());
   for (const char* method : {"seed", "holden"}) {
@@ -34,26 +37,31 @@ TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the sty
     const auto& scores = r.report["scores"];
     INFO(r.report.dump(1));
     // Style: at most half as far from the content's style as the path clip is.
-    CHECK(scores["style_distance"].get<double>() <= 0.5 * scores["path_clip_style_distance"].get<double>());
+    CHECK(scores["style_distance"].get<double>() <=
+          0.5 * scores["path_clip_style_distance"].get<double>());
     const auto m = compare_motion(r.motion, bandai(), path_clip, bandai());
     CHECK(m["root_path_error_m"].get<double>() <= 0.15);
     CHECK(m["heading_error_median_deg"].get<double>() <= 10);
-    CHECK(m["take"]["foot_skate_cm_s"].get<double>() <= m["reference"]["foot_skate_cm_s"].get<double>() + 2);
+    CHECK(m["take"]["foot_skate_cm_s"].get<double>() <=
+          m["reference"]["foot_skate_cm_s"].get<double>() + 2);
     CHECK(r.report["ik"]["mean_error_mm"].get<double>() < 5);
     // On the content's skeleton: its joints, channels and bone lengths.
     REQUIRE(r.motion.channel_count == content.channel_count);
-    for (std::size_t j = 0; j < content.joints.size(); ++j) CHECK(r.motion.joints[j].offset.y == content.joints[j].offset.y);
+    for (std::size_t j = 0; j < content.joints.size(); ++j)
+      CHECK(r.motion.joints[j].offset.y == content.joints[j].offset.y);
     CHECK(r.motion.frame_count == path.trajectory.frames + 1);
   }
 }
 
-TEST_CASE("synthesis along a path spec in a named style follows its geometry and speed", "[synth][data]") {
+TEST_CASE("synthesis along a path spec in a named style follows its geometry and speed",
+          "[synth][data]") {
   auto& model = default_model();
   const auto spec = synth::load_path_spec(kSource + "/samples/paths/straight.json");
   const auto planned = synth::trajectory_of(spec, model.fps);
   const auto path = synth::path_from_spec(model, spec, "straight.json");
   const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
-  const auto r = synth::synthesize(model, path, synth::style_of_name(model, "elderly"), skeleton, bandai(), {});
+  const auto r = synth::synthesize(model, path, synth::style_of_name(model, "elderly"), skeleton,
+                                   bandai(), {});
   // The output's reference point (hips on the floor, as features see it) against the plan.
   const auto f = compute_features(r.motion, bandai(), map_profile(bandai(), r.motion, "out"));
   double distance = 0, cruise = 0, planned_cruise = 0;
@@ -75,16 +83,20 @@ TEST_CASE("synthesis along a path spec in a named style follows its geometry and
   CHECK(r.report["scores"]["style_distance"].get<double>() < 1.0);
 }
 
-TEST_CASE("synthesis errors: Holden's method needs a clip, styles are listed, a spec needs a gait model", "[synth][data]") {
+TEST_CASE(
+    "synthesis errors: Holden's method needs a clip, styles are listed, a spec needs a gait model",
+    "[synth][data]") {
   auto& model = default_model();
   const auto spec = synth::load_path_spec(kSource + "/samples/paths/circle.json");
   const auto path = synth::path_from_spec(model, spec, "circle.json");
   synth::SynthOptions holden;
   holden.method = "holden";
   const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
-  CHECK_THROWS_WITH(synth::synthesize(model, path, synth::style_of_name(model, "normal"), skeleton, bandai(), holden),
+  CHECK_THROWS_WITH(synth::synthesize(model, path, synth::style_of_name(model, "normal"), skeleton,
+                                      bandai(), holden),
                     Catch::Contains("use --method seed"));
-  CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"), Catch::Contains("no style 'zombie' in the style bank (active, elderly"));
+  CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"),
+                    Catch::Contains("no style 'zombie' in the style bank (active, elderly"));
 }
 
 TEST_CASE("synthesis options: the committed config loads; bad values name the file", "[synth]") {
@@ -98,7 +110,8 @@ TEST_CASE("synthesis options: the committed config loads; bad values name the fi
   std::ofstream(bad) << R"({"method": "fast"})";
   CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::StartsWith(bad + ": method must be"));
   std::ofstream(bad) << R"({"constraints": {"steps": 3}})";
-  CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::Contains("unknown key 'constraints.steps'"));
+  CHECK_THROWS_WITH(synth::load_synth_options(bad),
+                    Catch::Contains("unknown key 'constraints.steps'"));
   std::ofstream(bad) << R"({"alpha": -1})";
   CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::Contains("alpha, beta"));
 }

@@ -2,13 +2,14 @@
 
 #include <filesystem>
 
+#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/synth/train.h"
-#include "../motion/test_data.h"
 
 using namespace strider;
+using namespace strider::motion;
 
 namespace {
 
@@ -22,7 +23,9 @@ std::string golden_clips() {
                         "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"})
     files.push_back(test::golden(n).string());
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
-  save_clips(prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"), load_prep_config(configs + "/prep.json")), path);
+  save_clips(prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"),
+                           load_prep_config(configs + "/prep.json")),
+             path);
   return path;
 }
 
@@ -45,7 +48,8 @@ std::vector<float> weights(const std::string& ckpt, const char* name) {
 
 }  // namespace
 
-TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted run", "[train][data]") {
+TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted run",
+          "[train][data]") {
   const auto data = golden_clips();
   const auto straight = (kWork / "straight.ckpt").string(), split = (kWork / "split.ckpt").string();
   synth::train(small(data, straight), false, 0, {}, {});
@@ -55,7 +59,8 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
   CHECK(nn::Checkpoint::load(split).meta["epoch"] == 1);
   synth::train(small(data, split), true, 0, {}, [&](const synth::EpochReport&) { ++epochs_seen; });
   CHECK(epochs_seen == 4);
-  for (const char* name : {"ae.enc.weight", "ae.enc.bias", "ae.act.slope", "ae.dec.weight", "ae.dec.bias"})
+  for (const char* name :
+       {"ae.enc.weight", "ae.enc.bias", "ae.act.slope", "ae.dec.weight", "ae.dec.bias"})
     CHECK(weights(straight, name) == weights(split, name));
   const auto csv = read_text_file(split + ".csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 5);  // header + 4 epochs, across the resume
@@ -66,12 +71,14 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
   reg.autoencoder = straight;
   reg.epochs = 2;
   std::vector<double> losses;
-  synth::train(reg, false, 0, {}, [&](const synth::EpochReport& r) { losses.push_back(r.train_loss); });
+  synth::train(reg, false, 0, {},
+               [&](const synth::EpochReport& r) { losses.push_back(r.train_loss); });
   REQUIRE(losses.size() == 2);
   CHECK(losses[1] < losses[0]);
   const auto model = nn::Checkpoint::load(reg.output);
   CHECK(model.meta["kind"] == "model");
-  CHECK(model.values<float>("ae.dec.weight") == weights(straight, "ae.dec.weight"));  // frozen decoder kept
+  CHECK(model.values<float>("ae.dec.weight") ==
+        weights(straight, "ae.dec.weight"));  // frozen decoder kept
   CHECK(model.has("reg.conv3.weight"));
   CHECK(model.values<double>("stats.std").size() == 73);
   // The style bank: a mean Gram matrix per style label of the training windows.
@@ -80,7 +87,8 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
   const auto gram = model.values<double>("style.normal", {16, 16});
   for (int i = 0; i < 16; ++i) {
     CHECK(gram[std::size_t(i) * 16 + i] >= 0);
-    for (int j = 0; j < 16; ++j) CHECK(gram[std::size_t(i) * 16 + j] == Approx(gram[std::size_t(j) * 16 + i]).margin(1e-6));
+    for (int j = 0; j < 16; ++j)
+      CHECK(gram[std::size_t(i) * 16 + j] == Approx(gram[std::size_t(j) * 16 + i]).margin(1e-6));
   }
 }
 
@@ -88,11 +96,13 @@ TEST_CASE("training configs: errors name the file; NaN losses stop with the epoc
   std::filesystem::create_directories(kWork);
   const auto bad = (kWork / "bad.json").string();
   write_file_atomic(bad, R"({"stage": "autoencoder", "data": "x", "output": "y", "epoch": 3})");
-  CHECK_THROWS_WITH(synth::load_train_config(bad), Catch::Contains("bad.json: unknown key 'epoch'"));
+  CHECK_THROWS_WITH(synth::load_train_config(bad),
+                    Catch::Contains("bad.json: unknown key 'epoch'"));
   write_file_atomic(bad, R"({"stage": "regressor", "data": "x", "output": "y"})");
   CHECK_THROWS_WITH(synth::load_train_config(bad), Catch::Contains("needs \"autoencoder\""));
   const auto data = golden_clips();
   auto c = small(data, (kWork / "nan.ckpt").string());
   c.learning_rate = 1e30;  // diverges at once
-  CHECK_THROWS_WITH(synth::train(c, false, 0, {}, {}), Catch::Matches("epoch [0-9]+: the loss is (NaN|infinite).*"));
+  CHECK_THROWS_WITH(synth::train(c, false, 0, {}, {}),
+                    Catch::Matches("epoch [0-9]+: the loss is (NaN|infinite).*"));
 }

@@ -21,9 +21,14 @@ std::string valid_utf8(const std::string& s) {
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size();) {
     const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xE  ? 3
+                          : (c >> 3) == 0x1E ? 4
+                                             : 0;
     bool ok = n > 0 && i + n <= s.size() && !(n == 2 && c < 0xC2);
-    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    for (std::size_t k = 1; ok && k < n; ++k)
+      ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
     if (ok) {
       out.append(s, i, n);
       i += n;
@@ -37,15 +42,18 @@ std::string valid_utf8(const std::string& s) {
 
 void check(cairo_status_t status, const char* what) {
   if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("cairo cannot ") + what + ": " + cairo_status_to_string(status));
+    throw std::runtime_error(std::string("cairo cannot ") + what + ": " +
+                             cairo_status_to_string(status));
 }
 
 // Puts <title> and a <desc> listing every label right after the opening <svg ...> tag, so the
 // picture says what it shows to search tools and screen readers.
-std::string with_svg_text(const std::string& svg, const std::string& title, const std::vector<std::string>& labels) {
+std::string with_svg_text(const std::string& svg, const std::string& title,
+                          const std::vector<std::string>& labels) {
   const auto open = svg.find("<svg");
   const auto end = open == std::string::npos ? open : svg.find('>', open);
-  if (end == std::string::npos) throw std::runtime_error("cairo wrote an SVG without an <svg> element");
+  if (end == std::string::npos)
+    throw std::runtime_error("cairo wrote an SVG without an <svg> element");
   std::string meta = "\n<title>" + xml_escape(title) + "</title>\n<desc>";
   for (std::size_t i = 0; i < labels.size(); ++i) {
     // Appended piecewise: GCC 12 warns falsely (-Wrestrict, bug 105329) on "\n" + std::string.
@@ -58,7 +66,8 @@ std::string with_svg_text(const std::string& svg, const std::string& title, cons
 
 }  // namespace
 
-Canvas::Canvas(ImageFormat format, int width, int height) : format_(format), width_(width), height_(height) {
+Canvas::Canvas(ImageFormat format, int width, int height)
+    : format_(format), width_(width), height_(height) {
   if (format == ImageFormat::png) {
     surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   } else {
@@ -88,20 +97,29 @@ void Canvas::fill_rect(const Rect& r, Rgb colour, double alpha) {
   cairo_fill(cr_);
 }
 
-void Canvas::set_colour(Rgb colour, double alpha) { cairo_set_source_rgba(cr_, colour.r, colour.g, colour.b, alpha); }
+void Canvas::set_colour(Rgb colour, double alpha) {
+  cairo_set_source_rgba(cr_, colour.r, colour.g, colour.b, alpha);
+}
 
 void Canvas::set_dash(Dash dash, double line_width) {
   cairo_set_line_width(cr_, line_width);
   const double dashed[] = {6 * line_width, 4 * line_width};
   const double dotted[] = {0, 2.5 * line_width};  // zero-length dashes with round caps are dots
   switch (dash) {
-    case Dash::solid: cairo_set_dash(cr_, nullptr, 0, 0); break;
-    case Dash::dashed: cairo_set_dash(cr_, dashed, 2, 0); break;
-    case Dash::dotted: cairo_set_dash(cr_, dotted, 2, 0); break;
+    case Dash::solid:
+      cairo_set_dash(cr_, nullptr, 0, 0);
+      break;
+    case Dash::dashed:
+      cairo_set_dash(cr_, dashed, 2, 0);
+      break;
+    case Dash::dotted:
+      cairo_set_dash(cr_, dotted, 2, 0);
+      break;
   }
 }
 
-void Canvas::text(double x, double y, const std::string& raw, double size, Rgb colour, Align align, bool bold) {
+void Canvas::text(double x, double y, const std::string& raw, double size, Rgb colour, Align align,
+                  bool bold) {
   const std::string s = valid_utf8(raw);
   const double w = text_width(s, size, bold);
   const double left = align == Align::left ? x : align == Align::centre ? x - w / 2 : x - w;
@@ -140,13 +158,25 @@ std::string xml_escape(const std::string& s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       // XML 1.0 allows no control characters but tab, line feed and carriage return.
-      default: out += (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') ? '?' : c;
+      default:
+        out +=
+            (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') ? '?' : c;
     }
   }
   return out;

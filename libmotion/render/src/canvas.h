@@ -37,8 +37,8 @@ class Canvas {
   void set_dash(Dash dash, double line_width);
   // Draws one line of text with its baseline at y. Every label is also kept, so that the SVG
   // can carry its labels as searchable text (cairo draws SVG glyphs as outlines).
-  void text(double x, double y, const std::string& s, double size, Rgb colour, Align align = Align::left,
-            bool bold = false);
+  void text(double x, double y, const std::string& s, double size, Rgb colour,
+            Align align = Align::left, bool bold = false);
   double text_width(const std::string& s, double size, bool bold = false);
 
   // Finishes drawing and returns the encoded file. Throws std::runtime_error on a cairo error.
@@ -56,7 +56,8 @@ class Canvas {
 // Renders into a canvas of the output's format and writes the result atomically to `output`.
 // `draw` does the drawing; nothing is written if it throws.
 template <class Draw>
-void render_to_file(const std::string& output, int width, int height, const std::string& title, Draw&& draw);
+void render_to_file(const std::string& output, int width, int height, const std::string& title,
+                    Draw&& draw);
 
 // Escapes &, <, >, " and ' for XML text and attribute values.
 std::string xml_escape(const std::string& s);
@@ -72,8 +73,8 @@ std::string base_name(const std::string& path);
 #include "strider/common/fileio.h"
 
 template <class Draw>
-void strider::render::render_to_file(const std::string& output, int width, int height, const std::string& title,
-                                     Draw&& draw) {
+void strider::render::render_to_file(const std::string& output, int width, int height,
+                                     const std::string& title, Draw&& draw) {
   const ImageFormat format = format_for_path(output);
   Canvas canvas(format, width, height);
   draw(canvas);

@@ -83,11 +83,13 @@ std::vector<double> ticks_for(const Axis& a, int target) {
   }
   const double step = nice_step((a.hi - a.lo) / std::max(target, 1));
   // Multiples of the step, counted in integers so that rounding does not accumulate.
-  for (auto k = std::ceil(a.lo / step); k * step <= a.hi + step * 1e-9; k += 1) ticks.push_back(k * step);
+  for (auto k = std::ceil(a.lo / step); k * step <= a.hi + step * 1e-9; k += 1)
+    ticks.push_back(k * step);
   return ticks;
 }
 
-void draw_axes(Canvas& c, const Plot& p, const std::string& x_title, const std::string& y_title, bool x_labels) {
+void draw_axes(Canvas& c, const Plot& p, const std::string& x_title, const std::string& y_title,
+               bool x_labels) {
   c.fill_rect(p.area, kPanel);
   const auto xt = ticks_for(p.x, std::max(2, int(p.area.w / 90)));
   const auto yt = ticks_for(p.y, std::max(2, int(p.area.h / 50)));
@@ -106,9 +108,11 @@ void draw_axes(Canvas& c, const Plot& p, const std::string& x_title, const std::
   cairo_rectangle(c.cr(), p.area.x + 0.5, p.area.y + 0.5, p.area.w - 1, p.area.h - 1);
   cairo_stroke(c.cr());
 
-  for (double v : yt) c.text(p.area.x - 8, p.py(v) + 4, tick_text(v, p.y, yt), 12, kDimText, Align::right);
+  for (double v : yt)
+    c.text(p.area.x - 8, p.py(v) + 4, tick_text(v, p.y, yt), 12, kDimText, Align::right);
   if (x_labels) {
-    for (double v : xt) c.text(p.px(v), p.area.y + p.area.h + 18, tick_text(v, p.x, xt), 12, kDimText, Align::centre);
+    for (double v : xt)
+      c.text(p.px(v), p.area.y + p.area.h + 18, tick_text(v, p.x, xt), 12, kDimText, Align::centre);
     c.text(p.area.x + p.area.w / 2, p.area.y + p.area.h + 40, x_title, 14, kText, Align::centre);
   }
   // The y title reads bottom to top along the left side, clear of the widest tick label.
@@ -116,13 +120,13 @@ void draw_axes(Canvas& c, const Plot& p, const std::string& x_title, const std::
   for (double v : yt) widest = std::max(widest, c.text_width(tick_text(v, p.y, yt), 12));
   cairo_save(c.cr());
   cairo_translate(c.cr(), p.area.x - widest - 18, p.area.y + p.area.h / 2);
-  cairo_rotate(c.cr(), -kPi / 2);
+  cairo_rotate(c.cr(), -motion::kPi / 2);
   c.text(0, 0, y_title, 14, kText, Align::centre);
   cairo_restore(c.cr());
 }
 
-void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs, const std::vector<double>& ys, Rgb colour,
-                 Dash dash, double width) {
+void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs,
+                 const std::vector<double>& ys, Rgb colour, Dash dash, double width) {
   cairo_save(c.cr());
   cairo_rectangle(c.cr(), p.area.x, p.area.y, p.area.w, p.area.h);
   cairo_clip(c.cr());
@@ -133,8 +137,10 @@ void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs, const 
       drawing = false;
       continue;
     }
-    if (drawing) cairo_line_to(c.cr(), p.px(xs[i]), p.py(ys[i]));
-    else cairo_move_to(c.cr(), p.px(xs[i]), p.py(ys[i]));
+    if (drawing)
+      cairo_line_to(c.cr(), p.px(xs[i]), p.py(ys[i]));
+    else
+      cairo_move_to(c.cr(), p.px(xs[i]), p.py(ys[i]));
     drawing = true;
     ++points;
   }
@@ -143,7 +149,7 @@ void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs, const 
     for (std::size_t i = 0; i < std::min(xs.size(), ys.size()); ++i)
       if (drawable(p.x, xs[i]) && drawable(p.y, ys[i])) {
         cairo_new_sub_path(c.cr());
-        cairo_arc(c.cr(), p.px(xs[i]), p.py(ys[i]), width + 1, 0, 2 * kPi);
+        cairo_arc(c.cr(), p.px(xs[i]), p.py(ys[i]), width + 1, 0, 2 * motion::kPi);
       }
   c.set_colour(colour);
   c.set_dash(dash, width);
@@ -152,10 +158,11 @@ void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs, const 
 }
 
 Size chart_size(const ChartOptions& options, Size fallback) {
-  const Size s{options.width > 0 ? options.width : fallback.width, options.height > 0 ? options.height : fallback.height};
+  const Size s{options.width > 0 ? options.width : fallback.width,
+               options.height > 0 ? options.height : fallback.height};
   if (s.width < 400 || s.height < 300)
-    throw OptionError("a chart needs at least 400 x 300 pixels, not " + std::to_string(s.width) + " x " +
-                      std::to_string(s.height));
+    throw OptionError("a chart needs at least 400 x 300 pixels, not " + std::to_string(s.width) +
+                      " x " + std::to_string(s.height));
   return s;
 }
 
@@ -163,12 +170,15 @@ Rect panels_area(Size size, double legend_w) {
   const double left = 96, top = 52, bottom = 58, right = legend_w + 28;
   const Rect area{left, top, size.width - left - right, size.height - top - bottom};
   if (area.w < 150)
-    throw OptionError("a chart " + std::to_string(size.width) + " pixels wide leaves no room beside its legend (" +
+    throw OptionError("a chart " + std::to_string(size.width) +
+                      " pixels wide leaves no room beside its legend (" +
                       std::to_string(int(legend_w)) + " pixels); give a larger --width");
   return area;
 }
 
-void draw_title(Canvas& c, const std::string& title) { c.text(24, 30, title, 17, kText, Align::left, true); }
+void draw_title(Canvas& c, const std::string& title) {
+  c.text(24, 30, title, 17, kText, Align::left, true);
+}
 
 double legend_width(Canvas& c, const std::vector<LegendEntry>& entries) {
   double w = 0;
@@ -176,9 +186,12 @@ double legend_width(Canvas& c, const std::vector<LegendEntry>& entries) {
   return w + 48;
 }
 
-double legend_height(const std::vector<LegendEntry>& entries) { return (kLegendSize + 9) * double(entries.size()); }
+double legend_height(const std::vector<LegendEntry>& entries) {
+  return (kLegendSize + 9) * double(entries.size());
+}
 
-void draw_legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries, bool boxed) {
+void draw_legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries,
+                 bool boxed) {
   const double row = kLegendSize + 9;
   if (boxed) {
     const Rect box{x, y, legend_width(c, entries), legend_height(entries)};

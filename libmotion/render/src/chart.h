@@ -29,11 +29,12 @@ std::vector<double> ticks_for(const Axis& axis, int target);
 
 // Panel background, grid lines at the ticks, tick labels, and the axis titles (the y title
 // turned upright along the left side). `x_labels` false leaves out the x tick labels and title.
-void draw_axes(Canvas& c, const Plot& p, const std::string& x_title, const std::string& y_title, bool x_labels = true);
+void draw_axes(Canvas& c, const Plot& p, const std::string& x_title, const std::string& y_title,
+               bool x_labels = true);
 // A polyline through (xs[i], ys[i]), broken at NaN (and at values <= 0 on a log axis), clipped
 // to the panel.
-void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs, const std::vector<double>& ys, Rgb colour,
-                 Dash dash, double width = 2);
+void draw_series(Canvas& c, const Plot& p, const std::vector<double>& xs,
+                 const std::vector<double>& ys, Rgb colour, Dash dash, double width = 2);
 
 // A chart's size in pixels: the options' (0 taking the default), at least 400 x 300; throws
 // OptionError for less.
@@ -60,6 +61,7 @@ double legend_height(const std::vector<LegendEntry>& entries);
 // The legend with its top left corner at (x, y): a line sample and the text per entry (an
 // entry without text is an empty spacer row). `boxed` puts it on a panel-coloured box, for a
 // legend inside a plot.
-void draw_legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries, bool boxed = false);
+void draw_legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries,
+                 bool boxed = false);
 
 }  // namespace strider::render

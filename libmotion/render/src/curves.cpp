@@ -11,8 +11,8 @@ namespace {
 const Dash kAxisDash[3] = {Dash::solid, Dash::dashed, Dash::dotted};  // X, Y, Z
 
 struct JointCurves {
-  std::vector<double> time;                       // seconds
-  std::array<std::vector<double>, 3> position;    // metres, world X, Y, Z
+  std::vector<double> time;                                   // seconds
+  std::array<std::vector<double>, 3> position;                // metres, world X, Y, Z
   std::vector<std::pair<int, std::vector<double>>> rotation;  // per rotation channel: axis, degrees
 };
 
@@ -39,17 +39,18 @@ void unwrap_degrees(std::vector<double>& v) {
 
 JointCurves curves_of(const Take& take, int joint, const std::string& profiles_dir) {
   const FigureTrack track = make_track(take, profiles_dir);
-  const BvhJoint& b = take.doc.joints[std::size_t(joint)];
+  const motion::BvhJoint& b = take.doc.joints[std::size_t(joint)];
   JointCurves c;
   for (int f = 0; f < track.frames; ++f) {
     c.time.push_back(f * track.frame_time);
-    const vec3 p = track.at(f)[joint];
+    const motion::vec3 p = track.at(f)[joint];
     for (int a = 0; a < 3; ++a) c.position[std::size_t(a)].push_back(at(p, a));
   }
   for (std::size_t k = 0; k < b.channels.size(); ++k) {
     if (is_position(b.channels[k])) continue;
     std::vector<double> degrees;
-    for (int f = 0; f < take.doc.frame_count; ++f) degrees.push_back(take.doc.frame(f)[b.first_channel + int(k)]);
+    for (int f = 0; f < take.doc.frame_count; ++f)
+      degrees.push_back(take.doc.frame(f)[b.first_channel + int(k)]);
     unwrap_degrees(degrees);
     c.rotation.emplace_back(axis_of(b.channels[k]), std::move(degrees));
   }
@@ -59,26 +60,30 @@ JointCurves curves_of(const Take& take, int joint, const std::string& profiles_d
 std::vector<LegendEntry> legend_for(const std::vector<Take>& takes, const ChartOptions& options) {
   std::vector<LegendEntry> entries;
   for (std::size_t k = 0; k < takes.size(); ++k)
-    entries.push_back({takes[k].label, k < options.colors.size() ? options.colors[k] : default_color(k)});
+    entries.push_back(
+        {takes[k].label, k < options.colors.size() ? options.colors[k] : default_color(k)});
   entries.push_back({"", kPage});  // a spacer row between the files and the line styles
-  for (int a = 0; a < 3; ++a) entries.push_back({std::string(1, char('X' + a)) + " axis", kText, kAxisDash[a]});
+  for (int a = 0; a < 3; ++a)
+    entries.push_back({std::string(1, char('X' + a)) + " axis", kText, kAxisDash[a]});
   return entries;
 }
 
 }  // namespace
 
-void render_curves(const std::vector<Take>& takes, const std::string& joint, const ChartOptions& options,
-                   const std::string& output) {
+void render_curves(const std::vector<Take>& takes, const std::string& joint,
+                   const ChartOptions& options, const std::string& output) {
   if (takes.empty()) throw std::invalid_argument("curves need at least one take");
   format_for_path(output);
   std::vector<JointCurves> curves;
-  for (const auto& take : takes) curves.push_back(curves_of(take, joint_index(take, joint), options.profiles_dir));
+  for (const auto& take : takes)
+    curves.push_back(curves_of(take, joint_index(take, joint), options.profiles_dir));
 
   std::vector<double> times, positions, degrees;
   for (const auto& c : curves) {
     times.insert(times.end(), c.time.begin(), c.time.end());
     for (const auto& axis : c.position) positions.insert(positions.end(), axis.begin(), axis.end());
-    for (const auto& [axis, values] : c.rotation) degrees.insert(degrees.end(), values.begin(), values.end());
+    for (const auto& [axis, values] : c.rotation)
+      degrees.insert(degrees.end(), values.begin(), values.end());
   }
   if (degrees.empty()) degrees = {0};  // no rotation channels: an empty, labelled panel
   const Axis time_axis = axis_for(times, false);
@@ -89,13 +94,15 @@ void render_curves(const std::vector<Take>& takes, const std::string& joint, con
     const Rect area = panels_area(size, legend_width(c, legend));
     const double gap = 20, half = (area.h - gap) / 2;
     const Plot top{{area.x, area.y, area.w, half}, time_axis, axis_for(positions, false)};
-    const Plot bottom{{area.x, area.y + half + gap, area.w, half}, time_axis, axis_for(degrees, false)};
+    const Plot bottom{
+        {area.x, area.y + half + gap, area.w, half}, time_axis, axis_for(degrees, false)};
     draw_title(c, joint + ": world position and rotation channels");
     draw_axes(c, top, "", "position (m)", false);
     draw_axes(c, bottom, "time (s)", "rotation (degrees)");
     for (std::size_t k = 0; k < curves.size(); ++k) {
       const Rgb colour = legend[k].colour;
-      for (std::size_t a = 0; a < 3; ++a) draw_series(c, top, curves[k].time, curves[k].position[a], colour, kAxisDash[a]);
+      for (std::size_t a = 0; a < 3; ++a)
+        draw_series(c, top, curves[k].time, curves[k].position[a], colour, kAxisDash[a]);
       for (const auto& [axis, values] : curves[k].rotation)
         draw_series(c, bottom, curves[k].time, values, colour, kAxisDash[axis]);
     }

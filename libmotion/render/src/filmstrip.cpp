@@ -17,14 +17,15 @@ constexpr Rgb kPlanted{1.00, 0.33, 0.22};  // red-orange foot markers
 
 // An orthographic camera: picture right, picture up, and the viewing direction (into the picture).
 struct Camera {
-  vec3 right, up, forward;
+  motion::vec3 right, up, forward;
 };
 
 Camera camera_for(const View& v) {
-  const double a = deg_to_rad(v.azimuth_deg), e = deg_to_rad(v.elevation_deg);
-  const vec3 along{std::sin(a), 0, std::cos(a)};
-  return {{-std::cos(a), 0, std::sin(a)}, vec3{0, std::cos(e), 0} + along * std::sin(e),
-          along * std::cos(e) - vec3{0, std::sin(e), 0}};
+  const double a = motion::deg_to_rad(v.azimuth_deg), e = motion::deg_to_rad(v.elevation_deg);
+  const motion::vec3 along{std::sin(a), 0, std::cos(a)};
+  return {{-std::cos(a), 0, std::sin(a)},
+          motion::vec3{0, std::cos(e), 0} + along * std::sin(e),
+          along * std::cos(e) - motion::vec3{0, std::sin(e), 0}};
 }
 
 // Maps world points (metres) into one cell: `focus` (the figure's ground point) lands on
@@ -32,23 +33,27 @@ Camera camera_for(const View& v) {
 struct Projector {
   Camera camera;
   double scale, cx, cy;
-  vec3 focus;
-  double x(vec3 p) const { return cx + scale * dot(p - focus, camera.right); }
-  double y(vec3 p) const { return cy - scale * dot(p - focus, camera.up); }
-  double depth(vec3 p) const { return dot(p - focus, camera.forward); }
+  motion::vec3 focus;
+  double x(motion::vec3 p) const { return cx + scale * dot(p - focus, camera.right); }
+  double y(motion::vec3 p) const { return cy - scale * dot(p - focus, camera.up); }
+  double depth(motion::vec3 p) const { return dot(p - focus, camera.forward); }
 };
 
-Rgb colour_of(const std::vector<Rgb>& colours, std::size_t k) { return k < colours.size() ? colours[k] : default_color(k); }
+Rgb colour_of(const std::vector<Rgb>& colours, std::size_t k) {
+  return k < colours.size() ? colours[k] : default_color(k);
+}
 
-void line(Canvas& c, const Projector& p, vec3 a, vec3 b) {
+void line(Canvas& c, const Projector& p, motion::vec3 a, motion::vec3 b) {
   cairo_move_to(c.cr(), p.x(a), p.y(a));
   cairo_line_to(c.cr(), p.x(b), p.y(b));
 }
 
-// A 0.5 m grid on the floor around the figure, fixed to the world, so it slides under a moving figure.
+// A 0.5 m grid on the floor around the figure, fixed to the world, so it slides under a moving
+// figure.
 void draw_grid(Canvas& c, const Projector& p, const Rect& cell) {
   const double step = 0.5, reach = 0.75 * std::max(cell.w, cell.h) / p.scale + 0.5;
-  const double x0 = std::floor((p.focus.x - reach) / step) * step, z0 = std::floor((p.focus.z - reach) / step) * step;
+  const double x0 = std::floor((p.focus.x - reach) / step) * step,
+               z0 = std::floor((p.focus.z - reach) / step) * step;
   const double x1 = p.focus.x + reach, z1 = p.focus.z + reach;
   for (double x = x0; x <= x1; x += step) line(c, p, {x, 0, z0}, {x, 0, z1});
   for (double z = z0; z <= z1; z += step) line(c, p, {x0, 0, z}, {x1, 0, z});
@@ -61,10 +66,12 @@ void draw_grid(Canvas& c, const Projector& p, const Rect& cell) {
 void draw_path(Canvas& c, const Projector& p, const FigureTrack& t, int frame) {
   auto trace = [&](int from, int to, double alpha) {
     for (int f = from; f <= to; ++f) {
-      const vec3 q = t.at(f)[t.path_node];
-      const vec3 ground{q.x, 0, q.z};
-      if (f == from) cairo_move_to(c.cr(), p.x(ground), p.y(ground));
-      else cairo_line_to(c.cr(), p.x(ground), p.y(ground));
+      const motion::vec3 q = t.at(f)[t.path_node];
+      const motion::vec3 ground{q.x, 0, q.z};
+      if (f == from)
+        cairo_move_to(c.cr(), p.x(ground), p.y(ground));
+      else
+        cairo_line_to(c.cr(), p.x(ground), p.y(ground));
     }
     c.set_colour(kPath, alpha);
     c.set_dash(Dash::solid, 2);
@@ -77,16 +84,19 @@ void draw_path(Canvas& c, const Projector& p, const FigureTrack& t, int frame) {
 // Bones far from the camera drawn darker than near ones, so left and right limbs separate.
 double depth_shade(double depth_m) { return std::clamp(0.80 - 1.2 * depth_m, 0.5, 1.0); }
 
-void draw_figure(Canvas& c, const Projector& p, const FigureTrack& t, int frame, Rgb colour, double alpha) {
-  const vec3* pos = t.at(frame);
+void draw_figure(Canvas& c, const Projector& p, const FigureTrack& t, int frame, Rgb colour,
+                 double alpha) {
+  const motion::vec3* pos = t.at(frame);
   struct Segment {
     int node;
     double depth;
   };
   std::vector<Segment> segments;
   for (int n = 0; n < t.nodes; ++n)
-    if (t.bone[std::size_t(n)]) segments.push_back({n, p.depth(lerp(pos[n], pos[t.parents[std::size_t(n)]], 0.5))});
-  std::sort(segments.begin(), segments.end(), [](const Segment& a, const Segment& b) { return a.depth > b.depth; });
+    if (t.bone[std::size_t(n)])
+      segments.push_back({n, p.depth(lerp(pos[n], pos[t.parents[std::size_t(n)]], 0.5))});
+  std::sort(segments.begin(), segments.end(),
+            [](const Segment& a, const Segment& b) { return a.depth > b.depth; });
   const double width = std::max(1.5, 0.035 * p.scale);
   for (const Segment& s : segments) {
     line(c, p, pos[t.parents[std::size_t(s.node)]], pos[s.node]);
@@ -96,11 +106,12 @@ void draw_figure(Canvas& c, const Projector& p, const FigureTrack& t, int frame,
   }
   // The head: a 10 cm circle above the Head joint, along the neck.
   if (t.head >= 0 && t.parents[std::size_t(t.head)] >= 0) {
-    const vec3 neck = pos[t.head] - pos[t.parents[std::size_t(t.head)]];
+    const motion::vec3 neck = pos[t.head] - pos[t.parents[std::size_t(t.head)]];
     const double n = length(neck);
-    const vec3 centre = pos[t.head] + (n > 1e-6 ? neck * (0.1 / n) : vec3{0, 0.1, 0});
+    const motion::vec3 centre =
+        pos[t.head] + (n > 1e-6 ? neck * (0.1 / n) : motion::vec3{0, 0.1, 0});
     cairo_new_sub_path(c.cr());
-    cairo_arc(c.cr(), p.x(centre), p.y(centre), 0.1 * p.scale, 0, 2 * kPi);
+    cairo_arc(c.cr(), p.x(centre), p.y(centre), 0.1 * p.scale, 0, 2 * motion::kPi);
     c.set_colour(colour, alpha);
     c.set_dash(Dash::solid, width * 0.8);
     cairo_stroke(c.cr());
@@ -111,9 +122,9 @@ void draw_planted_feet(Canvas& c, const Projector& p, const FigureTrack& t, int 
   const double radius = std::max(3.0, 0.045 * p.scale);
   for (std::size_t k = 0; k < t.feet.size(); ++k) {
     if (!t.is_planted(frame, k)) continue;
-    const vec3 q = t.at(frame)[t.feet[k]];
+    const motion::vec3 q = t.at(frame)[t.feet[k]];
     cairo_new_sub_path(c.cr());
-    cairo_arc(c.cr(), p.x(q), p.y(q), radius, 0, 2 * kPi);
+    cairo_arc(c.cr(), p.x(q), p.y(q), radius, 0, 2 * motion::kPi);
     c.set_colour(kPlanted);
     cairo_fill_preserve(c.cr());
     c.set_colour(kPage);
@@ -130,10 +141,12 @@ std::string format_time(double seconds) {
 
 // The ground point of the figure sits lower in the cell for a side view (room for the body)
 // and in the middle for a view from above.
-double anchor_fraction(const View& v) { return 0.78 - 0.28 * std::clamp(v.elevation_deg, 0.0, 90.0) / 90.0; }
+double anchor_fraction(const View& v) {
+  return 0.78 - 0.28 * std::clamp(v.elevation_deg, 0.0, 90.0) / 90.0;
+}
 
-void draw_cell(Canvas& c, const FilmstripLayout& layout, const FilmstripOptions& options, const FigureTrack& t,
-               std::size_t row, std::size_t column) {
+void draw_cell(Canvas& c, const FilmstripLayout& layout, const FilmstripOptions& options,
+               const FigureTrack& t, std::size_t row, std::size_t column) {
   const std::size_t i = layout.index(row, column);
   const Rect& cell = layout.cells[i];
   const int frame = layout.frames[i];
@@ -142,14 +155,19 @@ void draw_cell(Canvas& c, const FilmstripLayout& layout, const FilmstripOptions&
   cairo_rectangle(c.cr(), cell.x, cell.y, cell.w, cell.h);
   cairo_clip(c.cr());
   c.fill_rect(cell, kPanel);
-  const vec3 root = t.at(frame)[t.path_node];
-  const Projector p{camera_for(options.view), layout.pixels_per_metre, cell.x + cell.w / 2,
-                    cell.y + cell.h * anchor_fraction(options.view), {root.x, 0, root.z}};
+  const motion::vec3 root = t.at(frame)[t.path_node];
+  const Projector p{camera_for(options.view),
+                    layout.pixels_per_metre,
+                    cell.x + cell.w / 2,
+                    cell.y + cell.h * anchor_fraction(options.view),
+                    {root.x, 0, root.z}};
   draw_grid(c, p, cell);
   draw_path(c, p, t, frame);
   draw_figure(c, p, t, frame, colour_of(options.colors, row), ended ? 0.35 : 1.0);
-  if (!ended) draw_planted_feet(c, p, t, frame);
-  else c.text(cell.x + 6, cell.y + 16, "ended at " + format_time(t.duration()), 11, kDimText);
+  if (!ended)
+    draw_planted_feet(c, p, t, frame);
+  else
+    c.text(cell.x + 6, cell.y + 16, "ended at " + format_time(t.duration()), 11, kDimText);
   cairo_restore(c.cr());
 }
 
@@ -157,7 +175,8 @@ void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<Fig
                  const FilmstripOptions& options) {
   for (std::size_t col = 0; col < layout.times.size(); ++col) {
     const Rect& cell = layout.cells[col];
-    c.text(cell.x + cell.w / 2, kHeader - 11, "t = " + format_time(layout.times[col]), 14, kText, Align::centre);
+    c.text(cell.x + cell.w / 2, kHeader - 11, "t = " + format_time(layout.times[col]), 14, kText,
+           Align::centre);
   }
   for (std::size_t row = 0; row < tracks.size(); ++row) {
     const FigureTrack& t = tracks[row];
@@ -165,7 +184,8 @@ void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<Fig
     const double y = first.y - 8;
     c.text(first.x, y, t.label, 14, colour_of(options.colors, row), Align::left, true);
     char info[128];
-    std::snprintf(info, sizeof info, "%.4g fps, %s, %s", 1.0 / t.frame_time, format_time(t.duration()).c_str(),
+    std::snprintf(info, sizeof info, "%.4g fps, %s, %s", 1.0 / t.frame_time,
+                  format_time(t.duration()).c_str(),
                   t.profile.empty() ? "no skeleton profile" : ("profile " + t.profile).c_str());
     c.text(first.x + c.text_width(t.label, 14, true) + 12, y, info, 12, kDimText);
   }
@@ -173,7 +193,8 @@ void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<Fig
 
 }  // namespace
 
-FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks, const FilmstripOptions& options) {
+FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
+                                 const FilmstripOptions& options) {
   if (tracks.empty()) throw std::invalid_argument("a filmstrip needs at least one take");
   if (options.times < 1) throw OptionError("--times must be at least 1");
   const auto rows = tracks.size(), columns = std::size_t(options.times);
@@ -184,27 +205,31 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks, const F
   const double cell_w = (l.width - 2 * kMargin) / double(columns);
   const double cell_h = (l.height - kHeader - kMargin) / double(rows) - kRowTitle;
   if (cell_w - 2 * kGap < 40 || cell_h < 60)
-    throw OptionError("a " + std::to_string(l.width) + " x " + std::to_string(l.height) + " picture leaves too little " +
-                      "room for " + std::to_string(rows) + " x " + std::to_string(columns) +
-                      " figures (each needs 46 x 86 pixels)");
+    throw OptionError("a " + std::to_string(l.width) + " x " + std::to_string(l.height) +
+                      " picture leaves too little " + "room for " + std::to_string(rows) + " x " +
+                      std::to_string(columns) + " figures (each needs 46 x 86 pixels)");
 
   double longest = 0, tallest = 0;
   for (const auto& t : tracks) {
     longest = std::max(longest, t.duration());
     tallest = std::max(tallest, t.height_m);
   }
-  for (std::size_t c = 0; c < columns; ++c) l.times.push_back(columns == 1 ? 0 : longest * double(c) / double(columns - 1));
+  for (std::size_t c = 0; c < columns; ++c)
+    l.times.push_back(columns == 1 ? 0 : longest * double(c) / double(columns - 1));
 
-  // One scale for every cell, so that figures compare: the tallest figure (or 1.8 m) fits with room.
+  // One scale for every cell, so that figures compare: the tallest figure (or 1.8 m) fits with
+  // room.
   const bool from_above = options.view.elevation_deg > 60;
   const double world = std::max(from_above ? 2.4 : 2.3, 1.3 * tallest);
-  l.pixels_per_metre = from_above ? std::min(cell_w, cell_h) / world : std::min(cell_h / world, cell_w / 1.5);
+  l.pixels_per_metre =
+      from_above ? std::min(cell_w, cell_h) / world : std::min(cell_h / world, cell_w / 1.5);
 
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t c = 0; c < columns; ++c) {
       const FigureTrack& t = tracks[r];
-      l.cells.push_back({kMargin + double(c) * cell_w + kGap, kHeader + double(r) * (kRowTitle + cell_h) + kRowTitle,
-                         cell_w - 2 * kGap, cell_h});
+      l.cells.push_back({kMargin + double(c) * cell_w + kGap,
+                         kHeader + double(r) * (kRowTitle + cell_h) + kRowTitle, cell_w - 2 * kGap,
+                         cell_h});
       const double time = l.times[c];
       l.frames.push_back(std::clamp(int(std::lround(time / t.frame_time)), 0, t.frames - 1));
       l.ended.push_back(time > t.duration() + t.frame_time / 2);
@@ -212,7 +237,8 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks, const F
   return l;
 }
 
-std::vector<std::string> render_filmstrip(const std::vector<Take>& takes, const FilmstripOptions& options,
+std::vector<std::string> render_filmstrip(const std::vector<Take>& takes,
+                                          const FilmstripOptions& options,
                                           const std::string& output) {
   format_for_path(output);  // a wrong extension fails before any work
   std::vector<FigureTrack> tracks;
@@ -223,7 +249,8 @@ std::vector<std::string> render_filmstrip(const std::vector<Take>& takes, const 
     if (tracks.back().profile.empty()) {
       char unit[32];
       std::snprintf(unit, sizeof unit, "%g", tracks.back().metres_per_unit);
-      warnings.push_back(take.label + ": no skeleton profile fits; units guessed from the height (" + unit +
+      warnings.push_back(take.label +
+                         ": no skeleton profile fits; units guessed from the height (" + unit +
                          " m per unit), feet not marked");
     }
     title += " " + take.label;
@@ -231,7 +258,8 @@ std::vector<std::string> render_filmstrip(const std::vector<Take>& takes, const 
   const FilmstripLayout layout = filmstrip_layout(tracks, options);
   render_to_file(output, layout.width, layout.height, title, [&](Canvas& c) {
     for (std::size_t r = 0; r < tracks.size(); ++r)
-      for (std::size_t col = 0; col < layout.times.size(); ++col) draw_cell(c, layout, options, tracks[r], r, col);
+      for (std::size_t col = 0; col < layout.times.size(); ++col)
+        draw_cell(c, layout, options, tracks[r], r, col);
     draw_labels(c, layout, tracks, options);
   });
   return warnings;

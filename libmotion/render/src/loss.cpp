@@ -12,7 +12,8 @@ namespace {
 
 std::string trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return std::string(s);
 }
 
@@ -20,7 +21,8 @@ std::vector<std::string> split_fields(std::string_view line) {
   std::vector<std::string> fields;
   for (std::size_t start = 0;;) {
     const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    fields.push_back(trim(line.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) return fields;
     start = comma + 1;
   }
@@ -42,7 +44,8 @@ double parse_field(const std::string& field, const std::string& column, const st
   double v = 0;
   const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
   if (ec != std::errc() || end != field.data() + field.size() || !std::isfinite(v))
-    throw std::runtime_error(where + ": expected a number for " + column + ", found '" + field + "'");
+    throw std::runtime_error(where + ": expected a number for " + column + ", found '" + field +
+                             "'");
   return v;
 }
 
@@ -66,8 +69,11 @@ LossCurve read_loss_csv(const std::string& path) {
   const int epoch = column_index(header, "epoch"), train = column_index(header, "train_loss");
   const int validation = column_index(header, "validation_loss");
   if (epoch < 0 || train < 0)
-    throw std::runtime_error(path + ":1: expected a header naming the columns epoch and train_loss (as motion-train "
-                             "writes), found '" + (lines.empty() ? "" : trim(lines[0])) + "'");
+    throw std::runtime_error(
+        path +
+        ":1: expected a header naming the columns epoch and train_loss (as motion-train "
+        "writes), found '" +
+        (lines.empty() ? "" : trim(lines[0])) + "'");
   LossCurve curve;
   curve.label = base_name(path);
   for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -75,12 +81,14 @@ LossCurve read_loss_csv(const std::string& path) {
     const std::string where = path + ":" + std::to_string(i + 1);
     const auto fields = split_fields(lines[i]);
     if (fields.size() != header.size())
-      throw std::runtime_error(where + ": expected " + std::to_string(header.size()) + " comma-separated values, found " +
-                               std::to_string(fields.size()));
+      throw std::runtime_error(where + ": expected " + std::to_string(header.size()) +
+                               " comma-separated values, found " + std::to_string(fields.size()));
     curve.epoch.push_back(parse_field(fields[std::size_t(epoch)], "epoch", where));
     if (std::isnan(curve.epoch.back())) throw std::runtime_error(where + ": the epoch is missing");
     curve.train.push_back(parse_field(fields[std::size_t(train)], "train_loss", where));
-    curve.validation.push_back(validation < 0 ? NAN : parse_field(fields[std::size_t(validation)], "validation_loss", where));
+    curve.validation.push_back(
+        validation < 0 ? NAN
+                       : parse_field(fields[std::size_t(validation)], "validation_loss", where));
   }
   if (curve.epoch.empty()) throw std::runtime_error(path + ": no loss rows after the header");
   return curve;
@@ -98,7 +106,8 @@ bool loss_uses_log_scale(const std::vector<LossCurve>& curves) {
   return hi > 10 * lo;
 }
 
-void render_loss(const std::vector<LossCurve>& curves, const ChartOptions& options, const std::string& output) {
+void render_loss(const std::vector<LossCurve>& curves, const ChartOptions& options,
+                 const std::string& output) {
   if (curves.empty()) throw std::invalid_argument("a loss chart needs at least one curve");
   format_for_path(output);
   const bool log = loss_uses_log_scale(curves);
@@ -124,9 +133,11 @@ void render_loss(const std::vector<LossCurve>& curves, const ChartOptions& optio
     draw_axes(c, plot, "epoch", log ? "loss (log scale)" : "loss");
     for (std::size_t k = 0; k < curves.size(); ++k) {
       draw_series(c, plot, curves[k].epoch, curves[k].train, legend[2 * k].colour, Dash::solid);
-      draw_series(c, plot, curves[k].epoch, curves[k].validation, legend[2 * k].colour, Dash::dashed);
+      draw_series(c, plot, curves[k].epoch, curves[k].validation, legend[2 * k].colour,
+                  Dash::dashed);
     }
-    draw_legend(c, plot.area.x + plot.area.w - legend_width(c, legend) - 10, plot.area.y + 10, legend, true);
+    draw_legend(c, plot.area.x + plot.area.w - legend_width(c, legend) - 10, plot.area.y + 10,
+                legend, true);
   });
 }
 

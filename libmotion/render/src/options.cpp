@@ -11,12 +11,14 @@ namespace strider::render {
 namespace {
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return s;
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 struct NamedColour {
@@ -25,11 +27,11 @@ struct NamedColour {
 };
 
 // Tones chosen to read on the dark background and to stay apart from each other.
-const NamedColour kNamed[] = {
-    {"green", {0.36, 0.85, 0.42}},  {"yellow", {0.98, 0.83, 0.25}}, {"white", {0.95, 0.95, 0.95}},
-    {"orange", {1.00, 0.55, 0.22}}, {"cyan", {0.30, 0.80, 0.95}},   {"magenta", {0.90, 0.45, 0.90}},
-    {"red", {0.95, 0.30, 0.30}},    {"blue", {0.40, 0.55, 1.00}},   {"grey", {0.62, 0.62, 0.66}},
-    {"gray", {0.62, 0.62, 0.66}}};
+const NamedColour kNamed[] = {{"green", {0.36, 0.85, 0.42}}, {"yellow", {0.98, 0.83, 0.25}},
+                              {"white", {0.95, 0.95, 0.95}}, {"orange", {1.00, 0.55, 0.22}},
+                              {"cyan", {0.30, 0.80, 0.95}},  {"magenta", {0.90, 0.45, 0.90}},
+                              {"red", {0.95, 0.30, 0.30}},   {"blue", {0.40, 0.55, 1.00}},
+                              {"grey", {0.62, 0.62, 0.66}},  {"gray", {0.62, 0.62, 0.66}}};
 
 }  // namespace
 
@@ -41,13 +43,15 @@ Rgb parse_color(const std::string& text) {
   unsigned value = 0;
   const auto [end, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), value, 16);
   if (hex.size() != 6 || ec != std::errc() || end != hex.data() + hex.size())
-    throw OptionError("unknown colour '" + text + "' (use #rrggbb or green, yellow, white, orange, cyan, magenta, "
+    throw OptionError("unknown colour '" + text +
+                      "' (use #rrggbb or green, yellow, white, orange, cyan, magenta, "
                       "red, blue, grey)");
   return {((value >> 16) & 0xFF) / 255.0, ((value >> 8) & 0xFF) / 255.0, (value & 0xFF) / 255.0};
 }
 
 Rgb default_color(std::size_t k) {
-  static const char* order[] = {"green", "yellow", "white", "orange", "cyan", "magenta", "red", "blue"};
+  static const char* order[] = {"green", "yellow",  "white", "orange",
+                                "cyan",  "magenta", "red",   "blue"};
   return parse_color(order[k % std::size(order)]);
 }
 
@@ -66,7 +70,8 @@ View parse_view(const std::string& text) {
   double azimuth = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), azimuth);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(azimuth))
-    throw OptionError("unknown view '" + text + "' (use side, front, top or an azimuth in degrees)");
+    throw OptionError("unknown view '" + text +
+                      "' (use side, front, top or an azimuth in degrees)");
   return {azimuth, 15};
 }
 

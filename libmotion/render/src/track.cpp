@@ -13,8 +13,9 @@ namespace strider::render {
 
 namespace {
 
-std::optional<SkeletonProfile> fitting_profile(const BvhDocument& doc, const std::string& label,
-                                               const std::string& profiles_dir) {
+std::optional<motion::SkeletonProfile> fitting_profile(const motion::BvhDocument& doc,
+                                                       const std::string& label,
+                                                       const std::string& profiles_dir) {
   if (profiles_dir.empty()) return std::nullopt;
   try {
     return detect_profile(doc, label, profiles_dir);
@@ -25,7 +26,7 @@ std::optional<SkeletonProfile> fitting_profile(const BvhDocument& doc, const std
 
 // World positions of every node in file units, frames x nodes; a take without frames gives its
 // rest pose as its one frame.
-std::vector<vec3> node_positions(const BvhDocument& doc, int& frames) {
+std::vector<motion::vec3> node_positions(const motion::BvhDocument& doc, int& frames) {
   if (doc.frame_count == 0) {
     frames = 1;
     return rest_positions(doc);
@@ -45,7 +46,8 @@ double median_height(const FigureTrack& t) {
     }
     extents.push_back(hi - lo);
   }
-  std::nth_element(extents.begin(), extents.begin() + std::ptrdiff_t(extents.size() / 2), extents.end());
+  std::nth_element(extents.begin(), extents.begin() + std::ptrdiff_t(extents.size() / 2),
+                   extents.end());
   return extents.empty() ? 0 : extents[extents.size() / 2];
 }
 
@@ -54,16 +56,17 @@ double median_height(const FigureTrack& t) {
 int first_moving_node(const FigureTrack& t) {
   for (int n = 0; n < t.nodes; ++n)
     for (int f = 1; f < t.frames; ++f) {
-      const vec3 d = t.at(f)[n] - t.at(0)[n];
+      const motion::vec3 d = t.at(f)[n] - t.at(0)[n];
       if (std::hypot(d.x, d.z) > 0.01) return n;
     }
   return 0;
 }
 
-int find_head(const BvhDocument& doc) {
+int find_head(const motion::BvhDocument& doc) {
   for (std::size_t j = 0; j < doc.joints.size(); ++j) {
     std::string name = doc.joints[j].name;
-    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     if (!doc.joints[j].end_site && name == "head") return int(j);
   }
   return -1;
@@ -90,7 +93,7 @@ std::vector<std::uint8_t> find_bones(const FigureTrack& t) {
 
 // Planted when slower than the speed limit and lower than the height limit (features.cpp's
 // rule; speed by forward difference, backward on the last frame).
-void find_planted(FigureTrack& t, const FeatureOptions& c) {
+void find_planted(FigureTrack& t, const motion::FeatureOptions& c) {
   t.planted.assign(std::size_t(t.frames) * t.feet.size(), 0);
   for (int f = 0; f < t.frames; ++f)
     for (std::size_t k = 0; k < t.feet.size(); ++k) {
@@ -98,14 +101,16 @@ void find_planted(FigureTrack& t, const FeatureOptions& c) {
       const int a = f + 1 < t.frames ? f : std::max(f - 1, 0), b = std::min(a + 1, t.frames - 1);
       const double speed = a == b ? 0 : length(t.at(b)[n] - t.at(a)[n]) / t.frame_time;
       const double limit = k % 2 == 0 ? c.contact_height_ankle : c.contact_height_toe;
-      t.planted[std::size_t(f) * t.feet.size() + k] = speed < c.contact_speed && t.at(f)[n].y < limit;
+      t.planted[std::size_t(f) * t.feet.size() + k] =
+          speed < c.contact_speed && t.at(f)[n].y < limit;
     }
 }
 
 }  // namespace
 
-FigureTrack make_track(const Take& take, const std::string& profiles_dir, const FeatureOptions& contact) {
-  const BvhDocument& doc = take.doc;
+FigureTrack make_track(const Take& take, const std::string& profiles_dir,
+                       const motion::FeatureOptions& contact) {
+  const motion::BvhDocument& doc = take.doc;
   FigureTrack t;
   t.label = take.label;
   t.frame_time = doc.frame_time;
@@ -115,8 +120,9 @@ FigureTrack make_track(const Take& take, const std::string& profiles_dir, const 
 
   const auto profile = fitting_profile(doc, take.label, profiles_dir);
   const double height_units = median_height(t);
-  t.metres_per_unit = profile ? profile->metres_per_unit : guess_length_unit(height_units).metres;
-  for (vec3& p : t.positions) p = p * t.metres_per_unit;
+  t.metres_per_unit =
+      profile ? profile->metres_per_unit : motion::guess_length_unit(height_units).metres;
+  for (motion::vec3& p : t.positions) p = p * t.metres_per_unit;
   t.height_m = height_units * t.metres_per_unit;
 
   t.head = find_head(doc);

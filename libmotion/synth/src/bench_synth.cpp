@@ -18,8 +18,8 @@ nlohmann::ordered_json bench_synth(const SynthBenchOptions& o) {
   if (o.repeats < 1) throw std::invalid_argument("repeats must be positive");
   nn::set_threads(o.threads);
   auto model = load_model(o.model, o.profiles_dir);
-  const auto content = read_bvh_file(o.content);
-  const auto path_clip = read_bvh_file(o.path);
+  const auto content = motion::read_bvh_file(o.content);
+  const auto path_clip = motion::read_bvh_file(o.path);
   const auto content_profile = profile_for_take(*model, content, o.content, "", o.profiles_dir);
   const auto path_profile = profile_for_take(*model, path_clip, o.path, "", o.profiles_dir);
   const PathInput path = path_from_clip(*model, path_clip, path_profile, o.path);
@@ -45,20 +45,22 @@ nlohmann::ordered_json bench_synth(const SynthBenchOptions& o) {
       total_ms.push_back(ms["total"].get<double>());
     }
     const auto m = compare_motion(last.motion, content_profile, path_clip, path_profile);
-    r["methods"][method] = {{"style_ms", median(style_ms)},
-                            {"content_ms", median(content_ms)},
-                            {"constraints_ms", median(constraints_ms)},
-                            {"total_ms", median(total_ms)},
-                            {"style_iterations", last.report["style_iterations"]},
-                            {"constraint_iterations", last.report["constraint_iterations"]},
-                            {"style_distance", last.report["scores"]["style_distance"]},
-                            {"path_clip_style_distance", last.report["scores"]["path_clip_style_distance"]},
-                            {"root_path_error_m", m["root_path_error_m"]},
-                            {"heading_error_median_deg", m["heading_error_median_deg"]},
-                            {"foot_skate_cm_s", m["take"]["foot_skate_cm_s"]},
-                            {"path_clip_foot_skate_cm_s", m["reference"]["foot_skate_cm_s"]}};
+    r["methods"][method] = {
+        {"style_ms", median(style_ms)},
+        {"content_ms", median(content_ms)},
+        {"constraints_ms", median(constraints_ms)},
+        {"total_ms", median(total_ms)},
+        {"style_iterations", last.report["style_iterations"]},
+        {"constraint_iterations", last.report["constraint_iterations"]},
+        {"style_distance", last.report["scores"]["style_distance"]},
+        {"path_clip_style_distance", last.report["scores"]["path_clip_style_distance"]},
+        {"root_path_error_m", m["root_path_error_m"]},
+        {"heading_error_median_deg", m["heading_error_median_deg"]},
+        {"foot_skate_cm_s", m["take"]["foot_skate_cm_s"]},
+        {"path_clip_foot_skate_cm_s", m["reference"]["foot_skate_cm_s"]}};
   }
-  r["seed_to_holden_total"] = r["methods"]["seed"]["total_ms"].get<double>() / r["methods"]["holden"]["total_ms"].get<double>();
+  r["seed_to_holden_total"] = r["methods"]["seed"]["total_ms"].get<double>() /
+                              r["methods"]["holden"]["total_ms"].get<double>();
   return r;
 }
 

@@ -7,12 +7,14 @@
 namespace strider::synth {
 
 namespace {
-constexpr double kCm = 100, kDegrees = 180 / kPi;
+constexpr double kCm = 100, kDegrees = 180 / motion::kPi;
 }
 
 template <class T>
-ConstraintCosts constraint_costs(const T* v, int F, const SkeletonProfile& profile, const std::vector<double>& bone_lengths,
-                                 const ConstraintTargets& targets, const ConstraintWeights& weights, T* dv) {
+ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfile& profile,
+                                 const std::vector<double>& bone_lengths,
+                                 const ConstraintTargets& targets, const ConstraintWeights& weights,
+                                 T* dv) {
   const int J = int(profile.joints.size()), root = 3 * (J + 1);
   auto at = [&](int c, int t) { return double(v[std::size_t(c) * F + t]); };
   auto add = [&](int c, int t, double g) {
@@ -35,10 +37,11 @@ ConstraintCosts constraint_costs(const T* v, int F, const SkeletonProfile& profi
         if (!(targets.contacts[std::size_t(k) * F + t] > 0.5f && real(t) && real(t + 1))) continue;
         const double w = at(root + 2, t), cw = std::cos(w), sw = std::sin(w);
         const double x0 = at(c, t), z0 = at(c + 2, t);
-        const vec3 e = foot_step(v, F, c, root, t) * kCm;
+        const motion::vec3 e = foot_step(v, F, c, root, t) * kCm;
         const double ex = e.x, ey = e.y, ez = e.z;
         sum += ex * ex + ey * ey + ez * ez;
-        const double gx = 2 * scale * kCm * ex, gz = 2 * scale * kCm * ez, gy = 2 * scale * kCm * ey;
+        const double gx = 2 * scale * kCm * ex, gz = 2 * scale * kCm * ez,
+                     gy = 2 * scale * kCm * ey;
         add(c, t + 1, gx);
         add(c + 2, t + 1, gz);
         add(root, t, gx);
@@ -86,7 +89,8 @@ ConstraintCosts constraint_costs(const T* v, int F, const SkeletonProfile& profi
       const double want = kCm * bone_lengths[std::size_t(j)];
       for (int t = 0; t < F; ++t) {
         if (!real(t)) continue;
-        const double d[3] = {kCm * (at(a, t) - at(b, t)), kCm * (at(a + 1, t) - at(b + 1, t)), kCm * (at(a + 2, t) - at(b + 2, t))};
+        const double d[3] = {kCm * (at(a, t) - at(b, t)), kCm * (at(a + 1, t) - at(b + 1, t)),
+                             kCm * (at(a + 2, t) - at(b + 2, t))};
         const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         const double e = len - want;
         sum += e * e;
@@ -113,7 +117,8 @@ ConstraintCosts constraint_costs(const T* v, int F, const SkeletonProfile& profi
       const double unit = k == 2 ? kDegrees : kCm;
       for (int t = 0; t < F; ++t) {
         if (!real(t)) continue;
-        const double e = unit * (at(root + k, t) - double(targets.trajectory[std::size_t(k) * F + t]));
+        const double e =
+            unit * (at(root + k, t) - double(targets.trajectory[std::size_t(k) * F + t]));
         sum += e * e;
         add(root + k, t, 2 * scale * unit * e);
       }
@@ -136,23 +141,31 @@ ConstraintCosts mean_costs(const std::vector<ConstraintCosts>& each) {
   return mean;
 }
 
-std::vector<double> profile_bone_lengths(const BvhDocument& skeleton, const SkeletonProfile& profile) {
+std::vector<double> profile_bone_lengths(const motion::BvhDocument& skeleton,
+                                         const motion::SkeletonProfile& profile) {
   const auto map = map_profile(profile, skeleton, "the output skeleton");
-  std::vector<quat> rotations(skeleton.joints.size());
-  std::vector<vec3> positions(skeleton.joints.size());
+  std::vector<motion::quat> rotations(skeleton.joints.size());
+  std::vector<motion::vec3> positions(skeleton.joints.size());
   forward_kinematics_frame(skeleton, 0, rotations.data(), positions.data());
   std::vector<double> lengths(profile.joints.size(), 0.0);
   for (std::size_t j = 0; j < profile.joints.size(); ++j) {
     const int p = profile.parents[j];
     if (p >= 0)
-      lengths[j] = length(positions[std::size_t(map[j])] - positions[std::size_t(map[std::size_t(p)])]) * profile.metres_per_unit;
+      lengths[j] =
+          length(positions[std::size_t(map[j])] - positions[std::size_t(map[std::size_t(p)])]) *
+          profile.metres_per_unit;
   }
   return lengths;
 }
 
-template ConstraintCosts constraint_costs<float>(const float*, int, const SkeletonProfile&, const std::vector<double>&,
-                                                 const ConstraintTargets&, const ConstraintWeights&, float*);
-template ConstraintCosts constraint_costs<double>(const double*, int, const SkeletonProfile&, const std::vector<double>&,
-                                                  const ConstraintTargets&, const ConstraintWeights&, double*);
+template ConstraintCosts constraint_costs<float>(const float*, int, const motion::SkeletonProfile&,
+                                                 const std::vector<double>&,
+                                                 const ConstraintTargets&, const ConstraintWeights&,
+                                                 float*);
+template ConstraintCosts constraint_costs<double>(const double*, int,
+                                                  const motion::SkeletonProfile&,
+                                                  const std::vector<double>&,
+                                                  const ConstraintTargets&,
+                                                  const ConstraintWeights&, double*);
 
 }  // namespace strider::synth

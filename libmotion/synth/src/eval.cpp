@@ -17,7 +17,8 @@ namespace {
 
 // Sum over real frames and the J profile joints of the distance between root-local positions
 // (un-normalised, metres); adds the frame-joint count to `n`.
-double position_error(const float* predicted, const Window& truth, const Normalisation& stats, int joints, double& n) {
+double position_error(const float* predicted, const motion::Window& truth,
+                      const motion::Normalisation& stats, int joints, double& n) {
   const int W = truth.frames;
   double sum = 0;
   for (int t = 0; t < W; ++t) {
@@ -26,7 +27,8 @@ double position_error(const float* predicted, const Window& truth, const Normali
       double d2 = 0;
       for (int k = 0; k < 3; ++k) {
         const int c = 3 * j + k;
-        const double p = predicted[std::size_t(c) * W + t] * stats.std[std::size_t(c)] + stats.mean[std::size_t(c)];
+        const double p = predicted[std::size_t(c) * W + t] * stats.std[std::size_t(c)] +
+                         stats.mean[std::size_t(c)];
         const double q = truth.values[std::size_t(c) * W + t];  // un-normalised
         d2 += (p - q) * (p - q);
       }
@@ -39,18 +41,22 @@ double position_error(const float* predicted, const Window& truth, const Normali
 
 }  // namespace
 
-nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::string& clips_path, bool all_takes) {
+nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::string& clips_path,
+                                      bool all_takes) {
   const auto ck = Checkpoint::load(model_path);
   const auto config = ck.meta.at("config");
-  const ClipSet clips = load_clips(clips_path);
-  const Normalisation& stats = clips.stats;
+  const motion::ClipSet clips = motion::load_clips(clips_path);
+  const motion::Normalisation& stats = clips.stats;
   std::vector<int> idx;
   if (all_takes) {
     for (std::size_t i = 0; i < clips.windows.size(); ++i) idx.push_back(int(i));
   } else {
-    idx = split_by_take(clips, config.at("validation_share").get<double>(), config.at("seed").get<std::uint64_t>()).validation;
+    idx = split_by_take(clips, config.at("validation_share").get<double>(),
+                        config.at("seed").get<std::uint64_t>())
+              .validation;
   }
-  if (idx.empty()) throw std::runtime_error(clips_path + ": no validation windows for this model's split");
+  if (idx.empty())
+    throw std::runtime_error(clips_path + ": no validation windows for this model's split");
   set_threads(config.value("threads", 2));
   const int C = clips.channels, W = clips.window, J = (C - 7) / 3 - 1;
   const AutoencoderConfig ac = inference_autoencoder_config(config, C);
@@ -66,10 +72,11 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   Rng rng(0);
   double ae_sum = 0, reg_sum = 0, mean_sum = 0, n = 0, n2 = 0, n3 = 0;
   Tensor<float> x(1, C, W), traj(1, 7, W);
-  const std::vector<float> mean_pose(std::size_t(C) * W, 0.f);  // the mean pose is 0 once normalised
+  const std::vector<float> mean_pose(std::size_t(C) * W,
+                                     0.f);  // the mean pose is 0 once normalised
   for (int i : idx) {
-    const Window& truth = clips.windows[std::size_t(i)];
-    Window normal = truth;
+    const motion::Window& truth = clips.windows[std::size_t(i)];
+    motion::Window normal = truth;
     normalise(normal, stats);
     std::copy(normal.values.begin(), normal.values.end(), x.data.begin());
     std::copy(normal.values.end() - 7 * W, normal.values.end(), traj.data.begin());

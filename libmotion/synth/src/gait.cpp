@@ -40,7 +40,7 @@ struct WindowGait {
   bool stepping = false;  // both ankles have two onsets, so cadence and toe lag are measured
 };
 
-WindowGait measure(const Window& w, double fps) {
+WindowGait measure(const motion::Window& w, double fps) {
   const int C = w.channels, W = w.frames, root = C - 7;
   std::vector<int> real;
   for (int t = 0; t < W; ++t)
@@ -52,7 +52,10 @@ WindowGait measure(const Window& w, double fps) {
   };
   WindowGait g;
   std::vector<double> speed;
-  for (int t : real) speed.push_back(std::hypot(w.values[std::size_t(root) * W + t], w.values[std::size_t(root + 1) * W + t]) * fps);
+  for (int t : real)
+    speed.push_back(
+        std::hypot(w.values[std::size_t(root) * W + t], w.values[std::size_t(root + 1) * W + t]) *
+        fps);
   g.speed = mean(speed);
   double cadence = 0, lag = 0;
   int lags = 0;
@@ -106,15 +109,18 @@ GaitBin GaitModel::at(double speed) const {
   return g;
 }
 
-GaitModel fit_gait(const ClipSet& clips, const std::vector<int>& windows, double bin_width, int min_windows) {
+GaitModel fit_gait(const motion::ClipSet& clips, const std::vector<int>& windows, double bin_width,
+                   int min_windows) {
   GaitModel model;
   std::map<int, std::vector<WindowGait>> bins;
   for (int i : windows) {
     const WindowGait g = measure(clips.windows.at(std::size_t(i)), clips.fps);
-    if (g.stepping && g.speed >= model.standing_speed) bins[int(std::floor(g.speed / bin_width))].push_back(g);
+    if (g.stepping && g.speed >= model.standing_speed)
+      bins[int(std::floor(g.speed / bin_width))].push_back(g);
   }
   // A small data set may fill no bin to min_windows: then every bin counts.
-  const bool any_full = std::any_of(bins.begin(), bins.end(), [&](const auto& b) { return int(b.second.size()) >= min_windows; });
+  const bool any_full = std::any_of(
+      bins.begin(), bins.end(), [&](const auto& b) { return int(b.second.size()) >= min_windows; });
   for (const auto& [key, gs] : bins) {
     if (any_full && int(gs.size()) < min_windows) continue;
     GaitBin b;
@@ -134,11 +140,13 @@ GaitModel fit_gait(const ClipSet& clips, const std::vector<int>& windows, double
     b.windows = int(gs.size());
     model.bins.push_back(b);
   }
-  if (model.bins.empty()) throw std::runtime_error("the gait model found no stepping windows to fit");
+  if (model.bins.empty())
+    throw std::runtime_error("the gait model found no stepping windows to fit");
   return model;
 }
 
-std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<double>& speed, double fps) {
+std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<double>& speed,
+                                  double fps) {
   std::vector<double> out(speed.size() * 4, 0.0);
   double phase = 0;  // of the left foot, in cycles
   for (std::size_t t = 0; t < speed.size(); ++t) {
@@ -162,24 +170,31 @@ std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<doubl
 
 void put_gait(TensorFile& file, const GaitModel& gait) {
   std::vector<double> table;
-  for (const auto& b : gait.bins) table.insert(table.end(), {b.speed, b.cadence, b.duty_ankle, b.duty_toe, b.toe_lag, double(b.windows)});
+  for (const auto& b : gait.bins)
+    table.insert(table.end(),
+                 {b.speed, b.cadence, b.duty_ankle, b.duty_toe, b.toe_lag, double(b.windows)});
   file.put("gait", {std::int64_t(gait.bins.size()), kColumns}, table.data());
-  file.meta["gait"] = {{"columns", {"speed_m_s", "cadence_hz", "duty_ankle", "duty_toe", "toe_lag", "windows"}},
-                       {"standing_speed_m_s", gait.standing_speed}};
+  file.meta["gait"] = {
+      {"columns", {"speed_m_s", "cadence_hz", "duty_ankle", "duty_toe", "toe_lag", "windows"}},
+      {"standing_speed_m_s", gait.standing_speed}};
 }
 
 GaitModel get_gait(const TensorFile& file) {
   if (!file.has("gait") || !file.meta.contains("gait"))
-    throw TensorFileError(file.source() + ": holds no gait model (train the regressor stage to the end with this build)");
+    throw TensorFileError(
+        file.source() +
+        ": holds no gait model (train the regressor stage to the end with this build)");
   const auto& t = file.tensor("gait");
-  if (t.shape.size() != 2 || t.shape[1] != kColumns || t.shape[0] < 1) throw TensorFileError(file.source() + ": bad gait tensor");
+  if (t.shape.size() != 2 || t.shape[1] != kColumns || t.shape[0] < 1)
+    throw TensorFileError(file.source() + ": bad gait tensor");
   const auto v = file.values<double>("gait");
   GaitModel g;
   g.standing_speed = file.meta.at("gait").value("standing_speed_m_s", 0.15);
   for (std::int64_t i = 0; i < t.shape[0]; ++i) {
     const double* r = v.data() + i * kColumns;
     g.bins.push_back({r[0], r[1], r[2], r[3], r[4], int(r[5])});
-    if (i > 0 && !(r[0] > g.bins[std::size_t(i) - 1].speed)) throw TensorFileError(file.source() + ": gait bins out of order");
+    if (i > 0 && !(r[0] > g.bins[std::size_t(i) - 1].speed))
+      throw TensorFileError(file.source() + ": gait bins out of order");
   }
   return g;
 }

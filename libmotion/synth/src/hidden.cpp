@@ -8,7 +8,7 @@ namespace strider::synth {
 
 using namespace strider::nn;
 
-WindowSet cut_windows(const Features& features, const Model& model, int max_frames) {
+WindowSet cut_windows(const motion::Features& features, const Model& model, int max_frames) {
   WindowSet set;
   set.rows = features.frames;
   max_frames = std::max(max_frames - max_frames % 2, 2 * model.window);
@@ -21,37 +21,49 @@ WindowSet cut_windows(const Features& features, const Model& model, int max_fram
   const int B = int(set.windows.size()), C = model.channels, W = set.windows[0].frames;
   set.x.reshape(B, C, W);
   for (int b = 0; b < B; ++b) {
-    Window w = set.windows[std::size_t(b)];
+    motion::Window w = set.windows[std::size_t(b)];
     normalise(w, model.stats);
     std::copy(w.values.begin(), w.values.end(), set.x.sample(b));
   }
   return set;
 }
 
-std::vector<ConstraintTargets> targets_of(const std::vector<Window>& windows) {
+std::vector<ConstraintTargets> targets_of(const std::vector<motion::Window>& windows) {
   std::vector<ConstraintTargets> out;
-  for (const Window& w : windows) {
+  for (const motion::Window& w : windows) {
     const int F = w.frames, root = w.channels - 7;
     ConstraintTargets t;
-    t.trajectory.assign(w.values.begin() + std::ptrdiff_t(root) * F, w.values.begin() + std::ptrdiff_t(root + 3) * F);
-    t.contacts.assign(w.values.begin() + std::ptrdiff_t(root + 3) * F, w.values.begin() + std::ptrdiff_t(root + 7) * F);
+    t.trajectory.assign(w.values.begin() + std::ptrdiff_t(root) * F,
+                        w.values.begin() + std::ptrdiff_t(root + 3) * F);
+    t.contacts.assign(w.values.begin() + std::ptrdiff_t(root + 3) * F,
+                      w.values.begin() + std::ptrdiff_t(root + 7) * F);
     t.mask = w.mask;
     out.push_back(std::move(t));
   }
   return out;
 }
 
-bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& v, const std::string& source) {
-  if (key == "iterations") o.iterations = v.get<int>();
-  else if (key == "learning_rate") o.learning_rate = v.get<double>();
-  else if (key == "tolerance") o.tolerance = v.get<double>();
+bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& v,
+                          const std::string& source) {
+  if (key == "iterations")
+    o.iterations = v.get<int>();
+  else if (key == "learning_rate")
+    o.learning_rate = v.get<double>();
+  else if (key == "tolerance")
+    o.tolerance = v.get<double>();
   else if (key == "weights") {
     for (const auto& [w, x] : v.items()) {
-      if (w == "foot") o.weights.foot = x.get<double>();
-      else if (w == "floor") o.weights.floor = x.get<double>();
-      else if (w == "bone") o.weights.bone = x.get<double>();
-      else if (w == "trajectory") o.weights.trajectory = x.get<double>();
-      else throw std::runtime_error(source + ": unknown weight '" + w + "' (foot, floor, bone, trajectory)");
+      if (w == "foot")
+        o.weights.foot = x.get<double>();
+      else if (w == "floor")
+        o.weights.floor = x.get<double>();
+      else if (w == "bone")
+        o.weights.bone = x.get<double>();
+      else if (w == "trajectory")
+        o.weights.trajectory = x.get<double>();
+      else
+        throw std::runtime_error(source + ": unknown weight '" + w +
+                                 "' (foot, floor, bone, trajectory)");
     }
   } else {
     return false;
@@ -61,8 +73,10 @@ bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nloh
 
 void check_optimise_options(const OptimiseOptions& o, const std::string& source) {
   const auto& w = o.weights;
-  if (o.iterations < 0 || !(o.learning_rate > 0) || o.tolerance < 0 || w.foot < 0 || w.floor < 0 || w.bone < 0 || w.trajectory < 0)
-    throw std::runtime_error(source + ": iterations >= 0, learning_rate > 0, tolerance >= 0 and weights >= 0");
+  if (o.iterations < 0 || !(o.learning_rate > 0) || o.tolerance < 0 || w.foot < 0 || w.floor < 0 ||
+      w.bone < 0 || w.trajectory < 0)
+    throw std::runtime_error(
+        source + ": iterations >= 0, learning_rate > 0, tolerance >= 0 and weights >= 0");
 }
 
 nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o) {
@@ -70,7 +84,8 @@ nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o) {
   return {{"iterations", o.iterations},
           {"learning_rate", o.learning_rate},
           {"tolerance", o.tolerance},
-          {"weights", {{"foot", w.foot}, {"floor", w.floor}, {"bone", w.bone}, {"trajectory", w.trajectory}}}};
+          {"weights",
+           {{"foot", w.foot}, {"floor", w.floor}, {"bone", w.bone}, {"trajectory", w.trajectory}}}};
 }
 
 namespace {
@@ -83,7 +98,8 @@ const Tensor<float>& decode_motion(Model& model, const Tensor<float>& h, std::ve
   const int C = y.channels, F = y.frames;
   for (int b = 0; b < y.batch; ++b)
     for (int c = 0; c < C; ++c) {
-      const float s = float(model.stats.std[std::size_t(c)]), m = float(model.stats.mean[std::size_t(c)]);
+      const float s = float(model.stats.std[std::size_t(c)]),
+                  m = float(model.stats.mean[std::size_t(c)]);
       const float* src = y.sample(b) + std::size_t(c) * F;
       float* dst = v.data() + (std::size_t(b) * C + c) * F;
       for (int t = 0; t < F; ++t) dst[t] = src[t] * s + m;
@@ -93,15 +109,19 @@ const Tensor<float>& decode_motion(Model& model, const Tensor<float>& h, std::ve
 
 // Costs of every window, mean over windows; gradient (with respect to the normalised decoder
 // output, mean over windows) into dy when not null.
-ConstraintCosts window_costs(Model& model, const SkeletonProfile& profile, const std::vector<float>& v, int batch, const std::vector<ConstraintTargets>& targets,
-                             const std::vector<double>& bone_lengths, const ConstraintWeights& weights, Tensor<float>* dy) {
+ConstraintCosts window_costs(Model& model, const motion::SkeletonProfile& profile,
+                             const std::vector<float>& v, int batch,
+                             const std::vector<ConstraintTargets>& targets,
+                             const std::vector<double>& bone_lengths,
+                             const ConstraintWeights& weights, Tensor<float>* dy) {
   const int C = model.channels, F = int(v.size() / (std::size_t(batch) * C));
   std::vector<ConstraintCosts> each(static_cast<std::size_t>(batch));
   if (dy) dy->resize_zero(batch, C, F);
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < batch; ++b)
-    each[std::size_t(b)] = constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
-                                            targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
+    each[std::size_t(b)] =
+        constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
+                         targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
   const ConstraintCosts mean = mean_costs(each);
   if (dy)
     for (int b = 0; b < batch; ++b)
@@ -115,15 +135,19 @@ ConstraintCosts window_costs(Model& model, const SkeletonProfile& profile, const
 
 }  // namespace
 
-ConstraintCosts costs_of(Model& model, const SkeletonProfile& profile, const Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
-                         const std::vector<double>& bone_lengths, const ConstraintWeights& weights) {
+ConstraintCosts costs_of(Model& model, const motion::SkeletonProfile& profile,
+                         const Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                         const std::vector<double>& bone_lengths,
+                         const ConstraintWeights& weights) {
   std::vector<float> v;
   decode_motion(model, h, v);
   return window_costs(model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
 }
 
-OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile, Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
-                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options, const HiddenTerm& extra) {
+OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile& profile,
+                                    Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                                    const std::vector<double>& bone_lengths,
+                                    const OptimiseOptions& options, const HiddenTerm& extra) {
   OptimiseResult result;
   Parameter<float> hidden("hidden", {h.batch, h.channels, h.frames});
   hidden.value = h.data;
@@ -134,13 +158,16 @@ OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile
   for (int it = 0;; ++it) {
     h.data = hidden.value;
     decode_motion(model, h, v);
-    const ConstraintCosts costs = window_costs(model, profile, v, h.batch, targets, bone_lengths, options.weights, &dy);
+    const ConstraintCosts costs =
+        window_costs(model, profile, v, h.batch, targets, bone_lengths, options.weights, &dy);
     if (it == 0) result.before = costs;
     result.after = costs;
     result.iterations = it;
     totals.push_back(costs.total());
     if (it == options.iterations) break;
-    if (it >= 10 && totals[std::size_t(it) - 10] - costs.total() < options.tolerance * totals[std::size_t(it) - 10]) break;
+    if (it >= 10 && totals[std::size_t(it) - 10] - costs.total() <
+                        options.tolerance * totals[std::size_t(it) - 10])
+      break;
     dh.resize_zero(h.batch, h.channels, h.frames);
     model.autoencoder.backward_decode(dy, &dh);
     if (extra) extra(h, dh);  // after: it may run the networks again, overwriting their buffers
@@ -150,8 +177,9 @@ OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile
   return result;
 }
 
-void relabel_contacts(Model& model, const SkeletonProfile& profile, const Tensor<float>& h, double fps,
-                      const FeatureOptions& options, std::vector<ConstraintTargets>& targets) {
+void relabel_contacts(Model& model, const motion::SkeletonProfile& profile, const Tensor<float>& h,
+                      double fps, const motion::FeatureOptions& options,
+                      std::vector<ConstraintTargets>& targets) {
   std::vector<float> v;
   decode_motion(model, h, v);
   const int C = model.channels, F = h.frames * 2, root = C - 7;
@@ -171,18 +199,18 @@ void relabel_contacts(Model& model, const SkeletonProfile& profile, const Tensor
   }
 }
 
-Features decode_blend(Model& model, const Tensor<float>& h, const WindowSet& set) {
+motion::Features decode_blend(Model& model, const Tensor<float>& h, const WindowSet& set) {
   std::vector<float> v;
   decode_motion(model, h, v);
   const auto& windows = set.windows;
   const int rows = set.rows, C = model.channels, F = windows[0].frames, overlap = set.overlap;
-  Features out;
+  motion::Features out;
   out.frames = rows;
   out.channels = C;
   out.values.assign(std::size_t(rows) * C, 0.0);
   std::vector<double> weight(std::size_t(rows), 0.0);
   for (std::size_t b = 0; b < windows.size(); ++b) {
-    const Window& w = windows[b];
+    const motion::Window& w = windows[b];
     for (int t = 0; t < F; ++t) {
       const int row = w.start + t;
       if (w.mask[std::size_t(t)] == 0 || row >= rows) continue;
@@ -191,7 +219,8 @@ Features decode_blend(Model& model, const Tensor<float>& h, const WindowSet& set
       if (b > 0) k = std::min(k, (t + 0.5) / overlap);
       if (b + 1 < windows.size()) k = std::min(k, (F - t - 0.5) / overlap);
       weight[std::size_t(row)] += k;
-      for (int c = 0; c < C; ++c) out.row(row)[c] += k * v[(b * C + std::size_t(c)) * F + std::size_t(t)];
+      for (int c = 0; c < C; ++c)
+        out.row(row)[c] += k * v[(b * C + std::size_t(c)) * F + std::size_t(t)];
     }
   }
   for (int r = 0; r < rows; ++r)
@@ -199,11 +228,13 @@ Features decode_blend(Model& model, const Tensor<float>& h, const WindowSet& set
   return out;
 }
 
-std::vector<vec3> profile_world_positions(const Features& features, const SkeletonProfile& profile, double start_yaw,
-                                          vec3 start_reference) {
+std::vector<motion::vec3> profile_world_positions(const motion::Features& features,
+                                                  const motion::SkeletonProfile& profile,
+                                                  double start_yaw, motion::vec3 start_reference) {
   const int J = int(profile.joints.size());
-  const auto all = world_positions(features, J, start_yaw, start_reference);  // rows x (J + 1), reference first
-  std::vector<vec3> out;
+  const auto all =
+      world_positions(features, J, start_yaw, start_reference);  // rows x (J + 1), reference first
+  std::vector<motion::vec3> out;
   out.reserve(std::size_t(features.frames + 1) * J);
   for (int t = 0; t <= features.frames; ++t) {
     const int row = std::min(t, features.frames - 1);

@@ -8,16 +8,21 @@ namespace strider::synth {
 using namespace strider::nn;
 
 AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& c, int channels) {
-  return {channels, c.at("hidden").get<int>(), c.at("width").get<int>(), 0.0,
-          c.at("activation").get<std::string>() == "prelu" ? Activation::PReLU : Activation::ReLU,
-          c.at("unpool").get<std::string>() == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
+  return {
+      channels,
+      c.at("hidden").get<int>(),
+      c.at("width").get<int>(),
+      0.0,
+      c.at("activation").get<std::string>() == "prelu" ? Activation::PReLU : Activation::ReLU,
+      c.at("unpool").get<std::string>() == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
 }
 
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir) {
   const auto ck = Checkpoint::load(path);
   try {
     const int channels = ck.meta.at("channels").get<int>();
-    auto model = std::make_unique<Model>(inference_autoencoder_config(ck.meta.at("config"), channels));
+    auto model =
+        std::make_unique<Model>(inference_autoencoder_config(ck.meta.at("config"), channels));
     model->source = path;
     model->meta = ck.meta;
     model->channels = channels;
@@ -38,16 +43,20 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
     model->stats.mean = ck.values<double>("stats.mean", {channels});
     model->stats.std = ck.values<double>("stats.std", {channels});
     if (ck.meta.contains("profile_definition") && ck.meta["profile_definition"].is_object())
-      model->profile = profile_from_json(ck.meta["profile_definition"], path + " (profile)");
+      model->profile =
+          motion::profile_from_json(ck.meta["profile_definition"], path + " (profile)");
     else
-      model->profile = resolve_profile(ck.meta.at("profile").get<std::string>(), profiles_dir);
+      model->profile =
+          motion::resolve_profile(ck.meta.at("profile").get<std::string>(), profiles_dir);
     if (model->profile.channels() != channels)
-      throw std::runtime_error(path + ": the profile '" + model->profile.name + "' does not give the model's " +
-                               std::to_string(channels) + " channels");
+      throw std::runtime_error(path + ": the profile '" + model->profile.name +
+                               "' does not give the model's " + std::to_string(channels) +
+                               " channels");
     model->skeleton = ck.meta.value("skeleton", "");
     const int H = model->hidden();
     if (ck.meta.contains("styles"))
-      for (const auto& [style, windows] : ck.meta["styles"].items()) model->styles[style] = ck.values<float>("style." + style, {H, H});
+      for (const auto& [style, windows] : ck.meta["styles"].items())
+        model->styles[style] = ck.values<float>("style." + style, {H, H});
     if (ck.has("gait")) model->gait = get_gait(ck);
     return model;
   } catch (const nlohmann::json::exception& e) {
@@ -55,9 +64,10 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
   }
 }
 
-SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
-                                 const std::string& name_or_file, const std::string& profiles_dir) {
-  if (!name_or_file.empty()) return resolve_profile(name_or_file, profiles_dir);
+motion::SkeletonProfile profile_for_take(const Model& model, const motion::BvhDocument& doc,
+                                         const std::string& source, const std::string& name_or_file,
+                                         const std::string& profiles_dir) {
+  if (!name_or_file.empty()) return motion::resolve_profile(name_or_file, profiles_dir);
   bool fits = true;
   for (const auto& name : model.profile.joints) fits = fits && doc.find_joint(name) >= 0;
   return fits ? model.profile : detect_profile(doc, source, profiles_dir);

@@ -12,9 +12,10 @@ namespace strider::synth {
 namespace {
 
 constexpr double kMaxSeconds = 3600;  // the longest path trajectory_of samples
-constexpr double kStep = 0.001;       // metres between samples of the speed profile (finer for short paths)
-constexpr double kMaxSamples = 2e6;   // samples of the speed profile of one run, at most
-constexpr double kMaxFrames = 1e7;    // frames of a trajectory, at most
+constexpr double kStep =
+    0.001;  // metres between samples of the speed profile (finer for short paths)
+constexpr double kMaxSamples = 2e6;  // samples of the speed profile of one run, at most
+constexpr double kMaxFrames = 1e7;   // frames of a trajectory, at most
 
 std::string number(double v) {
   std::ostringstream s;
@@ -23,7 +24,7 @@ std::string number(double v) {
 }
 
 // Same as the feature code's turn(): rotation by `yaw` about +Y.
-vec3 turn(double yaw, vec3 v) {
+motion::vec3 turn(double yaw, motion::vec3 v) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
 }
@@ -36,13 +37,16 @@ std::string segment_problem(const PathSegment& s) {
       break;
     case PathSegment::Kind::arc:
       if (!(s.radius > 0)) return "arc radius must be > 0, not " + number(s.radius);
-      if (s.angle == 0 || !std::isfinite(s.angle)) return "arc angle must not be " + number(s.angle);
+      if (s.angle == 0 || !std::isfinite(s.angle))
+        return "arc angle must not be " + number(s.angle);
       break;
     case PathSegment::Kind::stop:
-      if (!(s.seconds >= 0) || !std::isfinite(s.seconds)) return "negative stop " + number(s.seconds);
+      if (!(s.seconds >= 0) || !std::isfinite(s.seconds))
+        return "negative stop " + number(s.seconds);
       return "";
   }
-  if (!(s.speed > 0) || !std::isfinite(s.speed)) return (s.speed < 0 ? "negative speed " : "speed must be > 0, not ") + number(s.speed);
+  if (!(s.speed > 0) || !std::isfinite(s.speed))
+    return (s.speed < 0 ? "negative speed " : "speed must be > 0, not ") + number(s.speed);
   return "";
 }
 
@@ -50,15 +54,16 @@ std::string segment_problem(const PathSegment& s) {
 struct Piece {
   double s0 = 0, length = 0, speed = 0;
   double curvature = 0;  // yaw change per metre (negative for a left arc)
-  vec3 p0{};
+  motion::vec3 p0{};
   double yaw0 = 0;
 
-  vec3 point(double s) const {
+  motion::vec3 point(double s) const {
     s = std::clamp(s - s0, 0.0, length);
-    if (curvature == 0) return p0 + s * vec3{-std::sin(yaw0), 0, std::cos(yaw0)};
+    if (curvature == 0) return p0 + s * motion::vec3{-std::sin(yaw0), 0, std::cos(yaw0)};
     const double k = curvature, y = yaw0;
     // Integral of the facing direction (-sin, 0, cos) of yaw(u) = yaw0 + k u.
-    return p0 + vec3{(std::cos(y + k * s) - std::cos(y)) / k, 0, (std::sin(y + k * s) - std::sin(y)) / k};
+    return p0 + motion::vec3{(std::cos(y + k * s) - std::cos(y)) / k, 0,
+                             (std::sin(y + k * s) - std::sin(y)) / k};
   }
   double yaw(double s) const { return yaw0 + curvature * std::clamp(s - s0, 0.0, length); }
 };
@@ -66,8 +71,8 @@ struct Piece {
 // Between stops: a stretch of path pieces [first, last) run from standing to standing, with its
 // speed profile sampled on arc length and the time at each sample.
 struct Run {
-  double s0 = 0;                       // path arc length at its start
-  std::vector<double> s, v, t;         // samples: arc length from s0, speed, time from the start
+  double s0 = 0;                // path arc length at its start
+  std::vector<double> s, v, t;  // samples: arc length from s0, speed, time from the start
   double duration() const { return t.empty() ? 0 : t.back(); }
   // Arc length (from s0) at time tau, assuming constant acceleration between samples.
   double at(double tau) const {
@@ -80,7 +85,8 @@ struct Run {
   }
 };
 
-Run make_run(const std::vector<Piece>& pieces, std::size_t first, std::size_t last, double acceleration) {
+Run make_run(const std::vector<Piece>& pieces, std::size_t first, std::size_t last,
+             double acceleration) {
   Run run;
   run.s0 = pieces[first].s0;
   double total = 0;
@@ -105,17 +111,21 @@ Run make_run(const std::vector<Piece>& pieces, std::size_t first, std::size_t la
   const std::size_t n = run.s.size();
   run.v = cap;
   for (std::size_t i = 1; i < n; ++i)
-    run.v[i] = std::min(run.v[i], std::sqrt(run.v[i - 1] * run.v[i - 1] + 2 * acceleration * (run.s[i] - run.s[i - 1])));
+    run.v[i] = std::min(run.v[i], std::sqrt(run.v[i - 1] * run.v[i - 1] +
+                                            2 * acceleration * (run.s[i] - run.s[i - 1])));
   for (std::size_t i = n - 1; i-- > 0;)
-    run.v[i] = std::min(run.v[i], std::sqrt(run.v[i + 1] * run.v[i + 1] + 2 * acceleration * (run.s[i + 1] - run.s[i])));
+    run.v[i] = std::min(run.v[i], std::sqrt(run.v[i + 1] * run.v[i + 1] +
+                                            2 * acceleration * (run.s[i + 1] - run.s[i])));
   run.t.assign(n, 0);
-  for (std::size_t i = 1; i < n; ++i) run.t[i] = run.t[i - 1] + 2 * (run.s[i] - run.s[i - 1]) / (run.v[i - 1] + run.v[i]);
+  for (std::size_t i = 1; i < n; ++i)
+    run.t[i] = run.t[i - 1] + 2 * (run.s[i] - run.s[i - 1]) / (run.v[i - 1] + run.v[i]);
   return run;
 }
 
 double number_at(const nlohmann::json& o, const char* key, const std::string& where) {
   const auto& v = o.at(key);
-  if (!v.is_number()) throw std::runtime_error(where + std::string(key) + " must be a number, not " + v.dump());
+  if (!v.is_number())
+    throw std::runtime_error(where + std::string(key) + " must be a number, not " + v.dump());
   return v.get<double>();
 }
 
@@ -123,9 +133,12 @@ double number_at(const nlohmann::json& o, const char* key, const std::string& wh
 
 double PathSegment::path_length() const {
   switch (kind) {
-    case Kind::line: return length;
-    case Kind::arc: return std::fabs(angle) * kPi / 180 * radius;
-    case Kind::stop: return 0;
+    case Kind::line:
+      return length;
+    case Kind::arc:
+      return std::fabs(angle) * motion::kPi / 180 * radius;
+    case Kind::stop:
+      return 0;
   }
   return 0;
 }
@@ -138,18 +151,25 @@ PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source) {
     if (key == "segments" || key == "description") continue;
     if (key == "acceleration") {
       spec.acceleration = number_at(j, "acceleration", at);
-      if (!(spec.acceleration > 0)) throw std::runtime_error(at + "acceleration must be > 0, not " + number(spec.acceleration));
+      if (!(spec.acceleration > 0))
+        throw std::runtime_error(at + "acceleration must be > 0, not " + number(spec.acceleration));
     } else if (key == "start") {
-      if (!value.is_object()) throw std::runtime_error(at + "start must be an object {\"x\", \"z\", \"heading\"}");
+      if (!value.is_object())
+        throw std::runtime_error(at + "start must be an object {\"x\", \"z\", \"heading\"}");
       for (const auto& [k, v] : value.items()) {
         (void)v;
-        if (k == "x") spec.start_position.x = number_at(value, "x", at + "start: ");
-        else if (k == "z") spec.start_position.z = number_at(value, "z", at + "start: ");
-        else if (k == "heading") spec.start_heading = number_at(value, "heading", at + "start: ");
-        else throw std::runtime_error(at + "start: unknown key '" + k + "' (x, z, heading)");
+        if (k == "x")
+          spec.start_position.x = number_at(value, "x", at + "start: ");
+        else if (k == "z")
+          spec.start_position.z = number_at(value, "z", at + "start: ");
+        else if (k == "heading")
+          spec.start_heading = number_at(value, "heading", at + "start: ");
+        else
+          throw std::runtime_error(at + "start: unknown key '" + k + "' (x, z, heading)");
       }
     } else {
-      throw std::runtime_error(at + "unknown key '" + key + "' (segments, acceleration, start, description)");
+      throw std::runtime_error(at + "unknown key '" + key +
+                               "' (segments, acceleration, start, description)");
     }
   }
   if (j.contains("description") && !j["description"].is_string())
@@ -165,18 +185,22 @@ PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source) {
     std::vector<std::string> kinds;
     for (const auto& [key, value] : o.items()) {
       (void)value;
-      if (key == "line" || key == "arc" || key == "stop") kinds.push_back(key);
+      if (key == "line" || key == "arc" || key == "stop")
+        kinds.push_back(key);
       else if (key != "speed" && key != "radius")
-        throw std::runtime_error(where + "unknown key '" + key + "' (line, arc, stop, speed, radius)");
+        throw std::runtime_error(where + "unknown key '" + key +
+                                 "' (line, arc, stop, speed, radius)");
     }
     if (kinds.empty()) throw std::runtime_error(where + "no kind: needs one of line, arc, stop");
-    if (kinds.size() > 1) throw std::runtime_error(where + "two kinds: " + kinds[0] + " and " + kinds[1]);
+    if (kinds.size() > 1)
+      throw std::runtime_error(where + "two kinds: " + kinds[0] + " and " + kinds[1]);
     PathSegment s;
     const std::string& kind = kinds[0];
     if (kind == "stop") {
       s.kind = PathSegment::Kind::stop;
       s.seconds = number_at(o, "stop", where);
-      if (o.contains("speed") || o.contains("radius")) throw std::runtime_error(where + "a stop takes no speed or radius");
+      if (o.contains("speed") || o.contains("radius"))
+        throw std::runtime_error(where + "a stop takes no speed or radius");
     } else {
       if (!o.contains("speed")) throw std::runtime_error(where + kind + " needs a speed (m/s)");
       s.speed = number_at(o, "speed", where);
@@ -203,25 +227,29 @@ PathSpec load_path_spec(const std::string& path) {
 }
 
 PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
-  if (!(fps > 0) || !std::isfinite(fps)) throw std::runtime_error("path: fps must be > 0, not " + number(fps));
+  if (!(fps > 0) || !std::isfinite(fps))
+    throw std::runtime_error("path: fps must be > 0, not " + number(fps));
   if (spec.segments.empty()) throw std::runtime_error("path: empty segments");
   if (!(spec.acceleration > 0) || !std::isfinite(spec.acceleration))
     throw std::runtime_error("path: acceleration must be > 0, not " + number(spec.acceleration));
   for (std::size_t i = 0; i < spec.segments.size(); ++i) {
     const std::string problem = segment_problem(spec.segments[i]);
-    if (!problem.empty()) throw std::runtime_error("path: segment " + std::to_string(i + 1) + ": " + problem);
+    if (!problem.empty())
+      throw std::runtime_error("path: segment " + std::to_string(i + 1) + ": " + problem);
   }
 
   // A lower bound of the duration (each segment at its speed), checked before sampling anything.
   double least = 0;
-  for (const auto& seg : spec.segments) least += seg.kind == PathSegment::Kind::stop ? seg.seconds : seg.path_length() / seg.speed;
+  for (const auto& seg : spec.segments)
+    least += seg.kind == PathSegment::Kind::stop ? seg.seconds : seg.path_length() / seg.speed;
   if (!(least <= kMaxSeconds))
-    throw std::runtime_error("path: lasts at least " + number(least) + " s, more than the " + number(kMaxSeconds) + " s limit");
+    throw std::runtime_error("path: lasts at least " + number(least) + " s, more than the " +
+                             number(kMaxSeconds) + " s limit");
 
   // Geometry: motion pieces in the world, in closed form.
   std::vector<Piece> pieces;
-  vec3 p{spec.start_position.x, 0, spec.start_position.z};
-  double yaw = -spec.start_heading * kPi / 180, s = 0;
+  motion::vec3 p{spec.start_position.x, 0, spec.start_position.z};
+  double yaw = -spec.start_heading * motion::kPi / 180, s = 0;
   // Phases in time: a run of pieces [first, last) or a stop.
   struct Phase {
     bool stop = false;
@@ -239,13 +267,16 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
     piece.s0 = s;
     piece.length = seg.path_length();
     piece.speed = seg.speed;
-    piece.curvature = seg.kind == PathSegment::Kind::arc ? -(seg.angle > 0 ? 1.0 : -1.0) / seg.radius : 0;
+    piece.curvature =
+        seg.kind == PathSegment::Kind::arc ? -(seg.angle > 0 ? 1.0 : -1.0) / seg.radius : 0;
     piece.p0 = p;
     piece.yaw0 = yaw;
-    if (seg.kind == PathSegment::Kind::arc) yaw -= seg.angle * kPi / 180;  // exact, not from the curvature
+    if (seg.kind == PathSegment::Kind::arc)
+      yaw -= seg.angle * motion::kPi / 180;  // exact, not from the curvature
     p = piece.point(s + piece.length);
     s += piece.length;
-    if (phases.empty() || phases.back().stop) phases.push_back({false, pieces.size(), pieces.size(), 0, 0, {}});
+    if (phases.empty() || phases.back().stop)
+      phases.push_back({false, pieces.size(), pieces.size(), 0, 0, {}});
     pieces.push_back(piece);
     phases.back().last = pieces.size();
   }
@@ -258,17 +289,20 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
     duration += ph.seconds;
   }
   if (duration > kMaxSeconds)
-    throw std::runtime_error("path: lasts " + number(duration) + " s, more than the " + number(kMaxSeconds) + " s limit");
+    throw std::runtime_error("path: lasts " + number(duration) + " s, more than the " +
+                             number(kMaxSeconds) + " s limit");
 
   // Where the path is at time t.
-  const vec3 start = pieces.empty() ? vec3{spec.start_position.x, 0, spec.start_position.z} : pieces.front().p0;
-  const double start_yaw = -spec.start_heading * kPi / 180;
+  const motion::vec3 start = pieces.empty()
+                                 ? motion::vec3{spec.start_position.x, 0, spec.start_position.z}
+                                 : pieces.front().p0;
+  const double start_yaw = -spec.start_heading * motion::kPi / 180;
   auto piece_at = [&](double arc) -> const Piece& {
     std::size_t i = 0;
     while (i + 1 < pieces.size() && pieces[i + 1].s0 <= arc) ++i;
     return pieces[i];
   };
-  auto pose_at = [&](double t, vec3& point, double& heading) {
+  auto pose_at = [&](double t, motion::vec3& point, double& heading) {
     double arc = -1;
     double elapsed = 0;
     for (const auto& ph : phases) {
@@ -289,7 +323,8 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
   };
 
   if (duration * fps > kMaxFrames)
-    throw std::runtime_error("path: " + number(duration * fps) + " frames, more than the " + number(kMaxFrames) + " limit");
+    throw std::runtime_error("path: " + number(duration * fps) + " frames, more than the " +
+                             number(kMaxFrames) + " limit");
   PathTrajectory out;
   out.fps = fps;
   out.duration = duration;
@@ -304,11 +339,11 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
   out.turning.resize(n);
   out.speed.resize(n);
   for (std::size_t t = 0; t < n; ++t) {
-    const vec3 d = out.reference[t + 1] - out.reference[t];
-    const vec3 v = turn(out.yaw[t + 1], d);
+    const motion::vec3 d = out.reference[t + 1] - out.reference[t];
+    const motion::vec3 v = turn(out.yaw[t + 1], d);
     out.vx[t] = v.x;
     out.vz[t] = v.z;
-    out.turning[t] = std::remainder(out.yaw[t + 1] - out.yaw[t], 2 * kPi);
+    out.turning[t] = std::remainder(out.yaw[t + 1] - out.yaw[t], 2 * motion::kPi);
     out.speed[t] = std::hypot(d.x, d.z) * fps;
   }
   return out;

@@ -12,20 +12,24 @@ namespace strider::synth {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 nlohmann::ordered_json to_json(const ConstraintCosts& c) {
-  return {{"foot", c.foot},   {"floor", c.floor},           {"bone", c.bone},
-          {"trajectory", c.trajectory}, {"total", c.total()}, {"bone_length_error_cm", c.bone_length_error_cm}};
+  return {{"foot", c.foot},     {"floor", c.floor},
+          {"bone", c.bone},     {"trajectory", c.trajectory},
+          {"total", c.total()}, {"bone_length_error_cm", c.bone_length_error_cm}};
 }
 
 // The costs of the input's own features (no network involved), mean over its windows.
-ConstraintCosts input_costs(const WindowSet& set, const SkeletonProfile& profile,
+ConstraintCosts input_costs(const WindowSet& set, const motion::SkeletonProfile& profile,
                             const std::vector<ConstraintTargets>& targets,
                             const std::vector<double>& lengths, const ConstraintWeights& weights) {
   std::vector<ConstraintCosts> each;
   for (std::size_t b = 0; b < set.windows.size(); ++b)
-    each.push_back(constraint_costs<float>(set.windows[b].values.data(), set.windows[b].frames, profile, lengths, targets[b], weights, nullptr));
+    each.push_back(constraint_costs<float>(set.windows[b].values.data(), set.windows[b].frames,
+                                           profile, lengths, targets[b], weights, nullptr));
   return mean_costs(each);
 }
 
@@ -38,10 +42,14 @@ RepairOptions load_repair_options(const std::string& path) {
   try {
     for (const auto& [key, v] : j.items()) {
       if (read_optimise_option(o.optimise, key, v, path)) continue;
-      if (key == "smoothing") o.smoothing = v.get<double>();
-      else if (key == "relabel_speed") o.relabel_speed = v.get<double>();
-      else if (key == "comment" || key.rfind("_", 0) == 0) continue;
-      else throw bad("unknown key '" + key + "' in the repair config");
+      if (key == "smoothing")
+        o.smoothing = v.get<double>();
+      else if (key == "relabel_speed")
+        o.relabel_speed = v.get<double>();
+      else if (key == "comment" || key.rfind("_", 0) == 0)
+        continue;
+      else
+        throw bad("unknown key '" + key + "' in the repair config");
     }
   } catch (const nlohmann::json::exception& e) {
     throw bad(e.what());
@@ -58,19 +66,21 @@ nlohmann::ordered_json to_json(const RepairOptions& o) {
   return j;
 }
 
-RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfile& profile, const std::string& source,
+RepairResult repair(Model& model, const motion::BvhDocument& input,
+                    const motion::SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options) {
   if (profile.channels() != model.channels)
-    throw std::runtime_error(source + ": profile '" + profile.name + "' gives " + std::to_string(profile.channels()) +
-                             " channels, the model has " + std::to_string(model.channels));
+    throw std::runtime_error(source + ": profile '" + profile.name + "' gives " +
+                             std::to_string(profile.channels()) + " channels, the model has " +
+                             std::to_string(model.channels));
   nlohmann::ordered_json ms;
   auto t = Clock::now();
-  const BvhDocument take = at_frame_rate(input, model.fps);
+  const motion::BvhDocument take = at_frame_rate(input, model.fps);
   if (take.frame_count < 2) throw std::runtime_error(source + ": needs at least two frames");
   const auto map = map_profile(profile, take, source);
-  FeatureOptions seen;
+  motion::FeatureOptions seen;
   seen.position_sigma = options.smoothing;
-  const Features features = compute_features(take, profile, map, seen);
+  const motion::Features features = compute_features(take, profile, map, seen);
   const auto lengths = profile_bone_lengths(take, profile);
   const WindowSet set = cut_windows(features, model, options.segment_frames);
   auto targets = targets_of(set.windows);
@@ -88,7 +98,7 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
   pass.iterations = options.optimise.iterations / 2;
   OptimiseResult opt = optimise_constraints(model, profile, h, targets, lengths, pass);
   if (options.optimise.iterations > 0) {
-    FeatureOptions relabel = seen;
+    motion::FeatureOptions relabel = seen;
     relabel.contact_speed = options.relabel_speed;
     relabel_contacts(model, profile, h, model.fps, relabel, targets);
     pass.iterations = options.optimise.iterations - pass.iterations;
@@ -98,17 +108,18 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
   }
   ms["optimise"] = ms_since(t);
   t = Clock::now();
-  const Features repaired = decode_blend(model, h, set);
+  const motion::Features repaired = decode_blend(model, h, set);
   ms["decode"] = ms_since(t);
 
   t = Clock::now();
-  const auto positions = profile_world_positions(repaired, profile, features.yaw[0], features.reference[0]);
-  IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
+  const auto positions =
+      profile_world_positions(repaired, profile, features.yaw[0], features.reference[0]);
+  motion::IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
   RepairResult result;
   result.motion = at_frame_rate(ik.motion, 1 / source_frame_time(input));
   // resample() keeps the duration, which at the model's rate may end up to one source frame
   // short (e.g. 994 frames at 120 fps): the last frame is held to give the input's count.
-  BvhDocument& out = result.motion;
+  motion::BvhDocument& out = result.motion;
   while (out.frame_count < input.frame_count) {
     out.motion.insert(out.motion.end(), out.motion.end() - out.channel_count, out.motion.end());
     ++out.frame_count;
@@ -126,21 +137,25 @@ RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfil
   r["segments"] = set.windows.size();
   r["options"] = to_json(options);
   r["iterations"] = opt.iterations;
-  r["costs"] = {{"input", to_json(input_costs(set, profile, targets, lengths, options.optimise.weights))},
-                {"projected", to_json(opt.before)},
-                {"repaired", to_json(opt.after)}};
+  r["costs"] = {
+      {"input", to_json(input_costs(set, profile, targets, lengths, options.optimise.weights))},
+      {"projected", to_json(opt.before)},
+      {"repaired", to_json(opt.after)}};
   r["ik"] = {{"mean_error_mm", 1000 * ik.mean_error_m}, {"max_error_mm", 1000 * ik.max_error_m}};
   r["ms"] = ms;
   return result;
 }
 
-nlohmann::ordered_json repair_file(Model& model, const std::string& input_path, const std::string& output_path,
-                                   const RepairOptions& options, const std::string& skeleton, const std::string& profiles_dir) {
+nlohmann::ordered_json repair_file(Model& model, const std::string& input_path,
+                                   const std::string& output_path, const RepairOptions& options,
+                                   const std::string& skeleton, const std::string& profiles_dir) {
   auto t = Clock::now();
-  const BvhDocument input = read_bvh_file(input_path);
+  const motion::BvhDocument input = motion::read_bvh_file(input_path);
   const double parse_ms = ms_since(t);
   const std::string source = input_path == "-" ? "<stdin>" : input_path;
-  RepairResult result = repair(model, input, profile_for_take(model, input, source, skeleton, profiles_dir), source, options);
+  RepairResult result =
+      repair(model, input, profile_for_take(model, input, source, skeleton, profiles_dir), source,
+             options);
   t = Clock::now();
   write_bvh_file(result.motion, output_path);
   auto& ms = result.report["ms"];

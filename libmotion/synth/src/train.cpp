@@ -23,10 +23,22 @@ namespace strider::synth {
 using namespace strider::nn;
 
 nlohmann::ordered_json TrainConfig::to_json() const {
-  return {{"stage", stage},         {"data", data},       {"output", output},         {"autoencoder", autoencoder},
-          {"hidden", hidden},       {"width", width},     {"epochs", epochs},         {"batch", batch},
-          {"threads", threads},     {"learning_rate", learning_rate}, {"l1", l1},     {"dropout", dropout},
-          {"validation_share", validation_share}, {"activation", activation}, {"unpool", unpool}, {"seed", seed}};
+  return {{"stage", stage},
+          {"data", data},
+          {"output", output},
+          {"autoencoder", autoencoder},
+          {"hidden", hidden},
+          {"width", width},
+          {"epochs", epochs},
+          {"batch", batch},
+          {"threads", threads},
+          {"learning_rate", learning_rate},
+          {"l1", l1},
+          {"dropout", dropout},
+          {"validation_share", validation_share},
+          {"activation", activation},
+          {"unpool", unpool},
+          {"seed", seed}};
 }
 
 TrainConfig load_train_config(const std::string& path) {
@@ -34,36 +46,60 @@ TrainConfig load_train_config(const std::string& path) {
   const nlohmann::json j = read_json_object(path, "the training config");
   try {
     for (const auto& [key, v] : j.items()) {
-      if (key == "stage") c.stage = v.get<std::string>();
-      else if (key == "data") c.data = v.get<std::string>();
-      else if (key == "output") c.output = v.get<std::string>();
-      else if (key == "autoencoder") c.autoencoder = v.get<std::string>();
-      else if (key == "hidden") c.hidden = v.get<int>();
-      else if (key == "width") c.width = v.get<int>();
-      else if (key == "epochs") c.epochs = v.get<int>();
-      else if (key == "batch") c.batch = v.get<int>();
-      else if (key == "threads") c.threads = v.get<int>();
-      else if (key == "learning_rate") c.learning_rate = v.get<double>();
-      else if (key == "l1") c.l1 = v.get<double>();
-      else if (key == "dropout") c.dropout = v.get<double>();
-      else if (key == "validation_share") c.validation_share = v.get<double>();
-      else if (key == "activation") c.activation = v.get<std::string>();
-      else if (key == "unpool") c.unpool = v.get<std::string>();
-      else if (key == "seed") c.seed = v.get<std::uint64_t>();
-      else if (key == "comment" || key.rfind("_", 0) == 0) continue;
-      else throw std::runtime_error(path + ": unknown key '" + key + "' in the training config");
+      if (key == "stage")
+        c.stage = v.get<std::string>();
+      else if (key == "data")
+        c.data = v.get<std::string>();
+      else if (key == "output")
+        c.output = v.get<std::string>();
+      else if (key == "autoencoder")
+        c.autoencoder = v.get<std::string>();
+      else if (key == "hidden")
+        c.hidden = v.get<int>();
+      else if (key == "width")
+        c.width = v.get<int>();
+      else if (key == "epochs")
+        c.epochs = v.get<int>();
+      else if (key == "batch")
+        c.batch = v.get<int>();
+      else if (key == "threads")
+        c.threads = v.get<int>();
+      else if (key == "learning_rate")
+        c.learning_rate = v.get<double>();
+      else if (key == "l1")
+        c.l1 = v.get<double>();
+      else if (key == "dropout")
+        c.dropout = v.get<double>();
+      else if (key == "validation_share")
+        c.validation_share = v.get<double>();
+      else if (key == "activation")
+        c.activation = v.get<std::string>();
+      else if (key == "unpool")
+        c.unpool = v.get<std::string>();
+      else if (key == "seed")
+        c.seed = v.get<std::uint64_t>();
+      else if (key == "comment" || key.rfind("_", 0) == 0)
+        continue;
+      else
+        throw std::runtime_error(path + ": unknown key '" + key + "' in the training config");
     }
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
   auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
-  if (c.stage != "autoencoder" && c.stage != "regressor") throw bad("stage must be \"autoencoder\" or \"regressor\"");
+  if (c.stage != "autoencoder" && c.stage != "regressor")
+    throw bad("stage must be \"autoencoder\" or \"regressor\"");
   if (c.data.empty() || c.output.empty()) throw bad("\"data\" and \"output\" are required");
-  if (c.stage == "regressor" && c.autoencoder.empty()) throw bad("the regressor stage needs \"autoencoder\"");
-  if (c.activation != "relu" && c.activation != "prelu") throw bad("activation must be \"relu\" or \"prelu\"");
-  if (c.unpool != "repeat" && c.unpool != "random") throw bad("unpool must be \"repeat\" or \"random\"");
-  if (c.epochs < 1 || c.batch < 1 || c.threads < 1 || c.hidden < 1 || c.width < 1) throw bad("epochs, batch, threads, hidden and width must be positive");
-  if (!(c.learning_rate > 0) || c.l1 < 0 || c.dropout < 0 || c.dropout >= 1 || c.validation_share < 0 || c.validation_share >= 1)
+  if (c.stage == "regressor" && c.autoencoder.empty())
+    throw bad("the regressor stage needs \"autoencoder\"");
+  if (c.activation != "relu" && c.activation != "prelu")
+    throw bad("activation must be \"relu\" or \"prelu\"");
+  if (c.unpool != "repeat" && c.unpool != "random")
+    throw bad("unpool must be \"repeat\" or \"random\"");
+  if (c.epochs < 1 || c.batch < 1 || c.threads < 1 || c.hidden < 1 || c.width < 1)
+    throw bad("epochs, batch, threads, hidden and width must be positive");
+  if (!(c.learning_rate > 0) || c.l1 < 0 || c.dropout < 0 || c.dropout >= 1 ||
+      c.validation_share < 0 || c.validation_share >= 1)
     throw bad("learning_rate > 0, l1 >= 0, 0 <= dropout < 1, 0 <= validation_share < 1");
   return c;
 }
@@ -71,7 +107,11 @@ TrainConfig load_train_config(const std::string& path) {
 namespace {
 
 AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels) {
-  return {channels, c.hidden, c.width, c.dropout, c.activation == "prelu" ? Activation::PReLU : Activation::ReLU,
+  return {channels,
+          c.hidden,
+          c.width,
+          c.dropout,
+          c.activation == "prelu" ? Activation::PReLU : Activation::ReLU,
           c.unpool == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
 }
 
@@ -93,13 +133,14 @@ struct Batch {
   std::vector<float> mask;
 };
 
-void fill_batch(const ClipSet& clips, const std::vector<int>& idx, std::size_t from, std::size_t count, Batch& b) {
+void fill_batch(const motion::ClipSet& clips, const std::vector<int>& idx, std::size_t from,
+                std::size_t count, Batch& b) {
   const int C = clips.channels, W = clips.window;
   b.x.reshape(int(count), C, W);
   b.traj.reshape(int(count), 7, W);
   b.mask.resize(count * std::size_t(W));
   for (std::size_t k = 0; k < count; ++k) {
-    const Window& w = clips.windows[std::size_t(idx[from + k])];
+    const motion::Window& w = clips.windows[std::size_t(idx[from + k])];
     std::copy(w.values.begin(), w.values.end(), b.x.sample(int(k)));
     std::copy(w.values.end() - std::ptrdiff_t(7 * W), w.values.end(), b.traj.sample(int(k)));
     std::copy(w.mask.begin(), w.mask.end(), b.mask.begin() + std::ptrdiff_t(k * std::size_t(W)));
@@ -110,8 +151,9 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
   std::string csv = "epoch,train_loss,validation_loss,seconds\n";
   char line[160];
   for (const auto& h : history) {
-    std::snprintf(line, sizeof line, "%d,%.9g,%.9g,%.3f\n", h.at("epoch").get<int>(), h.at("train").get<double>(),
-                  h.at("validation").get<double>(), h.at("seconds").get<double>());
+    std::snprintf(line, sizeof line, "%d,%.9g,%.9g,%.3f\n", h.at("epoch").get<int>(),
+                  h.at("train").get<double>(), h.at("validation").get<double>(),
+                  h.at("seconds").get<double>());
     csv += line;
   }
   write_file_atomic(path, csv);
@@ -119,8 +161,8 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
 
 // Mean Gram matrix (H H^T / real hidden frames) of the encoded training windows per style label:
 // "style.<label>" [hidden, hidden] and meta.styles {label: windows}.
-void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const ClipSet& clips, const std::vector<int>& idx, int batch_size,
-                    Rng& rng) {
+void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const motion::ClipSet& clips,
+                    const std::vector<int>& idx, int batch_size, Rng& rng) {
   const int H = ae.config().hidden;
   std::map<std::string, std::pair<std::vector<double>, int>> bank;
   Batch batch;
@@ -141,10 +183,12 @@ void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const ClipSet& clips
       if (real.empty()) continue;
       Eigen::MatrixXf m(H, int(real.size()));
       for (int i = 0; i < H; ++i)
-        for (std::size_t r = 0; r < real.size(); ++r) m(i, int(r)) = hs[std::size_t(i) * h.frames + real[r]];
+        for (std::size_t r = 0; r < real.size(); ++r)
+          m(i, int(r)) = hs[std::size_t(i) * h.frames + real[r]];
       const Eigen::MatrixXf g = m * m.transpose();
       for (int i = 0; i < H; ++i)
-        for (int j = 0; j < H; ++j) sum[std::size_t(i) * H + j] += double(g(i, j)) / double(real.size());
+        for (int j = 0; j < H; ++j)
+          sum[std::size_t(i) * H + j] += double(g(i, j)) / double(real.size());
       ++n;
     }
   }
@@ -160,7 +204,7 @@ void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const ClipSet& clips
 
 }  // namespace
 
-Split split_by_take(const ClipSet& clips, double share, std::uint64_t seed) {
+Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t seed) {
   std::set<std::string> names;
   for (const auto& l : clips.labels) names.insert(l.file);
   std::vector<std::string> takes(names.begin(), names.end());
@@ -175,10 +219,11 @@ Split split_by_take(const ClipSet& clips, double share, std::uint64_t seed) {
   return split;
 }
 
-void train(const TrainConfig& config, bool resume, int stop_after, const std::function<void(int, int, int, double)>& on_batch,
+void train(const TrainConfig& config, bool resume, int stop_after,
+           const std::function<void(int, int, int, double)>& on_batch,
            const std::function<void(const EpochReport&)>& on_epoch) {
   set_threads(config.threads);
-  ClipSet clips = load_clips(config.data);
+  motion::ClipSet clips = motion::load_clips(config.data);
   for (auto& w : clips.windows) normalise(w, clips.stats);
   const Split split = split_by_take(clips, config.validation_share, config.seed);
   const std::vector<int>& train_idx = split.train;
@@ -207,7 +252,8 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
   if (resume) {
     const auto ck = Checkpoint::load(config.output);
     if (ck.meta.value("stage", "") != config.stage)
-      throw std::runtime_error(config.output + ": is not a checkpoint of the " + config.stage + " stage; cannot resume");
+      throw std::runtime_error(config.output + ": is not a checkpoint of the " + config.stage +
+                               " stage; cannot resume");
     ck.get_parameters(params);
     step = ck.get_optimizer("adam", adam);
     epoch = ck.meta.at("epoch").get<int>();
@@ -217,7 +263,8 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
 
   Batch batch;
   Tensor<float> dy, dh;
-  const int batches = int((train_idx.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
+  const int batches =
+      int((train_idx.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
   int run_epochs = 0;
   while (epoch < config.epochs && (stop_after <= 0 || run_epochs < stop_after)) {
     ++epoch;
@@ -231,17 +278,21 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
       const std::size_t count = std::min(std::size_t(config.batch), order.size() - from);
       fill_batch(clips, order, from, count, batch);
       zero_grad(params);
-      const Tensor<float>& h = regressor_stage ? reg.forward(batch.traj, true, rng) : ae.encode(batch.x, true, rng);
+      const Tensor<float>& h =
+          regressor_stage ? reg.forward(batch.traj, true, rng) : ae.encode(batch.x, true, rng);
       const Tensor<float>& y = ae.decode(h, true, rng);
       double loss = masked_mse(y, batch.x, batch.mask, &dy);
       loss += l1_penalty(params, config.l1);
       if (!std::isfinite(loss))
-        throw std::runtime_error("epoch " + std::to_string(epoch) + ": the loss is " + (std::isnan(loss) ? "NaN" : "infinite") +
+        throw std::runtime_error("epoch " + std::to_string(epoch) + ": the loss is " +
+                                 (std::isnan(loss) ? "NaN" : "infinite") +
                                  "; lower learning_rate in the config and start again");
       dh.resize_zero(h.batch, h.channels, h.frames);
       ae.backward_decode(dy, &dh);
-      if (regressor_stage) reg.backward(dh, nullptr);
-      else ae.backward_encode(dh, nullptr);
+      if (regressor_stage)
+        reg.backward(dh, nullptr);
+      else
+        ae.backward_encode(dh, nullptr);
       adam.step(params, ++step);
       sum += loss;
       if (on_batch) on_batch(epoch, b + 1, batches, loss);
@@ -250,15 +301,19 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
     for (std::size_t from = 0; from < valid_idx.size(); from += std::size_t(config.batch)) {
       const std::size_t count = std::min(std::size_t(config.batch), valid_idx.size() - from);
       fill_batch(clips, valid_idx, from, count, batch);
-      const Tensor<float>& h = regressor_stage ? reg.forward(batch.traj, false, rng) : ae.encode(batch.x, false, rng);
+      const Tensor<float>& h =
+          regressor_stage ? reg.forward(batch.traj, false, rng) : ae.encode(batch.x, false, rng);
       double frames = 0;
       for (float m : batch.mask) frames += m;
       valid += masked_mse(ae.decode(h, false, rng), batch.x, batch.mask, nullptr) * frames;
       weight += frames;
     }
-    EpochReport report{epoch, config.epochs, sum / batches, weight > 0 ? valid / weight : 0.0,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-    history.push_back({{"epoch", epoch}, {"train", report.train_loss}, {"validation", report.validation_loss},
+    EpochReport report{
+        epoch, config.epochs, sum / batches, weight > 0 ? valid / weight : 0.0,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+    history.push_back({{"epoch", epoch},
+                       {"train", report.train_loss},
+                       {"validation", report.validation_loss},
                        {"seconds", report.seconds}});
 
     Checkpoint ck;
@@ -296,7 +351,7 @@ void train(const TrainConfig& config, bool resume, int stop_after, const std::fu
       // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
       // model; synthesis from a path spec then says so.
       try {
-        put_gait(ck, fit_gait(load_clips(config.data), train_idx));
+        put_gait(ck, fit_gait(motion::load_clips(config.data), train_idx));
         changed = true;
       } catch (const std::runtime_error&) {
       }

@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
-namespace strider {
+namespace strider::motion {
 
 struct BvhBenchOptions {
-  std::string data_dir;   // holds bandai-locomotion/ and golden/cmu_131_01.bvh
-  int repeats = 5;        // each figure is the median over this many runs
+  std::string data_dir;  // holds bandai-locomotion/ and golden/cmu_131_01.bvh
+  int repeats = 5;       // each figure is the median over this many runs
 };
 
 // Measures, over all of data_dir/bandai-locomotion and over golden/cmu_131_01.bvh: parse
@@ -18,4 +18,4 @@ struct BvhBenchOptions {
 // (joint-frames per second, End Sites not counted). Throws std::runtime_error if data is missing.
 nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options);
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -13,29 +13,36 @@
 
 #include "strider/motion/rotation.h"
 
-namespace strider {
+namespace strider::motion {
 
-enum class Channel : std::uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+enum class Channel : std::uint8_t {
+  Xposition,
+  Yposition,
+  Zposition,
+  Xrotation,
+  Yrotation,
+  Zrotation
+};
 const char* to_string(Channel c);
 inline bool is_position(Channel c) { return c <= Channel::Zposition; }
 // 0 = X, 1 = Y, 2 = Z for either kind of channel.
 inline int axis_of(Channel c) { return static_cast<int>(c) % 3; }
 
 struct BvhJoint {
-  std::string name;             // empty for End Sites
-  int parent = -1;              // index into BvhDocument::joints, -1 for a ROOT
-  vec3 offset;                  // in file units
+  std::string name;               // empty for End Sites
+  int parent = -1;                // index into BvhDocument::joints, -1 for a ROOT
+  vec3 offset;                    // in file units
   std::vector<Channel> channels;  // in file order
-  int first_channel = 0;        // index of channels[0] within a motion row
-  bool end_site = false;        // an End Site: no name, no channels, no children
+  int first_channel = 0;          // index of channels[0] within a motion row
+  bool end_site = false;          // an End Site: no name, no channels, no children
 };
 
 struct BvhDocument {
   std::vector<BvhJoint> joints;  // parents before children, in file order
   int frame_count = 0;
-  double frame_time = 0;         // seconds per frame, > 0
-  int channel_count = 0;         // values per motion row
-  std::vector<double> motion;    // frame_count x channel_count, row-major
+  double frame_time = 0;       // seconds per frame, > 0
+  int channel_count = 0;       // values per motion row
+  std::vector<double> motion;  // frame_count x channel_count, row-major
 
   double* frame(int f) { return motion.data() + static_cast<std::size_t>(f) * channel_count; }
   const double* frame(int f) const {
@@ -66,8 +73,8 @@ class BvhError : public std::runtime_error {
 
 // Limits of the parser: inputs beyond them are rejected with a BvhError, never allocated.
 struct BvhLimits {
-  int max_joints = 10000;          // joints plus End Sites
-  int max_depth = 1000;            // nesting levels of JOINT blocks (the written file grows with depth^2)
+  int max_joints = 10000;  // joints plus End Sites
+  int max_depth = 1000;    // nesting levels of JOINT blocks (the written file grows with depth^2)
   std::size_t max_name_length = 256;
 };
 
@@ -88,4 +95,4 @@ std::string write_bvh(const BvhDocument& doc);
 // run never leaves a partial file. Throws std::runtime_error naming the path on failure.
 void write_bvh_file(const BvhDocument& doc, const std::string& path);
 
-}  // namespace strider
+}  // namespace strider::motion

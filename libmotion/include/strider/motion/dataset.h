@@ -7,13 +7,13 @@
 
 #include "strider/motion/features.h"
 
-namespace strider {
+namespace strider::motion {
 
 // One window: channels x frames (the network's layout), float, and a per-frame mask that is 1
 // on real frames and 0 on padding.
 struct Window {
-  int source = 0;   // index of the take it came from
-  int start = 0;    // first feature row of the take in this window
+  int source = 0;  // index of the take it came from
+  int start = 0;   // first feature row of the take in this window
   int channels = 0, frames = 0;
   std::vector<float> values;  // channels x frames
   std::vector<float> mask;    // frames
@@ -22,7 +22,8 @@ struct Window {
 // Windows of `window` rows every `stride` rows, the last one reaching the end of the take; a
 // window that runs past the end (or a take shorter than a window) is padded by repeating the
 // last real row with root velocity and turning set to 0.
-std::vector<Window> make_windows(const Features& features, int source, int window = 240, int stride = 120);
+std::vector<Window> make_windows(const Features& features, int source, int window = 240,
+                                 int stride = 120);
 
 // Per-channel mean over real frames; one std shared by all position channels; each root-motion
 // channel its own std; contacts mean 0.5, std 0.5.
@@ -34,9 +35,9 @@ Normalisation compute_normalisation(const std::vector<Window>& windows);
 void normalise(Window& w, const Normalisation& n);
 void denormalise(Window& w, const Normalisation& n);
 
-}  // namespace strider
+}  // namespace strider::motion
 
-namespace strider {
+namespace strider::motion {
 
 // Where a window came from.
 struct ClipLabel {
@@ -70,4 +71,4 @@ void save_clips(const ClipSet& clips, const std::string& path);
 // Throws TensorFileError naming the file for a damaged or foreign file.
 ClipSet load_clips(const std::string& path);
 
-}  // namespace strider
+}  // namespace strider::motion

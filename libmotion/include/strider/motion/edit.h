@@ -7,7 +7,7 @@
 
 #include "strider/motion/bvh.h"
 
-namespace strider {
+namespace strider::motion {
 
 // The frame time resampling works with: a Frame Time that is a rounded integer rate (0.0333333,
 // .0083333) is taken as that rate exactly (1/30, 1/120 s), so that source frames keep their
@@ -15,10 +15,10 @@ namespace strider {
 double source_frame_time(const BvhDocument& doc);
 
 // Resamples to `fps` frames per second over the same duration: the new frame m sits at time
-// m / fps (source frame f at f * source_frame_time); rotations of joints with three rotation channels are slerped and written back in
-// the joint's own order, continuous with the source angles; other channels are interpolated
-// linearly. A new frame that falls on a source frame copies it exactly. Throws
-// std::invalid_argument for fps <= 0 or a document without frames.
+// m / fps (source frame f at f * source_frame_time); rotations of joints with three rotation
+// channels are slerped and written back in the joint's own order, continuous with the source
+// angles; other channels are interpolated linearly. A new frame that falls on a source frame copies
+// it exactly. Throws std::invalid_argument for fps <= 0 or a document without frames.
 BvhDocument resample(const BvhDocument& doc, double fps);
 // The document itself when it already runs at `fps` (within 1e-6 relative), else resample().
 BvhDocument at_frame_rate(const BvhDocument& doc, double fps);
@@ -68,4 +68,4 @@ struct Corruption {
 };
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& corruption);
 
-}  // namespace strider
+}  // namespace strider::motion

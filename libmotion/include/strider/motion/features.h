@@ -16,7 +16,7 @@
 
 #include "strider/motion/bvh.h"
 
-namespace strider {
+namespace strider::motion {
 
 struct SkeletonProfile {
   std::string name;
@@ -38,14 +38,17 @@ nlohmann::ordered_json profile_to_json(const SkeletonProfile& profile);
 
 // Indices into doc.joints of the profile's joints. Throws std::runtime_error listing every
 // profile joint the document lacks.
-std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc, const std::string& source);
+std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc,
+                             const std::string& source);
 
 struct FeatureOptions {
-  double reference_sigma = 3;    // frames, Gaussian smoothing of the reference point
-  double facing_sigma = 20;      // frames, Gaussian smoothing of the facing direction
-  double position_sigma = 0;     // frames, Gaussian smoothing of the joint positions first (noisy input)
-  double contact_speed = 1.0;    // m/s: a foot joint slower than this ...
-  double contact_height_ankle = 0.18, contact_height_toe = 0.10;  // ... and lower than this is planted
+  double reference_sigma = 3;  // frames, Gaussian smoothing of the reference point
+  double facing_sigma = 20;    // frames, Gaussian smoothing of the facing direction
+  double position_sigma =
+      0;  // frames, Gaussian smoothing of the joint positions first (noisy input)
+  double contact_speed = 1.0;  // m/s: a foot joint slower than this ...
+  double contact_height_ankle = 0.18,
+         contact_height_toe = 0.10;  // ... and lower than this is planted
 };
 
 // Features of a take at its own frame rate (resample first for another rate): frames - 1 rows
@@ -53,9 +56,9 @@ struct FeatureOptions {
 // turns the facing direction onto +Z and the reference point, for going back to the world.
 struct Features {
   int frames = 0, channels = 0;
-  std::vector<double> values;    // frames x channels
-  std::vector<double> yaw;       // frames + 1 entries: the source frames' facing yaw
-  std::vector<vec3> reference;   // frames + 1 entries: the source frames' reference point (m)
+  std::vector<double> values;   // frames x channels
+  std::vector<double> yaw;      // frames + 1 entries: the source frames' facing yaw
+  std::vector<vec3> reference;  // frames + 1 entries: the source frames' reference point (m)
   double* row(int f) { return values.data() + std::size_t(f) * channels; }
   const double* row(int f) const { return values.data() + std::size_t(f) * channels; }
 };
@@ -64,11 +67,12 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
 
 // World positions (metres) of the reference point and the J joints for every feature row:
 // rows x (J + 1), from integrating the root motion from the start yaw and reference point.
-std::vector<vec3> world_positions(const Features& features, int joints, double start_yaw, vec3 start_reference);
+std::vector<vec3> world_positions(const Features& features, int joints, double start_yaw,
+                                  vec3 start_reference);
 
 // The features of the mirrored take (left and right swapped, x negated, turning negated), given
 // the profile's left/right joint pairs as index pairs into the profile joints.
 std::vector<std::pair<int, int>> profile_mirror_pairs(const SkeletonProfile& profile);
 void mirror_features(Features& features, const std::vector<std::pair<int, int>>& pairs);
 
-}  // namespace strider
+}  // namespace strider::motion

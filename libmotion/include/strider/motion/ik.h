@@ -17,7 +17,7 @@
 
 #include "strider/motion/features.h"
 
-namespace strider {
+namespace strider::motion {
 
 struct IkResult {
   BvhDocument motion;
@@ -29,7 +29,7 @@ struct IkResult {
 // frames x J world positions in metres of the profile joints (J = profile.joints.size()).
 // The result has `frames` frames of `frame_time` seconds. Throws std::runtime_error if the
 // skeleton does not fit the profile, or std::invalid_argument for a bad target count.
-IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile, const std::vector<vec3>& targets,
-                       int frames, double frame_time);
+IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile,
+                       const std::vector<vec3>& targets, int frames, double frame_time);
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -7,7 +7,7 @@
 
 #include "strider/motion/bvh.h"
 
-namespace strider {
+namespace strider::motion {
 
 struct LengthUnit {
   const char* name;
@@ -21,12 +21,12 @@ LengthUnit guess_length_unit(double height_in_units);
 struct BvhSummary {
   std::string source;
   int joints = 0, end_sites = 0, channels = 0, frames = 0;
-  double frame_rate = 0, duration = 0;     // frames per second, seconds (frames x frame time)
-  double height_units = 0;                 // median over frames of the vertical extent of all nodes
-  std::string unit;                        // "m", "cm", ... or "given" for --scale
+  double frame_rate = 0, duration = 0;  // frames per second, seconds (frames x frame time)
+  double height_units = 0;              // median over frames of the vertical extent of all nodes
+  std::string unit;                     // "m", "cm", ... or "given" for --scale
   double metres_per_unit = 1;
   double height_m = 0;
-  vec3 box_min, box_max;                   // over all nodes and frames, file units
+  vec3 box_min, box_max;  // over all nodes and frames, file units
   std::string root;
 };
 
@@ -37,4 +37,4 @@ nlohmann::ordered_json to_json(const BvhSummary& s);
 // A few human-readable lines.
 std::string to_text(const BvhSummary& s);
 
-}  // namespace strider
+}  // namespace strider::motion

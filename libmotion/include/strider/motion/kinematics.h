@@ -5,7 +5,7 @@
 
 #include "strider/motion/bvh.h"
 
-namespace strider {
+namespace strider::motion {
 
 struct Transform {
   quat rotation;
@@ -34,8 +34,12 @@ struct WorldMotion {
   int nodes = 0;
   std::vector<quat> rotations;
   std::vector<vec3> positions;
-  const vec3* positions_at(int frame) const { return positions.data() + static_cast<std::size_t>(frame) * nodes; }
-  const quat* rotations_at(int frame) const { return rotations.data() + static_cast<std::size_t>(frame) * nodes; }
+  const vec3* positions_at(int frame) const {
+    return positions.data() + static_cast<std::size_t>(frame) * nodes;
+  }
+  const quat* rotations_at(int frame) const {
+    return rotations.data() + static_cast<std::size_t>(frame) * nodes;
+  }
 };
 
 // World transforms of every node in frame `frame`, into arrays of doc.joints.size() entries.
@@ -45,4 +49,4 @@ WorldMotion forward_kinematics(const BvhDocument& doc);
 // World positions of the rest pose (OFFSETs only, no channels), one per node.
 std::vector<vec3> rest_positions(const BvhDocument& doc);
 
-}  // namespace strider
+}  // namespace strider::motion

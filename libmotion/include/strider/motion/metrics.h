@@ -22,19 +22,20 @@
 
 #include "strider/motion/features.h"
 
-namespace strider {
+namespace strider::motion {
 
 struct MetricsOptions {
   // Common rate of comparison; 0: the reference's own (the take's own when alone), so that a
   // take is not judged on frames interpolated between its own (slerped joint rotations move a
   // planted foot between two frames).
   double fps = 0;
-  double skate_limit = 0.10;    // m/s
+  double skate_limit = 0.10;  // m/s
 };
 
 // Measures of one take alone: {"frames", "foot_skate_cm_s", "foot_skate_share", "contact_frames",
 // "jerk_m_s3"}.
-nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile, const MetricsOptions& options = {});
+nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
+                                       const MetricsOptions& options = {});
 
 // `take` against `reference` over their common frames (the shorter of the two at options.fps):
 // {"frames", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
@@ -44,7 +45,8 @@ nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonPr
 // reference's contact frames}.
 // Throws std::runtime_error if either take does not fit its profile or has fewer than 4 frames.
 nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
-                                      const BvhDocument& reference, const SkeletonProfile& reference_profile,
+                                      const BvhDocument& reference,
+                                      const SkeletonProfile& reference_profile,
                                       const MetricsOptions& options = {});
 
-}  // namespace strider
+}  // namespace strider::motion

@@ -7,7 +7,7 @@
 
 #include "strider/motion/dataset.h"
 
-namespace strider {
+namespace strider::motion {
 
 struct PrepConfig {
   double fps = 60;
@@ -31,23 +31,24 @@ std::vector<std::string> collect_bvh_files(const std::vector<std::string>& input
 SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir);
 // The first profile in DIR/*.json (by name) that fits `doc`; throws std::runtime_error listing,
 // per profile, the joints the document lacks.
-SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source, const std::string& profiles_dir);
+SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source,
+                               const std::string& profiles_dir);
 
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
 // `profile` is used for every file (pass the detected profile of the first file for "auto").
 // `progress(done, total)` is called from the calling thread only.
-ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile, const PrepConfig& config,
-                      const std::function<void(int, int)>& progress = {});
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
+                      const PrepConfig& config, const std::function<void(int, int)>& progress = {});
 
 // A text table: per-channel mean and std of the real frames, and the contact share per foot
 // joint and content label.
 std::string clip_statistics(const ClipSet& clips);
 
-}  // namespace strider
+}  // namespace strider::motion
 
-namespace strider {
+namespace strider::motion {
 // Writes each window of `clips` as a BVH under `dir` (created if missing): the source take
 // resampled to the clip set's rate (mirrored for mirrored windows), the window's real frames,
 // named <take>_<start>[_mirrored].bvh. Returns the number of files written.
 int export_window_bvh(const ClipSet& clips, const std::string& dir);
-}  // namespace strider
+}  // namespace strider::motion

@@ -17,7 +17,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace strider {
+namespace strider::motion {
 
 struct vec3 {
   double x = 0, y = 0, z = 0;
@@ -43,10 +43,9 @@ struct quat {
 };
 
 inline quat operator*(quat a, quat b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 inline quat conjugate(quat q) { return {q.w, -q.x, -q.y, -q.z}; }
 inline double dot(quat a, quat b) { return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z; }
@@ -74,9 +73,9 @@ mat3 mat3_from_axis(int axis, double angle);
 
 // The six Tait-Bryan orders, named by the axes as listed (see the header comment).
 enum class EulerOrder : std::uint8_t { XYZ, XZY, YXZ, YZX, ZXY, ZYX };
-inline constexpr std::array<EulerOrder, 6> kAllEulerOrders = {
-    EulerOrder::XYZ, EulerOrder::XZY, EulerOrder::YXZ,
-    EulerOrder::YZX, EulerOrder::ZXY, EulerOrder::ZYX};
+inline constexpr std::array<EulerOrder, 6> kAllEulerOrders = {EulerOrder::XYZ, EulerOrder::XZY,
+                                                              EulerOrder::YXZ, EulerOrder::YZX,
+                                                              EulerOrder::ZXY, EulerOrder::ZYX};
 // Axis indices (0 = X, 1 = Y, 2 = Z) of the order, first listed first.
 std::array<int, 3> axes_of(EulerOrder order);
 // The order whose axes are a0, a1, a2 (must be a permutation of 0, 1, 2).
@@ -96,4 +95,4 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline double deg_to_rad(double d) { return d * (kPi / 180.0); }
 inline double rad_to_deg(double r) { return r * (180.0 / kPi); }
 
-}  // namespace strider
+}  // namespace strider::motion

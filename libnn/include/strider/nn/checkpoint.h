@@ -10,7 +10,9 @@
 
 namespace strider::nn {
 
-inline constexpr TensorFileKind kCheckpointKind{{'S', 'T', 'R', 'I', 'D', 'R', 'N', 'N'}, 1, "checkpoint",
+inline constexpr TensorFileKind kCheckpointKind{{'S', 'T', 'R', 'I', 'D', 'R', 'N', 'N'},
+                                                1,
+                                                "checkpoint",
                                                 "pass a .ckpt written by motion-train"};
 using CheckpointError = TensorFileError;
 using strider::NamedTensor;

@@ -100,12 +100,17 @@ class PReLU {
 template <class T>
 class Rectifier {
  public:
-  Rectifier(const std::string& name, int channels, bool parametric) : prelu_(name, channels), parametric_(parametric) {}
+  Rectifier(const std::string& name, int channels, bool parametric)
+      : prelu_(name, channels), parametric_(parametric) {}
   bool parametric() const { return parametric_; }
   // The slope, for PReLU; nothing for ReLU.
-  std::vector<Parameter<T>*> parameters() { return parametric_ ? std::vector<Parameter<T>*>{&prelu_.slope} : std::vector<Parameter<T>*>{}; }
+  std::vector<Parameter<T>*> parameters() {
+    return parametric_ ? std::vector<Parameter<T>*>{&prelu_.slope} : std::vector<Parameter<T>*>{};
+  }
   void init() { prelu_.init(); }
-  void forward(const Tensor<T>& x, Tensor<T>& y) { parametric_ ? prelu_.forward(x, y) : relu_.forward(x, y); }
+  void forward(const Tensor<T>& x, Tensor<T>& y) {
+    parametric_ ? prelu_.forward(x, y) : relu_.forward(x, y);
+  }
   void backward(const Tensor<T>& x, const Tensor<T>& dy, Tensor<T>* dx) {
     parametric_ ? prelu_.backward(x, dy, dx) : relu_.backward(x, dy, dx);
   }

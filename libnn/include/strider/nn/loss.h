@@ -17,7 +17,8 @@ using Same = std::type_identity_t<T>;
 // mask has batch x frames entries, or is empty for all frames. Writes dL/dy into *dy when not
 // null (resized to y's shape). An all-zero mask gives L = 0 and a zero gradient.
 template <class T>
-double masked_mse(const Tensor<T>& y, const Tensor<T>& target, const std::vector<Same<T>>& mask, Tensor<Same<T>>* dy);
+double masked_mse(const Tensor<T>& y, const Tensor<T>& target, const std::vector<Same<T>>& mask,
+                  Tensor<Same<T>>* dy);
 
 // L1 weight penalty l1 * sum over the parameters of mean |p|. Accumulates its gradient
 // (l1 * sign(p) / size) into the non-frozen parameters' grad.
@@ -31,10 +32,12 @@ void gram(const Tensor<T>& h, std::vector<T>& g);
 // Style loss alpha * sum_b sum_{i,j} (G[b]_ij - target_ij)^2, target one C x C matrix (for
 // every sample). Accumulates dL/dH into *dh (h's shape) when not null.
 template <class T>
-double gram_loss(const Tensor<T>& h, const std::vector<T>& target, double alpha, Tensor<Same<T>>* dh);
+double gram_loss(const Tensor<T>& h, const std::vector<T>& target, double alpha,
+                 Tensor<Same<T>>* dh);
 
 // Content loss beta * sum (h - target)^2. Accumulates dL/dh into *dh when not null.
 template <class T>
-double squared_distance(const Tensor<T>& h, const Tensor<T>& target, double beta, Tensor<Same<T>>* dh);
+double squared_distance(const Tensor<T>& h, const Tensor<T>& target, double beta,
+                        Tensor<Same<T>>* dh);
 
 }  // namespace strider::nn

@@ -57,16 +57,17 @@ class Autoencoder {
   AutoencoderConfig config_;
   Dropout<T> drop_in_, drop_hidden_;
   Conv1d<T> enc_, dec_;
-  Conv1d<T> poly_;   // the polyphase decoder: hidden -> 2 x channels at the hidden rate
-  int poly_half_;    // taps of poly_ reach hidden frames s - poly_half_ .. s + poly_half_
-  bool fused_ = false;  // whether the last decode ran in polyphase form
+  Conv1d<T> poly_;           // the polyphase decoder: hidden -> 2 x channels at the hidden rate
+  int poly_half_;            // taps of poly_ reach hidden frames s - poly_half_ .. s + poly_half_
+  bool fused_ = false;       // whether the last decode ran in polyphase form
   bool poly_fresh_ = false;  // poly_ holds the current decoder weights (kept only while frozen)
   Tensor<T> d_poly_, g_poly_;
   void derive_polyphase_weights();
   MaxPool2<T> pool_;
   Rectifier<T> act_;
   Unpool2<T> unpool_;
-  // encode: x -> dropped -> conv -> pooled -> hidden ; decode: h -> unpooled -> unpooled_dropped -> out
+  // encode: x -> dropped -> conv -> pooled -> hidden ; decode: h -> unpooled -> unpooled_dropped ->
+  // out
   Tensor<T> e_dropped_, e_conv_, e_pooled_, e_hidden_, d_unpooled_, d_dropped_, d_out_;
   Tensor<T> g_a_, g_b_;  // gradient scratch
 };
@@ -85,7 +86,8 @@ class Regressor {
   explicit Regressor(const RegressorConfig& config = {});
   const RegressorConfig& config() const { return config_; }
   void init(Rng& rng);
-  std::vector<Parameter<T>*> parameters();  // "reg.conv1.*", "reg.conv2.*", "reg.conv3.*", "reg.act.slope"
+  std::vector<Parameter<T>*>
+  parameters();  // "reg.conv1.*", "reg.conv2.*", "reg.conv3.*", "reg.act.slope"
   // t: B x inputs x F (F even) -> B x hidden x F/2.
   const Tensor<T>& forward(const Tensor<T>& t, bool train, Rng& rng);
   // After forward: accumulates the parameter gradients; dt += dL/dt when not null.

@@ -14,7 +14,8 @@ struct Tensor {
   std::vector<T> data;
 
   Tensor() = default;
-  Tensor(int b, int c, int f) : batch(b), channels(c), frames(f), data(std::size_t(b) * c * f, T(0)) {}
+  Tensor(int b, int c, int f)
+      : batch(b), channels(c), frames(f), data(std::size_t(b) * c * f, T(0)) {}
   std::size_t size() const { return data.size(); }
   // Reshapes to b x c x f; reuses the storage (no allocation once it is large enough), zeroes it.
   void resize_zero(int b, int c, int f) {

@@ -55,28 +55,31 @@ View parse_view(const std::string& text);
 // One BVH document to draw and its label (the file name).
 struct Take {
   std::string label;
-  BvhDocument doc;
+  motion::BvhDocument doc;
 };
 
 // A take made ready for drawing: world positions of every node (joints and End Sites) in
 // metres, the node the path follows, and which foot joints are planted in which frame.
 struct FigureTrack {
   std::string label;
-  std::string profile;           // the fitting skeleton profile's name, empty if none fits
+  std::string profile;  // the fitting skeleton profile's name, empty if none fits
   double metres_per_unit = 1;
   double frame_time = 0;
   int frames = 0, nodes = 0;
-  std::vector<vec3> positions;   // frames x nodes, metres
-  std::vector<int> parents;      // per node, -1 for a root
-  std::vector<std::uint8_t> bone;  // per node: 1 if the line to its parent is a rigid bone (see make_track)
-  int path_node = 0;             // the profile's hips, else the first node that moves
-  int head = -1;                 // the joint named Head (any case), -1 if none
-  double height_m = 0;           // median over frames of the vertical extent of all nodes
-  std::vector<int> feet;         // left ankle, left toe, right ankle, right toe (nodes) or empty
+  std::vector<motion::vec3> positions;  // frames x nodes, metres
+  std::vector<int> parents;             // per node, -1 for a root
+  std::vector<std::uint8_t>
+      bone;               // per node: 1 if the line to its parent is a rigid bone (see make_track)
+  int path_node = 0;      // the profile's hips, else the first node that moves
+  int head = -1;          // the joint named Head (any case), -1 if none
+  double height_m = 0;    // median over frames of the vertical extent of all nodes
+  std::vector<int> feet;  // left ankle, left toe, right ankle, right toe (nodes) or empty
   std::vector<std::uint8_t> planted;  // frames x feet.size(): 1 where that foot is planted
-  const vec3* at(int frame) const { return positions.data() + std::size_t(frame) * nodes; }
+  const motion::vec3* at(int frame) const { return positions.data() + std::size_t(frame) * nodes; }
   double duration() const { return (frames - 1) * frame_time; }
-  bool is_planted(int frame, std::size_t foot) const { return planted[std::size_t(frame) * feet.size() + foot] != 0; }
+  bool is_planted(int frame, std::size_t foot) const {
+    return planted[std::size_t(frame) * feet.size() + foot] != 0;
+  }
 };
 
 // Runs forward kinematics over `take` and finds its profile among `profiles_dir`/*.json
@@ -87,15 +90,16 @@ struct FigureTrack {
 // its length changes by more than 10 cm over the take or exceeds half the figure's height (then
 // it is a translation, such as a static ROOT to the moving hips, and is not drawn). A take
 // without frames becomes its rest pose.
-FigureTrack make_track(const Take& take, const std::string& profiles_dir, const FeatureOptions& contact = {});
+FigureTrack make_track(const Take& take, const std::string& profiles_dir,
+                       const motion::FeatureOptions& contact = {});
 
 struct FilmstripOptions {
-  int times = 6;                 // figures per take, at evenly spaced times over the longest take
+  int times = 6;  // figures per take, at evenly spaced times over the longest take
   View view;
-  std::vector<Rgb> colors;       // per take; missing ones come from default_color
-  int width = 0, height = 0;     // pixels; 0 chooses from the number of times and takes
-  std::string profiles_dir;      // configs/skeletons, for units and feet; empty: none
-  FeatureOptions contact;        // the planted-foot thresholds
+  std::vector<Rgb> colors;         // per take; missing ones come from default_color
+  int width = 0, height = 0;       // pixels; 0 chooses from the number of times and takes
+  std::string profiles_dir;        // configs/skeletons, for units and feet; empty: none
+  motion::FeatureOptions contact;  // the planted-foot thresholds
 };
 
 struct Rect {
@@ -108,16 +112,19 @@ struct Rect {
 // share one scale. A take shorter than a time shows its last frame, dimmed (`ended`).
 struct FilmstripLayout {
   int width = 0, height = 0;
-  std::vector<double> times;           // seconds: 0, evenly spaced, the longest take's duration last
-  std::vector<Rect> cells;             // takes x times, row-major
-  std::vector<int> frames;             // takes x times: the frame drawn in each cell
-  std::vector<std::uint8_t> ended;     // takes x times: 1 where the take ended before that time
+  std::vector<double> times;        // seconds: 0, evenly spaced, the longest take's duration last
+  std::vector<Rect> cells;          // takes x times, row-major
+  std::vector<int> frames;          // takes x times: the frame drawn in each cell
+  std::vector<std::uint8_t> ended;  // takes x times: 1 where the take ended before that time
   double pixels_per_metre = 0;
-  std::size_t index(std::size_t take, std::size_t column) const { return take * times.size() + column; }
+  std::size_t index(std::size_t take, std::size_t column) const {
+    return take * times.size() + column;
+  }
 };
 // The layout for these tracks. Throws OptionError if times < 1 or the size leaves a cell
 // smaller than 40 x 60 pixels, and std::invalid_argument for no tracks.
-FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks, const FilmstripOptions& options);
+FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
+                                 const FilmstripOptions& options);
 
 // Draws the filmstrip of `takes` to `output` (.png or .svg): per cell a ground grid (0.5 m)
 // around the figure, the path node's trace on the ground, the stick figure (a line from every
@@ -125,13 +132,14 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks, const F
 // and a marker on each planted foot joint. Returns warnings for the user, one per take that fits
 // no skeleton profile ("LABEL: no skeleton profile fits; ..."). Throws OptionError for bad
 // options and std::runtime_error naming `output` if it cannot be written.
-std::vector<std::string> render_filmstrip(const std::vector<Take>& takes, const FilmstripOptions& options,
+std::vector<std::string> render_filmstrip(const std::vector<Take>& takes,
+                                          const FilmstripOptions& options,
                                           const std::string& output);
 
 struct ChartOptions {
-  std::vector<Rgb> colors;       // per file; missing ones come from default_color
-  int width = 0, height = 0;     // pixels; 0 for the chart's default size (at least 400 x 300)
-  std::string profiles_dir;      // curves: configs/skeletons, for the units; empty: guessed
+  std::vector<Rgb> colors;    // per file; missing ones come from default_color
+  int width = 0, height = 0;  // pixels; 0 for the chart's default size (at least 400 x 300)
+  std::string profiles_dir;   // curves: configs/skeletons, for the units; empty: guessed
 };
 
 // Draws one chart of the joint named `joint` for every take, one colour per take, against time
@@ -140,8 +148,8 @@ struct ChartOptions {
 // line style tells the axis (X solid, Y dashed, Z dotted); the legend names the files. Throws
 // std::runtime_error "LABEL: no joint 'JOINT' (joints: ...)" if a take lacks it, OptionError
 // for a size under 400 x 300.
-void render_curves(const std::vector<Take>& takes, const std::string& joint, const ChartOptions& options,
-                   const std::string& output);
+void render_curves(const std::vector<Take>& takes, const std::string& joint,
+                   const ChartOptions& options, const std::string& output);
 
 // One training run's losses per epoch, as motion-train writes them.
 struct LossCurve {
@@ -162,6 +170,7 @@ bool loss_uses_log_scale(const std::vector<LossCurve>& curves);
 // Draws training (solid) and validation (dashed) loss against epoch for every curve, one colour
 // per curve, with a legend. Throws std::invalid_argument for no curves or no finite values,
 // OptionError for a size under 400 x 300.
-void render_loss(const std::vector<LossCurve>& curves, const ChartOptions& options, const std::string& output);
+void render_loss(const std::vector<LossCurve>& curves, const ChartOptions& options,
+                 const std::string& output);
 
 }  // namespace strider::render

@@ -24,9 +24,9 @@ struct ConstraintWeights {
 
 // What the motion should satisfy, per window.
 struct ConstraintTargets {
-  std::vector<float> contacts;      // 4 x frames: left ankle, left toe, right ankle, right toe
-  std::vector<float> trajectory;    // 3 x frames: root vx, vz (m/frame), turning (rad/frame)
-  std::vector<float> mask;          // frames: 1 on real frames
+  std::vector<float> contacts;    // 4 x frames: left ankle, left toe, right ankle, right toe
+  std::vector<float> trajectory;  // 3 x frames: root vx, vz (m/frame), turning (rad/frame)
+  std::vector<float> mask;        // frames: 1 on real frames
 };
 
 struct ConstraintCosts {
@@ -42,7 +42,7 @@ ConstraintCosts mean_costs(const std::vector<ConstraintCosts>& each);
 // turning), (l[t+1] + v[t] - turn(w[t]) l[t]) in x and z and l[t+1] - l[t] in y. Zero for a
 // planted foot; the foot cost's residual and the relabelling's speed test.
 template <class T>
-vec3 foot_step(const T* v, int frames, int c, int root, int t) {
+motion::vec3 foot_step(const T* v, int frames, int c, int root, int t) {
   auto at = [&](int ch, int f) { return double(v[std::size_t(ch) * frames + f]); };
   const double w = at(root + 2, t), cw = std::cos(w), sw = std::sin(w);
   const double x0 = at(c, t), z0 = at(c + 2, t);
@@ -54,11 +54,14 @@ vec3 foot_step(const T* v, int frames, int c, int root, int t) {
 // profile joint (metres; the first, the hips', unused). Accumulates the gradient of the total
 // with respect to v into `dv` when not null (same layout).
 template <class T>
-ConstraintCosts constraint_costs(const T* v, int frames, const SkeletonProfile& profile, const std::vector<double>& bone_lengths,
-                                 const ConstraintTargets& targets, const ConstraintWeights& weights, T* dv);
+ConstraintCosts constraint_costs(const T* v, int frames, const motion::SkeletonProfile& profile,
+                                 const std::vector<double>& bone_lengths,
+                                 const ConstraintTargets& targets, const ConstraintWeights& weights,
+                                 T* dv);
 
 // Bone lengths (metres) between each profile joint and its profile parent in the first frame
 // of `skeleton` (0 for the hips).
-std::vector<double> profile_bone_lengths(const BvhDocument& skeleton, const SkeletonProfile& profile);
+std::vector<double> profile_bone_lengths(const motion::BvhDocument& skeleton,
+                                         const motion::SkeletonProfile& profile);
 
 }  // namespace strider::synth

@@ -10,6 +10,7 @@ namespace strider::synth {
 
 // `model` is an autoencoder or model checkpoint written by motion-train; its config's seed and
 // validation share pick the validation takes of `clips` (all takes if `all_takes`).
-nlohmann::ordered_json evaluate_model(const std::string& model, const std::string& clips, bool all_takes = false);
+nlohmann::ordered_json evaluate_model(const std::string& model, const std::string& clips,
+                                      bool all_takes = false);
 
 }  // namespace strider::synth

@@ -34,12 +34,14 @@ struct GaitModel {
 // Fits the model on `windows` of `clips` (un-normalised, as load_clips returns them): bins of
 // `bin_width` m/s that hold at least `min_windows` windows (every bin if none does). Throws
 // std::runtime_error if no window steps at more than standing speed.
-GaitModel fit_gait(const ClipSet& clips, const std::vector<int>& windows, double bin_width = 0.25, int min_windows = 5);
+GaitModel fit_gait(const motion::ClipSet& clips, const std::vector<int>& windows,
+                   double bin_width = 0.25, int min_windows = 5);
 
 // Foot contacts for a root moving at speed[t] m/s at `fps`: frames x 4 values (left ankle,
 // left toe, right ankle, right toe; 0 or 1). The left foot's phase starts at 0 (just planted),
 // the right foot's half a cycle later; a standing root plants both feet and holds the phase.
-std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<double>& speed, double fps);
+std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<double>& speed,
+                                  double fps);
 
 // Stores the model as tensor "gait" [bins, 6] (speed, cadence, duty_ankle, duty_toe, toe_lag,
 // windows) and meta.gait; reads it back. get_gait throws TensorFileError if missing or bad.

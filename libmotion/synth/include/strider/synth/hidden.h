@@ -17,17 +17,18 @@ namespace strider::synth {
 // into segments of max_frames overlapping by `overlap` rows (which bounds the memory of the
 // convolutions' im2col buffers) and cross-faded linearly there.
 struct WindowSet {
-  std::vector<Window> windows;  // un-normalised segments (make_windows of dataset.h)
-  nn::Tensor<float> x;          // normalised, segments x channels x frames
-  int rows = 0;                 // feature rows of the take
-  int overlap = 0;              // rows shared by neighbouring segments
+  std::vector<motion::Window> windows;  // un-normalised segments (make_windows of dataset.h)
+  nn::Tensor<float> x;                  // normalised, segments x channels x frames
+  int rows = 0;                         // feature rows of the take
+  int overlap = 0;                      // rows shared by neighbouring segments
 };
 inline constexpr int kMaxSegmentFrames = 2048;
-WindowSet cut_windows(const Features& features, const Model& model, int max_frames = kMaxSegmentFrames);
+WindowSet cut_windows(const motion::Features& features, const Model& model,
+                      int max_frames = kMaxSegmentFrames);
 
 // Per window: the contact labels and trajectory channels of `windows` (the motion's own, or a
 // path's) as constraint targets.
-std::vector<ConstraintTargets> targets_of(const std::vector<Window>& windows);
+std::vector<ConstraintTargets> targets_of(const std::vector<motion::Window>& windows);
 
 struct OptimiseOptions {
   int iterations = 100;
@@ -39,7 +40,8 @@ struct OptimiseOptions {
 // Reads one key of a config into `o` (iterations, learning_rate, tolerance, weights {foot,
 // floor, bone, trajectory}); returns false for a key that is not one of them. Throws
 // std::runtime_error naming `source` for an unknown weight or a bad value.
-bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& value, const std::string& source);
+bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& value,
+                          const std::string& source);
 // Throws std::runtime_error naming `source` unless iterations >= 0, learning_rate > 0,
 // tolerance >= 0 and every weight >= 0.
 void check_optimise_options(const OptimiseOptions& o, const std::string& source);
@@ -53,7 +55,8 @@ struct OptimiseResult {
 
 // The constraint costs (mean over windows) of hidden units h (windows x hidden x frames/2).
 // `profile` is the motion's skeleton family (its contact joints and bones).
-ConstraintCosts costs_of(Model& model, const SkeletonProfile& profile, const nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+ConstraintCosts costs_of(Model& model, const motion::SkeletonProfile& profile,
+                         const nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                          const std::vector<double>& bone_lengths, const ConstraintWeights& weights);
 
 // A further term of the objective: its value at h, its gradient accumulated into dh.
@@ -61,23 +64,27 @@ using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<f
 
 // Minimises the constraint costs of decode(h) (plus `extra` when given, e.g. synthesis's style
 // loss, which is not part of the reported costs) over h with Adam (fresh moments), in place.
-OptimiseResult optimise_constraints(Model& model, const SkeletonProfile& profile, nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
-                                    const std::vector<double>& bone_lengths, const OptimiseOptions& options,
-                                    const HiddenTerm& extra = {});
+OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile& profile,
+                                    nn::Tensor<float>& h,
+                                    const std::vector<ConstraintTargets>& targets,
+                                    const std::vector<double>& bone_lengths,
+                                    const OptimiseOptions& options, const HiddenTerm& extra = {});
 
 // Contact labels of the decoded motion of h (DESIGN §3 point 6, the thresholds of `options`,
 // at `fps`): a foot joint is planted at frame t when its world speed from t to t+1, in the local
 // terms of the foot cost, and its height are below the thresholds. Replaces targets[b].contacts.
-void relabel_contacts(Model& model, const SkeletonProfile& profile, const nn::Tensor<float>& h, double fps,
-                      const FeatureOptions& options, std::vector<ConstraintTargets>& targets);
+void relabel_contacts(Model& model, const motion::SkeletonProfile& profile,
+                      const nn::Tensor<float>& h, double fps, const motion::FeatureOptions& options,
+                      std::vector<ConstraintTargets>& targets);
 
 // Decodes h and joins the segments of `set` back into its rows, cross-fading the overlaps.
-Features decode_blend(Model& model, const nn::Tensor<float>& h, const WindowSet& set);
+motion::Features decode_blend(Model& model, const nn::Tensor<float>& h, const WindowSet& set);
 
 // World positions (metres) of the profile joints for rows + 1 frames: the features' rows
 // integrated from the start yaw and reference point, and the last row repeated for the frame
 // the features drop.
-std::vector<vec3> profile_world_positions(const Features& features, const SkeletonProfile& profile, double start_yaw,
-                                          vec3 start_reference);
+std::vector<motion::vec3> profile_world_positions(const motion::Features& features,
+                                                  const motion::SkeletonProfile& profile,
+                                                  double start_yaw, motion::vec3 start_reference);
 
 }  // namespace strider::synth

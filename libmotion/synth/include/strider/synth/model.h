@@ -19,8 +19,8 @@ struct Model {
   nlohmann::ordered_json meta;
   nn::Autoencoder<float> autoencoder;
   std::optional<nn::Regressor<float>> regressor;  // absent in an autoencoder checkpoint
-  Normalisation stats;
-  SkeletonProfile profile;
+  motion::Normalisation stats;
+  motion::SkeletonProfile profile;
   std::string skeleton;  // BVH text of the training skeleton (one frame); empty in older models
   double fps = 60;
   int window = 240, channels = 0;
@@ -33,7 +33,8 @@ struct Model {
 
 // The autoencoder configuration a training config (as stored in a checkpoint's meta.config)
 // describes, for `channels` channels, with dropout off: inference never drops.
-nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& train_config, int channels);
+nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& train_config,
+                                                   int channels);
 
 // Loads `path`. A model written before profiles were stored gets its profile by name from
 // `profiles_dir` (configs/skeletons). Throws TensorFileError naming the file for a damaged or
@@ -43,8 +44,8 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
 // The profile to see `doc` through: `name_or_file` if given (a name in `profiles_dir` or a
 // .json file), else the model's own profile if the take fits it, else the first profile in
 // `profiles_dir` that fits (throws std::runtime_error listing what each lacks).
-SkeletonProfile profile_for_take(const Model& model, const BvhDocument& doc, const std::string& source,
-                                 const std::string& name_or_file, const std::string& profiles_dir);
-
+motion::SkeletonProfile profile_for_take(const Model& model, const motion::BvhDocument& doc,
+                                         const std::string& source, const std::string& name_or_file,
+                                         const std::string& profiles_dir);
 
 }  // namespace strider::synth

@@ -30,9 +30,9 @@ struct PathSegment {
 
 struct PathSpec {
   std::vector<PathSegment> segments;
-  double acceleration = 1.0;  // m/s^2, the most the speed changes (> 0)
-  vec3 start_position{};      // metres, on the floor (y = 0)
-  double start_heading = 0;   // degrees counter-clockwise seen from above, 0 = facing +Z (= -yaw)
+  double acceleration = 1.0;      // m/s^2, the most the speed changes (> 0)
+  motion::vec3 start_position{};  // metres, on the floor (y = 0)
+  double start_heading = 0;  // degrees counter-clockwise seen from above, 0 = facing +Z (= -yaw)
 };
 
 // Reads a path spec from a parsed JSON object (format in samples/paths/README.md); `source`
@@ -52,9 +52,9 @@ struct PathTrajectory {
   int frames = 0;
   double fps = 60;
   std::vector<double> vx, vz, turning, speed;  // frames entries each
-  std::vector<vec3> reference;                 // frames + 1 world points (y = 0)
+  std::vector<motion::vec3> reference;         // frames + 1 world points (y = 0)
   std::vector<double> yaw;                     // frames + 1 yaws (radians, continuous, not wrapped)
-  double duration = 0;                         // seconds of the path (frames = ceil(duration * fps), >= 1)
+  double duration = 0;  // seconds of the path (frames = ceil(duration * fps), >= 1)
 };
 
 // Samples a path: the root runs along the segments by arc length with the heading on the path

@@ -29,19 +29,22 @@ RepairOptions load_repair_options(const std::string& path);
 nlohmann::ordered_json to_json(const RepairOptions& options);
 
 struct RepairResult {
-  BvhDocument motion;             // the input's skeleton, channel layout and frame rate
-  nlohmann::ordered_json report;  // costs before and after, iterations, IK error, milliseconds per stage
+  motion::BvhDocument motion;  // the input's skeleton, channel layout and frame rate
+  nlohmann::ordered_json
+      report;  // costs before and after, iterations, IK error, milliseconds per stage
 };
 
 // Repairs `input` (named `source` in messages), seen through `profile` (its own skeleton
 // family, which may differ from the model's: all profiles share joint order and meaning), with
 // `model`. Takes of any length (see cut_windows in hidden.h).
-RepairResult repair(Model& model, const BvhDocument& input, const SkeletonProfile& profile, const std::string& source,
+RepairResult repair(Model& model, const motion::BvhDocument& input,
+                    const motion::SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options);
 
 // Reads `input_path` ("-" for stdin), repairs it and writes `output_path` ("-" for stdout)
 // atomically; the report's "ms" gains "parse" and "write".
-nlohmann::ordered_json repair_file(Model& model, const std::string& input_path, const std::string& output_path,
-                                   const RepairOptions& options, const std::string& skeleton, const std::string& profiles_dir);
+nlohmann::ordered_json repair_file(Model& model, const std::string& input_path,
+                                   const std::string& output_path, const RepairOptions& options,
+                                   const std::string& skeleton, const std::string& profiles_dir);
 
 }  // namespace strider::synth

@@ -22,7 +22,8 @@ namespace strider::synth {
 
 struct SynthOptions {
   std::string method = "seed";  // or "holden"
-  int style_iterations = -1;    // Adam steps of the style/content descent; -1: 50 (seed), 250 (holden)
+  int style_iterations =
+      -1;  // Adam steps of the style/content descent; -1: 50 (seed), 250 (holden)
   double style_learning_rate = 0.01;
   // Style and content weights. The seed's eq. 11-13 use alpha 0.01, beta 0.1 with Holden's Gram
   // summed over frames; with the Gram a mean over frames (clips of any length compare) the style
@@ -31,8 +32,8 @@ struct SynthOptions {
   bool style_through_decoder = true;  // Gram of encode(decode(H)) instead of Gram(H)
   // The style loss stays in the constraint pass with weight alpha * this share (0: left out).
   double constraint_style_share = 1e-4;
-  OptimiseOptions constraints;      // the constraint pass
-  std::uint64_t seed = 1;           // Holden's starting noise
+  OptimiseOptions constraints;  // the constraint pass
+  std::uint64_t seed = 1;       // Holden's starting noise
 };
 
 // Defaults overridden by the keys of a JSON file (configs/synth.json): method,
@@ -47,23 +48,25 @@ nlohmann::ordered_json to_json(const SynthOptions& options);
 // method the full features of the path clip (empty for a path spec).
 struct PathInput {
   std::string source;
-  Features trajectory;         // rows x model channels; only the 7 trajectory channels are used
-  Features motion;             // the path clip's features (Holden's content), or frames == 0
+  motion::Features trajectory;  // rows x model channels; only the 7 trajectory channels are used
+  motion::Features motion;      // the path clip's features (Holden's content), or frames == 0
   double start_yaw = 0;
-  vec3 start_reference;
+  motion::vec3 start_reference;
 };
 // From a BVH clip seen through `profile` (resampled to the model's rate).
-PathInput path_from_clip(const Model& model, const BvhDocument& clip, const SkeletonProfile& profile, const std::string& source);
+PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
+                         const motion::SkeletonProfile& profile, const std::string& source);
 // From a path spec; contacts from the model's gait model (throws if it has none).
 PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source);
 
 // The style target: the mean Gram matrix of the encoded content clip (seen through `profile`),
 // or the style bank entry `name` (throws std::runtime_error listing the bank's names).
-std::vector<float> style_of_clip(Model& model, const BvhDocument& clip, const SkeletonProfile& profile);
+std::vector<float> style_of_clip(Model& model, const motion::BvhDocument& clip,
+                                 const motion::SkeletonProfile& profile);
 std::vector<float> style_of_name(const Model& model, const std::string& name);
 
 struct SynthResult {
-  BvhDocument motion;  // on the output skeleton, at the model's rate
+  motion::BvhDocument motion;     // on the output skeleton, at the model's rate
   nlohmann::ordered_json report;  // times (style, content, constraints, ...), losses, scores
 };
 
@@ -75,7 +78,9 @@ struct SynthResult {
 // (the written take's hips on the floor against the path: mean distance, and distance covered
 // over the path's), and for a path clip path_clip_style_distance (the clip's own Gram distance
 // to the target: the baseline).
-SynthResult synthesize(Model& model, const PathInput& path, const std::vector<float>& style, const BvhDocument& skeleton,
-                       const SkeletonProfile& skeleton_profile, const SynthOptions& options);
+SynthResult synthesize(Model& model, const PathInput& path, const std::vector<float>& style,
+                       const motion::BvhDocument& skeleton,
+                       const motion::SkeletonProfile& skeleton_profile,
+                       const SynthOptions& options);
 
 }  // namespace strider::synth

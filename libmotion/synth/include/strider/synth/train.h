@@ -16,8 +16,8 @@ namespace strider::synth {
 struct TrainConfig {
   std::string stage = "autoencoder";  // or "regressor"
   std::string data;                   // clips.bin from motion-prep
-  std::string output;                 // checkpoint written every epoch; <output>.csv holds the losses
-  std::string autoencoder;            // regressor stage: the trained autoencoder checkpoint
+  std::string output;       // checkpoint written every epoch; <output>.csv holds the losses
+  std::string autoencoder;  // regressor stage: the trained autoencoder checkpoint
   int hidden = 256, width = 25;
   int epochs = 40, batch = 32, threads = 2;
   double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, validation_share = 0.1;
@@ -54,6 +54,6 @@ void train(const TrainConfig& config, bool resume, int stop_after,
 struct Split {
   std::vector<int> train, validation;
 };
-Split split_by_take(const ClipSet& clips, double share, std::uint64_t seed);
+Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t seed);
 
 }  // namespace strider::synth
