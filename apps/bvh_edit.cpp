@@ -1,5 +1,6 @@
 // bvh-edit: trim, resample, mirror and rescale a BVH file.
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 
 int main(int argc, char** argv) {
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
                            "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
   return strider::cli::run(app, argc, argv, [&] {
     strider::motion::BvhDocument doc = strider::motion::read_bvh_file(input);
-    const std::string name = input == "-" ? "<stdin>" : input;
+    const std::string name = strider::input_name(input);
     try {
       if (!frames.empty()) {
         const auto r = strider::motion::parse_frame_range(frames, doc.frame_count);

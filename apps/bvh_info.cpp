@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/motion/info.h"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
       try {
         const auto doc = strider::motion::read_bvh_file(file);
         const auto summary =
-            strider::motion::summarize(doc, file == "-" ? "<stdin>" : file,
+            strider::motion::summarize(doc, strider::input_name(file),
                                        scale > 0 ? std::optional<double>(scale) : std::nullopt);
         if (json)
           all.push_back(strider::motion::to_json(summary));

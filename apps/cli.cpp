@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -7,6 +8,7 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "strider/common/fileio.h"
 #include "strider/version.h"
 
 namespace strider::cli {
@@ -36,9 +38,51 @@ std::string default_model() {
   return env && *env ? env : STRIDER_DEFAULT_MODEL;
 }
 
+void write_report(const std::string& path, const nlohmann::ordered_json& report) {
+  if (path == "-")
+    std::printf("%s\n", report.dump(2).c_str());
+  else if (!path.empty())
+    write_file_atomic(path, report.dump(2) + "\n");
+}
+
 void print_error(const std::string& message) {
   std::fprintf(stderr, "error: %s\n", message.c_str());
   std::fflush(stderr);
+}
+
+namespace {
+// A whole-text finite number, or nothing.
+bool parse_finite(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(out);
+}
+}  // namespace
+
+nlohmann::json setting_value(const settings::FieldInfo& info, const std::string& name,
+                             const std::string& text) {
+  using settings::Kind;
+  if (info.kind != Kind::number && info.kind != Kind::integer) return text;
+  double v = 0;
+  if (!parse_finite(text, v))
+    throw settings::SettingsError(name + ": '" + text + "' is not a finite number");
+  if (info.kind == Kind::integer && std::floor(v) == v && std::abs(v) < 9e15)
+    return static_cast<std::int64_t>(v);
+  return v;
+}
+
+CLI::Validator number_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        if (!parse_finite(text, v)) return "'" + text + "' is not a finite number";
+        if (v < lo || v > hi)
+          return text + " is not in [" + settings::format_number(lo) + ", " +
+                 settings::format_number(hi) + "]";
+        return "";
+      },
+      "NUMBER in [" + settings::format_number(lo) + ", " + settings::format_number(hi) + "]");
 }
 
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

@@ -3,8 +3,14 @@
 // outcomes to exit codes (0 success, 1 bad data or failed run, 2 bad usage).
 #include <functional>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "strider/common/settings.h"
 
 namespace strider::cli {
 
@@ -25,7 +31,117 @@ std::string config_dir();
 // else the source tree's samples/models/bandai-locomotion.ckpt.
 std::string default_model();
 
+// Writes a JSON report: to stdout for "-", else atomically to the file; nothing for "".
+void write_report(const std::string& path, const nlohmann::ordered_json& report);
+
 // Prints "error: message" on stderr.
 void print_error(const std::string& message);
+
+// A check for a numeric option: the whole text is a finite number in [lo, hi] (NaN and "1e999"
+// are refused, and the message is short).
+CLI::Validator number_in(double lo, double hi);
+
+// The JSON value of an option's text for a setting of `info`'s kind ("100" -> 100 for a number,
+// the text itself for a string or a choice). Throws settings::SettingsError naming `name` for
+// text that is not a finite number where one is expected.
+nlohmann::json setting_value(const settings::FieldInfo& info, const std::string& name,
+                             const std::string& text);
+
+// Settings layered as a user expects: the built-in defaults (the options struct's initialisers,
+// equal to configs/*.json), then --config FILE, then only the options typed on the command line,
+// in the order typed. Each command-line option is declared from the schema's field (meaning and
+// range), and its value is checked when the command line is parsed (a bad value is a usage
+// error, exit 2). The object must outlive the parse (its options write into it).
+template <class Options>
+class LayeredSettings {
+ public:
+  // Adds --config (required when `config_required`) and --print-config to `app`.
+  LayeredSettings(CLI::App& app, const settings::Schema<Options>& schema,
+                  const std::string& config_help, bool config_required = false)
+      : app_(app), schema_(schema) {
+    auto* c = app.add_option("--config", config_, config_help);
+    if (config_required) c->required();
+    app.add_flag("--print-config", print_, "Print the settings in force as JSON and exit");
+  }
+  LayeredSettings(const LayeredSettings&) = delete;
+  LayeredSettings& operator=(const LayeredSettings&) = delete;
+
+  // Declares the option `name` ("--alpha") for the schema key `path` ("alpha",
+  // "constraints.iterations"); `doc` replaces the schema's text when given.
+  CLI::Option* option(const std::string& name, const std::string& path,
+                      const std::string& doc = "") {
+    const settings::FieldInfo* found = schema_.find(path);
+    if (!found || found->kind == settings::Kind::group || found->kind == settings::Kind::flag)
+      throw std::logic_error("no setting '" + path + "' for option " + name);
+    const settings::FieldInfo info = *found;
+    auto* o = app_.add_option_function<std::string>(
+        name,
+        [this, path, info, name](const std::string& text) {
+          typed_.emplace_back(path, name, setting_value(info, name, text));
+        },
+        (doc.empty() ? info.doc : doc) + " (" + info.expected() + ")");
+    o->check(CLI::Validator(
+        [this, path, info, name](std::string& text) -> std::string {
+          try {
+            Options scratch{};
+            schema_.read(scratch, settings::patch_at(path, setting_value(info, name, text)), name);
+          } catch (const std::exception& e) {
+            // CLI11 puts the option's name in front of the message itself.
+            const std::string message = e.what(), prefix = name + ": ";
+            return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+          }
+          return "";
+        },
+        ""));
+    o->type_name(info.kind == settings::Kind::choice ? "WORD"
+                 : info.kind == settings::Kind::text ? "TEXT"
+                                                     : "NUMBER");
+    o->default_str(default_text(path));
+    return o;
+  }
+
+  // Declares the flag `name` that sets the boolean setting `path` to `value`.
+  CLI::Option* flag(const std::string& name, const std::string& path, bool value,
+                    const std::string& doc) {
+    const settings::FieldInfo* info = schema_.find(path);
+    if (!info || info->kind != settings::Kind::flag)
+      throw std::logic_error("no flag setting '" + path + "' for option " + name);
+    return app_.add_flag_callback(
+        name, [this, path, name, value] { typed_.emplace_back(path, name, value); }, doc);
+  }
+
+  // The settings in force. Throws settings::SettingsError naming the config file, or the option,
+  // for a bad key or value or a broken rule.
+  Options resolve(Options defaults = {}) const {
+    Options o = config_.empty() ? std::move(defaults) : schema_.load(config_, std::move(defaults));
+    for (const auto& [path, name, value] : typed_)
+      schema_.read(o, settings::patch_at(path, value), name);
+    schema_.validate(o, config_.empty() ? "the command line" : config_ + " with the command line");
+    return o;
+  }
+
+  bool print_config() const { return print_; }
+  const std::string& config_path() const { return config_; }
+  // The settings as --print-config shows them.
+  nlohmann::ordered_json to_json(const Options& o) const { return schema_.to_json(o); }
+
+ private:
+  std::string default_text(const std::string& path) const {
+    nlohmann::ordered_json j = schema_.to_json(Options{});
+    for (std::size_t start = 0;;) {
+      const auto dot = path.find('.', start);
+      j = nlohmann::ordered_json(j.at(path.substr(start, dot - start)));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    return j.is_string() ? j.get<std::string>() : j.dump();
+  }
+
+  CLI::App& app_;
+  const settings::Schema<Options>& schema_;
+  std::string config_;
+  bool print_ = false;
+  std::vector<std::tuple<std::string, std::string, nlohmann::json>> typed_;  // path, option, value
+};
 
 }  // namespace strider::cli

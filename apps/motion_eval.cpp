@@ -35,7 +35,10 @@ int main(int argc, char** argv) {
       return strider::cli::kUsage;
     }
     if (!model.empty()) {
-      std::cout << strider::synth::evaluate_model(model, clips, all).dump(2) << '\n';
+      std::cout << strider::synth::evaluate_model(model, clips,
+                                                  strider::cli::config_dir() + "/skeletons", all)
+                       .dump(2)
+                << '\n';
       return strider::cli::kOk;
     }
     const std::string profiles = strider::cli::config_dir() + "/skeletons";

@@ -15,33 +15,27 @@ int main(int argc, char** argv) {
       "windows), labels from file names, normalisation statistics.",
       "motion-prep"};
   const std::string configs = strider::cli::config_dir();
-  std::string config_path, output, skeleton, export_dir;
+  std::string output, skeleton, export_dir;
   std::vector<std::string> inputs;
-  bool stats = false, print_config = false, json = false;
+  bool stats = false, json = false;
   app.add_option("INPUT", inputs, "BVH files or directories (searched recursively)");
   app.add_option("-o,--output", output, "Clip set to write (clips.bin)");
-  app.add_option("--config", config_path,
-                 "Prep settings (default: configs/prep.json, else built-in defaults)");
+  strider::cli::LayeredSettings settings(app, strider::motion::prep_settings(),
+                                         "Prep settings (defaults: configs/prep.json)");
   app.add_option("--skeleton", skeleton,
                  "Skeleton profile NAME (configs/skeletons/NAME.json) or FILE.json "
                  "(default: detected from the first file)");
   app.add_option("--export-bvh", export_dir,
                  "Also write every window as a BVH into this directory");
   app.add_flag("--stats", stats, "Print per-channel statistics and contact shares");
-  app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
   app.add_flag("--json", json,
                "Print a JSON summary (takes, windows, padding share, profile, output) on stdout");
   strider::cli::add_common(app,
                            "motion-prep -o clips.bin ../shared/data/bandai-locomotion --stats");
   return strider::cli::run(app, argc, argv, [&] {
-    const std::string default_config = configs + "/prep.json";
-    strider::motion::PrepConfig config;
-    if (!config_path.empty())
-      config = strider::motion::load_prep_config(config_path);
-    else if (access(default_config.c_str(), R_OK) == 0)
-      config = strider::motion::load_prep_config(default_config);
-    if (print_config) {
-      std::cout << config.to_json().dump(2) << '\n';
+    const auto config = settings.resolve();
+    if (settings.print_config()) {
+      std::printf("%s\n", settings.to_json(config).dump(2).c_str());
       return strider::cli::kOk;
     }
     if (inputs.empty() || output.empty()) {
@@ -68,13 +62,10 @@ int main(int argc, char** argv) {
                    strider::motion::export_window_bvh(clips, export_dir), export_dir);
     if (stats) std::fputs(strider::motion::clip_statistics(clips).c_str(), stdout);
     if (json) {
-      double real = 0, all = 0;
-      for (const auto& w : clips.windows)
-        for (float m : w.mask) real += m, all += 1;
       const nlohmann::ordered_json r = {{"output", output},
                                         {"takes", files.size()},
                                         {"windows", clips.windows.size()},
-                                        {"padding_share", all > 0 ? 1 - real / all : 0.0},
+                                        {"padding_share", strider::motion::padding_share(clips)},
                                         {"profile", clips.profile},
                                         {"fps", clips.fps},
                                         {"window", clips.window},

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/render/render.h"
 
 namespace {
@@ -26,7 +27,7 @@ CLI::Validator accepted_by(Parse parse) {
 }
 
 std::string label_of(const std::string& file) {
-  return file == "-" ? "<stdin>" : file.substr(file.find_last_of('/') + 1);
+  return file == "-" ? strider::input_name(file) : file.substr(file.find_last_of('/') + 1);
 }
 
 }  // namespace

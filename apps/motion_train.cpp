@@ -1,13 +1,12 @@
 // motion-train: train the autoencoder or the regressor stage from a JSON config.
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
-#include "strider/common/fileio.h"
+#include "strider/common/timing.h"
 #include "strider/synth/train.h"
 
 int main(int argc, char** argv) {
@@ -15,17 +14,16 @@ int main(int argc, char** argv) {
       "Train the motion manifold (autoencoder stage) or the trajectory regressor through the "
       "frozen decoder (regressor stage), from a JSON config.",
       "motion-train"};
-  std::string config_path, report;
-  bool resume = false, print_config = false;
+  std::string report;
+  bool resume = false;
   int stop_after = 0;
-  app.add_option("--config", config_path,
-                 "Training config (configs/autoencoder.json, configs/regressor.json)")
-      ->required();
+  strider::cli::LayeredSettings settings(
+      app, strider::synth::train_settings(),
+      "Training config (configs/autoencoder.json, configs/regressor.json)", true);
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
   app.add_option("--stop-after", stop_after,
                  "Stop after this many epochs of this run (to split a long run)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
   app.add_option(
       "--report", report,
       "Write a JSON report (the epochs of this run with their losses and seconds); '-' for stdout");
@@ -33,23 +31,22 @@ int main(int argc, char** argv) {
                            "motion-train --config configs/autoencoder.json && motion-train "
                            "--config configs/regressor.json");
   return strider::cli::run(app, argc, argv, [&] {
-    const auto config = strider::synth::load_train_config(config_path);
-    if (print_config) {
-      std::printf("%s\n", config.to_json().dump(2).c_str());
+    const auto config = settings.resolve();
+    if (settings.print_config()) {
+      std::printf("%s\n", settings.to_json(config).dump(2).c_str());
       return strider::cli::kOk;
     }
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
-    const auto start = std::chrono::steady_clock::now();
+    const strider::Stopwatch watch;
     long long batches_run = 0;
     nlohmann::ordered_json epochs = nlohmann::ordered_json::array();
-    strider::synth::train(
+    const auto summary = strider::synth::train(
         config, resume, stop_after,
         [&](int epoch, int b, int batches, double loss) {
           if (!bar) return;
           // ETA from this run's pace: batches left in all remaining epochs times seconds per batch.
           ++batches_run;
-          const double elapsed =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double elapsed = watch.elapsed_s();
           const double left = double(config.epochs - epoch) * batches + (batches - b);
           const int eta = int(left * elapsed / double(batches_run));
           std::fprintf(stderr, "\repoch %d/%d  batch %d/%d  loss %.5f  ETA %d:%02d   ", epoch,
@@ -61,21 +58,18 @@ int main(int argc, char** argv) {
                             {"train_loss", r.train_loss},
                             {"validation_loss", r.validation_loss},
                             {"seconds", r.seconds}});
-          const double elapsed =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double elapsed = watch.elapsed_s();
           spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)",
                        r.epoch, r.epochs, r.train_loss, r.validation_loss, r.seconds, elapsed);
         });
-    if (!report.empty()) {
-      const nlohmann::ordered_json r = {{"config", config.to_json()},
+    if (config.stage == strider::synth::TrainStage::regressor && summary.complete &&
+        !summary.has_gait)
+      spdlog::warn("{}: no gait model ({}); synthesis from a path spec will refuse this model",
+                   config.output, summary.gait_missing);
+    strider::cli::write_report(report, {{"config", settings.to_json(config)},
                                         {"resumed", resume},
                                         {"output", config.output},
-                                        {"epochs", epochs}};
-      if (report == "-")
-        std::printf("%s\n", r.dump(2).c_str());
-      else
-        strider::write_file_atomic(report, r.dump(2) + "\n");
-    }
+                                        {"epochs", epochs}});
     return strider::cli::kOk;
   });
 }

@@ -466,9 +466,9 @@ BvhDocument read_bvh_file(const std::string& path, const BvhLimits& limits) {
   try {
     text = read_text_file(path);
   } catch (const std::exception& e) {
-    throw BvhError(path == "-" ? "<stdin>" : path, 0, 0, e.what());
+    throw BvhError(input_name(path), 0, 0, e.what());
   }
-  return parse_bvh(text, path == "-" ? "<stdin>" : path, limits);
+  return parse_bvh(text, input_name(path), limits);
 }
 
 }  // namespace strider::motion

@@ -10,7 +10,8 @@ std::vector<Window> make_windows(const Features& f, int source, int window, int 
   if (window <= 0 || stride <= 0) throw std::invalid_argument("window and stride must be positive");
   std::vector<Window> out;
   if (f.frames == 0) return out;
-  const int C = f.channels, root = C - 7;
+  const int C = f.channels;
+  const FeatureLayout layout = FeatureLayout::of_channels(C);
   for (int start = 0;; start += stride) {
     Window w;
     w.source = source;
@@ -23,7 +24,7 @@ std::vector<Window> make_windows(const Features& f, int source, int window, int 
       const bool real = start + t < f.frames;
       const double* row = f.row(std::min(start + t, f.frames - 1));
       for (int c = 0; c < C; ++c) {
-        const bool moving = c >= root && c < root + 3;
+        const bool moving = c >= layout.root && c < layout.contacts;
         w.values[std::size_t(c) * window + t] = float(real || !moving ? row[c] : 0.0);
       }
       w.mask[std::size_t(t)] = real ? 1.f : 0.f;
@@ -36,7 +37,9 @@ std::vector<Window> make_windows(const Features& f, int source, int window, int 
 
 Normalisation compute_normalisation(const std::vector<Window>& windows) {
   if (windows.empty()) throw std::invalid_argument("no windows to normalise");
-  const int C = windows[0].channels, root = C - 7;
+  const int C = windows[0].channels;
+  const FeatureLayout layout = FeatureLayout::of_channels(C);
+  const int positions = layout.root;  // the position channels come first
   Normalisation n;
   n.mean.assign(std::size_t(C), 0.0);
   n.std.assign(std::size_t(C), 1.0);
@@ -60,12 +63,12 @@ Normalisation compute_normalisation(const std::vector<Window>& windows) {
         std::max(0.0, sq[std::size_t(c)] / count - n.mean[std::size_t(c)] * n.mean[std::size_t(c)]);
   }
   double shared = 0;
-  for (int c = 0; c < root; ++c) shared += var[std::size_t(c)];
-  shared = std::sqrt(shared / root);
-  for (int c = 0; c < root; ++c) n.std[std::size_t(c)] = shared > 0 ? shared : 1.0;
-  for (int c = root; c < root + 3; ++c)
+  for (int c = 0; c < positions; ++c) shared += var[std::size_t(c)];
+  shared = std::sqrt(shared / positions);
+  for (int c = 0; c < positions; ++c) n.std[std::size_t(c)] = shared > 0 ? shared : 1.0;
+  for (int c = layout.root; c < layout.contacts; ++c)
     n.std[std::size_t(c)] = var[std::size_t(c)] > 0 ? std::sqrt(var[std::size_t(c)]) : 1.0;
-  for (int c = root + 3; c < C; ++c) {
+  for (int c = layout.contacts; c < C; ++c) {
     n.mean[std::size_t(c)] = 0.5;
     n.std[std::size_t(c)] = 0.5;
   }
@@ -178,6 +181,13 @@ ClipSet load_clips(const std::string& path) {
     throw TensorFileError(path + ": bad clip set header: " + e.what());
   }
   return clips;
+}
+
+double padding_share(const ClipSet& clips) {
+  double real = 0, all = 0;
+  for (const auto& w : clips.windows)
+    for (float m : w.mask) real += m, all += 1;
+  return all > 0 ? 1 - real / all : 0.0;
 }
 
 }  // namespace strider::motion

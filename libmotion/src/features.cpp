@@ -41,10 +41,6 @@ std::vector<double> smooth(const std::vector<double>& x, double sigma) {
 }
 
 // The rotation by `yaw` about +Y applied to v.
-vec3 turn(double yaw, vec3 v) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
-}
 
 double wrap_angle(double a) { return std::remainder(a, 2 * kPi); }
 
@@ -183,32 +179,23 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
         -std::atan2(fx[std::size_t(t)], fz[std::size_t(t)]);  // turns forward onto +Z
     f.reference[std::size_t(t)] = {rx[std::size_t(t)], 0, rz[std::size_t(t)]};
   }
-  const int root = 3 * (J + 1);
+  const FeatureLayout layout = profile.layout();
+  auto put = [](double* dst, vec3 v) { dst[0] = v.x, dst[1] = v.y, dst[2] = v.z; };
   for (int t = 0; t < f.frames; ++t) {
     double* row = f.row(t);
     const double yaw = f.yaw[std::size_t(t)];
     const vec3 r = f.reference[std::size_t(t)];
-    const vec3 local_ref = turn(yaw, r - r);
-    row[0] = local_ref.x;
-    row[1] = local_ref.y;
-    row[2] = local_ref.z;
-    for (int j = 0; j < J; ++j) {
-      const vec3 l = turn(yaw, at(t, j) - r);
-      row[3 * (j + 1)] = l.x;
-      row[3 * (j + 1) + 1] = l.y;
-      row[3 * (j + 1) + 2] = l.z;
-    }
+    put(row + layout.point(0), turn(yaw, r - r));
+    for (int j = 0; j < J; ++j) put(row + layout.position(j), turn(yaw, at(t, j) - r));
     const double next_yaw = f.yaw[std::size_t(t) + 1];
     const vec3 v = turn(next_yaw, f.reference[std::size_t(t) + 1] - r);
-    row[root] = v.x;
-    row[root + 1] = v.z;
-    row[root + 2] = wrap_angle(next_yaw - yaw);
+    row[layout.root_vx()] = v.x;
+    row[layout.root_vz()] = v.z;
+    row[layout.turning()] = wrap_angle(next_yaw - yaw);
     for (int c = 0; c < 4; ++c) {
       const int j = profile.contacts[std::size_t(c)];
       const double speed = length(at(t + 1, j) - at(t, j)) * fps;
-      const double height_limit =
-          (c % 2 == 0) ? options.contact_height_ankle : options.contact_height_toe;
-      row[root + 3 + c] = (speed < options.contact_speed && at(t, j).y < height_limit) ? 1.0 : 0.0;
+      row[layout.contact(c)] = is_planted(c, speed, at(t, j).y, options) ? 1.0 : 0.0;
     }
   }
   return f;
@@ -217,16 +204,17 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
 std::vector<vec3> world_positions(const Features& f, int joints, double start_yaw,
                                   vec3 start_reference) {
   std::vector<vec3> out(std::size_t(f.frames) * (joints + 1));
-  const int root = 3 * (joints + 1);
+  const FeatureLayout layout(joints);
   double yaw = start_yaw;
   vec3 r = start_reference;
   for (int t = 0; t < f.frames; ++t) {
     const double* row = f.row(t);
-    for (int j = 0; j <= joints; ++j)
-      out[std::size_t(t) * (joints + 1) + j] =
-          turn(-yaw, {row[3 * j], row[3 * j + 1], row[3 * j + 2]}) + r;
-    yaw += row[root + 2];
-    r = r + turn(-yaw, {row[root], 0, row[root + 1]});
+    for (int p = 0; p <= joints; ++p) {
+      const double* q = row + layout.point(p);
+      out[std::size_t(t) * (joints + 1) + p] = turn(-yaw, {q[0], q[1], q[2]}) + r;
+    }
+    yaw += row[layout.turning()];
+    r = r + turn(-yaw, {row[layout.root_vx()], 0, row[layout.root_vz()]});
   }
   return out;
 }
@@ -245,16 +233,17 @@ std::vector<std::pair<int, int>> profile_mirror_pairs(const SkeletonProfile& pro
 }
 
 void mirror_features(Features& f, const std::vector<std::pair<int, int>>& pairs) {
-  const int J = (f.channels - 7) / 3 - 1, root = 3 * (J + 1);
+  const FeatureLayout layout = FeatureLayout::of_channels(f.channels);
   for (int t = 0; t < f.frames; ++t) {
     double* row = f.row(t);
     for (const auto& [a, b] : pairs)
-      for (int k = 0; k < 3; ++k) std::swap(row[3 * (a + 1) + k], row[3 * (b + 1) + k]);
-    for (int j = 0; j <= J; ++j) row[3 * j] = -row[3 * j];
-    row[root] = -row[root];
-    row[root + 2] = -row[root + 2];
-    std::swap(row[root + 3], row[root + 5]);
-    std::swap(row[root + 4], row[root + 6]);
+      for (int k = 0; k < 3; ++k)
+        std::swap(row[layout.position(a) + k], row[layout.position(b) + k]);
+    for (int p = 0; p <= layout.joints; ++p) row[layout.point(p)] = -row[layout.point(p)];
+    row[layout.root_vx()] = -row[layout.root_vx()];
+    row[layout.turning()] = -row[layout.turning()];
+    std::swap(row[layout.contact(0)], row[layout.contact(2)]);
+    std::swap(row[layout.contact(1)], row[layout.contact(3)]);
   }
 }
 

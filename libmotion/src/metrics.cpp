@@ -50,13 +50,14 @@ double angle_difference(double a, double b) { return std::abs(std::remainder(a -
 // its root-local x, y, z over the take, divided by the take's height (the mean local height of
 // the topmost joint), so that people of different sizes compare.
 std::vector<double> pose_statistics(const Features& f, int joints) {
-  int top = 1;
-  for (int j = 1; j <= joints; ++j)
-    if (f.row(0)[3 * j + 1] > f.row(0)[3 * top + 1]) top = j;
+  const FeatureLayout layout(joints);
+  int top = 0;
+  for (int j = 0; j < joints; ++j)
+    if (f.row(0)[layout.position(j) + 1] > f.row(0)[layout.position(top) + 1]) top = j;
   double height = 0;
-  for (int t = 0; t < f.frames; ++t) height += f.row(t)[3 * top + 1] / f.frames;
+  for (int t = 0; t < f.frames; ++t) height += f.row(t)[layout.position(top) + 1] / f.frames;
   std::vector<double> s;
-  for (int c = 3; c < 3 * (joints + 1); ++c) {
+  for (int c = layout.position(0); c < layout.root; ++c) {
     double mean = 0, square = 0;
     for (int t = 0; t < f.frames; ++t) {
       mean += f.row(t)[c] / f.frames;
@@ -134,11 +135,12 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
              b = look(reference, reference_profile, options, "reference");
   const int J = a.joints, rows = std::min(a.features.frames, b.features.frames), frames = rows + 1;
 
+  const FeatureLayout layout(J);
   double mpjpe = 0;
   for (int t = 0; t < rows; ++t)
-    for (int j = 1; j <= J; ++j) {
-      const double* p = a.features.row(t) + 3 * j;
-      const double* q = b.features.row(t) + 3 * j;
+    for (int j = 0; j < J; ++j) {
+      const double* p = a.features.row(t) + layout.position(j);
+      const double* q = b.features.row(t) + layout.position(j);
       mpjpe += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
                          (p[2] - q[2]) * (p[2] - q[2]));
     }

@@ -15,66 +15,53 @@
 
 namespace strider::motion {
 
-nlohmann::ordered_json PrepConfig::to_json() const {
-  return {{"fps", fps},
-          {"window", window},
-          {"stride", stride},
-          {"mirror", mirror},
-          {"reference_sigma_frames", features.reference_sigma},
-          {"facing_sigma_frames", features.facing_sigma},
-          {"contact_speed_m_s", features.contact_speed},
-          {"contact_height_ankle_m", features.contact_height_ankle},
-          {"contact_height_toe_m", features.contact_height_toe},
-          {"label_regex", label_regex},
-          {"content_group", content_group},
-          {"style_group", style_group}};
-}
-
-PrepConfig load_prep_config(const std::string& path) {
-  PrepConfig c;
-  const nlohmann::json j = read_json_object(path, "the prep config");
-  try {
-    for (const auto& [key, value] : j.items()) {
-      if (key == "fps")
-        c.fps = value.get<double>();
-      else if (key == "window")
-        c.window = value.get<int>();
-      else if (key == "stride")
-        c.stride = value.get<int>();
-      else if (key == "mirror")
-        c.mirror = value.get<bool>();
-      else if (key == "reference_sigma_frames")
-        c.features.reference_sigma = value.get<double>();
-      else if (key == "facing_sigma_frames")
-        c.features.facing_sigma = value.get<double>();
-      else if (key == "contact_speed_m_s")
-        c.features.contact_speed = value.get<double>();
-      else if (key == "contact_height_ankle_m")
-        c.features.contact_height_ankle = value.get<double>();
-      else if (key == "contact_height_toe_m")
-        c.features.contact_height_toe = value.get<double>();
-      else if (key == "label_regex")
-        c.label_regex = value.get<std::string>();
-      else if (key == "content_group")
-        c.content_group = value.get<int>();
-      else if (key == "style_group")
-        c.style_group = value.get<int>();
-      else if (key == "comment" || key.rfind("_", 0) == 0)
-        continue;
-      else
-        throw std::runtime_error(path + ": unknown key '" + key + "' in the prep config");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
-  if (!(c.fps > 0) || c.window < 2 || c.window % 2 != 0 || c.stride < 1)
-    throw std::runtime_error(path + ": fps must be positive, window even and >= 2, stride >= 1");
-  try {
-    std::regex check(c.label_regex);
-  } catch (const std::regex_error& e) {
-    throw std::runtime_error(path + ": label_regex: " + e.what());
-  }
-  return c;
+const settings::Schema<PrepConfig>& prep_settings() {
+  static const auto schema = [] {
+    settings::Schema<PrepConfig> s("the prep config");
+    s.number("fps", &PrepConfig::fps, 1, 1000, "Frame rate the takes are resampled to")
+        .integer("window", &PrepConfig::window, 2, 100000, "Frames per window (even)")
+        .integer("stride", &PrepConfig::stride, 1, 100000, "Frames between window starts")
+        .flag("mirror", &PrepConfig::mirror, "Also add every window mirrored left to right")
+        .number(
+            "reference_sigma_frames", [](auto& c) -> auto& { return c.features.reference_sigma; },
+            0, 1e6, "Gaussian smoothing (frames) of the reference point")
+        .number(
+            "facing_sigma_frames", [](auto& c) -> auto& { return c.features.facing_sigma; }, 0, 1e6,
+            "Gaussian smoothing (frames) of the facing direction")
+        .number(
+            "contact_speed_m_s", [](auto& c) -> auto& { return c.features.contact_speed; }, 0, 100,
+            "A foot joint slower than this (m/s) ...")
+        .number(
+            "contact_height_ankle_m",
+            [](auto& c) -> auto& { return c.features.contact_height_ankle; }, 0, 10,
+            "... and an ankle lower than this (m) is planted")
+        .number(
+            "contact_height_toe_m", [](auto& c) -> auto& { return c.features.contact_height_toe; },
+            0, 10, "... and a toe lower than this (m)")
+        .text("label_regex", &PrepConfig::label_regex,
+              "Regex on the file name whose groups give the content and style labels")
+        .integer("content_group", &PrepConfig::content_group, 0, 99,
+                 "Group of label_regex with the content (0: none)")
+        .integer("style_group", &PrepConfig::style_group, 0, 99,
+                 "Group of label_regex with the style (0: none)")
+        .rule([](const PrepConfig& c, const std::string& where) {
+          if (c.window % 2 != 0)
+            throw settings::SettingsError(where + ": window must be even, got " +
+                                          std::to_string(c.window));
+          std::size_t groups = 0;
+          try {
+            groups = std::regex(c.label_regex).mark_count();
+          } catch (const std::regex_error& e) {
+            throw settings::SettingsError(where + ": label_regex: " + e.what());
+          }
+          if (std::size_t(c.content_group) > groups || std::size_t(c.style_group) > groups)
+            throw settings::SettingsError(
+                where + ": content_group and style_group must be groups of label_regex (it has " +
+                std::to_string(groups) + ")");
+        });
+    return s;
+  }();
+  return schema;
 }
 
 std::vector<std::string> collect_bvh_files(const std::vector<std::string>& inputs) {
@@ -205,7 +192,7 @@ ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfi
   clips.window = config.window;
   clips.stride = config.stride;
   clips.channels = profile.channels();
-  clips.config = config.to_json();
+  clips.config = prep_settings().to_json(config);
   for (auto& r : results) {
     if (!r.error.empty()) throw std::runtime_error(r.error);
     for (std::size_t k = 0; k < r.windows.size(); ++k) {

@@ -86,6 +86,24 @@ void Autoencoder<T>::set_frozen(bool frozen) {
   for (auto* p : parameters()) p->frozen = frozen;
 }
 
+// Inference has dropout off; repeat unpooling draws nothing, random unpooling draws from a
+// generator seeded 0 on each call, so inference is deterministic.
+template <class T>
+const Tensor<T>& Autoencoder<T>::encode(const Tensor<T>& x) {
+  Rng rng(0);
+  return encode(x, false, rng);
+}
+template <class T>
+const Tensor<T>& Autoencoder<T>::decode(const Tensor<T>& h) {
+  Rng rng(0);
+  return decode(h, false, rng);
+}
+template <class T>
+const Tensor<T>& Regressor<T>::forward(const Tensor<T>& t) {
+  Rng rng(0);
+  return forward(t, false, rng);
+}
+
 template <class T>
 const Tensor<T>& Autoencoder<T>::encode(const Tensor<T>& x, bool train, Rng& rng) {
   drop_in_.forward(x, e_dropped_, train, rng);

@@ -88,7 +88,7 @@ cli_test(motion-bench_nn_bad_threads "${bench} nn --threads 0" "^error: --thread
 file(WRITE ${work}/bad_prep.json "{\"fps\": 60, \"strid\": 120}")
 cli_test(motion-prep_no_input "${prep} -o ${work}/x.bin" "^error: INPUT and --output are required.*exit code: 2\n")
 cli_test(motion-prep_bad_config "${prep} --config ${work}/bad_prep.json -o ${work}/x.bin ${golden}"
-  "^error: .*bad_prep\.json: unknown key 'strid' in the prep config\nexit code: 1\n")
+  "^error: .*bad_prep\.json: unknown key 'strid' in the prep config \\(fps, window, stride, [^\n]*\\)\nexit code: 1\n")
 cli_test(motion-prep_misfit "${prep} --skeleton cmu -o ${work}/x.bin ${golden}/dataset-2_run_normal_001.bvh"
   "\nerror: [^\n]*dataset-2_run_normal_001[.]bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2, LeftCollar, [^\n]*RightToe\nexit code: 1\n")
 cli_test(motion-prep_missing_input "${prep} -o ${work}/x.bin ${work}/nowhere" "^error: .*nowhere: no such file or directory\nexit code: 1\n")
@@ -102,7 +102,7 @@ cli_test(motion-prep_bandai "${prep} -q -o ${work}/bandai.bin --stats ${STRIDER_
 file(WRITE ${work}/tiny_ae.json "{\"stage\": \"autoencoder\", \"data\": \"${work}/tiny.bin\", \"output\": \"${work}/tiny_ae.ckpt\", \"hidden\": 16, \"width\": 9, \"epochs\": 3, \"batch\": 4}")
 file(WRITE ${work}/tiny_reg.json "{\"stage\": \"regressor\", \"data\": \"${work}/tiny.bin\", \"autoencoder\": \"${work}/tiny_ae.ckpt\", \"output\": \"${work}/tiny_model.ckpt\", \"hidden\": 16, \"width\": 9, \"epochs\": 2, \"batch\": 4}")
 file(WRITE ${work}/bad_train.json "{\"stage\": \"autoencoder\", \"data\": \"x\", \"output\": \"y\", \"epoch\": 3}")
-cli_test(motion-train_bad_config "${train} --config ${work}/bad_train.json" "^error: .*bad_train\\.json: unknown key 'epoch' in the training config\nexit code: 1\n")
+cli_test(motion-train_bad_config "${train} --config ${work}/bad_train.json" "^error: .*bad_train\\.json: unknown key 'epoch' in the training config \\(stage, data, [^\n]*\\)\nexit code: 1\n")
 cli_test(motion-train_missing_config "${train}" "^error: --config is required.*exit code: 2\n")
 cli_test(motion-train_eval_chain
   "${prep} -q --skeleton bandai -o ${work}/tiny.bin ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${train} -q --config ${work}/tiny_ae.json && ${train} -q --config ${work}/tiny_reg.json && head -2 ${work}/tiny_model.ckpt.csv && ${eval} --model ${work}/tiny_model.ckpt --clips ${work}/tiny.bin"
@@ -170,7 +170,7 @@ cli_test(motion-repair_not_a_model "${repair} --model ${golden}/cmu_131_01.bvh $
 file(WRITE ${work}/bad_repair.json "{\"iterations\": 10, \"speed\": 2}
 ")
 cli_test(motion-repair_bad_config "${repair} --config ${work}/bad_repair.json ${golden}/cmu_131_01.bvh -o ${work}/never.bvh"
-  "^error: .*bad_repair[.]json: unknown key 'speed' in the repair config
+  "^error: .*bad_repair[.]json: unknown key 'speed' in the repair config \\(iterations, [^\n]*, relabel_speed\\)
 exit code: 1
 ")
 file(WRITE ${work}/three_joints.bvh "HIERARCHY
@@ -227,6 +227,20 @@ cli_test(motion-synth_path_negative_speed "${synth} --style elderly --path ${wor
   "^error: .*path_negative[.]json: segment 1: negative speed -1\nexit code: 1\n")
 cli_test(motion-synth_path_empty "${synth} --style elderly --path ${work}/path_empty.json -o ${work}/never_synth.bvh"
   "^error: .*path_empty[.]json: .*segments.*\nexit code: 1\n")
+# Settings are layered: defaults, then --config, then only the options typed (a typed value
+# equal to the default still wins over the file).
+file(WRITE ${work}/synth_holden.json "{\"method\": \"holden\", \"alpha\": 5, \"constraints\": {\"iterations\": 7}}\n")
+cli_test(motion-synth_config_layers "${synth} --config ${work}/synth_holden.json --print-config"
+  "\"method\": \"holden\",\n  \"style_iterations\": -1,.*\"alpha\": 5[.]0,.*\"iterations\": 7,.*exit code: 0\n")
+cli_test(motion-synth_typed_beats_config
+  "${synth} --config ${work}/synth_holden.json --method seed --alpha 100 --iterations 100 --print-config"
+  "\"method\": \"seed\",\n  \"style_iterations\": -1,.*\"alpha\": 100[.]0,.*\"iterations\": 100,.*exit code: 0\n")
+cli_test(motion-synth_nan_option "${synth} ${motion-synth_args} --alpha nan"
+  "^error: --alpha: 'nan' is not a finite number.*exit code: 2\n")
+cli_test(motion-repair_nan_option "${repair} ${golden}/cmu_131_01.bvh -o ${work}/never.bvh --learning-rate nan"
+  "^error: --learning-rate: 'nan' is not a finite number.*exit code: 2\n")
+cli_test(motion-repair_range_option "${repair} ${golden}/cmu_131_01.bvh -o ${work}/never.bvh --learning-rate 1e30"
+  "^error: --learning-rate: learning_rate must be a number in \\[1e-09, 10\\], got 1e\\+30.*exit code: 2\n")
 cli_test(motion-synth_left_no_file "test ! -e ${work}/never_synth.bvh && echo none" "^none\nexit code: 0\n")
 set_tests_properties(cli_motion-synth_left_no_file PROPERTIES DEPENDS
   "cli_motion-synth_unknown_style;cli_motion-synth_holden_spec;cli_motion-synth_path_unknown_segment;cli_motion-synth_path_negative_speed;cli_motion-synth_path_empty")

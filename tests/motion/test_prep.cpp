@@ -22,7 +22,7 @@ std::vector<std::string> golden_bandai() {
 }  // namespace
 
 TEST_CASE("prep config: defaults, the committed file, and clear errors", "[prep]") {
-  const auto c = load_prep_config(kConfigs + "/prep.json");
+  const auto c = prep_settings().load(kConfigs + "/prep.json");
   CHECK(c.fps == 60);
   CHECK(c.window == 240);
   CHECK(c.mirror);
@@ -30,9 +30,12 @@ TEST_CASE("prep config: defaults, the committed file, and clear errors", "[prep]
   std::filesystem::create_directories(dir);
   const auto bad = (dir / "bad.json").string();
   write_file_atomic(bad, R"({"fps": 60, "windw": 240})");
-  CHECK_THROWS_WITH(load_prep_config(bad), Catch::Contains("bad.json: unknown key 'windw'"));
+  CHECK_THROWS_WITH(prep_settings().load(bad), Catch::Contains("bad.json: unknown key 'windw'"));
   write_file_atomic(bad, R"({"window": 241})");
-  CHECK_THROWS_WITH(load_prep_config(bad), Catch::Contains("window even"));
+  CHECK_THROWS_WITH(prep_settings().load(bad), Catch::Contains("window must be even"));
+  write_file_atomic(bad, R"({"style_group": 99})");
+  CHECK_THROWS_WITH(prep_settings().load(bad),
+                    Catch::Contains("must be groups of label_regex (it has 2)"));
 }
 
 TEST_CASE("profiles are detected from joint names; a misfit lists what it lacks", "[prep][data]") {
@@ -52,7 +55,7 @@ TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact ro
           "[prep][data]") {
   const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
   const auto clips =
-      prepare_clips(golden_bandai(), profile, load_prep_config(kConfigs + "/prep.json"));
+      prepare_clips(golden_bandai(), profile, prep_settings().load(kConfigs + "/prep.json"));
   // 134, 202, 826 and 418 feature rows -> 1 + 1 + 6 + 3 windows, twice with mirroring.
   REQUIRE(clips.windows.size() == 22);
   CHECK(clips.labels[0].content == "run");

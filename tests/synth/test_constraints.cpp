@@ -17,23 +17,24 @@ SkeletonProfile bandai() {
 // with bone lengths `lengths` from those positions, no root motion, all feet planted.
 struct Still {
   SkeletonProfile profile = bandai();
-  int F = 8, C = profile.channels(), J = int(profile.joints.size()), root = 3 * (J + 1);
+  FeatureLayout layout = profile.layout();
+  int F = 8, C = layout.channels, J = layout.joints, root = layout.root;
   std::vector<double> v = std::vector<double>(std::size_t(C) * F, 0.0);
   std::vector<double> lengths;
   synth::ConstraintTargets targets;
   Still() {
     for (int j = 0; j < J; ++j)
       for (int t = 0; t < F; ++t) {
-        set(3 * (j + 1), t, 0.01 * j);
-        set(3 * (j + 1) + 1, t, 0.05 * (j % 5) + 0.02);
-        set(3 * (j + 1) + 2, t, -0.02 * j);
+        set(layout.position(j), t, 0.01 * j);
+        set(layout.position(j) + 1, t, 0.05 * (j % 5) + 0.02);
+        set(layout.position(j) + 2, t, -0.02 * j);
       }
     lengths.assign(std::size_t(J), 0.0);
     for (int j = 1; j < J; ++j) {
       const int p = profile.parents[std::size_t(j)];
       double d2 = 0;
       for (int k = 0; k < 3; ++k)
-        d2 += std::pow(get(3 * (j + 1) + k, 0) - get(3 * (p + 1) + k, 0), 2);
+        d2 += std::pow(get(layout.position(j) + k, 0) - get(layout.position(p) + k, 0), 2);
       lengths[std::size_t(j)] = std::sqrt(d2);
     }
     targets.contacts.assign(std::size_t(4) * F, 1.f);
@@ -60,7 +61,7 @@ TEST_CASE("constraint costs by hand: still motion costs nothing; each violation 
   // The left ankle slides 1 cm along local x in every frame step: each of its 7 planted steps
   // costs 1 cm^2; mean over the 4 x 7 planted steps.
   Still slide;
-  const int ankle = 3 * (slide.profile.contacts[0] + 1);
+  const int ankle = slide.layout.position(slide.profile.contacts[0]);
   for (int t = 0; t < slide.F; ++t) slide.set(ankle, t, slide.get(ankle, t) + 0.01 * t);
   slide.lengths = s.lengths;
   CHECK(slide.costs().foot == Approx(7.0 / 28).epsilon(1e-9));
@@ -77,7 +78,7 @@ TEST_CASE("constraint costs by hand: still motion costs nothing; each violation 
 
   // A toe 2 cm below the floor in every frame: 4 cm^2 on 8 of the 4 x 8 floor terms.
   Still below = s;
-  const int toe_y = 3 * (below.profile.contacts[1] + 1) + 1;
+  const int toe_y = below.layout.position(below.profile.contacts[1]) + 1;
   for (int t = 0; t < below.F; ++t) below.set(toe_y, t, -0.02);
   CHECK(below.costs().floor == Approx(4.0 * 8 / 32).epsilon(1e-9));
 
@@ -94,13 +95,14 @@ TEST_CASE("constraint costs: analytic gradient matches central differences (doub
   nn::Rng rng(3);
   for (auto& x : s.v) x += 0.05 * rng.normal();
   for (int t = 0; t < s.F; ++t)
-    s.set(s.root + 2, t, 0.3 * rng.normal());  // turning matters in the foot cost
+    s.set(s.layout.turning(), t, 0.3 * rng.normal());  // turning matters in the foot cost
   for (std::size_t i = 0; i < s.targets.contacts.size(); ++i)
     s.targets.contacts[i] = rng.uniform(0, 1) < 0.6 ? 1.f : 0.f;
   for (auto& x : s.targets.trajectory) x = float(0.01 * rng.normal());
   s.targets.mask[std::size_t(s.F) - 1] = 0;  // a padded frame
   // Feet partly below the floor, so the floor term is active.
-  for (int k = 0; k < 4; ++k) s.set(3 * (s.profile.contacts[std::size_t(k)] + 1) + 1, 2, -0.03);
+  for (int k = 0; k < 4; ++k)
+    s.set(s.layout.position(s.profile.contacts[std::size_t(k)]) + 1, 2, -0.03);
   std::vector<double> grad(s.v.size(), 0.0);
   const auto c = s.costs(&grad);
   REQUIRE(c.foot > 0);

@@ -19,7 +19,7 @@ ClipSet golden_clip_set() {
     files.push_back(test::golden(n).string());
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
   return prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"),
-                       load_prep_config(configs + "/prep.json"));
+                       prep_settings().load(configs + "/prep.json"));
 }
 
 std::vector<int> all_windows(const ClipSet& c) {

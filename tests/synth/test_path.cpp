@@ -19,11 +19,6 @@ synth::PathSpec spec_of(const char* text) {
 }
 PathTrajectory trajectory(const char* text) { return synth::trajectory_of(spec_of(text)); }
 
-vec3 turn(double yaw, vec3 v) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
-}
-
 // The root path from the feature channels alone, integrated as world_positions does it:
 // frames + 1 points from reference[0] and yaw[0].
 std::vector<vec3> integrate(const PathTrajectory& p) {
@@ -334,11 +329,12 @@ TEST_CASE("path channels: the root motion, then contacts from the gait model", "
   const auto contacts = synth::gait_contacts(gait, p.speed, 60);
   int planted = 0;
   for (std::size_t t = 0; t < std::size_t(p.frames); ++t) {
-    CHECK(c[7 * t] == p.vx[t]);
-    CHECK(c[7 * t + 1] == p.vz[t]);
-    CHECK(c[7 * t + 2] == p.turning[t]);
-    for (std::size_t k = 0; k < 4; ++k) CHECK(c[7 * t + 3 + k] == contacts[4 * t + k]);
-    planted += int(c[7 * t + 3]);
+    constexpr std::size_t T = FeatureLayout::kTrajectoryChannels;
+    CHECK(c[T * t] == p.vx[t]);
+    CHECK(c[T * t + 1] == p.vz[t]);
+    CHECK(c[T * t + 2] == p.turning[t]);
+    for (std::size_t k = 0; k < 4; ++k) CHECK(c[T * t + 3 + k] == contacts[4 * t + k]);
+    planted += int(c[T * t + 3]);
   }
   // Standing at the start plants both feet; walking lifts them part of the time.
   CHECK(c[3] == 1);

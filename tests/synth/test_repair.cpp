@@ -17,17 +17,18 @@ namespace {
 
 const std::string& kConfigs = test::kConfigsDir;
 using test::default_model;
+using test::default_workspace;
 SkeletonProfile bandai() { return test::bandai_profile(); }
 
 }  // namespace
 
 TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet planted, bones held",
           "[repair][data]") {
-  auto& model = default_model();
+  auto& ws = default_workspace();
   const auto clean = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
   const auto noisy =
       corrupt(clean, {});  // 3 degrees of noise, 30-degree spikes in 2 % of frames, seed 1
-  const auto r = synth::repair(model, noisy, bandai(), "noisy", synth::RepairOptions{});
+  const auto r = synth::repair(ws, noisy, bandai(), "noisy", synth::RepairOptions{});
   REQUIRE(r.motion.frame_count == clean.frame_count);
   REQUIRE(r.motion.channel_count == clean.channel_count);
   CHECK(r.motion.frame_time == clean.frame_time);
@@ -38,40 +39,41 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   CHECK(after["take"]["foot_skate_cm_s"].get<double>() <=
         after["reference"]["foot_skate_cm_s"].get<double>() + 2);
   CHECK(after["root_path_error_m"].get<double>() < 0.15);
-  const auto& costs = r.report["costs"];
+  const auto costs = synth::to_json(r.report)["costs"];
   CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <=
         costs["projected"]["bone_length_error_cm"].get<double>());
   CHECK(costs["repaired"]["total"].get<double>() < 0.1 * costs["projected"]["total"].get<double>());
-  CHECK(r.report["iterations"].get<int>() > 10);
-  CHECK(r.report["ik"]["mean_error_mm"].get<double>() < 5);
+  CHECK(synth::to_json(r.report)["iterations"].get<int>() > 10);
+  CHECK(synth::to_json(r.report)["ik"]["mean_error_mm"].get<double>() < 5);
   for (const char* stage : {"features", "encode", "optimise", "decode", "ik"})
-    CHECK(r.report["ms"][stage].get<double>() >= 0);
+    CHECK(synth::to_json(r.report)["ms"][stage].get<double>() >= 0);
 }
 
 TEST_CASE("zero iterations is the plain projection; a clean take stays close to itself",
           "[repair][data]") {
-  auto& model = default_model();
+  auto& ws = default_workspace();
   const auto clean = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
   synth::RepairOptions projection;
   projection.optimise.iterations = 0;
   projection.smoothing = 0;
-  const auto p = synth::repair(model, clean, bandai(), "clean", projection);
-  CHECK(p.report["iterations"] == 0);
-  CHECK(p.report["costs"]["projected"]["total"] == p.report["costs"]["repaired"]["total"]);
+  const auto p = synth::repair(ws, clean, bandai(), "clean", projection);
+  CHECK(synth::to_json(p.report)["iterations"] == 0);
+  CHECK(synth::to_json(p.report)["costs"]["projected"]["total"] ==
+        synth::to_json(p.report)["costs"]["repaired"]["total"]);
   CHECK(compare_motion(p.motion, bandai(), clean, bandai())["mpjpe_cm"].get<double>() < 3);
 }
 
 TEST_CASE("a long take cut into overlapping segments repairs like one piece, without seams",
           "[repair][data]") {
-  auto& model = default_model();
+  auto& ws = default_workspace();
   const auto take =
       read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());  // 826 rows at 60 fps
   synth::RepairOptions whole, pieces;
   pieces.segment_frames = 480;  // three segments overlapping by 240 rows
-  const auto a = synth::repair(model, take, bandai(), "whole", whole);
-  const auto b = synth::repair(model, take, bandai(), "pieces", pieces);
-  REQUIRE(a.report["segments"] == 1);
-  REQUIRE(b.report["segments"] == 3);
+  const auto a = synth::repair(ws, take, bandai(), "whole", whole);
+  const auto b = synth::repair(ws, take, bandai(), "pieces", pieces);
+  REQUIRE(synth::to_json(a.report)["segments"] == 1);
+  REQUIRE(synth::to_json(b.report)["segments"] == 3);
   CHECK(compare_motion(b.motion, bandai(), a.motion, bandai())["mpjpe_cm"].get<double>() < 1.0);
   // No seam: no joint jumps between frames by much more than anywhere in the one-piece result.
   auto largest_step = [](const BvhDocument& d) {
@@ -86,16 +88,27 @@ TEST_CASE("a long take cut into overlapping segments repairs like one piece, wit
 }
 
 TEST_CASE("repair options: the committed config loads; bad values name the file", "[repair]") {
-  const auto o = synth::load_repair_options(kConfigs + "/repair.json");
+  const auto& schema = synth::repair_settings();
+  const auto o = schema.load(kConfigs + "/repair.json");
   CHECK(o.optimise.iterations == 100);
   CHECK(o.optimise.weights.foot == 4);
   const auto dir = std::filesystem::temp_directory_path() / "strider-repair-test";
   std::filesystem::create_directories(dir);
   const auto bad = (dir / "bad.json").string();
   std::ofstream(bad) << R"({"iterations": -1})";
-  CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::StartsWith(bad + ": iterations >= 0"));
+  CHECK_THROWS_WITH(schema.load(bad),
+                    bad + ": iterations must be an integer in [0, 100000], got -1");
+  std::ofstream(bad) << R"({"iterations": 10.7})";
+  CHECK_THROWS_WITH(schema.load(bad),
+                    bad + ": iterations must be an integer in [0, 100000], got 10.7");
   std::ofstream(bad) << R"({"smoothing": -1})";
-  CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::StartsWith(bad + ": smoothing >= 0"));
+  CHECK_THROWS_WITH(schema.load(bad), Catch::StartsWith(bad + ": smoothing must be a number in"));
   std::ofstream(bad) << R"({"weights": {"feet": 1}})";
-  CHECK_THROWS_WITH(synth::load_repair_options(bad), Catch::Contains("unknown weight 'feet'"));
+  CHECK_THROWS_WITH(schema.load(bad), Catch::Contains("unknown key 'weights.feet'"));
+  std::ofstream(bad) << R"({"weights": 3})";
+  CHECK_THROWS_WITH(schema.load(bad), bad + ": weights must be a JSON object, got 3");
+  std::ofstream(bad) << R"({"learning_rate": true})";
+  CHECK_THROWS_WITH(schema.load(bad), Catch::Contains("learning_rate must be a number"));
+  // What the loader reads back is what the writer wrote.
+  CHECK(schema.to_json(schema.load(kConfigs + "/repair.json")) == schema.to_json(o));
 }

@@ -17,25 +17,27 @@ namespace {
 
 const std::string& kSource = test::kSourceDir;
 using test::default_model;
+using test::default_workspace;
 SkeletonProfile bandai() { return test::bandai_profile(); }
 
 }  // namespace
 
 TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the style and the path",
           "[synth][data]") {
-  auto& model = default_model();
+  auto& ws = default_workspace();
+  const auto& model = ws.model;
   const auto content = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
   const auto path_clip =
       read_bvh_file(test::golden("dataset-2_walk-turn-left_normal_001.bvh").string());
   const auto path = synth::path_from_clip(model, path_clip, bandai(), "path");
-  const auto style = synth::style_of_clip(model, content, bandai());
-  for (const char* method : {"seed", "holden"}) {
-    INFO(method);
+  const auto style = synth::style_of_clip(ws, content, bandai());
+  for (const auto method : {synth::SynthMethod::seed, synth::SynthMethod::holden}) {
+    INFO(synth::to_string(method));
     synth::SynthOptions options;
     options.method = method;
-    const auto r = synth::synthesize(model, path, style, content, bandai(), options);
-    const auto& scores = r.report["scores"];
-    INFO(r.report.dump(1));
+    const auto r = synth::synthesize(ws, path, style, content, bandai(), options);
+    const auto scores = synth::to_json(r.report)["scores"];
+    INFO(synth::to_json(r.report).dump(1));
     // Style: at most half as far from the content's style as the path clip is.
     CHECK(scores["style_distance"].get<double>() <=
           0.5 * scores["path_clip_style_distance"].get<double>());
@@ -44,7 +46,7 @@ TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the sty
     CHECK(m["heading_error_median_deg"].get<double>() <= 10);
     CHECK(m["take"]["foot_skate_cm_s"].get<double>() <=
           m["reference"]["foot_skate_cm_s"].get<double>() + 2);
-    CHECK(r.report["ik"]["mean_error_mm"].get<double>() < 5);
+    CHECK(synth::to_json(r.report)["ik"]["mean_error_mm"].get<double>() < 5);
     // On the content's skeleton: its joints, channels and bone lengths.
     REQUIRE(r.motion.channel_count == content.channel_count);
     for (std::size_t j = 0; j < content.joints.size(); ++j)
@@ -55,13 +57,14 @@ TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the sty
 
 TEST_CASE("synthesis along a path spec in a named style follows its geometry and speed",
           "[synth][data]") {
-  auto& model = default_model();
+  auto& ws = default_workspace();
+  const auto& model = ws.model;
   const auto spec = synth::load_path_spec(kSource + "/samples/paths/straight.json");
   const auto planned = synth::trajectory_of(spec, model.fps);
   const auto path = synth::path_from_spec(model, spec, "straight.json");
   const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
-  const auto r = synth::synthesize(model, path, synth::style_of_name(model, "elderly"), skeleton,
-                                   bandai(), {});
+  const auto r =
+      synth::synthesize(ws, path, synth::style_of_name(model, "elderly"), skeleton, bandai(), {});
   // The output's reference point (hips on the floor, as features see it) against the plan.
   const auto f = compute_features(r.motion, bandai(), map_profile(bandai(), r.motion, "out"));
   double distance = 0, cruise = 0, planned_cruise = 0;
@@ -80,19 +83,20 @@ TEST_CASE("synthesis along a path spec in a named style follows its geometry and
   REQUIRE(cruising > 60);
   CHECK(distance <= 0.2);
   CHECK(cruise / cruising == Approx(planned_cruise / cruising).epsilon(0.10));
-  CHECK(r.report["scores"]["style_distance"].get<double>() < 1.0);
+  CHECK(synth::to_json(r.report)["scores"]["style_distance"].get<double>() < 1.0);
 }
 
 TEST_CASE(
     "synthesis errors: Holden's method needs a clip, styles are listed, a spec needs a gait model",
     "[synth][data]") {
-  auto& model = default_model();
+  auto& ws = default_workspace();
+  const auto& model = ws.model;
   const auto spec = synth::load_path_spec(kSource + "/samples/paths/circle.json");
   const auto path = synth::path_from_spec(model, spec, "circle.json");
   synth::SynthOptions holden;
-  holden.method = "holden";
+  holden.method = synth::SynthMethod::holden;
   const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
-  CHECK_THROWS_WITH(synth::synthesize(model, path, synth::style_of_name(model, "normal"), skeleton,
+  CHECK_THROWS_WITH(synth::synthesize(ws, path, synth::style_of_name(model, "normal"), skeleton,
                                       bandai(), holden),
                     Catch::Contains("use --method seed"));
   CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"),
@@ -100,18 +104,20 @@ TEST_CASE(
 }
 
 TEST_CASE("synthesis options: the committed config loads; bad values name the file", "[synth]") {
-  const auto o = synth::load_synth_options(kSource + "/configs/synth.json");
-  CHECK(o.method == "seed");
+  const auto& schema = synth::synth_settings();
+  const auto o = schema.load(kSource + "/configs/synth.json");
+  CHECK(o.method == synth::SynthMethod::seed);
   CHECK(o.alpha == 100);
   CHECK(o.constraints.weights.foot == 4);
   const auto dir = std::filesystem::temp_directory_path() / "strider-synth-test";
   std::filesystem::create_directories(dir);
   const auto bad = (dir / "bad.json").string();
   std::ofstream(bad) << R"({"method": "fast"})";
-  CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::StartsWith(bad + ": method must be"));
+  CHECK_THROWS_WITH(schema.load(bad), bad + ": method must be one of seed, holden, got \"fast\"");
   std::ofstream(bad) << R"({"constraints": {"steps": 3}})";
-  CHECK_THROWS_WITH(synth::load_synth_options(bad),
-                    Catch::Contains("unknown key 'constraints.steps'"));
+  CHECK_THROWS_WITH(schema.load(bad), Catch::Contains("unknown key 'constraints.steps'"));
   std::ofstream(bad) << R"({"alpha": -1})";
-  CHECK_THROWS_WITH(synth::load_synth_options(bad), Catch::Contains("alpha, beta"));
+  CHECK_THROWS_WITH(schema.load(bad), Catch::StartsWith(bad + ": alpha must be a number in [0, "));
+  std::ofstream(bad) << R"({"seed": -1})";
+  CHECK_THROWS_WITH(schema.load(bad), Catch::StartsWith(bad + ": seed must be an integer"));
 }

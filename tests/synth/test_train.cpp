@@ -24,7 +24,7 @@ std::string golden_clips() {
     files.push_back(test::golden(n).string());
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
   save_clips(prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"),
-                           load_prep_config(configs + "/prep.json")),
+                           prep_settings().load(configs + "/prep.json")),
              path);
   return path;
 }
@@ -38,7 +38,7 @@ synth::TrainConfig small(const std::string& data, const std::string& output) {
   c.epochs = 4;
   c.batch = 4;
   c.seed = 5;
-  c.unpool = "random";
+  c.unpool = nn::UnpoolMode::RandomSlot;
   return c;
 }
 
@@ -67,7 +67,7 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
 
   // The regressor stage through the frozen decoder, and its model checkpoint.
   auto reg = small(data, (kWork / "model.ckpt").string());
-  reg.stage = "regressor";
+  reg.stage = synth::TrainStage::regressor;
   reg.autoencoder = straight;
   reg.epochs = 2;
   std::vector<double> losses;
@@ -96,10 +96,18 @@ TEST_CASE("training configs: errors name the file; NaN losses stop with the epoc
   std::filesystem::create_directories(kWork);
   const auto bad = (kWork / "bad.json").string();
   write_file_atomic(bad, R"({"stage": "autoencoder", "data": "x", "output": "y", "epoch": 3})");
-  CHECK_THROWS_WITH(synth::load_train_config(bad),
+  CHECK_THROWS_WITH(synth::train_settings().load(bad),
                     Catch::Contains("bad.json: unknown key 'epoch'"));
   write_file_atomic(bad, R"({"stage": "regressor", "data": "x", "output": "y"})");
-  CHECK_THROWS_WITH(synth::load_train_config(bad), Catch::Contains("needs \"autoencoder\""));
+  CHECK_THROWS_WITH(synth::train_settings().load(bad), Catch::Contains("needs \"autoencoder\""));
+  // Numbers are not coerced: a fraction, a boolean, a negative seed, an absurd count.
+  for (const char* text : {R"("epochs": 1.9)", R"("epochs": true)", R"("seed": -1)",
+                           R"("epochs": 1e12)", R"("activation": "tanh")"}) {
+    INFO(text);
+    write_file_atomic(bad, std::string(R"({"data": "x", "output": "y", )") + text + "}");
+    CHECK_THROWS_WITH(synth::train_settings().load(bad),
+                      Catch::Matches(".*bad.json: (epochs|seed|activation) must be .*, got .*"));
+  }
   const auto data = golden_clips();
   auto c = small(data, (kWork / "nan.ckpt").string());
   c.learning_rate = 1e30;  // diverges at once

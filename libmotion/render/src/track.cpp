@@ -91,8 +91,8 @@ std::vector<std::uint8_t> find_bones(const FigureTrack& t) {
   return bone;
 }
 
-// Planted when slower than the speed limit and lower than the height limit (features.cpp's
-// rule; speed by forward difference, backward on the last frame).
+// Planted by the features' rule (motion::is_planted); speed by forward difference, backward on
+// the last frame.
 void find_planted(FigureTrack& t, const motion::FeatureOptions& c) {
   t.planted.assign(std::size_t(t.frames) * t.feet.size(), 0);
   for (int f = 0; f < t.frames; ++f)
@@ -100,9 +100,8 @@ void find_planted(FigureTrack& t, const motion::FeatureOptions& c) {
       const int n = t.feet[k];
       const int a = f + 1 < t.frames ? f : std::max(f - 1, 0), b = std::min(a + 1, t.frames - 1);
       const double speed = a == b ? 0 : length(t.at(b)[n] - t.at(a)[n]) / t.frame_time;
-      const double limit = k % 2 == 0 ? c.contact_height_ankle : c.contact_height_toe;
       t.planted[std::size_t(f) * t.feet.size() + k] =
-          speed < c.contact_speed && t.at(f)[n].y < limit;
+          motion::is_planted(int(k), speed, t.at(f)[n].y, c);
     }
 }
 

@@ -15,7 +15,8 @@ ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfil
                                  const std::vector<double>& bone_lengths,
                                  const ConstraintTargets& targets, const ConstraintWeights& weights,
                                  T* dv) {
-  const int J = int(profile.joints.size()), root = 3 * (J + 1);
+  const motion::FeatureLayout layout = profile.layout();
+  const int J = layout.joints, root = layout.root;
   auto at = [&](int c, int t) { return double(v[std::size_t(c) * F + t]); };
   auto add = [&](int c, int t, double g) {
     if (dv) dv[std::size_t(c) * F + t] += T(g);
@@ -32,10 +33,10 @@ ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfil
         if (targets.contacts[std::size_t(k) * F + t] > 0.5f && real(t) && real(t + 1)) ++n;
     const double scale = n ? weights.foot / n : 0;
     for (int k = 0; k < 4 && n; ++k) {
-      const int c = 3 * (profile.contacts[std::size_t(k)] + 1);
+      const int c = layout.position(profile.contacts[std::size_t(k)]);
       for (int t = 0; t + 1 < F; ++t) {
         if (!(targets.contacts[std::size_t(k) * F + t] > 0.5f && real(t) && real(t + 1))) continue;
-        const double w = at(root + 2, t), cw = std::cos(w), sw = std::sin(w);
+        const double w = at(layout.turning(), t), cw = std::cos(w), sw = std::sin(w);
         const double x0 = at(c, t), z0 = at(c + 2, t);
         const motion::vec3 e = foot_step(v, F, c, root, t) * kCm;
         const double ex = e.x, ey = e.y, ez = e.z;
@@ -44,11 +45,11 @@ ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfil
                      gy = 2 * scale * kCm * ey;
         add(c, t + 1, gx);
         add(c + 2, t + 1, gz);
-        add(root, t, gx);
-        add(root + 1, t, gz);
+        add(layout.root_vx(), t, gx);
+        add(layout.root_vz(), t, gz);
         add(c, t, -cw * gx + sw * gz);
         add(c + 2, t, -sw * gx - cw * gz);
-        add(root + 2, t, gx * (sw * x0 - cw * z0) + gz * (cw * x0 + sw * z0));
+        add(layout.turning(), t, gx * (sw * x0 - cw * z0) + gz * (cw * x0 + sw * z0));
         add(c + 1, t + 1, gy);
         add(c + 1, t, -gy);
       }
@@ -85,7 +86,7 @@ ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfil
     for (int j = 0; j < J && n; ++j) {
       const int p = profile.parents[std::size_t(j)];
       if (p < 0) continue;
-      const int a = 3 * (j + 1), b = 3 * (p + 1);
+      const int a = layout.position(j), b = layout.position(p);
       const double want = kCm * bone_lengths[std::size_t(j)];
       for (int t = 0; t < F; ++t) {
         if (!real(t)) continue;

@@ -18,15 +18,16 @@ namespace {
 // Sum over real frames and the J profile joints of the distance between root-local positions
 // (un-normalised, metres); adds the frame-joint count to `n`.
 double position_error(const float* predicted, const motion::Window& truth,
-                      const motion::Normalisation& stats, int joints, double& n) {
+                      const motion::Normalisation& stats, const motion::FeatureLayout& layout,
+                      double& n) {
   const int W = truth.frames;
   double sum = 0;
   for (int t = 0; t < W; ++t) {
     if (truth.mask[std::size_t(t)] == 0) continue;
-    for (int j = 1; j <= joints; ++j) {
+    for (int j = 0; j < layout.joints; ++j) {
       double d2 = 0;
       for (int k = 0; k < 3; ++k) {
-        const int c = 3 * j + k;
+        const int c = layout.position(j) + k;
         const double p = predicted[std::size_t(c) * W + t] * stats.std[std::size_t(c)] +
                          stats.mean[std::size_t(c)];
         const double q = truth.values[std::size_t(c) * W + t];  // un-normalised
@@ -42,52 +43,47 @@ double position_error(const float* predicted, const motion::Window& truth,
 }  // namespace
 
 nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::string& clips_path,
-                                      bool all_takes) {
-  const auto ck = Checkpoint::load(model_path);
-  const auto config = ck.meta.at("config");
+                                      const std::string& profiles_dir, bool all_takes) {
+  const auto model = load_model(model_path, profiles_dir);
   const motion::ClipSet clips = motion::load_clips(clips_path);
+  if (clips.channels != model->channels || clips.window % 2 != 0)
+    throw std::runtime_error(clips_path + ": has " + std::to_string(clips.channels) +
+                             " channels; the model " + model_path + " has " +
+                             std::to_string(model->channels));
   const motion::Normalisation& stats = clips.stats;
   std::vector<int> idx;
   if (all_takes) {
     for (std::size_t i = 0; i < clips.windows.size(); ++i) idx.push_back(int(i));
   } else {
-    idx = split_by_take(clips, config.at("validation_share").get<double>(),
-                        config.at("seed").get<std::uint64_t>())
-              .validation;
+    idx = split_by_take(clips, model->config.validation_share, model->config.seed).validation;
   }
   if (idx.empty())
     throw std::runtime_error(clips_path + ": no validation windows for this model's split");
-  set_threads(config.value("threads", 2));
-  const int C = clips.channels, W = clips.window, J = (C - 7) / 3 - 1;
-  const AutoencoderConfig ac = inference_autoencoder_config(config, C);
-  Autoencoder<float> ae(ac);
-  ck.get_parameters(ae.parameters());
-  const bool has_regressor = ck.has("reg.conv1.weight");
-  RegressorConfig rc;
-  rc.hidden = ac.hidden;
-  // The regressor's last activation is ReLU as in the seed unless the model holds PReLU slopes.
-  rc.activation = ck.has("reg.act.slope") ? Activation::PReLU : Activation::ReLU;
-  Regressor<float> reg(rc);
-  if (has_regressor) ck.get_parameters(reg.parameters());
-  Rng rng(0);
+  set_threads(model->config.threads);
+  Workspace ws(*model);
+  const int C = clips.channels, W = clips.window;
+  const auto layout = motion::FeatureLayout::of_channels(C);
+  constexpr int T = motion::FeatureLayout::kTrajectoryChannels;
   double ae_sum = 0, reg_sum = 0, mean_sum = 0, n = 0, n2 = 0, n3 = 0;
-  Tensor<float> x(1, C, W), traj(1, 7, W);
-  const std::vector<float> mean_pose(std::size_t(C) * W,
-                                     0.f);  // the mean pose is 0 once normalised
+  Tensor<float> x(1, C, W), traj(1, T, W);
+  // The mean pose is 0 once normalised.
+  const std::vector<float> mean_pose(std::size_t(C) * W, 0.f);
   for (int i : idx) {
     const motion::Window& truth = clips.windows[std::size_t(i)];
     motion::Window normal = truth;
     normalise(normal, stats);
     std::copy(normal.values.begin(), normal.values.end(), x.data.begin());
-    std::copy(normal.values.end() - 7 * W, normal.values.end(), traj.data.begin());
-    const auto& y = ae.decode(ae.encode(x, false, rng), false, rng);
-    ae_sum += position_error(y.data.data(), truth, stats, J, n);
-    mean_sum += position_error(mean_pose.data(), truth, stats, J, n3);
-    if (has_regressor) {
-      const auto& z = ae.decode(reg.forward(traj, false, rng), false, rng);
-      reg_sum += position_error(z.data.data(), truth, stats, J, n2);
+    std::copy(normal.values.begin() + layout.trajectory() * W,
+              normal.values.begin() + (layout.trajectory() + T) * W, traj.data.begin());
+    const auto& y = ws.autoencoder.decode(ws.autoencoder.encode(x));
+    ae_sum += position_error(y.data.data(), truth, stats, layout, n);
+    mean_sum += position_error(mean_pose.data(), truth, stats, layout, n3);
+    if (ws.regressor) {
+      const auto& z = ws.autoencoder.decode(ws.regressor->forward(traj));
+      reg_sum += position_error(z.data.data(), truth, stats, layout, n2);
     }
   }
+  const bool has_regressor = ws.regressor.has_value();
   nlohmann::ordered_json r;
   r["model"] = model_path;
   r["clips"] = clips_path;

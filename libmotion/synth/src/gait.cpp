@@ -41,7 +41,8 @@ struct WindowGait {
 };
 
 WindowGait measure(const motion::Window& w, double fps) {
-  const int C = w.channels, W = w.frames, root = C - 7;
+  const int W = w.frames;
+  const auto layout = motion::FeatureLayout::of_channels(w.channels);
   std::vector<int> real;
   for (int t = 0; t < W; ++t)
     if (w.mask[std::size_t(t)] > 0) real.push_back(t);
@@ -53,15 +54,16 @@ WindowGait measure(const motion::Window& w, double fps) {
   WindowGait g;
   std::vector<double> speed;
   for (int t : real)
-    speed.push_back(
-        std::hypot(w.values[std::size_t(root) * W + t], w.values[std::size_t(root + 1) * W + t]) *
-        fps);
+    speed.push_back(std::hypot(w.values[std::size_t(layout.root_vx()) * W + t],
+                               w.values[std::size_t(layout.root_vz()) * W + t]) *
+                    fps);
   g.speed = mean(speed);
   double cadence = 0, lag = 0;
   int lags = 0;
   g.stepping = true;
   for (int foot = 0; foot < 2; ++foot) {
-    const auto ankle = channel(root + 3 + 2 * foot), toe = channel(root + 4 + 2 * foot);
+    const auto ankle = channel(layout.contact(2 * foot)),
+               toe = channel(layout.contact(2 * foot + 1));
     g.duty_ankle += mean(ankle) / 2;
     g.duty_toe += mean(toe) / 2;
     const auto a = onsets(ankle), b = onsets(toe);

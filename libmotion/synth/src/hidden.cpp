@@ -31,75 +31,50 @@ WindowSet cut_windows(const motion::Features& features, const Model& model, int 
 std::vector<ConstraintTargets> targets_of(const std::vector<motion::Window>& windows) {
   std::vector<ConstraintTargets> out;
   for (const motion::Window& w : windows) {
-    const int F = w.frames, root = w.channels - 7;
+    const int F = w.frames;
+    const auto layout = motion::FeatureLayout::of_channels(w.channels);
     ConstraintTargets t;
-    t.trajectory.assign(w.values.begin() + std::ptrdiff_t(root) * F,
-                        w.values.begin() + std::ptrdiff_t(root + 3) * F);
-    t.contacts.assign(w.values.begin() + std::ptrdiff_t(root + 3) * F,
-                      w.values.begin() + std::ptrdiff_t(root + 7) * F);
+    t.trajectory.assign(w.values.begin() + std::ptrdiff_t(layout.root) * F,
+                        w.values.begin() + std::ptrdiff_t(layout.contacts) * F);
+    t.contacts.assign(w.values.begin() + std::ptrdiff_t(layout.contacts) * F,
+                      w.values.begin() + std::ptrdiff_t(layout.channels) * F);
     t.mask = w.mask;
     out.push_back(std::move(t));
   }
   return out;
 }
 
-bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& v,
-                          const std::string& source) {
-  if (key == "iterations")
-    o.iterations = v.get<int>();
-  else if (key == "learning_rate")
-    o.learning_rate = v.get<double>();
-  else if (key == "tolerance")
-    o.tolerance = v.get<double>();
-  else if (key == "weights") {
-    for (const auto& [w, x] : v.items()) {
-      if (w == "foot")
-        o.weights.foot = x.get<double>();
-      else if (w == "floor")
-        o.weights.floor = x.get<double>();
-      else if (w == "bone")
-        o.weights.bone = x.get<double>();
-      else if (w == "trajectory")
-        o.weights.trajectory = x.get<double>();
-      else
-        throw std::runtime_error(source + ": unknown weight '" + w +
-                                 "' (foot, floor, bone, trajectory)");
-    }
-  } else {
-    return false;
-  }
-  return true;
-}
-
-void check_optimise_options(const OptimiseOptions& o, const std::string& source) {
-  const auto& w = o.weights;
-  if (o.iterations < 0 || !(o.learning_rate > 0) || o.tolerance < 0 || w.foot < 0 || w.floor < 0 ||
-      w.bone < 0 || w.trajectory < 0)
-    throw std::runtime_error(
-        source + ": iterations >= 0, learning_rate > 0, tolerance >= 0 and weights >= 0");
-}
-
-nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o) {
-  const auto& w = o.weights;
-  return {{"iterations", o.iterations},
-          {"learning_rate", o.learning_rate},
-          {"tolerance", o.tolerance},
-          {"weights",
-           {{"foot", w.foot}, {"floor", w.floor}, {"bone", w.bone}, {"trajectory", w.trajectory}}}};
+const settings::Schema<OptimiseOptions>& optimise_settings() {
+  static const auto schema = [] {
+    settings::Schema<ConstraintWeights> weights("the constraint weights");
+    weights.number("foot", &ConstraintWeights::foot, 0, 1e6, "Weight of planted feet not moving")
+        .number("floor", &ConstraintWeights::floor, 0, 1e6, "Weight of feet not below the floor")
+        .number("bone", &ConstraintWeights::bone, 0, 1e6, "Weight of the bone lengths")
+        .number("trajectory", &ConstraintWeights::trajectory, 0, 1e6,
+                "Weight of the root velocity and turning");
+    settings::Schema<OptimiseOptions> s("the constraint settings");
+    s.integer("iterations", &OptimiseOptions::iterations, 0, 100000,
+              "Adam steps on the hidden units (0: the plain projection)")
+        .number("learning_rate", &OptimiseOptions::learning_rate, 1e-9, 10, "Adam step size")
+        .number("tolerance", &OptimiseOptions::tolerance, 0, 1,
+                "Stop once ten steps improve the cost by less than this share")
+        .group("weights", &OptimiseOptions::weights, weights, "Weights of the costs");
+    return s;
+  }();
+  return schema;
 }
 
 namespace {
 
 // Decodes h, un-normalises into v (windows x channels x frames); returns the decoder output.
-const Tensor<float>& decode_motion(Model& model, const Tensor<float>& h, std::vector<float>& v) {
-  Rng rng(0);  // unused: no dropout, and repeat unpooling draws nothing
-  const Tensor<float>& y = model.autoencoder.decode(h, false, rng);
+const Tensor<float>& decode_motion(Workspace& ws, const Tensor<float>& h, std::vector<float>& v) {
+  const Tensor<float>& y = ws.autoencoder.decode(h);
   v.resize(y.data.size());
   const int C = y.channels, F = y.frames;
   for (int b = 0; b < y.batch; ++b)
     for (int c = 0; c < C; ++c) {
-      const float s = float(model.stats.std[std::size_t(c)]),
-                  m = float(model.stats.mean[std::size_t(c)]);
+      const float s = float(ws.model.stats.std[std::size_t(c)]),
+                  m = float(ws.model.stats.mean[std::size_t(c)]);
       const float* src = y.sample(b) + std::size_t(c) * F;
       float* dst = v.data() + (std::size_t(b) * C + c) * F;
       for (int t = 0; t < F; ++t) dst[t] = src[t] * s + m;
@@ -109,7 +84,7 @@ const Tensor<float>& decode_motion(Model& model, const Tensor<float>& h, std::ve
 
 // Costs of every window, mean over windows; gradient (with respect to the normalised decoder
 // output, mean over windows) into dy when not null.
-ConstraintCosts window_costs(Model& model, const motion::SkeletonProfile& profile,
+ConstraintCosts window_costs(const Model& model, const motion::SkeletonProfile& profile,
                              const std::vector<float>& v, int batch,
                              const std::vector<ConstraintTargets>& targets,
                              const std::vector<double>& bone_lengths,
@@ -135,16 +110,16 @@ ConstraintCosts window_costs(Model& model, const motion::SkeletonProfile& profil
 
 }  // namespace
 
-ConstraintCosts costs_of(Model& model, const motion::SkeletonProfile& profile,
+ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
                          const Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                          const std::vector<double>& bone_lengths,
                          const ConstraintWeights& weights) {
   std::vector<float> v;
-  decode_motion(model, h, v);
-  return window_costs(model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
+  decode_motion(ws, h, v);
+  return window_costs(ws.model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
 }
 
-OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile& profile,
+OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,
                                     Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
                                     const OptimiseOptions& options, const HiddenTerm& extra) {
@@ -157,9 +132,9 @@ OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile&
   std::vector<double> totals;
   for (int it = 0;; ++it) {
     h.data = hidden.value;
-    decode_motion(model, h, v);
+    decode_motion(ws, h, v);
     const ConstraintCosts costs =
-        window_costs(model, profile, v, h.batch, targets, bone_lengths, options.weights, &dy);
+        window_costs(ws.model, profile, v, h.batch, targets, bone_lengths, options.weights, &dy);
     if (it == 0) result.before = costs;
     result.after = costs;
     result.iterations = it;
@@ -169,7 +144,7 @@ OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile&
                         options.tolerance * totals[std::size_t(it) - 10])
       break;
     dh.resize_zero(h.batch, h.channels, h.frames);
-    model.autoencoder.backward_decode(dy, &dh);
+    ws.autoencoder.backward_decode(dy, &dh);
     if (extra) extra(h, dh);  // after: it may run the networks again, overwriting their buffers
     hidden.grad = dh.data;
     adam.step({&hidden}, it + 1);
@@ -177,33 +152,33 @@ OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile&
   return result;
 }
 
-void relabel_contacts(Model& model, const motion::SkeletonProfile& profile, const Tensor<float>& h,
+void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile, const Tensor<float>& h,
                       double fps, const motion::FeatureOptions& options,
                       std::vector<ConstraintTargets>& targets) {
   std::vector<float> v;
-  decode_motion(model, h, v);
-  const int C = model.channels, F = h.frames * 2, root = C - 7;
+  decode_motion(ws, h, v);
+  const motion::FeatureLayout layout = profile.layout();
+  const int C = ws.model.channels, F = h.frames * 2;
   for (int b = 0; b < h.batch; ++b) {
     const float* m = v.data() + std::size_t(b) * C * F;
     auto& contacts = targets[std::size_t(b)].contacts;
     for (int k = 0; k < 4; ++k) {
-      const int c = 3 * (profile.contacts[std::size_t(k)] + 1);
-      const double height = k % 2 == 0 ? options.contact_height_ankle : options.contact_height_toe;
+      const int c = layout.position(profile.contacts[std::size_t(k)]);
       for (int t = 0; t < F; ++t) {
         const int u = std::min(t, F - 2);  // the last frame takes the speed of the one before
-        const double speed = length(foot_step(m, F, c, root, u)) * fps;
+        const double speed = length(foot_step(m, F, c, layout.root, u)) * fps;
         const double y = m[std::size_t(c + 1) * F + t];
-        contacts[std::size_t(k) * F + t] = speed < options.contact_speed && y < height ? 1.f : 0.f;
+        contacts[std::size_t(k) * F + t] = is_planted(k, speed, y, options) ? 1.f : 0.f;
       }
     }
   }
 }
 
-motion::Features decode_blend(Model& model, const Tensor<float>& h, const WindowSet& set) {
+motion::Features decode_blend(Workspace& ws, const Tensor<float>& h, const WindowSet& set) {
   std::vector<float> v;
-  decode_motion(model, h, v);
+  decode_motion(ws, h, v);
   const auto& windows = set.windows;
-  const int rows = set.rows, C = model.channels, F = windows[0].frames, overlap = set.overlap;
+  const int rows = set.rows, C = ws.model.channels, F = windows[0].frames, overlap = set.overlap;
   motion::Features out;
   out.frames = rows;
   out.channels = C;

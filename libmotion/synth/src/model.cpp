@@ -7,24 +7,21 @@ namespace strider::synth {
 
 using namespace strider::nn;
 
-AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& c, int channels) {
-  return {
-      channels,
-      c.at("hidden").get<int>(),
-      c.at("width").get<int>(),
-      0.0,
-      c.at("activation").get<std::string>() == "prelu" ? Activation::PReLU : Activation::ReLU,
-      c.at("unpool").get<std::string>() == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
-}
-
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir) {
   const auto ck = Checkpoint::load(path);
   try {
+    const int format = ck.meta.value("model_format", 1);
+    if (format > kModelFormat)
+      throw TensorFileError(path + ": model format " + std::to_string(format) +
+                            " is newer than this build reads (" + std::to_string(kModelFormat) +
+                            "); use a newer strider");
+    TrainConfig config;
+    train_settings().read(config, ck.meta.at("config"), path + " (training config)");
     const int channels = ck.meta.at("channels").get<int>();
-    auto model =
-        std::make_unique<Model>(inference_autoencoder_config(ck.meta.at("config"), channels));
+    auto model = std::make_unique<Model>(autoencoder_config(config, channels, true));
     model->source = path;
     model->meta = ck.meta;
+    model->config = config;
     model->channels = channels;
     model->fps = ck.meta.at("fps").get<double>();
     model->window = ck.meta.at("window").get<int>();
@@ -62,6 +59,26 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
   } catch (const nlohmann::json::exception& e) {
     throw TensorFileError(path + ": bad model header: " + e.what());
   }
+}
+
+nn::Checkpoint model_checkpoint(const ModelParts& parts) {
+  const TrainConfig& config = *parts.config;
+  const motion::ClipSet& clips = *parts.clips;
+  Checkpoint ck;
+  ck.meta["model_format"] = kModelFormat;
+  ck.meta["kind"] = parts.regressor ? "model" : "autoencoder";
+  ck.meta["stage"] = to_string(config.stage);
+  ck.meta["config"] = train_settings().to_json(config);
+  ck.meta["profile"] = clips.profile;
+  ck.meta["fps"] = clips.fps;
+  ck.meta["window"] = clips.window;
+  ck.meta["channels"] = clips.channels;
+  ck.meta["validation_takes_seed"] = config.seed;
+  ck.put("stats.mean", {std::int64_t(clips.channels)}, clips.stats.mean.data());
+  ck.put("stats.std", {std::int64_t(clips.channels)}, clips.stats.std.data());
+  ck.put_parameters(parts.autoencoder->parameters());
+  if (parts.regressor) ck.put_parameters(parts.regressor->parameters());
+  return ck;
 }
 
 motion::SkeletonProfile profile_for_take(const Model& model, const motion::BvhDocument& doc,

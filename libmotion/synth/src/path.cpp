@@ -23,12 +23,6 @@ std::string number(double v) {
   return s.str();
 }
 
-// Same as the feature code's turn(): rotation by `yaw` about +Y.
-motion::vec3 turn(double yaw, motion::vec3 v) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
-}
-
 // Checks one segment's values; returns the problem or "".
 std::string segment_problem(const PathSegment& s) {
   switch (s.kind) {
@@ -355,9 +349,10 @@ std::vector<double> path_contacts(const GaitModel& gait, const PathTrajectory& t
 
 std::vector<double> path_channels(const GaitModel& gait, const PathTrajectory& trajectory) {
   const auto contacts = path_contacts(gait, trajectory);
-  std::vector<double> out(std::size_t(trajectory.frames) * 7);
+  constexpr int T = motion::FeatureLayout::kTrajectoryChannels;
+  std::vector<double> out(std::size_t(trajectory.frames) * T);
   for (std::size_t t = 0; t < std::size_t(trajectory.frames); ++t) {
-    double* row = out.data() + 7 * t;
+    double* row = out.data() + T * t;
     row[0] = trajectory.vx[t];
     row[1] = trajectory.vz[t];
     row[2] = trajectory.turning[t];

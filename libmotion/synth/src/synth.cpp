@@ -1,7 +1,10 @@
 #include "strider/synth/synth.h"
 
-#include <chrono>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "strider/common/fileio.h"
@@ -16,11 +19,6 @@ using namespace strider::nn;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 motion::Features features_of(const Model& model, const motion::BvhDocument& clip,
                              const motion::SkeletonProfile& profile, const std::string& source) {
   if (profile.channels() != model.channels)
@@ -33,11 +31,12 @@ motion::Features features_of(const Model& model, const motion::BvhDocument& clip
 
 // The 7 trajectory channels of the windows' normalised input: segments x 7 x frames.
 Tensor<float> trajectory_tensor(const WindowSet& set, int channels) {
-  const int B = set.x.batch, F = set.x.frames, root = channels - 7;
-  Tensor<float> t(B, 7, F);
+  const auto layout = motion::FeatureLayout::of_channels(channels);
+  const int B = set.x.batch, F = set.x.frames, T = layout.kTrajectoryChannels;
+  Tensor<float> t(B, T, F);
   for (int b = 0; b < B; ++b)
-    std::copy(set.x.sample(b) + std::size_t(root) * F, set.x.sample(b) + std::size_t(channels) * F,
-              t.sample(b));
+    std::copy(set.x.sample(b) + std::size_t(layout.trajectory()) * F,
+              set.x.sample(b) + std::size_t(layout.trajectory() + T) * F, t.sample(b));
   return t;
 }
 
@@ -63,61 +62,29 @@ double relative_distance(const std::vector<float>& a, const std::vector<float>& 
 
 }  // namespace
 
-SynthOptions load_synth_options(const std::string& path) {
-  SynthOptions o;
-  const nlohmann::json j = read_json_object(path, "the synthesis config");
-  auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
-  try {
-    for (const auto& [key, v] : j.items()) {
-      if (key == "method")
-        o.method = v.get<std::string>();
-      else if (key == "style_iterations")
-        o.style_iterations = v.get<int>();
-      else if (key == "style_learning_rate")
-        o.style_learning_rate = v.get<double>();
-      else if (key == "alpha")
-        o.alpha = v.get<double>();
-      else if (key == "beta")
-        o.beta = v.get<double>();
-      else if (key == "style_through_decoder")
-        o.style_through_decoder = v.get<bool>();
-      else if (key == "constraint_style_share")
-        o.constraint_style_share = v.get<double>();
-      else if (key == "seed")
-        o.seed = v.get<std::uint64_t>();
-      else if (key == "constraints") {
-        for (const auto& [k, x] : v.items())
-          if (!read_optimise_option(o.constraints, k, x, path))
-            throw bad("unknown key 'constraints." + k + "'");
-      } else if (key == "comment" || key.rfind("_", 0) == 0)
-        continue;
-      else
-        throw bad("unknown key '" + key + "' in the synthesis config");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw bad(e.what());
-  }
-  check_optimise_options(o.constraints, path);
-  if (o.method != "seed" && o.method != "holden")
-    throw bad("method must be \"seed\" or \"holden\"");
-  if (o.style_iterations < -1 || !(o.style_learning_rate > 0) || o.alpha < 0 || o.beta < 0 ||
-      o.constraint_style_share < 0)
-    throw bad(
-        "style_iterations >= 0 (or -1), style_learning_rate > 0, alpha, beta, "
-        "constraint_style_share >= 0");
-  return o;
-}
-
-nlohmann::ordered_json to_json(const SynthOptions& o) {
-  return {{"method", o.method},
-          {"style_iterations", o.style_iterations},
-          {"style_learning_rate", o.style_learning_rate},
-          {"alpha", o.alpha},
-          {"beta", o.beta},
-          {"style_through_decoder", o.style_through_decoder},
-          {"constraint_style_share", o.constraint_style_share},
-          {"seed", o.seed},
-          {"constraints", optimise_options_json(o.constraints)}};
+const settings::Schema<SynthOptions>& synth_settings() {
+  static const auto schema = [] {
+    settings::Schema<SynthOptions> s("the synthesis config");
+    s.choice("method", &SynthOptions::method,
+             {{"seed", SynthMethod::seed}, {"holden", SynthMethod::holden}},
+             "seed (regressor, then style descent) or holden (noise, more steps)")
+        .integer("style_iterations", &SynthOptions::style_iterations, -1, 100000,
+                 "Adam steps of the style descent (-1: 50 seed, 250 holden)")
+        .number("style_learning_rate", &SynthOptions::style_learning_rate, 1e-9, 10,
+                "Adam step size of the style descent")
+        .number("alpha", &SynthOptions::alpha, 0, 1e9, "Weight of the style (Gram) loss")
+        .number("beta", &SynthOptions::beta, 0, 1e9, "Weight of the content loss")
+        .flag("style_through_decoder", &SynthOptions::style_through_decoder,
+              "The style loss on encode(decode(H)) instead of on H")
+        .number("constraint_style_share", &SynthOptions::constraint_style_share, 0, 1,
+                "Weight of the style loss in the constraint pass, as a share of alpha")
+        .integer("seed", &SynthOptions::seed, 0, 18446744073709551615.0,
+                 "Seed of Holden's starting noise")
+        .group("constraints", &SynthOptions::constraints, optimise_settings(),
+               "The constraint pass");
+    return s;
+  }();
+  return schema;
 }
 
 PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
@@ -142,12 +109,15 @@ PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::st
   p.trajectory.frames = t.frames;
   p.trajectory.channels = model.channels;
   p.trajectory.values.assign(std::size_t(t.frames) * model.channels, 0.0);
-  const int root = model.channels - 7;
+  const auto layout = motion::FeatureLayout::of_channels(model.channels);
+  const int T = layout.kTrajectoryChannels;
   for (int f = 0; f < t.frames; ++f)
-    for (int k = 0; k < 7; ++k) p.trajectory.row(f)[root + k] = channels[std::size_t(f) * 7 + k];
+    for (int k = 0; k < T; ++k)
+      p.trajectory.row(f)[layout.trajectory() + k] = channels[std::size_t(f) * T + k];
   // The pose channels are left at the mean pose (they are not read, but they are normalised).
   for (int f = 0; f < t.frames; ++f)
-    for (int c = 0; c < root; ++c) p.trajectory.row(f)[c] = model.stats.mean[std::size_t(c)];
+    for (int c = layout.positions; c < layout.root; ++c)
+      p.trajectory.row(f)[c] = model.stats.mean[std::size_t(c)];
   p.trajectory.yaw = t.yaw;
   p.trajectory.reference = t.reference;
   p.start_yaw = t.yaw[0];
@@ -155,12 +125,11 @@ PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::st
   return p;
 }
 
-std::vector<float> style_of_clip(Model& model, const motion::BvhDocument& clip,
+std::vector<float> style_of_clip(Workspace& ws, const motion::BvhDocument& clip,
                                  const motion::SkeletonProfile& profile) {
-  const motion::Features f = features_of(model, clip, profile, "the content clip");
-  const WindowSet set = cut_windows(f, model);
-  Rng rng(0);
-  return mean_gram(model.autoencoder.encode(set.x, false, rng));
+  const motion::Features f = features_of(ws.model, clip, profile, "the content clip");
+  const WindowSet set = cut_windows(f, ws.model);
+  return mean_gram(ws.autoencoder.encode(set.x));
 }
 
 std::vector<float> style_of_name(const Model& model, const std::string& name) {
@@ -172,32 +141,46 @@ std::vector<float> style_of_name(const Model& model, const std::string& name) {
                            (names.empty() ? "it is empty" : names) + ")");
 }
 
-SynthResult synthesize(Model& model, const PathInput& path, const std::vector<float>& style,
-                       const motion::BvhDocument& skeleton,
-                       const motion::SkeletonProfile& skeleton_profile,
-                       const SynthOptions& options) {
-  if (options.method != "seed" && options.method != "holden")
-    throw std::invalid_argument("method must be seed or holden");
-  const bool holden = options.method == "holden";
-  if (holden && path.motion.frames == 0)
-    throw std::runtime_error(
-        "Holden's method takes its content from a path clip's motion, not a path spec; use "
-        "--method seed");
-  if (!holden && !model.regressor)
-    throw std::runtime_error(model.source + ": has no regressor (an autoencoder checkpoint?)");
-  nlohmann::ordered_json ms;
+namespace {
+
+// The style loss alpha * |Gram - G_s|^2 of H, or of the motion H decodes to as the encoder sees
+// it (Gram(encode(decode(H)))), so the descent cannot reach the target with hidden units no
+// motion has. Gradient accumulated into `grad`.
+class StyleLoss {
+ public:
+  StyleLoss(Workspace& ws, const std::vector<float>& style, bool through_decoder)
+      : ws_(ws), style_(style), through_decoder_(through_decoder) {}
+  double operator()(const Tensor<float>& h, Tensor<float>& grad, double alpha) {
+    if (!through_decoder_) return gram_loss(h, style_, alpha, &grad);
+    const Tensor<float>& y = ws_.autoencoder.decode(h);
+    const Tensor<float>& e = ws_.autoencoder.encode(y);
+    de_.resize_zero(e.batch, e.channels, e.frames);
+    const double loss = gram_loss(e, style_, alpha, &de_);
+    dy_.resize_zero(y.batch, y.channels, y.frames);
+    ws_.autoencoder.backward_encode(de_, &dy_);
+    ws_.autoencoder.backward_decode(dy_, &grad);
+    return loss;
+  }
+
+ private:
+  Workspace& ws_;
+  const std::vector<float>& style_;
+  bool through_decoder_;
+  Tensor<float> dy_, de_;
+};
+
+// Content: H_c from the path: the regressor on its trajectory (seed) or the encoding of the
+// path clip's motion (Holden).
+Tensor<float> content_of(Workspace& ws, const WindowSet& set, bool holden) {
+  return holden ? ws.autoencoder.encode(set.x)
+                : ws.regressor->forward(trajectory_tensor(set, ws.model.channels));
+}
+
+// Style: Adam on alpha |Gram - G_s|^2 + beta |H - H_c|^2 from H_c (seed) or from noise of H_c's
+// spread (Holden). Returns H; the report gets the losses and steps.
+Tensor<float> descend_style(const Tensor<float>& hc, StyleLoss& style_loss, bool holden,
+                            const SynthOptions& options, SynthReport& report) {
   Rng rng(options.seed);
-
-  // Content: H_c from the path.
-  auto t = Clock::now();
-  const WindowSet set = cut_windows(holden ? path.motion : path.trajectory, model);
-  const Tensor<float> hc =
-      holden ? model.autoencoder.encode(set.x, false, rng)
-             : model.regressor->forward(trajectory_tensor(set, model.channels), false, rng);
-  ms["content"] = ms_since(t);
-
-  // Style: descent on H from H_c (seed) or from noise (Holden).
-  t = Clock::now();
   Parameter<float> hidden("hidden", {hc.batch, hc.channels, hc.frames});
   if (holden) {
     double var = 0;
@@ -209,136 +192,224 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
   const int steps = options.style_iterations >= 0 ? options.style_iterations : holden ? 250 : 50;
   Adam<float> adam(AdamOptions{options.style_learning_rate, 0.9, 0.999, 1e-8});
   Tensor<float> h(hc.batch, hc.channels, hc.frames), dh;
-  double style_before = 0, style_after = 0;
-  Tensor<float> dy, de;
-  // alpha * |Gram - G_s|^2 of H (or of the motion it decodes to), gradient into dh.
-  auto style_loss = [&](const Tensor<float>& hv, Tensor<float>& grad, double alpha) {
-    if (!options.style_through_decoder) return gram_loss(hv, style, alpha, &grad);
-    // The style of the motion H decodes to, as the encoder sees it: Gram(encode(decode(H))),
-    // so the descent cannot reach the target with hidden units no motion has.
-    const Tensor<float>& y = model.autoencoder.decode(hv, false, rng);
-    const Tensor<float>& e = model.autoencoder.encode(y, false, rng);
-    de.resize_zero(e.batch, e.channels, e.frames);
-    const double loss = gram_loss(e, style, alpha, &de);
-    dy.resize_zero(y.batch, y.channels, y.frames);
-    model.autoencoder.backward_encode(de, &dy);
-    model.autoencoder.backward_decode(dy, &grad);
-    return loss;
-  };
   for (int it = 0; it <= steps; ++it) {
     h.data = hidden.value;
     dh.resize_zero(h.batch, h.channels, h.frames);
     const double loss =
         squared_distance(h, hc, options.beta, &dh) + style_loss(h, dh, options.alpha);
-    if (it == 0) style_before = loss;
-    style_after = loss;
+    if (it == 0) report.style_loss_before = loss;
+    report.style_loss_after = loss;
     if (it == steps) break;
     hidden.grad = dh.data;
     adam.step({&hidden}, it + 1);
   }
-  ms["style"] = ms_since(t);
+  report.style_iterations = steps;
+  return h;
+}
 
-  // Constraints: the path's trajectory and contacts, the output skeleton's bone lengths.
-  t = Clock::now();
-  const auto targets =
-      targets_of(set.windows);  // the trajectory channels are the path's either way
+// Mean over frames of the horizontal distance between the reference points (the first of the
+// J + 1 positions per frame) of two integrated takes.
+double mean_root_distance(const std::vector<motion::vec3>& a, const std::vector<motion::vec3>& b,
+                          int frames, int per_frame) {
+  double sum = 0;
+  for (int f = 0; f < frames; ++f) {
+    motion::vec3 d = a[std::size_t(f) * per_frame] - b[std::size_t(f) * per_frame];
+    d.y = 0;
+    sum += length(d) / frames;
+  }
+  return sum;
+}
+
+// Place: the decoded motion's root channels replaced by the path's own (the constraint pass
+// brings them within a hair of the path's, but a hair per frame adds up over a long take).
+// Returns the largest change of a root channel.
+double put_on_path(motion::Features& out, const PathInput& path, int channels) {
+  const auto layout = motion::FeatureLayout::of_channels(channels);
+  double change = 0;
+  for (int f = 0; f < out.frames; ++f)
+    for (int c = layout.root; c < layout.contacts; ++c) {
+      change = std::max(change, std::abs(out.row(f)[c] - path.trajectory.row(f)[c]));
+      out.row(f)[c] = path.trajectory.row(f)[c];
+    }
+  return change;
+}
+
+// Score: the written take's own root path (hips on the floor, as features see it) against the
+// path's: mean distance, and distance covered over the path's.
+void score_written(const motion::BvhDocument& written_take, const motion::SkeletonProfile& profile,
+                   const PathInput& path, SynthScores& scores) {
+  const motion::Features written = compute_features(
+      written_take, profile, map_profile(profile, written_take, "the synthesised take"));
+  double error = 0, distance = 0, planned = 0;
+  for (int f = 0; f < written.frames; ++f) {
+    const auto i = std::size_t(f);
+    motion::vec3 d = written.reference[i] - path.trajectory.reference[i];
+    d.y = 0;
+    error += length(d) / written.frames;
+    distance += length(written.reference[i + 1] - written.reference[i]);
+    motion::vec3 p = path.trajectory.reference[i + 1] - path.trajectory.reference[i];
+    p.y = 0;
+    planned += length(p);
+  }
+  scores.written_path_error_m = error;
+  scores.written_speed_ratio = planned > 0 ? distance / planned : 1.0;
+}
+
+}  // namespace
+
+SynthResult synthesize(Workspace& ws, const PathInput& path, const std::vector<float>& style,
+                       const motion::BvhDocument& skeleton,
+                       const motion::SkeletonProfile& skeleton_profile,
+                       const SynthOptions& options) {
+  const Model& model = ws.model;
+  const bool holden = options.method == SynthMethod::holden;
+  if (holden && path.motion.frames == 0)
+    throw std::runtime_error(
+        "Holden's method takes its content from a path clip's motion, not a path spec; use "
+        "--method seed");
+  if (!holden && !ws.regressor)
+    throw std::runtime_error(model.source + ": has no regressor (an autoencoder checkpoint?)");
+  SynthResult result;
+  SynthReport& report = result.report;
+  report.method = options.method;
+  report.path = path.source;
+  report.fps = model.fps;
+  Stopwatch watch;
+
+  const WindowSet set = cut_windows(holden ? path.motion : path.trajectory, model);
+  const Tensor<float> hc = content_of(ws, set, holden);
+  report.segments = int(set.windows.size());
+  report.ms.add("content", watch.lap_ms());
+
+  StyleLoss style_loss(ws, style, options.style_through_decoder);
+  Tensor<float> h = descend_style(hc, style_loss, holden, options, report);
+  report.ms.add("style", watch.lap_ms());
+
+  // Constrain: the path's trajectory and contacts, the output skeleton's bone lengths; the
+  // style is held during the pass, which would otherwise undo it (eq. 14).
+  const auto targets = targets_of(set.windows);  // the path's trajectory channels either way
   const motion::BvhDocument source = at_frame_rate(skeleton, model.fps);
   const auto lengths = profile_bone_lengths(source, skeleton_profile);
-  // The style is held during the constraint pass, which would otherwise undo it (eq. 14).
   HiddenTerm hold_style;
   if (options.constraint_style_share > 0)
     hold_style = [&](const Tensor<float>& hv, Tensor<float>& grad) {
       return style_loss(hv, grad, options.alpha * options.constraint_style_share);
     };
-  const OptimiseResult constrained = optimise_constraints(model, skeleton_profile, h, targets,
-                                                          lengths, options.constraints, hold_style);
-  ms["constraints"] = ms_since(t);
+  const OptimiseResult constrained = optimise_constraints(ws, skeleton_profile, h, targets, lengths,
+                                                          options.constraints, hold_style);
+  report.constraint_iterations = constrained.iterations;
+  report.constraints_before = constrained.before;
+  report.constraints_after = constrained.after;
+  report.ms.add("constraints", watch.lap_ms());
 
-  t = Clock::now();
-  motion::Features out = decode_blend(model, h, set);
-  // The decoded root path against the path's, both from the path's start (before the poses are
-  // put on the path's own root motion below).
-  const auto ref = world_positions(out, int(skeleton_profile.joints.size()), path.start_yaw,
-                                   path.start_reference);
-  const auto want = world_positions(path.trajectory, int(skeleton_profile.joints.size()),
-                                    path.start_yaw, path.start_reference);
-  double path_error = 0;
-  const int J1 = int(skeleton_profile.joints.size()) + 1;
-  for (int f = 0; f < out.frames; ++f) {
-    motion::vec3 d = ref[std::size_t(f) * J1] - want[std::size_t(f) * J1];
-    d.y = 0;
-    path_error += length(d) / out.frames;
-  }
-
-  // The constraint pass brings the root motion within a hair of the path's, but a hair per
-  // frame adds up over a long take: the path's own root motion places the poses.
-  const int root = model.channels - 7;
-  double root_change = 0;
-  for (int f = 0; f < out.frames; ++f)
-    for (int k = 0; k < 3; ++k) {
-      root_change =
-          std::max(root_change, std::abs(out.row(f)[root + k] - path.trajectory.row(f)[root + k]));
-      out.row(f)[root + k] = path.trajectory.row(f)[root + k];
-    }
-  Rng unused(0);
-  const WindowSet again = cut_windows(out, model);
-  const std::vector<float> out_style = mean_gram(model.autoencoder.encode(again.x, false, unused));
-  ms["decode"] = ms_since(t);
-
-  t = Clock::now();
+  // Place.
+  motion::Features out = decode_blend(ws, h, set);
+  const int J = int(skeleton_profile.joints.size());
+  report.scores.path_error_m = mean_root_distance(
+      world_positions(out, J, path.start_yaw, path.start_reference),
+      world_positions(path.trajectory, J, path.start_yaw, path.start_reference), out.frames, J + 1);
+  report.root_motion_replaced_max = put_on_path(out, path, model.channels);
+  report.scores.style_distance =
+      relative_distance(mean_gram(ws.autoencoder.encode(cut_windows(out, model).x)), style);
+  report.ms.add("decode", watch.lap_ms());
   const auto positions =
       profile_world_positions(out, skeleton_profile, path.start_yaw, path.start_reference);
   motion::IkResult ik =
       fit_positions(source, skeleton_profile, positions, out.frames + 1, 1 / model.fps);
-  ms["ik"] = ms_since(t);
-  double total = 0;
-  for (const auto& [k, v] : ms.items()) total += v.get<double>();
-  ms["total"] = total;
-
-  SynthResult result;
+  report.ms.add("ik", watch.lap_ms());
   result.motion = std::move(ik.motion);
-  // The written take's own root path (hips on the floor, as features see it) against the
-  // path's, and its mean speed against the path's.
-  const motion::Features written = compute_features(
-      result.motion, skeleton_profile, map_profile(skeleton_profile, result.motion, "output"));
-  double written_error = 0, written_distance = 0, planned_distance = 0;
-  for (int f = 0; f < written.frames; ++f) {
-    motion::vec3 d = written.reference[std::size_t(f)] - path.trajectory.reference[std::size_t(f)];
-    d.y = 0;
-    written_error += length(d) / written.frames;
-    written_distance +=
-        length(written.reference[std::size_t(f) + 1] - written.reference[std::size_t(f)]);
-    motion::vec3 p =
-        path.trajectory.reference[std::size_t(f) + 1] - path.trajectory.reference[std::size_t(f)];
-    p.y = 0;
-    planned_distance += length(p);
-  }
-  auto& r = result.report;
-  r["method"] = options.method;
-  r["path"] = path.source;
-  r["frames"] = result.motion.frame_count;
-  r["fps"] = model.fps;
-  r["segments"] = set.windows.size();
-  r["style_iterations"] = steps;
-  r["constraint_iterations"] = constrained.iterations;
-  r["style_loss"] = {{"before", style_before}, {"after", style_after}};
-  r["constraint_costs"] = {{"before", constrained.before.total()},
-                           {"after", constrained.after.total()},
-                           {"bone_length_error_cm", constrained.after.bone_length_error_cm}};
-  r["scores"] = {
-      {"style_distance", relative_distance(out_style, style)},
-      {"path_error_m", path_error},
-      {"written_path_error_m", written_error},
-      {"written_speed_ratio", planned_distance > 0 ? written_distance / planned_distance : 1.0}};
-  if (path.motion.frames > 0) {
-    // The baseline: how far the path clip's own style is from the target.
-    Rng r0(0);
-    r["scores"]["path_clip_style_distance"] =
-        relative_distance(mean_gram(model.autoencoder.encode(set.x, false, r0)), style);
-  }
-  r["root_motion_replaced_max"] = root_change;
-  r["ik"] = {{"mean_error_mm", 1000 * ik.mean_error_m}, {"max_error_mm", 1000 * ik.max_error_m}};
-  r["ms"] = ms;
+  report.frames = result.motion.frame_count;
+  report.ik_mean_error_mm = 1000 * ik.mean_error_m;
+  report.ik_max_error_mm = 1000 * ik.max_error_m;
+
+  // Score.
+  score_written(result.motion, skeleton_profile, path, report.scores);
+  if (path.motion.frames > 0)
+    report.scores.path_clip_style_distance =
+        relative_distance(mean_gram(ws.autoencoder.encode(set.x)), style);
+  return result;
+}
+
+nlohmann::ordered_json to_json(const SynthReport& r) {
+  nlohmann::ordered_json j;
+  j["method"] = to_string(r.method);
+  j["path"] = r.path;
+  j["frames"] = r.frames;
+  j["fps"] = r.fps;
+  j["segments"] = r.segments;
+  j["style_iterations"] = r.style_iterations;
+  j["constraint_iterations"] = r.constraint_iterations;
+  j["style_loss"] = {{"before", r.style_loss_before}, {"after", r.style_loss_after}};
+  j["constraint_costs"] = {{"before", r.constraints_before.total()},
+                           {"after", r.constraints_after.total()},
+                           {"bone_length_error_cm", r.constraints_after.bone_length_error_cm}};
+  const SynthScores& s = r.scores;
+  j["scores"] = {{"style_distance", s.style_distance},
+                 {"path_error_m", s.path_error_m},
+                 {"written_path_error_m", s.written_path_error_m},
+                 {"written_speed_ratio", s.written_speed_ratio}};
+  if (s.path_clip_style_distance)
+    j["scores"]["path_clip_style_distance"] = *s.path_clip_style_distance;
+  j["root_motion_replaced_max"] = r.root_motion_replaced_max;
+  j["ik"] = {{"mean_error_mm", r.ik_mean_error_mm}, {"max_error_mm", r.ik_max_error_mm}};
+  j["ms"] = r.ms.to_json();
+  return j;
+}
+
+namespace {
+// Whether `path` holds a JSON object (a path spec) rather than a BVH clip: its first non-blank
+// byte is '{'. Reads at most a few kilobytes. Standard input ("-") is a clip.
+bool is_json_object_file(const std::string& path) {
+  if (path == "-") return false;  // a clip piped in
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  int c = 0;
+  for (int n = 0; n < 4096 && (c = std::fgetc(f)) != EOF; ++n)
+    if (!std::isspace(c)) break;
+  std::fclose(f);
+  return c == '{';
+}
+}  // namespace
+
+SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const SynthOptions& options,
+                             const std::string& profiles_dir) {
+  const Model& model = ws.model;
+  if (files.content.empty() == files.style.empty())
+    throw std::invalid_argument("give one of a content clip and a style name");
+  Stopwatch watch;
+  auto profile_of = [&](const motion::BvhDocument& doc, const std::string& file) {
+    return profile_for_take(model, doc, file, "", profiles_dir);
+  };
+  const PathInput route =
+      is_json_object_file(files.path)
+          ? path_from_spec(model, load_path_spec(files.path), files.path)
+          : [&] {
+              const auto clip = motion::read_bvh_file(files.path);
+              return path_from_clip(model, clip, profile_of(clip, files.path), files.path);
+            }();
+  std::optional<motion::BvhDocument> content;
+  if (!files.content.empty()) content = motion::read_bvh_file(files.content);
+  const auto target = content ? style_of_clip(ws, *content, profile_of(*content, files.content))
+                              : style_of_name(model, files.style);
+  motion::BvhDocument skeleton;
+  std::string skeleton_name;
+  if (!files.skeleton.empty())
+    skeleton = motion::read_bvh_file(files.skeleton), skeleton_name = files.skeleton;
+  else if (content)
+    skeleton = *content, skeleton_name = files.content;
+  else if (!model.skeleton.empty())
+    skeleton = motion::parse_bvh(model.skeleton, model.source + " (skeleton)"),
+    skeleton_name = "the model's skeleton";
+  else
+    throw std::runtime_error(model.source + ": holds no skeleton; give --skeleton FILE.bvh");
+  const double parse_ms = watch.lap_ms();
+  SynthResult result =
+      synthesize(ws, route, target, skeleton, profile_of(skeleton, skeleton_name), options);
+  watch.lap_ms();
+  if (files.fps > 0) result.motion = motion::resample(result.motion, files.fps);
+  motion::write_bvh_file(result.motion, files.output);
+  result.report.ms.add("parse", parse_ms);
+  result.report.ms.add("write", watch.lap_ms());
   return result;
 }
 

@@ -17,103 +17,57 @@
 #include "strider/nn/loss.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/gait.h"
+#include "strider/synth/model.h"
 
 namespace strider::synth {
 
 using namespace strider::nn;
 
-nlohmann::ordered_json TrainConfig::to_json() const {
-  return {{"stage", stage},
-          {"data", data},
-          {"output", output},
-          {"autoencoder", autoencoder},
-          {"hidden", hidden},
-          {"width", width},
-          {"epochs", epochs},
-          {"batch", batch},
-          {"threads", threads},
-          {"learning_rate", learning_rate},
-          {"l1", l1},
-          {"dropout", dropout},
-          {"validation_share", validation_share},
-          {"activation", activation},
-          {"unpool", unpool},
-          {"seed", seed}};
+const settings::Schema<TrainConfig>& train_settings() {
+  static const auto schema = [] {
+    settings::Schema<TrainConfig> s("the training config");
+    s.choice("stage", &TrainConfig::stage,
+             {{"autoencoder", TrainStage::autoencoder}, {"regressor", TrainStage::regressor}},
+             "What to train: the manifold, or the regressor through its frozen decoder")
+        .text("data", &TrainConfig::data, "Clip set from motion-prep")
+        .text("output", &TrainConfig::output,
+              "Checkpoint written every epoch (OUTPUT.csv holds the losses)")
+        .text("autoencoder", &TrainConfig::autoencoder,
+              "Regressor stage: the trained autoencoder checkpoint")
+        .integer("hidden", &TrainConfig::hidden, 1, 4096, "Hidden units of the manifold")
+        .integer("width", &TrainConfig::width, 1, 255, "Convolution width (frames)")
+        .integer("epochs", &TrainConfig::epochs, 1, 100000, "Epochs to train")
+        .integer("batch", &TrainConfig::batch, 1, 65536, "Windows per mini-batch")
+        .integer("threads", &TrainConfig::threads, 1, 1024, "Threads")
+        .number("learning_rate", &TrainConfig::learning_rate, 1e-9, 10, "Adam step size")
+        .number("l1", &TrainConfig::l1, 0, 100, "Weight of the mean absolute weight")
+        .number("dropout", &TrainConfig::dropout, 0, 0.95, "Dropout rate while training")
+        .number("validation_share", &TrainConfig::validation_share, 0, 0.9,
+                "Share of the takes held out for validation")
+        .choice("activation", &TrainConfig::activation,
+                {{"relu", Activation::ReLU}, {"prelu", Activation::PReLU}},
+                "Activation after the encoder's pooling")
+        .choice("unpool", &TrainConfig::unpool,
+                {{"repeat", UnpoolMode::Repeat}, {"random", UnpoolMode::RandomSlot}},
+                "Unpooling in the decoder")
+        .integer("seed", &TrainConfig::seed, 0, 18446744073709551615.0,
+                 "Seed of initialisation, batches, dropout and the validation split")
+        .rule([](const TrainConfig& c, const std::string& where) {
+          if (c.data.empty() || c.output.empty())
+            throw settings::SettingsError(where + ": \"data\" and \"output\" are required");
+          if (c.stage == TrainStage::regressor && c.autoencoder.empty())
+            throw settings::SettingsError(where + ": the regressor stage needs \"autoencoder\"");
+        });
+    return s;
+  }();
+  return schema;
 }
 
-TrainConfig load_train_config(const std::string& path) {
-  TrainConfig c;
-  const nlohmann::json j = read_json_object(path, "the training config");
-  try {
-    for (const auto& [key, v] : j.items()) {
-      if (key == "stage")
-        c.stage = v.get<std::string>();
-      else if (key == "data")
-        c.data = v.get<std::string>();
-      else if (key == "output")
-        c.output = v.get<std::string>();
-      else if (key == "autoencoder")
-        c.autoencoder = v.get<std::string>();
-      else if (key == "hidden")
-        c.hidden = v.get<int>();
-      else if (key == "width")
-        c.width = v.get<int>();
-      else if (key == "epochs")
-        c.epochs = v.get<int>();
-      else if (key == "batch")
-        c.batch = v.get<int>();
-      else if (key == "threads")
-        c.threads = v.get<int>();
-      else if (key == "learning_rate")
-        c.learning_rate = v.get<double>();
-      else if (key == "l1")
-        c.l1 = v.get<double>();
-      else if (key == "dropout")
-        c.dropout = v.get<double>();
-      else if (key == "validation_share")
-        c.validation_share = v.get<double>();
-      else if (key == "activation")
-        c.activation = v.get<std::string>();
-      else if (key == "unpool")
-        c.unpool = v.get<std::string>();
-      else if (key == "seed")
-        c.seed = v.get<std::uint64_t>();
-      else if (key == "comment" || key.rfind("_", 0) == 0)
-        continue;
-      else
-        throw std::runtime_error(path + ": unknown key '" + key + "' in the training config");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
-  auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
-  if (c.stage != "autoencoder" && c.stage != "regressor")
-    throw bad("stage must be \"autoencoder\" or \"regressor\"");
-  if (c.data.empty() || c.output.empty()) throw bad("\"data\" and \"output\" are required");
-  if (c.stage == "regressor" && c.autoencoder.empty())
-    throw bad("the regressor stage needs \"autoencoder\"");
-  if (c.activation != "relu" && c.activation != "prelu")
-    throw bad("activation must be \"relu\" or \"prelu\"");
-  if (c.unpool != "repeat" && c.unpool != "random")
-    throw bad("unpool must be \"repeat\" or \"random\"");
-  if (c.epochs < 1 || c.batch < 1 || c.threads < 1 || c.hidden < 1 || c.width < 1)
-    throw bad("epochs, batch, threads, hidden and width must be positive");
-  if (!(c.learning_rate > 0) || c.l1 < 0 || c.dropout < 0 || c.dropout >= 1 ||
-      c.validation_share < 0 || c.validation_share >= 1)
-    throw bad("learning_rate > 0, l1 >= 0, 0 <= dropout < 1, 0 <= validation_share < 1");
-  return c;
+AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels, bool inference) {
+  return {channels, c.hidden, c.width, inference ? 0.0 : c.dropout, c.activation, c.unpool};
 }
 
 namespace {
-
-AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels) {
-  return {channels,
-          c.hidden,
-          c.width,
-          c.dropout,
-          c.activation == "prelu" ? Activation::PReLU : Activation::ReLU,
-          c.unpool == "random" ? UnpoolMode::RandomSlot : UnpoolMode::Repeat};
-}
 
 void put_rng(Checkpoint& ck, const Rng& rng) {
   double words[4];
@@ -136,13 +90,17 @@ struct Batch {
 void fill_batch(const motion::ClipSet& clips, const std::vector<int>& idx, std::size_t from,
                 std::size_t count, Batch& b) {
   const int C = clips.channels, W = clips.window;
+  const auto layout = motion::FeatureLayout::of_channels(C);
+  constexpr int T = motion::FeatureLayout::kTrajectoryChannels;
   b.x.reshape(int(count), C, W);
-  b.traj.reshape(int(count), 7, W);
+  b.traj.reshape(int(count), T, W);
   b.mask.resize(count * std::size_t(W));
   for (std::size_t k = 0; k < count; ++k) {
     const motion::Window& w = clips.windows[std::size_t(idx[from + k])];
     std::copy(w.values.begin(), w.values.end(), b.x.sample(int(k)));
-    std::copy(w.values.end() - std::ptrdiff_t(7 * W), w.values.end(), b.traj.sample(int(k)));
+    std::copy(w.values.begin() + std::ptrdiff_t(layout.trajectory()) * W,
+              w.values.begin() + std::ptrdiff_t(layout.trajectory() + T) * W,
+              b.traj.sample(int(k)));
     std::copy(w.mask.begin(), w.mask.end(), b.mask.begin() + std::ptrdiff_t(k * std::size_t(W)));
   }
 }
@@ -219,150 +177,190 @@ Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t se
   return split;
 }
 
-void train(const TrainConfig& config, bool resume, int stop_after,
-           const std::function<void(int, int, int, double)>& on_batch,
-           const std::function<void(const EpochReport&)>& on_epoch) {
-  set_threads(config.threads);
-  motion::ClipSet clips = motion::load_clips(config.data);
-  for (auto& w : clips.windows) normalise(w, clips.stats);
-  const Split split = split_by_take(clips, config.validation_share, config.seed);
-  const std::vector<int>& train_idx = split.train;
-  const std::vector<int>& valid_idx = split.validation;
-  if (train_idx.empty()) throw std::runtime_error(config.data + ": no training windows");
+namespace {
 
-  const bool regressor_stage = config.stage == "regressor";
-  Rng rng(config.seed);
-  Autoencoder<float> ae(autoencoder_config(config, clips.channels));
-  RegressorConfig rc;
-  rc.hidden = config.hidden;
-  Regressor<float> reg(rc);
-  if (regressor_stage) {
-    const auto ae_ck = Checkpoint::load(config.autoencoder);
-    ae_ck.get_parameters(ae.parameters());
-    ae.set_frozen(true);
-    reg.init(rng);
-  } else {
-    ae.init(rng);
-  }
-  const auto params = regressor_stage ? reg.parameters() : ae.parameters();
-  Adam<float> adam(AdamOptions{config.learning_rate, 0.9, 0.999, 1e-8});
-  long long step = 0;
-  int epoch = 0;
+// One training run: the data, the networks being trained, the optimiser and the draws.
+struct Run {
+  const TrainConfig& config;
+  motion::ClipSet clips;  // normalised windows
+  Split split;
+  bool regressor_stage;
+  Rng rng;
+  Autoencoder<float> ae;
+  Regressor<float> reg;
+  std::vector<Parameter<float>*> params;  // the parameters being trained
+  Adam<float> adam;
+  long long step = 0;  // Adam steps taken
+  int epoch = 0;       // epochs done
   nlohmann::ordered_json history = nlohmann::ordered_json::array();
-  if (resume) {
-    const auto ck = Checkpoint::load(config.output);
-    if (ck.meta.value("stage", "") != config.stage)
-      throw std::runtime_error(config.output + ": is not a checkpoint of the " + config.stage +
-                               " stage; cannot resume");
-    ck.get_parameters(params);
-    step = ck.get_optimizer("adam", adam);
-    epoch = ck.meta.at("epoch").get<int>();
-    history = ck.meta.at("history");
-    get_rng(ck, rng);
-  }
-
   Batch batch;
   Tensor<float> dy, dh;
-  const int batches =
-      int((train_idx.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
-  int run_epochs = 0;
-  while (epoch < config.epochs && (stop_after <= 0 || run_epochs < stop_after)) {
-    ++epoch;
-    ++run_epochs;
-    const auto start = std::chrono::steady_clock::now();
-    std::vector<int> order = train_idx;
-    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
-    double sum = 0;
-    for (int b = 0; b < batches; ++b) {
-      const std::size_t from = std::size_t(b) * std::size_t(config.batch);
-      const std::size_t count = std::min(std::size_t(config.batch), order.size() - from);
-      fill_batch(clips, order, from, count, batch);
-      zero_grad(params);
-      const Tensor<float>& h =
-          regressor_stage ? reg.forward(batch.traj, true, rng) : ae.encode(batch.x, true, rng);
-      const Tensor<float>& y = ae.decode(h, true, rng);
-      double loss = masked_mse(y, batch.x, batch.mask, &dy);
-      loss += l1_penalty(params, config.l1);
-      if (!std::isfinite(loss))
-        throw std::runtime_error("epoch " + std::to_string(epoch) + ": the loss is " +
-                                 (std::isnan(loss) ? "NaN" : "infinite") +
-                                 "; lower learning_rate in the config and start again");
-      dh.resize_zero(h.batch, h.channels, h.frames);
-      ae.backward_decode(dy, &dh);
-      if (regressor_stage)
-        reg.backward(dh, nullptr);
-      else
-        ae.backward_encode(dh, nullptr);
-      adam.step(params, ++step);
-      sum += loss;
-      if (on_batch) on_batch(epoch, b + 1, batches, loss);
-    }
-    double valid = 0, weight = 0;
-    for (std::size_t from = 0; from < valid_idx.size(); from += std::size_t(config.batch)) {
-      const std::size_t count = std::min(std::size_t(config.batch), valid_idx.size() - from);
-      fill_batch(clips, valid_idx, from, count, batch);
-      const Tensor<float>& h =
-          regressor_stage ? reg.forward(batch.traj, false, rng) : ae.encode(batch.x, false, rng);
-      double frames = 0;
-      for (float m : batch.mask) frames += m;
-      valid += masked_mse(ae.decode(h, false, rng), batch.x, batch.mask, nullptr) * frames;
-      weight += frames;
-    }
-    EpochReport report{
-        epoch, config.epochs, sum / batches, weight > 0 ? valid / weight : 0.0,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-    history.push_back({{"epoch", epoch},
-                       {"train", report.train_loss},
-                       {"validation", report.validation_loss},
-                       {"seconds", report.seconds}});
 
-    Checkpoint ck;
-    ck.meta["kind"] = regressor_stage ? "model" : "autoencoder";
-    ck.meta["stage"] = config.stage;
-    ck.meta["config"] = config.to_json();
-    ck.meta["epoch"] = epoch;
-    ck.meta["complete"] = epoch == config.epochs;
-    ck.meta["history"] = history;
-    ck.meta["profile"] = clips.profile;
-    ck.meta["fps"] = clips.fps;
-    ck.meta["window"] = clips.window;
-    ck.meta["channels"] = clips.channels;
-    ck.meta["validation_takes_seed"] = config.seed;
-    ck.put("stats.mean", {std::int64_t(clips.channels)}, clips.stats.mean.data());
-    ck.put("stats.std", {std::int64_t(clips.channels)}, clips.stats.std.data());
-    ck.put_parameters(ae.parameters());
-    if (regressor_stage) ck.put_parameters(reg.parameters());
-    ck.put_optimizer("adam", adam, step);
-    put_rng(ck, rng);
-    ck.save(config.output);
-    write_history_csv(config.output + ".csv", history);
+  explicit Run(const TrainConfig& c)
+      : config(c),
+        clips(motion::load_clips(c.data)),
+        regressor_stage(c.stage == TrainStage::regressor),
+        rng(c.seed),
+        ae(autoencoder_config(c, clips.channels, false)),
+        reg([&] {
+          RegressorConfig rc;
+          rc.hidden = c.hidden;
+          return rc;
+        }()),
+        adam(AdamOptions{c.learning_rate, 0.9, 0.999, 1e-8}) {
+    for (auto& w : clips.windows) normalise(w, clips.stats);
+    split = split_by_take(clips, c.validation_share, c.seed);
+    if (split.train.empty()) throw std::runtime_error(c.data + ": no training windows");
+    if (regressor_stage) {
+      Checkpoint::load(c.autoencoder).get_parameters(ae.parameters());
+      ae.set_frozen(true);
+      reg.init(rng);
+    } else {
+      ae.init(rng);
+    }
+    params = regressor_stage ? reg.parameters() : ae.parameters();
+  }
+
+  // The hidden units of the batch: the regressor's from the trajectory, or the encoder's.
+  const Tensor<float>& hidden_of(bool train) {
+    return regressor_stage ? reg.forward(batch.traj, train, rng) : ae.encode(batch.x, train, rng);
+  }
+};
+
+// Continues from the checkpoint at config.output: weights, Adam state, epoch, history, draws.
+void resume_from_checkpoint(Run& run) {
+  const auto ck = Checkpoint::load(run.config.output);
+  if (ck.meta.value("stage", "") != to_string(run.config.stage))
+    throw std::runtime_error(run.config.output + ": is not a checkpoint of the " +
+                             std::string(to_string(run.config.stage)) + " stage; cannot resume");
+  ck.get_parameters(run.params);
+  run.step = ck.get_optimizer("adam", run.adam);
+  run.epoch = ck.meta.at("epoch").get<int>();
+  run.history = ck.meta.at("history");
+  get_rng(ck, run.rng);
+}
+
+// One pass over the shuffled training windows; returns the mean batch loss.
+double train_epoch(Run& run, const std::function<void(int, int, int, double)>& on_batch) {
+  const TrainConfig& config = run.config;
+  std::vector<int> order = run.split.train;
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[run.rng.below(i)]);
+  const int batches =
+      int((order.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
+  double sum = 0;
+  for (int b = 0; b < batches; ++b) {
+    const std::size_t from = std::size_t(b) * std::size_t(config.batch);
+    const std::size_t count = std::min(std::size_t(config.batch), order.size() - from);
+    fill_batch(run.clips, order, from, count, run.batch);
+    zero_grad(run.params);
+    const Tensor<float>& h = run.hidden_of(true);
+    const Tensor<float>& y = run.ae.decode(h, true, run.rng);
+    double loss = masked_mse(y, run.batch.x, run.batch.mask, &run.dy);
+    loss += l1_penalty(run.params, config.l1);
+    if (!std::isfinite(loss))
+      throw std::runtime_error("epoch " + std::to_string(run.epoch) + ": the loss is " +
+                               (std::isnan(loss) ? "NaN" : "infinite") +
+                               "; lower learning_rate in the config and start again");
+    run.dh.resize_zero(h.batch, h.channels, h.frames);
+    run.ae.backward_decode(run.dy, &run.dh);
+    if (run.regressor_stage)
+      run.reg.backward(run.dh, nullptr);
+    else
+      run.ae.backward_encode(run.dh, nullptr);
+    run.adam.step(run.params, ++run.step);
+    sum += loss;
+    if (on_batch) on_batch(run.epoch, b + 1, batches, loss);
+  }
+  return sum / batches;
+}
+
+// The masked MSE over the validation windows' real frames (0 without validation windows).
+double validate(Run& run) {
+  const std::vector<int>& idx = run.split.validation;
+  double valid = 0, weight = 0;
+  for (std::size_t from = 0; from < idx.size(); from += std::size_t(run.config.batch)) {
+    const std::size_t count = std::min(std::size_t(run.config.batch), idx.size() - from);
+    fill_batch(run.clips, idx, from, count, run.batch);
+    const Tensor<float>& h = run.hidden_of(false);
+    double frames = 0;
+    for (float m : run.batch.mask) frames += m;
+    valid +=
+        masked_mse(run.ae.decode(h, false, run.rng), run.batch.x, run.batch.mask, nullptr) * frames;
+    weight += frames;
+  }
+  return weight > 0 ? valid / weight : 0.0;
+}
+
+// The model file with this run's training state, and its loss CSV.
+void save_checkpoint(Run& run) {
+  ModelParts parts{&run.config, &run.clips, &run.ae, run.regressor_stage ? &run.reg : nullptr};
+  Checkpoint ck = model_checkpoint(parts);
+  ck.meta["epoch"] = run.epoch;
+  ck.meta["complete"] = run.epoch == run.config.epochs;
+  ck.meta["history"] = run.history;
+  ck.put_optimizer("adam", run.adam, run.step);
+  put_rng(ck, run.rng);
+  ck.save(run.config.output);
+  write_history_csv(run.config.output + ".csv", run.history);
+}
+
+// What synthesis needs besides the networks, added once to a finished model: the style bank,
+// the gait model, the profile and rest skeleton. Resuming a finished run adds whatever a model
+// written by an older build lacks.
+void finish_model(Run& run, TrainSummary& summary) {
+  Checkpoint ck = Checkpoint::load(run.config.output);
+  bool changed = false;
+  if (!ck.meta.contains("styles")) {
+    add_style_bank(ck, run.ae, run.clips, run.split.train, run.config.batch, run.rng);
+    changed = true;
+  }
+  if (!ck.has("gait")) {
+    // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
+    // model, and synthesis from a path spec then says so.
+    try {
+      put_gait(ck, fit_gait(motion::load_clips(run.config.data), run.split.train));
+      changed = true;
+    } catch (const std::runtime_error& e) {
+      summary.gait_missing = e.what();
+    }
+  }
+  summary.has_gait = ck.has("gait");
+  if (!ck.meta.contains("skeleton") && !run.clips.skeleton.empty()) {
+    ck.meta["profile_definition"] = run.clips.profile_definition;
+    ck.meta["skeleton"] = run.clips.skeleton;
+    changed = true;
+  }
+  if (changed) ck.save(run.config.output);
+}
+
+}  // namespace
+
+TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
+                   const std::function<void(int, int, int, double)>& on_batch,
+                   const std::function<void(const EpochReport&)>& on_epoch) {
+  set_threads(config.threads);
+  Run run(config);
+  if (resume) resume_from_checkpoint(run);
+  TrainSummary summary;
+  while (run.epoch < config.epochs && (stop_after <= 0 || summary.epochs_run < stop_after)) {
+    ++run.epoch;
+    ++summary.epochs_run;
+    const auto start = std::chrono::steady_clock::now();
+    const double train_loss = train_epoch(run, on_batch);
+    const double validation_loss = validate(run);
+    const EpochReport report{
+        run.epoch, config.epochs, train_loss, validation_loss,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+    run.history.push_back({{"epoch", report.epoch},
+                           {"train", report.train_loss},
+                           {"validation", report.validation_loss},
+                           {"seconds", report.seconds}});
+    save_checkpoint(run);
     if (on_epoch) on_epoch(report);
   }
-  if (regressor_stage && epoch == config.epochs) {
-    // The finished model gets what synthesis needs besides the networks, once; resuming a
-    // finished run adds whatever a model written by an older build lacks.
-    Checkpoint ck = Checkpoint::load(config.output);
-    bool changed = false;
-    if (!ck.meta.contains("styles")) {
-      add_style_bank(ck, ae, clips, train_idx, config.batch, rng);
-      changed = true;
-    }
-    if (!ck.has("gait")) {
-      // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
-      // model; synthesis from a path spec then says so.
-      try {
-        put_gait(ck, fit_gait(motion::load_clips(config.data), train_idx));
-        changed = true;
-      } catch (const std::runtime_error&) {
-      }
-    }
-    if (!ck.meta.contains("skeleton") && !clips.skeleton.empty()) {
-      ck.meta["profile_definition"] = clips.profile_definition;
-      ck.meta["skeleton"] = clips.skeleton;
-      changed = true;
-    }
-    if (changed) ck.save(config.output);
-  }
+  summary.complete = run.epoch == config.epochs;
+  if (run.regressor_stage && summary.complete) finish_model(run, summary);
+  return summary;
 }
 
 }  // namespace strider::synth

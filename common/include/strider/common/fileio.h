@@ -13,6 +13,9 @@ namespace strider {
 // like, without the path (callers put the path in front).
 std::string read_text_file(const std::string& path);
 
+// How messages name an input path: "<stdin>" for "-" (read_text_file's standard input).
+inline std::string input_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
 // Writes bytes to `path` through a temporary file in the same directory renamed into place, so
 // an interrupted or failed write never leaves a partial file ("-" writes stdout). Throws
 // std::runtime_error naming the path.

@@ -71,4 +71,7 @@ void save_clips(const ClipSet& clips, const std::string& path);
 // Throws TensorFileError naming the file for a damaged or foreign file.
 ClipSet load_clips(const std::string& path);
 
+// The share of the clip set's window frames that are padding (mask 0), 0 for no windows.
+double padding_share(const ClipSet& clips);
+
 }  // namespace strider::motion

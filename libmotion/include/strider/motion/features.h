@@ -2,13 +2,9 @@
 // Skeleton profiles and the network's view of a take (DESIGN §3): per frame, the root-local
 // positions of the reference point and the J profile joints, the root's local velocity and
 // turning rate, and four foot contacts.
-//
-// Channel layout for J joints (J = 21 gives d = 73):
-//   [0, 3(J+1))        local x, y, z of the reference point, then of each profile joint (metres)
-//   3(J+1), +1         root velocity along local x and z (metres per frame)
-//   3(J+1) + 2         turning rate about +Y (radians per frame)
-//   3(J+1) + 3 .. +6   contacts: left ankle, left toe, right ankle, right toe (0 or 1)
+// The channel layout is FeatureLayout's.
 #include <array>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +14,51 @@
 
 namespace strider::motion {
 
+// The network's view of a frame for J joints, built from named blocks with a running offset:
+//   positions   3 (J + 1)  local x, y, z of the reference point, then of each profile joint (m)
+//   root        3          root velocity along local x and z (m/frame), turning about +Y
+//                          (rad/frame)
+//   contacts    4          left ankle, left toe, right ankle, right toe (0 or 1)
+// The root and contact blocks together are the 7 trajectory channels (the regressor's input).
+struct FeatureLayout {
+  static constexpr int kRootChannels = 3, kContactChannels = 4;
+  static constexpr int kTrajectoryChannels = kRootChannels + kContactChannels;
+  int joints = 0;                             // J
+  int positions = 0, root = 0, contacts = 0;  // the first channel of each block
+  int channels = 0;                           // all of them: 3 (J + 1) + 7 (73 for J = 21)
+
+  explicit FeatureLayout(int joint_count) : joints(joint_count) {
+    int offset = 0;
+    auto block = [&](int size) {
+      const int start = offset;
+      offset += size;
+      return start;
+    };
+    positions = block(3 * (joints + 1));
+    root = block(kRootChannels);
+    contacts = block(kContactChannels);
+    channels = offset;
+    if (joints < 1 || channels != 3 * (joints + 1) + kTrajectoryChannels)
+      throw std::logic_error("feature layout: bad joint count " + std::to_string(joint_count));
+  }
+  // The layout of `channel_count` channels; throws std::invalid_argument unless it is
+  // 3 (J + 1) + 7 for some J >= 1.
+  static FeatureLayout of_channels(int channel_count) {
+    const int rest = channel_count - kTrajectoryChannels;
+    if (rest < 6 || rest % 3 != 0)
+      throw std::invalid_argument(std::to_string(channel_count) +
+                                  " channels are not a feature layout (3 (J + 1) + 7)");
+    return FeatureLayout(rest / 3 - 1);
+  }
+  int point(int p) const { return positions + 3 * p; }  // x of point p: 0 reference, j + 1 joint j
+  int position(int j) const { return point(j + 1); }    // x of profile joint j
+  int root_vx() const { return root; }
+  int root_vz() const { return root + 1; }
+  int turning() const { return root + 2; }
+  int contact(int k) const { return contacts + k; }  // k: left ankle, left toe, right ankle, toe
+  int trajectory() const { return root; }            // first of the 7 trajectory channels
+};
+
 struct SkeletonProfile {
   std::string name;
   double metres_per_unit = 1;
@@ -25,7 +66,8 @@ struct SkeletonProfile {
   std::vector<int> parents;         // index into joints, -1 for the first (hips)
   std::array<int, 4> contacts{};    // left ankle, left toe, right ankle, right toe (into joints)
   int left_hip = 0, right_hip = 0, left_shoulder = 0, right_shoulder = 0;
-  int channels() const { return 3 * (int(joints.size()) + 1) + 7; }
+  FeatureLayout layout() const { return FeatureLayout(int(joints.size())); }
+  int channels() const { return layout().channels; }
 };
 
 // Reads a profile (configs/skeletons/*.json). Throws std::runtime_error naming the file and
@@ -50,6 +92,14 @@ struct FeatureOptions {
   double contact_height_ankle = 0.18,
          contact_height_toe = 0.10;  // ... and lower than this is planted
 };
+
+// The planted-foot rule (features, the renderer's planted feet, repair's relabelling): foot
+// contact k (0 left ankle, 1 left toe, 2 right ankle, 3 right toe) is planted when the joint is
+// slower than options.contact_speed (m/s) and lower than its height limit (m: ankle or toe).
+inline bool is_planted(int k, double speed_m_s, double height_m, const FeatureOptions& options) {
+  const double limit = k % 2 == 0 ? options.contact_height_ankle : options.contact_height_toe;
+  return speed_m_s < options.contact_speed && height_m < limit;
+}
 
 // Features of a take at its own frame rate (resample first for another rate): frames - 1 rows
 // of profile.channels() values, row-major. Also returns, per frame, the yaw (radians) that

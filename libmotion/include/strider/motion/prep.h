@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "strider/common/settings.h"
 #include "strider/motion/dataset.h"
 
 namespace strider::motion {
@@ -17,12 +18,11 @@ struct PrepConfig {
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
   int content_group = 1, style_group = 2;
-  nlohmann::ordered_json to_json() const;
 };
 
-// The defaults, overridden by whatever keys the JSON file has. Throws std::runtime_error naming
-// the file for unknown keys or wrong types.
-PrepConfig load_prep_config(const std::string& path);
+// The settings table of preparation (settings.h; configs/prep.json is its defaults). Its rules:
+// the window is even, the label regex compiles and has the groups named.
+const settings::Schema<PrepConfig>& prep_settings();
 
 // Every .bvh file among `inputs` (files as given, directories searched recursively, sorted).
 std::vector<std::string> collect_bvh_files(const std::vector<std::string>& inputs);

@@ -92,6 +92,13 @@ std::array<double, 3> euler_from_quat_near(EulerOrder order, quat q,
                                            const std::array<double, 3>& previous);
 
 inline constexpr double kPi = 3.14159265358979323846;
+
+// v turned by `yaw` radians about +Y (right-handed: +Z goes towards +X for a positive yaw).
+// The features' heading convention: turn(yaw_t, p) is p seen from a frame facing +Z.
+inline vec3 turn(double yaw, vec3 v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
+}
 inline double deg_to_rad(double d) { return d * (kPi / 180.0); }
 inline double rad_to_deg(double r) { return r * (180.0 / kPi); }
 

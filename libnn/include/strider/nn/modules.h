@@ -48,6 +48,11 @@ class Autoencoder {
   const Tensor<T>& encode(const Tensor<T>& x, bool train, Rng& rng);
   // h: B x hidden x F/2 -> B x channels x F.
   const Tensor<T>& decode(const Tensor<T>& h, bool train, Rng& rng);
+  // Inference: encode(x, false, ·) and decode(h, false, ·) with a generator seeded 0. The
+  // returned tensor is the module's own buffer: it lives until the next call of the same
+  // function on this module.
+  const Tensor<T>& encode(const Tensor<T>& x);
+  const Tensor<T>& decode(const Tensor<T>& h);
   // After encode: accumulates the encoder's parameter gradients; dx += dL/dx when not null.
   void backward_encode(const Tensor<T>& dh, Tensor<T>* dx);
   // After decode: accumulates the decoder's parameter gradients; dh += dL/dh when not null.
@@ -90,6 +95,8 @@ class Regressor {
   parameters();  // "reg.conv1.*", "reg.conv2.*", "reg.conv3.*", "reg.act.slope"
   // t: B x inputs x F (F even) -> B x hidden x F/2.
   const Tensor<T>& forward(const Tensor<T>& t, bool train, Rng& rng);
+  // Inference: forward(t, false, ·); the result lives until the next forward.
+  const Tensor<T>& forward(const Tensor<T>& t);
   // After forward: accumulates the parameter gradients; dt += dL/dt when not null.
   void backward(const Tensor<T>& dh, Tensor<T>* dt);
 

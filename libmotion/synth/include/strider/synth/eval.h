@@ -8,9 +8,11 @@
 
 namespace strider::synth {
 
-// `model` is an autoencoder or model checkpoint written by motion-train; its config's seed and
-// validation share pick the validation takes of `clips` (all takes if `all_takes`).
+// `model` is an autoencoder or model checkpoint written by motion-train (read by load_model,
+// older profiles from `profiles_dir`); its config's seed and validation share pick the
+// validation takes of `clips` (all takes if `all_takes`). Throws naming the file for a clip set
+// whose channels differ from the model's.
 nlohmann::ordered_json evaluate_model(const std::string& model, const std::string& clips,
-                                      bool all_takes = false);
+                                      const std::string& profiles_dir, bool all_takes = false);
 
 }  // namespace strider::synth

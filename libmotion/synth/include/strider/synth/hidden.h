@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "strider/common/settings.h"
 #include "strider/synth/constraints.h"
 #include "strider/synth/model.h"
 
@@ -37,16 +38,9 @@ struct OptimiseOptions {
   double tolerance = 1e-4;
   ConstraintWeights weights{4, 1, 1, 4};
 };
-// Reads one key of a config into `o` (iterations, learning_rate, tolerance, weights {foot,
-// floor, bone, trajectory}); returns false for a key that is not one of them. Throws
-// std::runtime_error naming `source` for an unknown weight or a bad value.
-bool read_optimise_option(OptimiseOptions& o, const std::string& key, const nlohmann::json& value,
-                          const std::string& source);
-// Throws std::runtime_error naming `source` unless iterations >= 0, learning_rate > 0,
-// tolerance >= 0 and every weight >= 0.
-void check_optimise_options(const OptimiseOptions& o, const std::string& source);
-// The keys read_optimise_option reads, as JSON.
-nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o);
+// The settings table of the constraint pass (settings.h): iterations, learning_rate, tolerance
+// and weights {foot, floor, bone, trajectory}, with their ranges.
+const settings::Schema<OptimiseOptions>& optimise_settings();
 
 struct OptimiseResult {
   ConstraintCosts before, after;  // mean over the windows
@@ -55,7 +49,7 @@ struct OptimiseResult {
 
 // The constraint costs (mean over windows) of hidden units h (windows x hidden x frames/2).
 // `profile` is the motion's skeleton family (its contact joints and bones).
-ConstraintCosts costs_of(Model& model, const motion::SkeletonProfile& profile,
+ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
                          const nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                          const std::vector<double>& bone_lengths, const ConstraintWeights& weights);
 
@@ -64,7 +58,7 @@ using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<f
 
 // Minimises the constraint costs of decode(h) (plus `extra` when given, e.g. synthesis's style
 // loss, which is not part of the reported costs) over h with Adam (fresh moments), in place.
-OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile& profile,
+OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,
                                     nn::Tensor<float>& h,
                                     const std::vector<ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
@@ -73,12 +67,12 @@ OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile&
 // Contact labels of the decoded motion of h (DESIGN §3 point 6, the thresholds of `options`,
 // at `fps`): a foot joint is planted at frame t when its world speed from t to t+1, in the local
 // terms of the foot cost, and its height are below the thresholds. Replaces targets[b].contacts.
-void relabel_contacts(Model& model, const motion::SkeletonProfile& profile,
+void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile,
                       const nn::Tensor<float>& h, double fps, const motion::FeatureOptions& options,
                       std::vector<ConstraintTargets>& targets);
 
 // Decodes h and joins the segments of `set` back into its rows, cross-fading the overlaps.
-motion::Features decode_blend(Model& model, const nn::Tensor<float>& h, const WindowSet& set);
+motion::Features decode_blend(Workspace& ws, const nn::Tensor<float>& h, const WindowSet& set);
 
 // World positions (metres) of the profile joints for rows + 1 frames: the features' rows
 // integrated from the start yaw and reference point, and the last row repeated for the frame

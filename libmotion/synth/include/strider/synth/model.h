@@ -1,7 +1,8 @@
 #pragma once
-// A trained model file (motion-train's regressor stage, or an autoencoder checkpoint) loaded
-// for inference: the networks without dropout, the normalisation, the skeleton profile and
-// rest skeleton, the style bank and the gait model.
+// A trained model file (motion-train's regressor stage, or an autoencoder checkpoint), split as
+// inference uses it: the immutable Model (weights, normalisation, skeleton profile and rest
+// skeleton, style bank, gait model) and a per-use Workspace (the networks' activations, scratch
+// and polyphase cache). One Model can serve several threads, each with its own Workspace.
 #include <map>
 #include <memory>
 #include <optional>
@@ -9,37 +10,67 @@
 #include <vector>
 
 #include "strider/motion/dataset.h"
+#include "strider/nn/checkpoint.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/gait.h"
+#include "strider/synth/train.h"
 
 namespace strider::synth {
+
+// The model file format this build writes (meta.model_format); it reads this and older ones.
+// 1: no meta.model_format (the first models); 2: meta.model_format, config as train_settings.
+inline constexpr int kModelFormat = 2;
 
 struct Model {
   std::string source;  // the file
   nlohmann::ordered_json meta;
+  TrainConfig config;  // the training settings it was made with
+  // The trained networks, with dropout off. They hold the weights; they are run through a
+  // Workspace, never directly.
   nn::Autoencoder<float> autoencoder;
   std::optional<nn::Regressor<float>> regressor;  // absent in an autoencoder checkpoint
   motion::Normalisation stats;
   motion::SkeletonProfile profile;
   std::string skeleton;  // BVH text of the training skeleton (one frame); empty in older models
-  double fps = 60;
+  double fps = 60;       // frames per second of the features
   int window = 240, channels = 0;
   std::map<std::string, std::vector<float>> styles;  // hidden x hidden mean Gram per style label
   std::optional<GaitModel> gait;
   int hidden() const { return autoencoder.config().hidden; }
 
-  explicit Model(const nn::AutoencoderConfig& config) : autoencoder(config) {}
+  explicit Model(const nn::AutoencoderConfig& networks) : autoencoder(networks) {}
 };
 
-// The autoencoder configuration a training config (as stored in a checkpoint's meta.config)
-// describes, for `channels` channels, with dropout off: inference never drops.
-nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& train_config,
-                                                   int channels);
+// The per-use state of running a Model's networks: its own copy of them, whose activations,
+// gradient scratch and polyphase weights change with every call. A tensor returned by one of
+// its networks (encode, decode, forward) lives until that network's next call.
+struct Workspace {
+  const Model& model;
+  nn::Autoencoder<float> autoencoder;
+  std::optional<nn::Regressor<float>> regressor;
+  explicit Workspace(const Model& m)
+      : model(m), autoencoder(m.autoencoder), regressor(m.regressor) {}
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+};
 
 // Loads `path`. A model written before profiles were stored gets its profile by name from
 // `profiles_dir` (configs/skeletons). Throws TensorFileError naming the file for a damaged or
-// foreign file, std::runtime_error for a missing part.
+// foreign file or one from a newer build (model_format above kModelFormat), std::runtime_error
+// for a missing part.
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir);
+
+// What a model file holds for inference, as training produces it.
+struct ModelParts {
+  const TrainConfig* config = nullptr;
+  const motion::ClipSet* clips = nullptr;  // profile, fps, window, channels, stats, skeleton
+  nn::Autoencoder<float>* autoencoder = nullptr;
+  nn::Regressor<float>* regressor = nullptr;  // null for the autoencoder stage
+};
+// A checkpoint with the model's header (model_format, kind, stage, config, profile, fps,
+// window, channels) and tensors (stats, networks): what load_model reads. Training adds its own
+// state (epoch, history, optimiser, RNG) before saving it.
+nn::Checkpoint model_checkpoint(const ModelParts& parts);
 
 // The profile to see `doc` through: `name_or_file` if given (a name in `profiles_dir` or a
 // .json file), else the model's own profile if the take fits it, else the first profile in

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strider/common/timing.h"
 #include "strider/motion/bvh.h"
 #include "strider/synth/hidden.h"
 
@@ -21,30 +22,40 @@ struct RepairOptions {
   int segment_frames = kMaxSegmentFrames;  // longest piece the network sees at once (hidden.h)
 };
 
-// Loads defaults overridden by the keys of a JSON file (configs/repair.json): iterations,
-// learning_rate, tolerance, smoothing, relabel_speed, and weights {foot, floor, bone,
-// trajectory}. Throws
-// std::runtime_error naming the file for unknown keys or bad values.
-RepairOptions load_repair_options(const std::string& path);
-nlohmann::ordered_json to_json(const RepairOptions& options);
+// The settings table of repair (settings.h; configs/repair.json is its defaults): the
+// constraint pass's keys (optimise_settings) at the top level, smoothing and relabel_speed.
+const settings::Schema<RepairOptions>& repair_settings();
+
+struct RepairReport {
+  std::string input, output, profile, model;  // files (output only from repair_file)
+  int frames = 0;                             // of the input and the output
+  double fps = 0;                             // the input's
+  int segments = 0, iterations = 0;
+  RepairOptions options;
+  // The costs of the input's own features, of the plain projection and of the result.
+  ConstraintCosts input_costs, projected, repaired;
+  double ik_mean_error_mm = 0, ik_max_error_mm = 0;
+  StageTimes ms;  // features, encode, optimise, decode, ik (and parse, write from repair_file)
+};
+// The report as JSON (motion-repair --report).
+nlohmann::ordered_json to_json(const RepairReport& report);
 
 struct RepairResult {
   motion::BvhDocument motion;  // the input's skeleton, channel layout and frame rate
-  nlohmann::ordered_json
-      report;  // costs before and after, iterations, IK error, milliseconds per stage
+  RepairReport report;
 };
 
 // Repairs `input` (named `source` in messages), seen through `profile` (its own skeleton
 // family, which may differ from the model's: all profiles share joint order and meaning), with
-// `model`. Takes of any length (see cut_windows in hidden.h).
-RepairResult repair(Model& model, const motion::BvhDocument& input,
+// the workspace's model. Takes of any length (see cut_windows in hidden.h).
+RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
                     const motion::SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options);
 
-// Reads `input_path` ("-" for stdin), repairs it and writes `output_path` ("-" for stdout)
-// atomically; the report's "ms" gains "parse" and "write".
-nlohmann::ordered_json repair_file(Model& model, const std::string& input_path,
-                                   const std::string& output_path, const RepairOptions& options,
-                                   const std::string& skeleton, const std::string& profiles_dir);
+// Reads `input_path` ("-" for stdin, named <stdin>), repairs it and writes `output_path` ("-"
+// for stdout) atomically. `skeleton` names the input's profile (empty: detected).
+RepairReport repair_file(Workspace& ws, const std::string& input_path,
+                         const std::string& output_path, const RepairOptions& options,
+                         const std::string& skeleton, const std::string& profiles_dir);
 
 }  // namespace strider::synth

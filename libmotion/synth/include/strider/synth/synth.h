@@ -14,14 +14,23 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strider/common/timing.h"
 #include "strider/motion/bvh.h"
 #include "strider/synth/hidden.h"
 #include "strider/synth/path.h"
 
 namespace strider::synth {
 
+enum class SynthMethod {
+  seed,    // Zhou et al.: regressor on the path, then the style descent
+  holden,  // Holden et al.: the path clip's encoding as content, descent from noise
+};
+
+// "seed" or "holden", as in configs and reports.
+inline const char* to_string(SynthMethod m) { return m == SynthMethod::holden ? "holden" : "seed"; }
+
 struct SynthOptions {
-  std::string method = "seed";  // or "holden"
+  SynthMethod method = SynthMethod::seed;
   int style_iterations =
       -1;  // Adam steps of the style/content descent; -1: 50 (seed), 250 (holden)
   double style_learning_rate = 0.01;
@@ -36,12 +45,10 @@ struct SynthOptions {
   std::uint64_t seed = 1;       // Holden's starting noise
 };
 
-// Defaults overridden by the keys of a JSON file (configs/synth.json): method,
+// The settings table of synthesis (settings.h; configs/synth.json is its defaults): method,
 // style_iterations, style_learning_rate, alpha, beta, style_through_decoder,
-// constraint_style_share, seed, constraints {iterations, learning_rate, tolerance, weights}.
-// Throws std::runtime_error naming the file for unknown keys or bad values.
-SynthOptions load_synth_options(const std::string& path);
-nlohmann::ordered_json to_json(const SynthOptions& options);
+// constraint_style_share, seed and constraints {optimise_settings}.
+const settings::Schema<SynthOptions>& synth_settings();
 
 // The path to follow, in feature terms at the model's rate: per row the 7 trajectory channels
 // (root vx, vz, turning, 4 contacts), the start yaw and reference point, and for Holden's
@@ -61,26 +68,67 @@ PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::st
 
 // The style target: the mean Gram matrix of the encoded content clip (seen through `profile`),
 // or the style bank entry `name` (throws std::runtime_error listing the bank's names).
-std::vector<float> style_of_clip(Model& model, const motion::BvhDocument& clip,
+std::vector<float> style_of_clip(Workspace& ws, const motion::BvhDocument& clip,
                                  const motion::SkeletonProfile& profile);
 std::vector<float> style_of_name(const Model& model, const std::string& name);
 
+// How well the output meets its goals.
+struct SynthScores {
+  double style_distance = 0;  // relative Frobenius distance of the output's encoder Gram to the
+                              // style target
+  double path_error_m = 0;    // mean distance of the decoded root path to the path's, both from
+                              // the same start, before the poses are put on the path's root motion
+  double written_path_error_m = 0;  // the written take's hips on the floor against the path: mean
+  double written_speed_ratio = 1;   // distance covered over the path's
+  std::optional<double> path_clip_style_distance;  // a path clip's own Gram distance (baseline)
+};
+
+struct SynthReport {
+  SynthMethod method = SynthMethod::seed;
+  std::string path;  // the path's source
+  int frames = 0;    // written frames
+  double fps = 0;
+  int segments = 0, style_iterations = 0, constraint_iterations = 0;
+  double style_loss_before = 0, style_loss_after = 0;
+  ConstraintCosts constraints_before, constraints_after;
+  SynthScores scores;
+  double root_motion_replaced_max = 0;  // largest change of a root channel when placed
+  double ik_mean_error_mm = 0, ik_max_error_mm = 0;
+  StageTimes ms;  // content, style, constraints, decode, ik (and parse, write in the files call)
+};
+// The report as JSON (motion-synth --report).
+nlohmann::ordered_json to_json(const SynthReport& report);
+
 struct SynthResult {
-  motion::BvhDocument motion;     // on the output skeleton, at the model's rate
-  nlohmann::ordered_json report;  // times (style, content, constraints, ...), losses, scores
+  motion::BvhDocument motion;  // on the output skeleton, at the model's rate
+  SynthReport report;
 };
 
 // Synthesises a take that follows `path` in style `style`, on `skeleton` (seen through
 // `skeleton_profile`; its own frames give the joints outside the profile, frame by frame, the
-// last one held). The report's "scores": style_distance (relative Frobenius distance of the
-// output's encoder Gram to the style target), path_error_m (mean distance of the decoded root
-// path to the path's, both from the same start), written_path_error_m and written_speed_ratio
-// (the written take's hips on the floor against the path: mean distance, and distance covered
-// over the path's), and for a path clip path_clip_style_distance (the clip's own Gram distance
-// to the target: the baseline).
-SynthResult synthesize(Model& model, const PathInput& path, const std::vector<float>& style,
+// last one held), in five steps: content (H_c from the path), style (the descent), constrain
+// (the constraint pass), place (decode, the path's own root motion, IK) and score.
+SynthResult synthesize(Workspace& ws, const PathInput& path, const std::vector<float>& style,
                        const motion::BvhDocument& skeleton,
                        const motion::SkeletonProfile& skeleton_profile,
                        const SynthOptions& options);
+
+// What motion-synth's command line names.
+struct SynthFiles {
+  std::string content;   // BVH whose style to keep, or empty with `style`
+  std::string style;     // a style of the model's bank, or empty with `content`
+  std::string path;      // a BVH clip or a path spec (a JSON file)
+  std::string skeleton;  // BVH whose skeleton to write; empty: the content's, else the model's
+  std::string output;    // BVH to write ("-" for stdout)
+  double fps = 0;        // frame rate to write; 0: the model's
+};
+
+// Reads the files, synthesises and writes the output atomically. The path is a path spec when
+// the file is a JSON object (its first non-blank byte is '{'), else a BVH clip. The output
+// skeleton is files.skeleton, else the content clip's, else the model's rest skeleton. Throws
+// std::runtime_error naming the file that is missing or bad; std::invalid_argument when neither
+// or both of content and style are given.
+SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const SynthOptions& options,
+                             const std::string& profiles_dir);
 
 }  // namespace strider::synth

@@ -9,27 +9,41 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strider/common/settings.h"
 #include "strider/motion/dataset.h"
+#include "strider/nn/modules.h"
 
 namespace strider::synth {
 
+enum class TrainStage {
+  autoencoder,  // the motion manifold
+  regressor,    // trajectory -> hidden units through the frozen decoder
+};
+inline const char* to_string(TrainStage s) {
+  return s == TrainStage::regressor ? "regressor" : "autoencoder";
+}
+
 struct TrainConfig {
-  std::string stage = "autoencoder";  // or "regressor"
-  std::string data;                   // clips.bin from motion-prep
+  TrainStage stage = TrainStage::autoencoder;
+  std::string data;         // clips.bin from motion-prep
   std::string output;       // checkpoint written every epoch; <output>.csv holds the losses
   std::string autoencoder;  // regressor stage: the trained autoencoder checkpoint
   int hidden = 256, width = 25;
   int epochs = 40, batch = 32, threads = 2;
   double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, validation_share = 0.1;
-  std::string activation = "prelu";  // "relu" or "prelu"
-  std::string unpool = "repeat";     // or "random"
+  nn::Activation activation = nn::Activation::PReLU;
+  nn::UnpoolMode unpool = nn::UnpoolMode::Repeat;
   std::uint64_t seed = 1;
-  nlohmann::ordered_json to_json() const;
 };
 
-// Defaults overridden by the file's keys; relative paths in it are taken relative to the
-// current directory. Throws std::runtime_error naming the file for unknown keys or bad values.
-TrainConfig load_train_config(const std::string& path);
+// The settings table of training (settings.h; configs/autoencoder.json and regressor.json are
+// two settings of it). Relative paths are taken relative to the current directory. Its rules:
+// data and output are given, and the regressor stage names its autoencoder.
+const settings::Schema<TrainConfig>& train_settings();
+
+// The autoencoder a training config describes for `channels` feature channels; with
+// `inference`, dropout off (inference never drops).
+nn::AutoencoderConfig autoencoder_config(const TrainConfig& config, int channels, bool inference);
 
 struct EpochReport {
   int epoch = 0, epochs = 0;
@@ -45,9 +59,15 @@ struct EpochReport {
 // config.epochs, or stops after `stop_after` epochs of this call when it is positive. Calls
 // `on_batch(epoch, batch, batches, loss)` and `on_epoch(report)` from the calling thread.
 // Throws std::runtime_error on a NaN or Inf loss, naming the epoch.
-void train(const TrainConfig& config, bool resume, int stop_after,
-           const std::function<void(int, int, int, double)>& on_batch,
-           const std::function<void(const EpochReport&)>& on_epoch);
+struct TrainSummary {
+  int epochs_run = 0;        // epochs this call trained
+  bool complete = false;     // the run has reached config.epochs
+  bool has_gait = false;     // the finished model holds a gait model
+  std::string gait_missing;  // why it has none (no stepping takes), when it has none
+};
+TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
+                   const std::function<void(int, int, int, double)>& on_batch,
+                   const std::function<void(const EpochReport&)>& on_epoch);
 
 // The split motion-train uses: whole takes (all windows of a file, mirrored ones too) go to
 // validation, a share of the takes chosen by the seed. Indices into clips.windows.
