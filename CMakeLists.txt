@@ -48,6 +48,7 @@ add_subdirectory(libmotion)
 add_subdirectory(libnn)
 add_subdirectory(libmotion/synth)
 add_subdirectory(libmotion/render)
+add_subdirectory(libmotion/view)
 add_subdirectory(apps)
 
 if(STRIDER_FUZZ)

@@ -1,0 +1,76 @@
+// motion-view: one self-contained HTML page that plays BVH takes in a browser (three.js, offline).
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+#include "cli.h"
+#include "strider/view/view.h"
+
+namespace {
+
+// A CLI11 check that accepts what `check` accepts and reports its message otherwise, so that a
+// bad value is a usage error (exit code 2) with the library's own words.
+template <class Check>
+CLI::Validator accepted_by(Check check) {
+  return CLI::Validator(
+      [check](std::string& value) {
+        try {
+          check(value);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      },
+      "");
+}
+
+std::string label_of(const std::string& file) {
+  return file == "-" ? "<stdin>" : file.substr(file.find_last_of('/') + 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace view = strider::view;
+  namespace render = strider::render;
+  CLI::App app{
+      "Write one self-contained HTML page that plays BVH takes in a browser, offline: play, "
+      "pause, scrub, speed, loop, arrow keys step frames; orbit and zoom a camera that follows "
+      "the figures; one colour per take with a show/hide box; hover a joint for its name, world "
+      "position (m) and channels; planted feet, root paths and the ground grid drawn.",
+      "motion-view"};
+  std::vector<std::string> files, colours;
+  std::string output, title;
+  app.add_option("FILE", files, "BVH files ('-' reads stdin)")->required();
+  app.add_option("-o,--output", output, "Page to write, PATH.html")
+      ->required()
+      ->type_name("PATH")
+      ->check(accepted_by(view::check_output_path));
+  app.add_option("--colors", colours,
+                 "Colours per file, comma-separated: #rrggbb or green, yellow, white, orange, "
+                 "cyan, magenta, red, blue, grey (default green,yellow,white,...)")
+      ->delimiter(',')
+      ->type_name("COLOUR")
+      ->check(accepted_by(render::parse_color));
+  app.add_option("--title", title, "The page title (default: the file names)");
+  strider::cli::add_common(app,
+                           "motion-view ../shared/data/golden/dataset-2_walk_elderly_001.bvh "
+                           "../shared/data/golden/cmu_131_01.bvh -o view.html");
+  return strider::cli::run(app, argc, argv, [&] {
+    if (std::count(files.begin(), files.end(), "-") > 1) {
+      strider::cli::print_error("'-' (stdin) can be given only once");
+      return strider::cli::kUsage;
+    }
+    view::ViewOptions options;
+    options.profiles_dir = strider::cli::config_dir() + "/skeletons";
+    options.title = title;
+    for (const auto& c : colours) options.colors.push_back(render::parse_color(c));
+    std::vector<render::Take> takes;
+    for (const auto& file : files)
+      takes.push_back({label_of(file), strider::motion::read_bvh_file(file)});
+    for (const auto& warning : view::write_view(takes, options, output))
+      spdlog::warn("{}", warning);
+    spdlog::info("wrote {}", output);
+    return strider::cli::kOk;
+  });
+}
