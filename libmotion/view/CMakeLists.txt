@@ -24,6 +24,12 @@ else()
 endif()
 # Reconfigure when the installed three.js changes (or appears).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/package-lock.json)
+# Whether three.js is embedded, for the tests.
+if(three_version STREQUAL "")
+  set(strider_view_three OFF CACHE INTERNAL "")
+else()
+  set(strider_view_three ON CACHE INTERNAL "")
+endif()
 if(EXISTS "${strider_three}/package.json")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${strider_three}/package.json")
 endif()
