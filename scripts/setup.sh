@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs what strider needs to build (and, with --blender, to run the Blender import check)
-# from Debian/Ubuntu packages. Idempotent: only missing packages are installed.
+# Installs what strider needs to build (and, with --blender, to run the Blender import check;
+# with --web, Chromium for motion-view's browser test) from Debian/Ubuntu packages, then the
+# locked three.js for motion-view (`npm ci` in web/ when web/node_modules is missing or stale).
+# Idempotent: only missing packages are installed.
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev)
@@ -8,10 +10,29 @@ for arg in "$@"; do
   case "$arg" in
     --blender) packages+=(blender) ;;
     --fuzz) packages+=(clang libclang-rt-dev) ;;
-    -h|--help) echo "usage: scripts/setup.sh [--blender] [--fuzz]"; exit 0 ;;
-    *) echo "error: unknown option '$arg' (usage: scripts/setup.sh [--blender] [--fuzz])" >&2; exit 2 ;;
+    --web) packages+=(chromium) ;;
+    -h|--help) echo "usage: scripts/setup.sh [--blender] [--fuzz] [--web]"; exit 0 ;;
+    *) echo "error: unknown option '$arg' (usage: scripts/setup.sh [--blender] [--fuzz] [--web])" >&2; exit 2 ;;
   esac
 done
+
+# Node.js and npm for three.js (a Node.js that brings its own npm is kept as it is).
+command -v npm >/dev/null || packages+=(nodejs npm)
+
+# web/node_modules is stale when its three.js is not the version web/package-lock.json locks.
+web_stale() {
+  local locked installed
+  locked=$(node -p "require('./web/package-lock.json').packages['node_modules/three'].version")
+  installed=$(node -p "require('./web/node_modules/three/package.json').version" 2>/dev/null || true)
+  [ "$locked" != "$installed" ]
+}
+install_web() {
+  cd "$(dirname "$0")/.."
+  if web_stale; then
+    echo "setup: npm ci (three.js for motion-view)"
+    (cd web && npm ci --no-audit --no-fund)
+  fi
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -19,6 +40,7 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all packages present"
+  install_web
   exit 0
 fi
 
@@ -31,3 +53,4 @@ echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -q
 $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+install_web

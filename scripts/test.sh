@@ -3,7 +3,7 @@
 # through STRIDER_DATA (default: ../shared/data beside the repository).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh --blender
+scripts/setup.sh --blender --web
 scripts/build.sh
 build_dir="${BUILD_DIR:-build}"
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" "$@"

@@ -282,3 +282,24 @@ cli_test(motion-render_curves "${render} ${golden}/dataset-2_walk_normal_013.bvh
   "^1\nexit code: 0\n")
 cli_test(motion-render_loss "${render} --loss ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.autoencoder-loss.csv -o ${work}/loss.png && test -s ${work}/loss.png && echo written"
   "^written\nexit code: 0\n")
+
+# motion-view: one self-contained HTML page; bad usage exits 2, bad data 1 and leaves no page.
+set(view "$<TARGET_FILE:motion-view>")
+cli_test(motion-view_help "${view} --help" "Usage: .*Example:.*exit code: 0\n")
+cli_test(motion-view_version "${view} --version" "^motion-view \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
+cli_test(motion-view_unknown_option "${view} ${golden}/cmu_131_01.bvh -o ${work}/x.html --bogus"
+  "^error: The following argument was not expected: --bogus \\(see motion-view --help\\)\nexit code: 2\n")
+cli_test(motion-view_no_file "${view} -o ${work}/view.html" "^error: FILE is required \\(see motion-view --help\\)\nexit code: 2\n")
+cli_test(motion-view_bad_extension "${view} ${golden}/cmu_131_01.bvh -o ${work}/view.png"
+  "^error: --output: the output '.*view\\.png' must end in \\.html or \\.htm \\(see motion-view --help\\)\nexit code: 2\n")
+cli_test(motion-view_bad_colour "${view} ${golden}/cmu_131_01.bvh --colors green,puce -o ${work}/view.html"
+  "^error: --colors: unknown colour 'puce'.*exit code: 2\n")
+cli_test(motion-view_two_stdin "${view} - - -o ${work}/view.html" "^error: '-' \\(stdin\\) can be given only once\nexit code: 2\n")
+cli_test(motion-view_missing_file "${view} ${work}/nonexistent.bvh -o ${work}/view.html"
+  "^error: .*nonexistent\\.bvh: cannot open: No such file or directory\nexit code: 1\n")
+cli_test(motion-view_bad_data_no_page
+  "rm -f ${work}/never.html; ${view} ${golden}/cmu_131_01.bvh ${work}/short.bvh -o ${work}/never.html; ls ${work}/never.html"
+  "^error: .*short\\.bvh:12:1: the file ends after 2 of the 3 frames.*\nls: cannot access .*never\\.html.*exit code: 2\n")
+cli_test(motion-view_page
+  "rm -f ${work}/view.html; ${view} -q ${golden}/dataset-2_walk_elderly_001.bvh - -o ${work}/view.html < ${golden}/cmu_131_01.bvh && grep -c 'id=\"strider-data\"' ${work}/view.html && grep -c 'label.:.\\\\u003cstdin>' ${work}/view.html"
+  "^1\n1\nexit code: 0\n")
