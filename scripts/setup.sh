@@ -16,7 +16,9 @@ for arg in "$@"; do
   esac
 done
 
-# Node.js and npm for three.js (a Node.js that brings its own npm is kept as it is).
+# zlib compresses the three.js that motion-view embeds; Node.js and npm install it
+# (a Node.js that brings its own npm is kept).
+packages+=(zlib1g-dev)
 command -v npm >/dev/null || packages+=(nodejs npm)
 
 # web/node_modules is stale when its three.js is not the version web/package-lock.json locks.

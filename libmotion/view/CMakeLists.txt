@@ -34,19 +34,26 @@ if(EXISTS "${strider_three}/package.json")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${strider_three}/package.json")
 endif()
 
+# strider_embed, a build-time tool, writes the embedded text: three.js gzip-compressed and
+# base64-encoded (the page inflates it with DecompressionStream), the player as it is.
+find_package(ZLIB REQUIRED)
+add_executable(strider_embed embed.cpp)
+target_link_libraries(strider_embed PRIVATE ZLIB::ZLIB strider_warnings)
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/generated/view_embedded.cpp)
 if(three_version STREQUAL "")
-  set(module_entry "three_module=")
-  set(orbit_entry "orbit_controls=")
+  set(module_file "")
+  set(orbit_file "")
 else()
-  set(module_entry "three_module=${strider_three}/build/three.module.js")
-  set(orbit_entry "orbit_controls=${strider_three}/examples/jsm/controls/OrbitControls.js")
+  set(module_file "${strider_three}/build/three.module.js")
+  set(orbit_file "${strider_three}/examples/jsm/controls/OrbitControls.js")
 endif()
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(OUTPUT ${embedded}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} -DNAMESPACE=strider::view::embedded
-    "-DENTRIES=three_core=${three_core}|${module_entry}|${orbit_entry}|player_html=${strider_web}/player.html|player_css=${strider_web}/player.css|player_js=${strider_web}/player.js"
-    -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${player_files} ${three_files} ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMAND strider_embed ${embedded} strider::view::embedded
+    "gzip:three_core=${three_core}" "gzip:three_module=${module_file}"
+    "gzip:orbit_controls=${orbit_file}" "text:player_html=${strider_web}/player.html"
+    "text:player_css=${strider_web}/player.css" "text:player_js=${strider_web}/player.js"
+  DEPENDS strider_embed ${player_files} ${three_files}
   COMMENT "Embedding three.js and the motion-view player"
   VERBATIM)
 

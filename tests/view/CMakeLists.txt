@@ -1,6 +1,7 @@
 # motion-view: the page's data (unit tests), and the page itself in headless Chromium.
+find_package(ZLIB REQUIRED)
 add_executable(strider_view_tests ../motion/main.cpp test_view.cpp)
-target_link_libraries(strider_view_tests PRIVATE strider_view strider_common Catch2::Catch2 strider_warnings)
+target_link_libraries(strider_view_tests PRIVATE strider_view strider_common ZLIB::ZLIB Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_view_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(strider_view_tests TEST_PREFIX "view." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")

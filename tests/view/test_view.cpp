@@ -1,5 +1,7 @@
 // strider_view: the page's data decode to our forward kinematics in metres, the planted flags
 // and path are make_track's, the page is one self-contained file, and bad input fails cleanly.
+#include <zlib.h>
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -45,6 +47,34 @@ std::vector<float> floats(const std::string& b64) {
   std::vector<float> out(bytes.size() / 4);
   std::memcpy(out.data(), bytes.data(), out.size() * 4);
   return out;
+}
+
+std::string gunzip(const std::string& bytes) {
+  z_stream z{};
+  REQUIRE(inflateInit2(&z, 15 + 16) == Z_OK);
+  std::string out;
+  char buffer[65536];
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+  z.avail_in = uInt(bytes.size());
+  int status = Z_OK;
+  while (status == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(buffer);
+    z.avail_out = sizeof buffer;
+    status = inflate(&z, Z_NO_FLUSH);
+    out.append(buffer, sizeof buffer - z.avail_out);
+  }
+  inflateEnd(&z);
+  CHECK(status == Z_STREAM_END);
+  return out;
+}
+
+// The JSON in the page's <script type="application/json" id="ID"> element.
+nlohmann::json script_json(const std::string& page, const std::string& id) {
+  const std::string open = "<script type=\"application/json\" id=\"" + id + "\">";
+  const std::size_t a = page.find(open);
+  REQUIRE(a != std::string::npos);
+  const std::size_t b = page.find("</script>", a);
+  return nlohmann::json::parse(page.substr(a + open.size(), b - a - open.size()));
 }
 
 }  // namespace
@@ -136,8 +166,18 @@ TEST_CASE("the page is one file with three.js and the data embedded") {
   CHECK(page.find("/*STRIDER_") == std::string::npos);
   CHECK(page.find("dataset-2_walk_elderly_001.bvh, cmu_131_01.bvh - motion-view") !=
         std::string::npos);
-  CHECK(page.find("REVISION") != std::string::npos);       // three.js
-  CHECK(page.find("OrbitControls") != std::string::npos);  // its addon
+  // three.js and its addon inflate to the files of web/node_modules, byte for byte.
+  const auto sources = script_json(page, "strider-sources");
+  const std::string three = std::string(STRIDER_SOURCE_DIR) + "/web/node_modules/three/";
+  CHECK(gunzip(unbase64(sources["core"])) == read_text_file(three + "build/three.core.js"));
+  CHECK(gunzip(unbase64(sources["module"])) == read_text_file(three + "build/three.module.js"));
+  CHECK(gunzip(unbase64(sources["orbit"])) ==
+        read_text_file(three + "examples/jsm/controls/OrbitControls.js"));
+  const auto data = script_json(page, "strider-data");
+  CHECK(data["three"] == view::three_version());
+  REQUIRE(data["takes"].size() == 2);
+  CHECK(data["takes"][1]["label"] == "cmu_131_01.bvh");
+  CHECK(data["takes"][1]["color"] == "#fad440");
   // Only the page's own scripts close: none inside the embedded text; no address to fetch.
   std::size_t closes = 0;
   for (std::size_t at = 0; (at = page.find("</script", at)) != std::string::npos; ++at) ++closes;

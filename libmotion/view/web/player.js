@@ -1,5 +1,5 @@
 // motion-view's player: plays the takes embedded in #strider-data with three.js, which is embedded
-// as text in #strider-sources and loaded from Blob URLs (a file:// page cannot import files).
+// (gzip, base64) in #strider-sources and loaded from Blob URLs (a file:// page cannot import files).
 //
 // Time runs on one clock for all takes; the scrub slider steps by the smallest frame time among
 // them, and each take shows the frame floor(t / its frame time), its last frame once it ended
@@ -23,15 +23,23 @@ function moduleUrl(text) {
   return URL.createObjectURL(new Blob([text], { type: 'text/javascript' }));
 }
 
+// The embedded modules are gzip-compressed and base64-encoded (the generator's strider_embed).
+async function inflate(b64) {
+  if (!b64) return '';
+  const bin = atob(b64);
+  const bytes = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+  const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('gzip'));
+  return new Response(stream).text();
+}
+
 // three.module.js imports './three.core.js' (three r171 on) and OrbitControls imports 'three':
 // both specifiers are pointed at the Blob URLs of the embedded modules.
 async function loadThree() {
-  let module = sources.module;
-  if (sources.core) module = module.split("'./three.core.js'").join(JSON.stringify(moduleUrl(sources.core)));
-  const threeUrl = moduleUrl(module);
-  const orbit = sources.orbit.replace(/from\s*(['"])three\1/g, 'from ' + JSON.stringify(threeUrl));
+  const [core, module, orbit] = await Promise.all([sources.core, sources.module, sources.orbit].map(inflate));
+  const threeUrl = moduleUrl(core ? module.split("'./three.core.js'").join(JSON.stringify(moduleUrl(core))) : module);
   const THREE = await import(threeUrl);
-  const { OrbitControls } = await import(moduleUrl(orbit));
+  const { OrbitControls } = await import(moduleUrl(orbit.replace(/from\s*(['"])three\1/g, 'from ' + JSON.stringify(threeUrl))));
   return { THREE, OrbitControls };
 }
 

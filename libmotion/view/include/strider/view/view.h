@@ -7,8 +7,9 @@
 // Y up, from our forward kinematics (kinematics.h) as the filmstrips draw them (render.h's
 // make_track: the fitting skeleton profile's unit, else the unit guessed from the standing
 // height, info.h); also the planted-foot flags and the root path of make_track. three.js and its
-// OrbitControls addon are embedded as text at build time (web/node_modules, `npm ci`) and loaded
-// in the page from Blob URLs, since a file:// page cannot import sibling files.
+// OrbitControls addon are embedded at build time (web/node_modules, `npm ci`), gzip-compressed and
+// base64-encoded; the page inflates them (DecompressionStream) and imports them from Blob URLs,
+// since a file:// page cannot import sibling files.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
