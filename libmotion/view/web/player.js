@@ -50,7 +50,7 @@ function decodeFloat32(b64) {
   return new Float32Array(bytes.buffer);
 }
 
-const COLORS = { contact: 0xe0413a, path: 0x4a90ff, background: 0x1e1f24, grid: 0x55565e, gridMinor: 0x33343b };
+const COLORS = { contact: 0xe0413a, path: 0x4a90ff, background: 0x1e1f24, grid: 0x62636b, gridMinor: 0x3a3b42 };
 
 function start(THREE, OrbitControls) {
   const view = document.getElementById('view');
@@ -87,6 +87,10 @@ function start(THREE, OrbitControls) {
       t.jointMeshes.push(mesh);
       pickable.push(mesh);
     }
+    // A node that is in no bone (a static ROOT under moving hips) is not drawn, unless no node is.
+    const inBone = t.parents.map((p, n) => p >= 0 && t.bone[n] === 1);
+    t.parents.forEach((p, n) => { if (p >= 0 && t.bone[n] === 1) inBone[p] = true; });
+    if (inBone.some((b) => b)) t.jointMeshes.forEach((m, n) => { m.visible = inBone[n]; });
     t.bones = [];
     const boneRadius = 0.009 * tallest / 1.7;
     for (let n = 0; n < t.nodes; ++n) {
@@ -153,17 +157,27 @@ function start(THREE, OrbitControls) {
     });
   }
 
-  // The point the camera follows: the visible takes' path nodes, at mid height.
+  // The point the camera follows: the middle of the visible takes' path nodes, at mid height;
+  // `reach` is how far from it (m, horizontally) the figures stand.
   function focus() {
-    const p = new THREE.Vector3();
-    let count = 0;
-    takes.forEach((t, k) => {
-      if (!t.visible) return;
-      p.add(at(t, state.shown[k], t.path_node).setY(0));
-      ++count;
-    });
-    if (count === 0) return null;
-    return p.divideScalar(count).setY(0.5 * tallest);
+    const points = [];
+    takes.forEach((t, k) => { if (t.visible) points.push(at(t, state.shown[k], t.path_node).setY(0)); });
+    if (points.length === 0) return null;
+    const box = new THREE.Box3().setFromPoints(points);
+    const centre = box.getCenter(new THREE.Vector3()).setY(0.5 * tallest);
+    centre.reach = 0.5 * box.getSize(new THREE.Vector3()).length() + 0.3 * tallest;
+    return centre;
+  }
+
+  // Moves the camera with the figures, and back along its view when they would not fit.
+  function follow(target) {
+    camera.position.add(target.clone().sub(controls.target));
+    controls.target.copy(target);
+    const tanHalf = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+    const needed = Math.max(target.reach / (tanHalf * camera.aspect), (0.7 * tallest) / tanHalf);
+    const offset = camera.position.clone().sub(target);
+    if (offset.length() < needed) camera.position.copy(target).add(offset.setLength(needed));
+    controls.update();
   }
 
   function show(time) {
@@ -174,11 +188,7 @@ function start(THREE, OrbitControls) {
     ui.clock.textContent = `${state.time.toFixed(2)} s  ${frames}`;
     if (ui.follow.checked) {
       const target = focus();
-      if (target) {
-        camera.position.add(target.clone().sub(controls.target));
-        controls.target.copy(target);
-        controls.update();
-      }
+      if (target) follow(target);
     }
     if (state.hovered) describe(state.hovered);
   }
@@ -301,13 +311,14 @@ function start(THREE, OrbitControls) {
   }
 
   // The camera: from the side (looking along +X, as the filmstrips), a little above.
-  show(0);
-  const target = focus() || new THREE.Vector3(0, 0.5 * tallest, 0);
-  controls.target.copy(target);
-  camera.position.copy(target).add(new THREE.Vector3(-2.6 * tallest, 0.45 * tallest, 0.6 * tallest));
+  const start = focus() || new THREE.Vector3(0, 0.5 * tallest, 0);
+  controls.target.copy(start);
+  camera.position.copy(start).add(new THREE.Vector3(-2.6 * tallest, 0.45 * tallest, 0.6 * tallest));
   controls.update();
   new ResizeObserver(resize).observe(view);
   resize();
+  show(0);
+  render();
   message.hidden = true;
 
   const params = new URLSearchParams(location.hash.slice(1));
