@@ -149,9 +149,11 @@ int main(int argc, char** argv) {
   // the head (or the first joint) of take 0.
   const int last = expected[0].doc.frame_count - 1;
   const int head = std::max(0, expected[0].doc.find_joint("Head"));
-  const std::string url = "file://" + std::filesystem::absolute(page).string() +
-                          "#test&frames=0,37," + std::to_string(last) +
-                          ",20&keys=ArrowRight,ArrowRight,ArrowLeft&pick=0:" + std::to_string(head);
+  const std::string url =
+      "file://" + std::filesystem::absolute(page).string() + "#test&frames=0,37," +
+      std::to_string(last) +
+      ",20&keys=ArrowRight,ArrowRight,ArrowLeft&pick=0:" + std::to_string(head) +
+      "&play=500&speed=2";
   const std::string dom = work + "/dom.html", log = work + "/chromium.log";
   check(chromium(browser, work, url, "--dump-dom", dom, log) == 0, "chromium --dump-dom runs");
   const nlohmann::json r = hook_result(strider::read_text_file(dom));
@@ -181,12 +183,13 @@ int main(int argc, char** argv) {
   // Scrubbing: take 0 shows the frame asked for; every take matches forward kinematics.
   const std::vector<int> asked = {0, 37, last, 20};
   const auto& states = r["states"];
-  check(states.size() == asked.size() + 1, "one state per scrub and one after the keys");
+  check(states.size() == asked.size() + 2,
+        "one state per scrub, one after the keys, one after playing");
   auto frame_at = [&](const Expected& e, double time) {
     return std::min(e.doc.frame_count - 1,
                     int(std::floor(time / motion::source_frame_time(e.doc) + 1e-6)));
   };
-  for (std::size_t s = 0; s < states.size() && s <= asked.size(); ++s) {
+  for (std::size_t s = 0; s < states.size(); ++s) {
     const auto& st = states[s];
     const double time = s < asked.size() ? asked[s] * motion::source_frame_time(expected[0].doc)
                                          : st["time"].get<double>();
@@ -195,17 +198,21 @@ int main(int argc, char** argv) {
                                             " of take 0 shows frame " + st["shown"][0].dump());
     for (std::size_t k = 0; k < expected.size(); ++k) {
       const int frame = st["shown"][k].get<int>();
-      if (s < asked.size())
-        check(frame == frame_at(expected[k], time),
-              expected[k].label + " shows frame " + std::to_string(frame_at(expected[k], time)) +
-                  " at " + std::to_string(time) + " s (page: " + std::to_string(frame) + ")");
+      check(frame == frame_at(expected[k], time),
+            expected[k].label + " shows frame " + std::to_string(frame_at(expected[k], time)) +
+                " at " + std::to_string(time) + " s (page: " + std::to_string(frame) + ")");
       const double err = worst_error(st["takes"][k]["nodes"], expected[k], frame);
       check(err <= 1e-3, expected[k].label + " frame " + std::to_string(frame) +
                              ": every node within 1 mm of forward kinematics (worst " +
                              std::to_string(err * 1000) + " mm)");
     }
   }
-  if (states.size() == asked.size() + 1) {
+  if (states.size() == asked.size() + 2) {
+    // Playing 500 ms at speed 2 moves the clock by 1 s (a frame of the display either way).
+    const double from = r["played"]["from"].get<double>(), to = states.back()["time"].get<double>();
+    check(r["played"]["speed"] == 2 && std::abs(to - from - 1.0) < 0.1,
+          "playing 500 ms at speed 2 moves from " + std::to_string(from) + " s to " +
+              std::to_string(to) + " s");
     // From frame 20 of take 0: right, right, left = one step of the finest clock.
     const int before = states[asked.size() - 1]["shown"][expected.size() - 1].get<int>();
     const int after = states[asked.size()]["shown"][expected.size() - 1].get<int>();

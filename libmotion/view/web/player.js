@@ -14,6 +14,7 @@
 //   frames=0,37    scrub to each of these frames of take K in turn (through the slider)
 //   keys=ArrowRight,ArrowLeft   then press these keys
 //   pick=K:NODE    then move the pointer over node NODE of take K (hover picking)
+//   play=MS&speed=S  then play for MS milliseconds at speed S and pause (one more state)
 
 const data = JSON.parse(document.getElementById('strider-data').textContent);
 const sources = JSON.parse(document.getElementById('strider-sources').textContent);
@@ -296,9 +297,14 @@ function start(THREE, OrbitControls) {
   ui.follow.addEventListener('change', () => { show(state.time); render(); });
   controls.addEventListener('change', render);
 
-  function tick(now) {
+  // One clock, performance.now(); a step longer than 0.25 s (a hidden tab) counts as 0.25 s.
+  // Frames come from requestAnimationFrame (the test hook uses 16 ms timers: headless Chromium
+  // under a virtual time budget runs no animation frames).
+  let schedule = (f) => requestAnimationFrame(f);
+  function tick() {
+    const now = performance.now();
     if (state.playing) {
-      let time = state.time + ((now - last) / 1000) * Number(ui.speed.value);
+      let time = state.time + (Math.min(now - last, 250) / 1000) * Number(ui.speed.value);
       if (time > duration) {
         if (ui.loop.checked && duration > 0) time %= duration;
         else { time = duration; setPlaying(false); }
@@ -307,7 +313,7 @@ function start(THREE, OrbitControls) {
       render();
     }
     last = now;
-    requestAnimationFrame(tick);
+    schedule(tick);
   }
 
   // The camera: from the side (looking along +X, as the filmstrips), a little above.
@@ -325,7 +331,7 @@ function start(THREE, OrbitControls) {
   if (params.has('test')) runTest(params);
   else {
     setPlaying(true);
-    requestAnimationFrame(tick);
+    schedule(tick);
   }
 
   // The test hook (see the top of this file): drives the page through its own controls and
@@ -372,12 +378,24 @@ function start(THREE, OrbitControls) {
       renderer.domElement.dispatchEvent(new PointerEvent('pointermove', { clientX: x, clientY: y, bubbles: true }));
       result.pick = { take, node, tooltip: ui.tooltip.hidden ? null : ui.tooltip.textContent };
     }
-    render();
-    result.errors = window.striderErrors;
-    window.striderTest = result;
-    const out = document.getElementById('strider-test');
-    out.textContent = JSON.stringify(result);
-    console.log('strider-test: ' + JSON.stringify({ errors: result.errors, states: result.states.length }));
+    const finish = () => {
+      render();
+      result.errors = window.striderErrors;
+      window.striderTest = result;
+      document.getElementById('strider-test').textContent = JSON.stringify(result);
+      console.log('strider-test: ' + JSON.stringify({ errors: result.errors, states: result.states.length }));
+    };
+    if (!p.get('play')) return finish();
+    ui.speed.value = p.get('speed') || '1';
+    result.played = { from: state.time, ms: Number(p.get('play')), speed: Number(ui.speed.value) };
+    schedule = (f) => setTimeout(f, 16);
+    ui.play.click();
+    schedule(tick);
+    setTimeout(() => {
+      ui.play.click();
+      result.states.push(snapshot());
+      finish();
+    }, result.played.ms);
   }
 }
 
