@@ -295,6 +295,11 @@ cli_test(motion-view_bad_extension "${view} ${golden}/cmu_131_01.bvh -o ${work}/
 cli_test(motion-view_bad_colour "${view} ${golden}/cmu_131_01.bvh --colors green,puce -o ${work}/view.html"
   "^error: --colors: unknown colour 'puce'.*exit code: 2\n")
 cli_test(motion-view_two_stdin "${view} - - -o ${work}/view.html" "^error: '-' \\(stdin\\) can be given only once\nexit code: 2\n")
+file(WRITE ${work}/huge.bvh "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n\tJOINT Chest\n\t{\n\t\tOFFSET 0 1e308 0\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 1e308 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n1 2 3\n")
+if(strider_view_three)
+  cli_test(motion-view_not_finite "rm -f ${work}/huge.html; ${view} ${work}/huge.bvh -o ${work}/huge.html; echo rc=$?; test -e ${work}/huge.html || echo no page"
+    "^error: huge\\.bvh: forward kinematics gives a position that is not finite[^\n]*\nrc=1\nno page\nexit code: 0\n")
+endif()
 cli_test(motion-view_missing_file "${view} ${work}/nonexistent.bvh -o ${work}/view.html"
   "^error: .*nonexistent\\.bvh: cannot open: No such file or directory\nexit code: 1\n")
 cli_test(motion-view_bad_data_no_page
