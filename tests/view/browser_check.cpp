@@ -243,6 +243,34 @@ int main(int argc, char** argv) {
         "hovering " + joint.name + " shows its name, position and channels (page: " +
             nlohmann::json(tooltip).dump() + ")");
 
+  // The loop toggle: playing 1 s of the clock from 3 frames before the end of take 0 wraps
+  // round with loop on, and stops on the last frames with loop off.
+  for (const int loop : {1, 0}) {
+    const std::string loop_url = "file://" + std::filesystem::absolute(page).string() +
+                                 "#test&frames=" + std::to_string(last - 3) +
+                                 "&play=500&speed=2&loop=" + std::to_string(loop);
+    const std::string loop_dom = work + "/loop.html";
+    chromium(browser, work, loop_url, "--dump-dom", loop_dom, work + "/loop.log");
+    const nlohmann::json l = hook_result(strider::read_text_file(loop_dom));
+    if (!l.is_object() || !l.contains("played") || l["states"].size() != 2) {
+      check(false, "the test hook reports a play with loop=" + std::to_string(loop));
+      continue;
+    }
+    const double from = l["played"]["from"], duration = l["played"]["duration"];
+    const double to = l["states"][1]["time"];
+    if (loop)
+      check(l["played"]["playing"] == true && std::abs(to - (from + 1.0 - duration)) < 0.1,
+            "loop on: from " + std::to_string(from) + " s, 1 s of play wraps to " +
+                std::to_string(to) + " s of " + std::to_string(duration) + " s");
+    else {
+      bool at_end = l["played"]["playing"] == false && to == duration;
+      for (std::size_t k = 0; k < expected.size(); ++k)
+        at_end = at_end && l["states"][1]["shown"][k] == expected[k].doc.frame_count - 1;
+      check(at_end, "loop off: playing stops at the end (" + std::to_string(to) + " s, frames " +
+                        l["states"][1]["shown"].dump() + ")");
+    }
+  }
+
   // Screenshots: every take's colour at frame 37; hiding the second take removes its colour.
   const std::string base = "file://" + std::filesystem::absolute(page).string() + "#test&frames=37";
   for (int hide = -1; hide < int(std::min<std::size_t>(expected.size(), 2)); hide += 2) {

@@ -14,7 +14,8 @@
 //   frames=0,37    scrub to each of these frames of take K in turn (through the slider)
 //   keys=ArrowRight,ArrowLeft   then press these keys
 //   pick=K:NODE    then move the pointer over node NODE of take K (hover picking)
-//   play=MS&speed=S  then play for MS milliseconds at speed S and pause (one more state)
+//   play=MS&speed=S&loop=0|1  then play for MS milliseconds at speed S (loop on or off) and
+//                  pause (one more state)
 
 const data = JSON.parse(document.getElementById('strider-data').textContent);
 const sources = JSON.parse(document.getElementById('strider-sources').textContent);
@@ -387,12 +388,14 @@ function start(THREE, OrbitControls) {
     };
     if (!p.get('play')) return finish();
     ui.speed.value = p.get('speed') || '1';
-    result.played = { from: state.time, ms: Number(p.get('play')), speed: Number(ui.speed.value) };
+    if (p.has('loop')) ui.loop.checked = p.get('loop') !== '0';
+    result.played = { from: state.time, ms: Number(p.get('play')), speed: Number(ui.speed.value), loop: ui.loop.checked, duration };
     schedule = (f) => setTimeout(f, 16);
     ui.play.click();
     schedule(tick);
     setTimeout(() => {
-      ui.play.click();
+      result.played.playing = state.playing;
+      if (state.playing) ui.play.click();
       result.states.push(snapshot());
       finish();
     }, result.played.ms);
