@@ -118,7 +118,18 @@ double worst_error(const nlohmann::json& nodes, const Expected& e, int frame) {
 
 }  // namespace
 
+int run(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cout << "FAIL " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int run(int argc, char** argv) {
   if (argc < 5) {
     std::cerr << "usage: view_browser_check CHROMIUM MOTION_VIEW WORK_DIR A.bvh [B.bvh ...]\n";
     return 2;
