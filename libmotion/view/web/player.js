@@ -119,11 +119,25 @@ function start(THREE, OrbitControls) {
     scene.add(t.group);
   }
 
-  // The ground grid: 0.5 m cells around every path, with 2 m margins.
+  // The ground grid: 0.5 m cells around every path, with 2 m margins, lines every metre
+  // brighter. Drawn as one segment per cell edge: some software renderers drop a whole line
+  // that passes behind the camera.
   const half = Math.ceil(Math.max(hi.x - lo.x, hi.z - lo.z) / 2 + 2);
-  const grid = new THREE.GridHelper(2 * half, 4 * half, COLORS.grid, COLORS.gridMinor);
-  grid.position.set(Math.round((lo.x + hi.x) / 2), 0, Math.round((lo.z + hi.z) / 2));
-  scene.add(grid);
+  const cx = Math.round((lo.x + hi.x) / 2), cz = Math.round((lo.z + hi.z) / 2);
+  const gridPoints = [], gridColors = [];
+  const minor = new THREE.Color(COLORS.gridMinor), major = new THREE.Color(COLORS.grid);
+  for (let i = -2 * half; i <= 2 * half; ++i) {
+    const c = i % 2 === 0 ? major : minor;
+    for (let j = -2 * half; j < 2 * half; ++j) {
+      gridPoints.push(cx + i / 2, 0, cz + j / 2, cx + i / 2, 0, cz + (j + 1) / 2);
+      gridPoints.push(cx + j / 2, 0, cz + i / 2, cx + (j + 1) / 2, 0, cz + i / 2);
+      for (let v = 0; v < 4; ++v) gridColors.push(c.r, c.g, c.b);
+    }
+  }
+  const gridGeometry = new THREE.BufferGeometry();
+  gridGeometry.setAttribute('position', new THREE.Float32BufferAttribute(gridPoints, 3));
+  gridGeometry.setAttribute('color', new THREE.Float32BufferAttribute(gridColors, 3));
+  scene.add(new THREE.LineSegments(gridGeometry, new THREE.LineBasicMaterial({ vertexColors: true })));
 
   // The clock.
   const minFrameTime = Math.min(...takes.map((t) => t.clock_frame_time));
