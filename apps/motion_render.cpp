@@ -1,5 +1,6 @@
-// motion-render: pictures of BVH takes (a filmstrip of stick figures, or one joint's curves over
-// time) and of training runs (loss against epoch), as PNG or SVG.
+// motion-render: pictures of BVH takes (a filmstrip of stick figures, an animation of them, or
+// one joint's curves over time) and of training runs (loss against epoch), as PNG, SVG, GIF or
+// WebP.
 #include <algorithm>
 
 #include <spdlog/spdlog.h>
@@ -35,17 +36,20 @@ int main(int argc, char** argv) {
   namespace render = strider::render;
   CLI::App app{
       "Draw BVH takes as a filmstrip of stick figures (one row per file, one column per time, "
-      "ground "
-      "grid, path on the floor, planted feet marked), or one joint's curves over time (--curves), "
-      "or "
-      "training and validation loss against epoch (--loss). PNG or SVG, by the output's extension.",
+      "ground grid, path on the floor, planted feet marked; PNG or SVG), as an animation of them "
+      "(side by side or --overlay; GIF or WebP), or one joint's curves over time (--curves), or "
+      "training and validation loss against epoch (--loss). The format is the output's "
+      "extension.",
       "motion-render"};
   const std::string profiles = strider::cli::config_dir() + "/skeletons";
   std::vector<std::string> files, losses, colours;
-  std::string output, view = "side", joint;
-  int times = 6, width = 0, height = 0;
+  std::string output, view = "side", joint, fps, seconds;
+  int times = 6, width = 0, height = 0, threads = 0;
+  bool overlay = false;
   app.add_option("FILE", files, "BVH files ('-' reads stdin)");
-  app.add_option("-o,--output", output, "Picture to write, PATH.png or PATH.svg")
+  app.add_option("-o,--output", output,
+                 "Picture to write: PATH.png or PATH.svg (a filmstrip), PATH.gif or PATH.webp (an "
+                 "animation)")
       ->required()
       ->type_name("PATH")
       ->check(accepted_by(render::format_for_path));
@@ -72,6 +76,23 @@ int main(int argc, char** argv) {
   app.add_option("--height", height, "Picture height in pixels (default: from the content)")
       ->type_name("H")
       ->check(CLI::Range(16, 16384));
+  auto* fps_option = app.add_option("--fps", fps,
+                                    "Animation frames per second, above 0, at most 120 (50 for "
+                                    "GIF) (default 30, or the fastest take's rate if lower)")
+                         ->type_name("F")
+                         ->check(accepted_by(render::parse_fps));
+  auto* seconds_option =
+      app.add_option("--seconds", seconds,
+                     "Animation time range in seconds, A:B, A: or :B (default the whole of the "
+                     "longest take)")
+          ->type_name("A:B")
+          ->check(accepted_by(render::parse_seconds));
+  auto* overlay_option = app.add_flag(
+      "--overlay", overlay, "Animation: all files in one panel, following the first file");
+  auto* threads_option = app.add_option("--threads", threads,
+                                        "Animation: threads drawing frames (default one per core)")
+                             ->type_name("N")
+                             ->check(CLI::Range(1, 64));
   auto* curves_option = app.add_option("--curves", joint,
                                        "Instead of a filmstrip, chart JOINT's world position "
                                        "and rotation channels over time, one colour per file")
@@ -81,12 +102,14 @@ int main(int argc, char** argv) {
                                      "from these CSV files (as motion-train writes them)")
                           ->type_name("CSV");
   loss_option->excludes(curves_option);
-  for (auto* filmstrip_only : {times_option, view_option})
+  for (auto* filmstrip_only :
+       {times_option, view_option, fps_option, seconds_option, overlay_option, threads_option})
     filmstrip_only->excludes(curves_option)->excludes(loss_option);
   strider::cli::add_common(
       app,
       "motion-render ../shared/data/golden/dataset-2_walk_normal_013.bvh "
-      "../shared/data/golden/dataset-2_walk_elderly_001.bvh -o strip.png --times 8");
+      "../shared/data/golden/dataset-2_walk_elderly_001.bvh -o strip.png --times 8\n  "
+      "motion-render ../shared/data/golden/dataset-2_walk_normal_013.bvh -o walk.gif --fps 15");
   return strider::cli::run(app, argc, argv, [&] {
     if (!losses.empty() && !files.empty()) {
       strider::cli::print_error(
@@ -100,6 +123,21 @@ int main(int argc, char** argv) {
     if (std::count(files.begin(), files.end(), "-") > 1) {
       strider::cli::print_error("'-' (stdin) can be given only once");
       return strider::cli::kUsage;
+    }
+    const bool animation = render::is_animation(render::format_for_path(output));
+    if (animation && (times_option->count() > 0 || !joint.empty() || !losses.empty())) {
+      strider::cli::print_error("an animation (" + output +
+                                ") plays BVH files: --times, --curves and --loss draw still "
+                                "pictures (.png or .svg)");
+      return strider::cli::kUsage;
+    }
+    if (!animation) {
+      for (auto* animation_only : {fps_option, seconds_option, overlay_option, threads_option})
+        if (animation_only->count() > 0) {
+          strider::cli::print_error(animation_only->get_name() +
+                                    " is for animations: write .gif or .webp");
+          return strider::cli::kUsage;
+        }
     }
     std::vector<render::Rgb> palette;
     for (const auto& c : colours) palette.push_back(render::parse_color(c));
@@ -115,6 +153,21 @@ int main(int argc, char** argv) {
         takes.push_back({label_of(file), strider::motion::read_bvh_file(file)});
       if (!joint.empty()) {
         render::render_curves(takes, joint, {palette, width, height, profiles}, output);
+        return strider::cli::kOk;
+      }
+      if (animation) {
+        render::AnimationOptions options;
+        options.fps = fps.empty() ? 0 : render::parse_fps(fps);
+        if (!seconds.empty()) options.range = render::parse_seconds(seconds);
+        options.view = render::parse_view(view);
+        options.colors = palette;
+        options.width = width;
+        options.height = height;
+        options.overlay = overlay;
+        options.profiles_dir = profiles;
+        options.threads = threads;
+        for (const auto& warning : render::render_animation(takes, options, output))
+          spdlog::warn("{}", warning);
         return strider::cli::kOk;
       }
       const render::FilmstripOptions options{

@@ -68,7 +68,7 @@ std::string with_svg_text(const std::string& svg, const std::string& title,
 
 Canvas::Canvas(ImageFormat format, int width, int height)
     : format_(format), width_(width), height_(height) {
-  if (format == ImageFormat::png) {
+  if (format != ImageFormat::svg) {
     surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   } else {
     surface_ = cairo_svg_surface_create_for_stream(append_to_string, &svg_, width, height);
@@ -127,7 +127,7 @@ void Canvas::text(double x, double y, const std::string& raw, double size, Rgb c
   cairo_move_to(cr_, left, y);
   cairo_show_text(cr_, s.c_str());
   cairo_new_path(cr_);
-  labels_.push_back(s);
+  if (format_ == ImageFormat::svg) labels_.push_back(s);
 }
 
 double Canvas::text_width(const std::string& raw, double size, bool bold) {
@@ -140,9 +140,18 @@ double Canvas::text_width(const std::string& raw, double size, bool bold) {
   return e.x_advance;
 }
 
+const std::uint32_t* Canvas::pixels() {
+  if (format_ == ImageFormat::svg) throw std::runtime_error("an SVG canvas has no pixels");
+  check(cairo_status(cr_), "draw the picture");
+  cairo_surface_flush(surface_);
+  return reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(surface_));
+}
+
+int Canvas::stride() const { return cairo_image_surface_get_stride(surface_); }
+
 std::string Canvas::finish(const std::string& title) {
   check(cairo_status(cr_), "draw the picture");
-  if (format_ == ImageFormat::png) {
+  if (format_ != ImageFormat::svg) {
     std::string png;
     cairo_surface_flush(surface_);
     check(cairo_surface_write_to_png_stream(surface_, append_to_string, &png), "encode the PNG");

@@ -1,8 +1,9 @@
 #pragma once
-// A cairo drawing surface that becomes PNG or SVG bytes, and the drawing helpers the pictures
-// share (text, lines, dashes). Private to strider_render.
+// A cairo drawing surface that becomes PNG or SVG bytes (or hands its pixels to an animation), and
+// the drawing helpers the pictures share (text, lines, dashes). Private to strider_render.
 #include <cairo.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,13 +17,16 @@ inline constexpr Rgb kPanel{0.118, 0.122, 0.149};
 inline constexpr Rgb kGrid{0.215, 0.220, 0.255};
 inline constexpr Rgb kText{0.86, 0.87, 0.90};
 inline constexpr Rgb kDimText{0.58, 0.60, 0.65};
+inline constexpr Rgb kPath{0.33, 0.58, 0.80};  // steel blue: apart from every default figure colour
+inline constexpr Rgb kPlanted{1.00, 0.33, 0.22};  // red-orange foot markers
 
 enum class Align { left, centre, right };
 enum class Dash { solid, dashed, dotted };
 
 class Canvas {
  public:
-  // Throws std::runtime_error if cairo cannot make the surface (e.g. out of memory).
+  // An SVG surface for ImageFormat::svg, else a raster (RGB24) one. Throws std::runtime_error if
+  // cairo cannot make the surface (e.g. out of memory).
   Canvas(ImageFormat format, int width, int height);
   ~Canvas();
   Canvas(const Canvas&) = delete;
@@ -41,6 +45,11 @@ class Canvas {
             Align align = Align::left, bool bold = false);
   double text_width(const std::string& s, double size, bool bold = false);
 
+  // The pixels of a raster canvas after drawing so far: rows `stride()` bytes apart, each pixel
+  // a native-endian 0x00RRGGBB word. Throws std::runtime_error for an SVG canvas or a cairo error.
+  const std::uint32_t* pixels();
+  int stride() const;
+
   // Finishes drawing and returns the encoded file. Throws std::runtime_error on a cairo error.
   std::string finish(const std::string& title);
 
@@ -50,11 +59,12 @@ class Canvas {
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
   std::string svg_;                  // the SVG stream, as cairo writes it
-  std::vector<std::string> labels_;  // every text drawn, in order
+  std::vector<std::string> labels_;  // SVG: every text drawn, in order
 };
 
-// Renders into a canvas of the output's format and writes the result atomically to `output`.
-// `draw` does the drawing; nothing is written if it throws.
+// Renders into a canvas of the output's format (PNG or SVG: OptionError for an animation format)
+// and writes the result atomically to `output`. `draw` does the drawing; nothing is written if
+// it throws.
 template <class Draw>
 void render_to_file(const std::string& output, int width, int height, const std::string& title,
                     Draw&& draw);
@@ -76,6 +86,8 @@ template <class Draw>
 void strider::render::render_to_file(const std::string& output, int width, int height,
                                      const std::string& title, Draw&& draw) {
   const ImageFormat format = format_for_path(output);
+  if (is_animation(format))
+    throw OptionError("a chart is a still picture: write '" + output + "' as .png or .svg");
   Canvas canvas(format, width, height);
   draw(canvas);
   write_file_atomic(output, canvas.finish(title));

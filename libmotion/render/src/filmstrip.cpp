@@ -3,8 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "canvas.h"
-#include "strider/render/render.h"
+#include "scene.h"
 
 namespace strider::render {
 
@@ -12,8 +11,6 @@ namespace {
 
 constexpr double kMargin = 16, kHeader = 34, kRowTitle = 26, kGap = 3;
 constexpr int kCellWidth = 200, kCellHeight = 280;
-constexpr Rgb kPath{0.33, 0.58, 0.80};     // steel blue: apart from every default figure colour
-constexpr Rgb kPlanted{1.00, 0.33, 0.22};  // red-orange foot markers
 
 // An orthographic camera: picture right, picture up, and the viewing direction (into the picture).
 struct Camera {
@@ -38,10 +35,6 @@ struct Projector {
   double y(motion::vec3 p) const { return cy - scale * dot(p - focus, camera.up); }
   double depth(motion::vec3 p) const { return dot(p - focus, camera.forward); }
 };
-
-Rgb colour_of(const std::vector<Rgb>& colours, std::size_t k) {
-  return k < colours.size() ? colours[k] : default_color(k);
-}
 
 void line(Canvas& c, const Projector& p, motion::vec3 a, motion::vec3 b) {
   cairo_move_to(c.cr(), p.x(a), p.y(a));
@@ -133,12 +126,6 @@ void draw_planted_feet(Canvas& c, const Projector& p, const FigureTrack& t, int 
   }
 }
 
-std::string format_time(double seconds) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.2f s", seconds);
-  return s;
-}
-
 // The ground point of the figure sits lower in the cell for a side view (room for the body)
 // and in the middle for a view from above.
 double anchor_fraction(const View& v) {
@@ -148,27 +135,8 @@ double anchor_fraction(const View& v) {
 void draw_cell(Canvas& c, const FilmstripLayout& layout, const FilmstripOptions& options,
                const FigureTrack& t, std::size_t row, std::size_t column) {
   const std::size_t i = layout.index(row, column);
-  const Rect& cell = layout.cells[i];
-  const int frame = layout.frames[i];
-  const bool ended = layout.ended[i];
-  cairo_save(c.cr());
-  cairo_rectangle(c.cr(), cell.x, cell.y, cell.w, cell.h);
-  cairo_clip(c.cr());
-  c.fill_rect(cell, kPanel);
-  const motion::vec3 root = t.at(frame)[t.path_node];
-  const Projector p{camera_for(options.view),
-                    layout.pixels_per_metre,
-                    cell.x + cell.w / 2,
-                    cell.y + cell.h * anchor_fraction(options.view),
-                    {root.x, 0, root.z}};
-  draw_grid(c, p, cell);
-  draw_path(c, p, t, frame);
-  draw_figure(c, p, t, frame, colour_of(options.colors, row), ended ? 0.35 : 1.0);
-  if (!ended)
-    draw_planted_feet(c, p, t, frame);
-  else
-    c.text(cell.x + 6, cell.y + 16, "ended at " + format_time(t.duration()), 11, kDimText);
-  cairo_restore(c.cr());
+  draw_scene(c, layout.cells[i], options.view, layout.pixels_per_metre,
+             {{&t, layout.frames[i], colour_of(options.colors, row), layout.ended[i] != 0}});
 }
 
 void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<FigureTrack>& tracks,
@@ -192,6 +160,71 @@ void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<Fig
 }
 
 }  // namespace
+
+Rgb colour_of(const std::vector<Rgb>& colours, std::size_t k) {
+  return k < colours.size() ? colours[k] : default_color(k);
+}
+
+std::string format_time(double seconds) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.2f s", seconds);
+  return s;
+}
+
+void draw_scene(Canvas& c, const Rect& cell, const View& view, double pixels_per_metre,
+                const std::vector<SceneFigure>& figures) {
+  cairo_save(c.cr());
+  cairo_rectangle(c.cr(), cell.x, cell.y, cell.w, cell.h);
+  cairo_clip(c.cr());
+  c.fill_rect(cell, kPanel);
+  if (!figures.empty()) {
+    const FigureTrack& first = *figures.front().track;
+    const motion::vec3 root = first.at(figures.front().frame)[first.path_node];
+    const Projector p{camera_for(view),
+                      pixels_per_metre,
+                      cell.x + cell.w / 2,
+                      cell.y + cell.h * anchor_fraction(view),
+                      {root.x, 0, root.z}};
+    draw_grid(c, p, cell);
+    for (const SceneFigure& f : figures) draw_path(c, p, *f.track, f.frame);
+    double note_y = cell.y + 16;
+    for (const SceneFigure& f : figures) {
+      draw_figure(c, p, *f.track, f.frame, f.colour, f.ended ? 0.35 : 1.0);
+      if (!f.ended) {
+        draw_planted_feet(c, p, *f.track, f.frame);
+      } else {
+        c.text(cell.x + 6, note_y, "ended at " + format_time(f.track->duration()), 11,
+               figures.size() > 1 ? f.colour : kDimText);
+        note_y += 15;
+      }
+    }
+  }
+  cairo_restore(c.cr());
+}
+
+double scene_scale(double cell_w, double cell_h, double tallest_m, const View& view) {
+  const bool from_above = view.elevation_deg > 60;
+  const double world = std::max(from_above ? 2.4 : 2.3, 1.3 * tallest_m);
+  return from_above ? std::min(cell_w, cell_h) / world : std::min(cell_h / world, cell_w / 1.5);
+}
+
+std::vector<FigureTrack> make_tracks(const std::vector<Take>& takes,
+                                     const std::string& profiles_dir,
+                                     const motion::FeatureOptions& contact,
+                                     std::vector<std::string>& warnings) {
+  std::vector<FigureTrack> tracks;
+  for (const auto& take : takes) {
+    tracks.push_back(make_track(take, profiles_dir, contact));
+    if (tracks.back().profile.empty()) {
+      char unit[32];
+      std::snprintf(unit, sizeof unit, "%g", tracks.back().metres_per_unit);
+      warnings.push_back(take.label +
+                         ": no skeleton profile fits; units guessed from the height (" + unit +
+                         " m per unit), feet not marked");
+    }
+  }
+  return tracks;
+}
 
 FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
                                  const FilmstripOptions& options) {
@@ -217,12 +250,8 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
   for (std::size_t c = 0; c < columns; ++c)
     l.times.push_back(columns == 1 ? 0 : longest * double(c) / double(columns - 1));
 
-  // One scale for every cell, so that figures compare: the tallest figure (or 1.8 m) fits with
-  // room.
-  const bool from_above = options.view.elevation_deg > 60;
-  const double world = std::max(from_above ? 2.4 : 2.3, 1.3 * tallest);
-  l.pixels_per_metre =
-      from_above ? std::min(cell_w, cell_h) / world : std::min(cell_h / world, cell_w / 1.5);
+  // One scale for every cell, so that figures compare.
+  l.pixels_per_metre = scene_scale(cell_w, cell_h, tallest, options.view);
 
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t c = 0; c < columns; ++c) {
@@ -240,21 +269,13 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
 std::vector<std::string> render_filmstrip(const std::vector<Take>& takes,
                                           const FilmstripOptions& options,
                                           const std::string& output) {
-  format_for_path(output);  // a wrong extension fails before any work
-  std::vector<FigureTrack> tracks;
+  if (is_animation(format_for_path(output)))  // a wrong format fails before any work
+    throw OptionError("a filmstrip is a still picture: write '" + output + "' as .png or .svg");
   std::vector<std::string> warnings;
+  const std::vector<FigureTrack> tracks =
+      make_tracks(takes, options.profiles_dir, options.contact, warnings);
   std::string title = "strider filmstrip:";
-  for (const auto& take : takes) {
-    tracks.push_back(make_track(take, options.profiles_dir, options.contact));
-    if (tracks.back().profile.empty()) {
-      char unit[32];
-      std::snprintf(unit, sizeof unit, "%g", tracks.back().metres_per_unit);
-      warnings.push_back(take.label +
-                         ": no skeleton profile fits; units guessed from the height (" + unit +
-                         " m per unit), feet not marked");
-    }
-    title += " " + take.label;
-  }
+  for (const auto& take : takes) title += " " + take.label;
   const FilmstripLayout layout = filmstrip_layout(tracks, options);
   render_to_file(output, layout.width, layout.height, title, [&](Canvas& c) {
     for (std::size_t r = 0; r < tracks.size(); ++r)

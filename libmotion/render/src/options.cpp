@@ -59,7 +59,9 @@ ImageFormat format_for_path(const std::string& path) {
   const std::string s = lower(path);
   if (ends_with(s, ".png") && s.size() > 4) return ImageFormat::png;
   if (ends_with(s, ".svg") && s.size() > 4) return ImageFormat::svg;
-  throw OptionError("the output '" + path + "' must end in .png or .svg");
+  if (ends_with(s, ".gif") && s.size() > 4) return ImageFormat::gif;
+  if (ends_with(s, ".webp") && s.size() > 5) return ImageFormat::webp;
+  throw OptionError("the output '" + path + "' must end in .png, .svg, .gif or .webp");
 }
 
 View parse_view(const std::string& text) {
@@ -73,6 +75,37 @@ View parse_view(const std::string& text) {
     throw OptionError("unknown view '" + text +
                       "' (use side, front, top or an azimuth in degrees)");
   return {azimuth, 15};
+}
+
+double parse_fps(const std::string& text) {
+  double fps = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), fps);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() ||
+      !std::isfinite(fps) || fps <= 0 || fps > 120)
+    throw OptionError("frames per second must be a number above 0 and at most 120, found '" + text +
+                      "'");
+  return fps;
+}
+
+TimeRange parse_seconds(const std::string& text) {
+  const auto colon = text.find(':');
+  const auto bad = [&](const std::string& why) {
+    return OptionError("bad time range '" + text + "': " + why + " (use A:B in seconds, A: or :B)");
+  };
+  if (colon == std::string::npos) throw bad("no ':'");
+  const auto number = [&](const std::string& part, double fallback) {
+    if (part.empty()) return fallback;
+    double v = 0;
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (ec != std::errc() || end != part.data() + part.size() || !std::isfinite(v))
+      throw bad("'" + part + "' is not a number of seconds");
+    return v;
+  };
+  const TimeRange r{number(text.substr(0, colon), 0), number(text.substr(colon + 1), -1)};
+  if (colon + 1 == text.size() && colon == 0) throw bad("give a start, an end or both");
+  if (r.start < 0) throw bad("the start is negative");
+  if (colon + 1 < text.size() && r.end <= r.start) throw bad("the end is not after the start");
+  return r;
 }
 
 }  // namespace strider::render

@@ -1,8 +1,8 @@
 #pragma once
-// Pictures of motion (DESIGN §1, motion-render): filmstrips of stick figures, curves of one
-// joint over time, and training-loss charts. Every picture is drawn once through cairo and
-// written as PNG or SVG (chosen by the output's extension), through a temporary file renamed
-// into place, so a failed render never leaves a partial picture.
+// Pictures of motion (DESIGN §1, motion-render): filmstrips of stick figures, animations of them
+// (GIF, animated WebP), curves of one joint over time, and training-loss charts. Every picture is
+// drawn through cairo and written in the format its output's extension names, through a
+// temporary file renamed into place, so a failed render never leaves a partial picture.
 //
 // Coordinates: BVH files here are Y up (rotation.h); figures are drawn in metres, converted with
 // the fitting skeleton profile's metres_per_unit, else with the unit guessed from the standing
@@ -35,10 +35,12 @@ Rgb parse_color(const std::string& text);
 // the synthesis papers' filmstrips), then orange, cyan, magenta, red, blue, repeating.
 Rgb default_color(std::size_t k);
 
-enum class ImageFormat { png, svg };
-// The format an output path names by its extension (.png or .svg, any letter case). Throws
-// OptionError ("OUTPUT must end in .png or .svg") otherwise.
+enum class ImageFormat { png, svg, gif, webp };
+// The format an output path names by its extension (.png, .svg, .gif or .webp, any letter case).
+// Throws OptionError ("OUTPUT must end in .png, .svg, .gif or .webp") otherwise.
 ImageFormat format_for_path(const std::string& path);
+// Whether the format holds an animation (GIF, WebP) rather than a still picture (PNG, SVG).
+inline bool is_animation(ImageFormat f) { return f == ImageFormat::gif || f == ImageFormat::webp; }
 
 // Where the camera looks from. The camera looks horizontally along (sin A, 0, cos A) for the
 // azimuth A, tilted down by the elevation; the picture's right is then (-cos A, 0, sin A).
@@ -126,7 +128,8 @@ struct FilmstripLayout {
 FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
                                  const FilmstripOptions& options);
 
-// Draws the filmstrip of `takes` to `output` (.png or .svg): per cell a ground grid (0.5 m)
+// Draws the filmstrip of `takes` to `output` (.png or .svg; OptionError for another format): per
+// cell a ground grid (0.5 m)
 // around the figure, the path node's trace on the ground, the stick figure (a line from every
 // node to its parent, End Sites included; bones on the far side drawn darker), a head circle,
 // and a marker on each planted foot joint. Returns warnings for the user, one per take that fits
@@ -134,6 +137,68 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
 // options and std::runtime_error naming `output` if it cannot be written.
 std::vector<std::string> render_filmstrip(const std::vector<Take>& takes,
                                           const FilmstripOptions& options,
+                                          const std::string& output);
+
+// Animation frame rates: a number above 0 and at most 120 frames per second. Throws OptionError
+// naming the text otherwise (not a number, NaN, infinite, out of range).
+double parse_fps(const std::string& text);
+
+// A time range in seconds, [start, end); end < 0 means the end of the longest take.
+struct TimeRange {
+  double start = 0, end = -1;
+};
+// "A:B" (seconds, A >= 0, B > A, both finite), "A:" (from A to the end) or ":B" (from 0). Throws
+// OptionError naming the text otherwise.
+TimeRange parse_seconds(const std::string& text);
+
+struct AnimationOptions {
+  double fps = 0;   // frames per second; 0: 30, or the fastest take's rate if that is lower
+  TimeRange range;  // seconds of the takes to play
+  View view;
+  std::vector<Rgb> colors;         // per take; missing ones come from default_color
+  int width = 0, height = 0;       // pixels; 0 chooses (480 high, a column of 0.68 x its height)
+  bool overlay = false;            // all takes in one panel (following the first) not side by side
+  std::string profiles_dir;        // configs/skeletons, for units and feet; empty: none
+  motion::FeatureOptions contact;  // the planted-foot thresholds
+  int threads = 0;                 // threads drawing frames; 0: one per core
+};
+
+// Where the animation puts things: a header line with the time and frame counter, then one
+// panel per take side by side (or one panel for all when overlaid), each titled with its
+// label(s). Frame k shows time times[k] = range start + k / fps; a take shows its frame nearest
+// that time (its last, dimmed, once it has ended), centred on the ground point of its path node
+// (overlaid: of the first take's), so the grid slides beneath a moving figure. All panels share
+// one scale. Frame k lasts 1 / fps.
+struct AnimationLayout {
+  int width = 0, height = 0;
+  double fps = 0;
+  std::vector<double> times;  // seconds, one per animation frame
+  std::vector<Rect> cells;    // one per take, or one when overlaid
+  double pixels_per_metre = 0;
+  // The frame of `track` shown at `time`, and whether the take has ended by then.
+  static int frame_at(const FigureTrack& track, double time);
+  static bool ended_at(const FigureTrack& track, double time);
+};
+// The layout for these tracks. Throws OptionError for an fps outside (0, 120], a range that
+// starts at or after the end of the longest take (a range past the end is cut there), a size
+// over 4096 pixels a side or leaving a panel smaller than 40 x 60 pixels, and more than 3e9
+// pixels to draw in all (frames x width x height); std::invalid_argument for no tracks.
+AnimationLayout animation_layout(const std::vector<FigureTrack>& tracks,
+                                 const AnimationOptions& options);
+
+// Draws the animation of `takes` to `output` (.gif or .webp; OptionError for another format):
+// every frame as the filmstrip draws a cell (ground grid, root path, stick figure, planted feet
+// at that frame), plus the counter "t 1.23 s  frame 74/600". GIF: a fixed palette of the
+// figure, path, grid, marker and text colours with their antialiasing shades, every frame
+// quantised to it (no dithering), frames after the first stored as the rectangle that changed
+// with unchanged pixels transparent, delays in hundredths of a second rounded so that they add
+// up to the frames' times (a GIF needs fps <= 50: players slow shorter delays down; OptionError
+// otherwise); loops forever. WebP: lossless, timestamps in milliseconds; loops forever. Frames
+// are drawn on `options.threads` threads and encoded in order. Returns the warnings of
+// render_filmstrip; throws OptionError for bad options and std::runtime_error naming `output`
+// if it cannot be encoded or written.
+std::vector<std::string> render_animation(const std::vector<Take>& takes,
+                                          const AnimationOptions& options,
                                           const std::string& output);
 
 struct ChartOptions {
