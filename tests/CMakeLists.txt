@@ -45,9 +45,13 @@ target_compile_definitions(strider_synth_tests PRIVATE STRIDER_DEFAULT_DATA="${S
 target_compile_options(strider_synth_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_synth_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
-add_executable(strider_render_tests motion/main.cpp render/test_render.cpp)
-# cairo directly too: the tests read the written PNGs back.
-target_link_libraries(strider_render_tests PRIVATE strider_render PkgConfig::cairo Catch2::Catch2 strider_warnings)
+add_executable(strider_render_tests motion/main.cpp render/test_render.cpp render/test_animation.cpp)
+# cairo, giflib and libwebp's demuxer directly too: the tests decode the written pictures.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(webpdemux REQUIRED IMPORTED_TARGET libwebpdemux)
+find_package(GIF 5 REQUIRED)
+target_link_libraries(strider_render_tests PRIVATE strider_render PkgConfig::cairo GIF::GIF
+  PkgConfig::webpdemux Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_render_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The prefix lets `ctest -R render` pick these with the motion-render CLI tests.
