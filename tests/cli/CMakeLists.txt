@@ -253,7 +253,7 @@ cli_test(default_model_loads
 set(render "$<TARGET_FILE:motion-render>")
 file(WRITE ${work}/bad_loss.csv "epoch,train_loss,validation_loss,seconds\n1,0.5,0.4,1.0\n2,abc,0.3,1.0\n")
 cli_test(motion-render_bad_extension "${render} ${golden}/cmu_131_01.bvh -o ${work}/strip.jpg"
-  "^error: --output: the output '[^']*strip\\.jpg' must end in \\.png or \\.svg .*exit code: 2\n")
+  "^error: --output: the output '[^']*strip\\.jpg' must end in \\.png, \\.svg, \\.gif or \\.webp .*exit code: 2\n")
 cli_test(motion-render_no_file "${render} -o ${work}/strip.png" "^error: FILE is required, or --loss CSV.*exit code: 2\n")
 cli_test(motion-render_times_zero "${render} ${golden}/cmu_131_01.bvh --times 0 -o ${work}/strip.png"
   "^error: --times: Value 0 not in range 1 to 100.*exit code: 2\n")
@@ -282,3 +282,26 @@ cli_test(motion-render_curves "${render} ${golden}/dataset-2_walk_normal_013.bvh
   "^1\nexit code: 0\n")
 cli_test(motion-render_loss "${render} --loss ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.autoencoder-loss.csv -o ${work}/loss.png && test -s ${work}/loss.png && echo written"
   "^written\nexit code: 0\n")
+
+# motion-render animations (.gif, .webp): bad --fps and --seconds exit 2 and write nothing; a GIF is written.
+cli_test(motion-render_bad_fps
+  "rm -f ${work}/never.gif; ${render} ${golden}/dataset-2_run_normal_001.bvh --fps 0 -o ${work}/never.gif; ls ${work}/never.gif"
+  "^error: --fps: frames per second must be a number above 0 and at most 120, found '0'.*\nls: cannot access .*never\\.gif.*exit code: 2\n")
+cli_test(motion-render_nan_fps "${render} ${golden}/dataset-2_run_normal_001.bvh --fps nan -o ${work}/never.gif"
+  "^error: --fps: frames per second must be a number above 0 and at most 120, found 'nan'.*exit code: 2\n")
+cli_test(motion-render_gif_too_fast "${render} ${golden}/dataset-2_run_normal_001.bvh --fps 60 -o ${work}/never.gif"
+  "^error: a GIF stores delays in hundredths of a second.*use at most 50 frames per second for \\.gif, or \\.webp \\(see motion-render --help\\)\nexit code: 2\n")
+cli_test(motion-render_bad_seconds "${render} ${golden}/dataset-2_run_normal_001.bvh --seconds 3:1 -o ${work}/never.gif"
+  "^error: --seconds: bad time range '3:1': the end is not after the start \\(use A:B in seconds, A: or :B\\).*exit code: 2\n")
+cli_test(motion-render_seconds_after_end "${render} ${golden}/dataset-2_run_normal_001.bvh --seconds 5: -o ${work}/never.gif"
+  "^error: the time range starts at 5\\.00 s, not before the end of the longest take \\(2\\.27 s\\).*exit code: 2\n")
+cli_test(motion-render_fps_on_png "${render} ${golden}/dataset-2_run_normal_001.bvh --fps 10 -o ${work}/never.png"
+  "^error: --fps is for animations: write \\.gif or \\.webp\nexit code: 2\n")
+cli_test(motion-render_times_on_gif "${render} ${golden}/dataset-2_run_normal_001.bvh --times 3 -o ${work}/never.gif"
+  "^error: an animation \\(.*never\\.gif\\) plays BVH files: --times, --curves and --loss draw still pictures.*exit code: 2\n")
+cli_test(motion-render_gif
+  "rm -f ${work}/walk.gif; ${render} ${golden}/dataset-2_walk_normal_013.bvh ${golden}/cmu_131_01.bvh --fps 10 --seconds 1:3 --height 240 -o ${work}/walk.gif && head -c 6 ${work}/walk.gif && echo && grep -c NETSCAPE2.0 ${work}/walk.gif"
+  "^GIF89a\n1\nexit code: 0\n")
+cli_test(motion-render_webp_overlay
+  "${render} ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk_normal_013.bvh --overlay --view top --fps 15 -o ${work}/run.webp && od -A n -c -j 8 -N 4 ${work}/run.webp"
+  "W +E +B +P\n.*exit code: 0\n")

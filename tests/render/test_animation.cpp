@@ -380,8 +380,8 @@ TEST_CASE("GIF: a planted foot's marker stays on its spot of the ground while it
   };
   INFO("run of " << best_length << " frames from " << best_start << "; spread across "
                  << spread(across) << " px, down " << spread(down) << " px");
-  CHECK(spread(across) <= 2.5);
-  CHECK(spread(down) <= 2.5);
+  CHECK(spread(across) <= 2);
+  CHECK(spread(down) <= 2);
 }
 
 TEST_CASE("WebP: frame count, millisecond timing and the take in every frame",

@@ -210,7 +210,8 @@ TEST_CASE("option values: colours, output formats, views", "[render]") {
   CHECK_THROWS_WITH(parse_color("purple-ish"), Catch::Contains("unknown colour 'purple-ish'"));
   CHECK(format_for_path("a/b.PNG") == ImageFormat::png);
   CHECK(format_for_path("b.svg") == ImageFormat::svg);
-  CHECK_THROWS_WITH(format_for_path("b.jpg"), Catch::Contains("must end in .png or .svg"));
+  CHECK_THROWS_WITH(format_for_path("b.jpg"),
+                    Catch::Contains("must end in .png, .svg, .gif or .webp"));
   CHECK_THROWS_AS(format_for_path(".png"), OptionError);
   CHECK(parse_view("side").azimuth_deg == 90);
   CHECK(parse_view("front").azimuth_deg == 180);
