@@ -10,6 +10,7 @@ scripts/build.sh >/dev/null
 bin="${BUILD_DIR:-build}/apps"
 "$bin/motion-synth" --style elderly --path samples/paths/circle.json -o out.bvh --report out.json
 "$bin/motion-render" out.bvh --times 8 -o out.png
+"$bin/motion-render" out.bvh -o out.gif
 echo "wrote out.bvh and out.png (report: out.json)"
 
 data="${STRIDER_DATA:-../shared/data}"
