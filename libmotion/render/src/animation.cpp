@@ -176,7 +176,7 @@ AnimationLayout animation_layout(const std::vector<FigureTrack>& tracks,
     throw OptionError("the time range starts at " + format_seconds(start) +
                       ", not before the end of the longest take (" + format_seconds(longest) + ")");
   if (!(end > start)) throw OptionError("the time range ends before it starts");
-  const double n = std::ceil((end - start) * l.fps - 1e-6);
+  const double n = std::max(1.0, std::ceil((end - start) * l.fps - 1e-6));
 
   const std::size_t columns = options.overlay ? 1 : tracks.size();
   const double aspect = panel_aspect(options.overlay);
@@ -229,7 +229,7 @@ std::vector<std::string> render_animation(const std::vector<Take>& takes,
         "a GIF stores delays in hundredths of a second and players slow down "
         "delays under 0.02 s: use at most 50 frames per second for .gif, or .webp");
   const int threads = options.threads > 0
-                          ? options.threads
+                          ? std::min(options.threads, 64)
                           : int(std::max(1u, std::min(16u, std::thread::hardware_concurrency())));
   const std::size_t n = layout.times.size();
   const std::size_t w = std::size_t(layout.width), h = std::size_t(layout.height);
@@ -252,43 +252,36 @@ std::vector<std::string> render_animation(const std::vector<Take>& takes,
   for (std::size_t i = 0; i < tracks.size(); ++i) colours.push_back(colour_of(options.colors, i));
   const Palette palette(colours);
   std::string bytes;
+  // Workers draw frame k and quantise it to palette indices.
+  const auto draw_indices = [&](int worker, std::size_t k, std::vector<std::uint8_t>& indices) {
+    Canvas& c = draw(worker);
+    draw_frame(c, layout, tracks, options, k);
+    indices.resize(w * h);
+    palette.quantise(c.pixels(), std::size_t(c.stride()) / 4, w, h, indices.data());
+  };
   try {
     if (format == ImageFormat::gif) {
       GifEncoder gif(layout.width, layout.height, palette);
-      run_in_order(
-          n, threads,
-          [&](int worker, std::size_t k, std::vector<std::uint8_t>& out) {
-            Canvas& c = draw(worker);
-            draw_frame(c, layout, tracks, options, k);
-            const std::uint32_t* pixels = c.pixels();
-            const std::size_t stride = std::size_t(c.stride()) / 4;
-            out.resize(w * h);
-            for (std::size_t y = 0; y < h; ++y)
-              for (std::size_t x = 0; x < w; ++x)
-                out[y * w + x] = palette.index_of(pixels[y * stride + x]);
-          },
-          [&](std::size_t k, const std::vector<std::uint8_t>& frame) {
-            gif.add(frame.data(), start_at(k + 1, 100) - start_at(k, 100));
-          });
+      run_in_order(n, threads, draw_indices,
+                   [&](std::size_t k, const std::vector<std::uint8_t>& indices) {
+                     gif.add(indices.data(), start_at(k + 1, 100) - start_at(k, 100));
+                   });
       bytes = gif.finish();
     } else {
       WebpEncoder webp(layout.width, layout.height, kPage);
       run_in_order(
           n, threads,
-          [&](int worker, std::size_t k, std::vector<std::uint8_t>& out) {
-            Canvas& c = draw(worker);
-            draw_frame(c, layout, tracks, options, k);
-            const std::uint32_t* pixels = c.pixels();
-            const std::size_t stride = std::size_t(c.stride()) / 4;
-            out.resize(w * h * 3);
-            for (std::size_t y = 0; y < h; ++y)
-              for (std::size_t x = 0; x < w; ++x) {
-                const auto& e = palette.entries()[palette.index_of(pixels[y * stride + x])];
-                std::copy(e.begin(), e.end(), &out[3 * (y * w + x)]);
-              }
+          [&](int worker, std::size_t k, std::vector<std::uint8_t>& rgb) {
+            std::vector<std::uint8_t> indices;
+            draw_indices(worker, k, indices);
+            rgb.resize(3 * indices.size());
+            for (std::size_t i = 0; i < indices.size(); ++i) {
+              const auto& e = palette.entries()[indices[i]];
+              std::copy(e.begin(), e.end(), &rgb[3 * i]);
+            }
           },
-          [&](std::size_t k, const std::vector<std::uint8_t>& frame) {
-            webp.add(frame.data(), start_at(k, 1000));
+          [&](std::size_t k, const std::vector<std::uint8_t>& rgb) {
+            webp.add(rgb.data(), start_at(k, 1000));
           });
       bytes = webp.finish(start_at(n, 1000));
     }

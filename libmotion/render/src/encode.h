@@ -27,6 +27,10 @@ class Palette {
   const std::vector<std::array<std::uint8_t, 3>>& entries() const { return entries_; }
   // The index of the entry nearest (weighted RGB distance) to a 0x00RRGGBB colour.
   std::uint8_t index_of(std::uint32_t rgb) const;
+  // Maps width x height pixels (0x00RRGGBB, rows `stride` pixels apart) to `indices` (row-major,
+  // width x height).
+  void quantise(const std::uint32_t* pixels, std::size_t stride, std::size_t width,
+                std::size_t height, std::uint8_t* indices) const;
 
  private:
   std::vector<std::array<std::uint8_t, 3>> entries_;

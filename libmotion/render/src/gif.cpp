@@ -84,6 +84,21 @@ std::uint8_t Palette::index_of(std::uint32_t rgb) const {
   return std::uint8_t(best);
 }
 
+void Palette::quantise(const std::uint32_t* pixels, std::size_t stride, std::size_t width,
+                       std::size_t height, std::uint8_t* indices) const {
+  for (std::size_t y = 0; y < height; ++y) {
+    const std::uint32_t* row = pixels + y * stride;
+    std::uint8_t* out = indices + y * width;
+    std::uint32_t last = ~0u;  // no pixel: the top byte of a pixel is ignored, not all ones
+    std::uint8_t last_index = 0;
+    for (std::size_t x = 0; x < width; ++x) {
+      const std::uint32_t p = row[x] & 0xFFFFFF;
+      if (p != last) last = p, last_index = index_of(p);  // runs of one colour are most pixels
+      out[x] = last_index;
+    }
+  }
+}
+
 GifEncoder::GifEncoder(int width, int height, const Palette& palette)
     : width_(width), height_(height) {
   int error = 0;

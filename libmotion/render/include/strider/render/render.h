@@ -160,7 +160,7 @@ struct AnimationOptions {
   bool overlay = false;            // all takes in one panel (following the first) not side by side
   std::string profiles_dir;        // configs/skeletons, for units and feet; empty: none
   motion::FeatureOptions contact;  // the planted-foot thresholds
-  int threads = 0;                 // threads drawing frames; 0: one per core
+  int threads = 0;                 // threads drawing frames (at most 64); 0: one per core
 };
 
 // Where the animation puts things: a header line with the time and frame counter, then one
