@@ -36,8 +36,9 @@ int main(int argc, char** argv) {
   namespace render = strider::render;
   CLI::App app{
       "Draw BVH takes as a filmstrip of stick figures (one row per file, one column per time, "
-      "ground grid, path on the floor, planted feet marked; PNG or SVG), as an animation of them "
-      "(side by side or --overlay; GIF or WebP), or one joint's curves over time (--curves), or "
+      "ground grid, path on the floor, planted feet marked, or all in one row with --overlay; PNG "
+      "or SVG), as an animation of them "
+      "(side by side; GIF or WebP), or one joint's curves over time (--curves), or "
       "training and validation loss against epoch (--loss). The format is the output's "
       "extension.",
       "motion-render"};
@@ -88,7 +89,9 @@ int main(int argc, char** argv) {
           ->type_name("A:B")
           ->check(accepted_by(render::parse_seconds));
   auto* overlay_option = app.add_flag(
-      "--overlay", overlay, "Animation: all files in one panel, following the first file");
+      "--overlay", overlay,
+      "All files in one panel (one row of a filmstrip), following the first file, instead of "
+      "side by side");
   auto* threads_option = app.add_option("--threads", threads,
                                         "Animation: threads drawing frames (default one per core)")
                              ->type_name("N")
@@ -132,7 +135,7 @@ int main(int argc, char** argv) {
       return strider::cli::kUsage;
     }
     if (!animation) {
-      for (auto* animation_only : {fps_option, seconds_option, overlay_option, threads_option})
+      for (auto* animation_only : {fps_option, seconds_option, threads_option})
         if (animation_only->count() > 0) {
           strider::cli::print_error(animation_only->get_name() +
                                     " is for animations: write .gif or .webp");
@@ -171,7 +174,7 @@ int main(int argc, char** argv) {
         return strider::cli::kOk;
       }
       const render::FilmstripOptions options{
-          times, render::parse_view(view), palette, width, height, profiles, {}};
+          times, render::parse_view(view), overlay, palette, width, height, profiles, {}};
       for (const auto& warning : render::render_filmstrip(takes, options, output))
         spdlog::warn("{}", warning);
       return strider::cli::kOk;

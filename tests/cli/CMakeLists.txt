@@ -305,3 +305,9 @@ cli_test(motion-render_gif
 cli_test(motion-render_webp_overlay
   "${render} ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk_normal_013.bvh --overlay --view top --fps 15 -o ${work}/run.webp && od -A n -c -j 8 -N 4 ${work}/run.webp"
   "W +E +B +P\n.*exit code: 0\n")
+cli_test(motion-render_overlay_png
+  "rm -f ${work}/overlay.png; ${render} ${golden}/dataset-2_walk_normal_013.bvh ${golden}/dataset-2_walk_elderly_001.bvh --overlay --times 3 -o ${work}/overlay.png && test -s ${work}/overlay.png && echo written"
+  "^written\nexit code: 0\n")
+cli_test(motion-render_threads_on_png "${render} ${golden}/dataset-2_run_normal_001.bvh --threads 2 -o ${work}/never.png"
+  "^error: --threads is for animations: write \\.gif or \\.webp\nexit code: 2\n")
+

@@ -237,7 +237,7 @@ TEST_CASE("animation layout: frames at --fps over --seconds, the size, the limit
   REQUIRE(l.times.size() == 36);
   CHECK(l.times[0] == 1);
   CHECK(l.times[35] == Approx(1 + 35 / 12.0));
-  CHECK(AnimationLayout::frame_at(walk[0], l.times[12]) == 60);  // 2 s at 30 fps
+  CHECK(walk[0].frame_at(l.times[12]) == 60);  // 2 s at 30 fps
 
   options.range = {5, 100};  // cut at the take's end, 7 s
   CHECK(animation_layout(walk, options).times.size() == 24);

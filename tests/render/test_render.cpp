@@ -12,6 +12,7 @@
 
 #include "../motion/test_data.h"
 #include "strider/common/fileio.h"
+#include "strider/motion/edit.h"
 #include "strider/render/render.h"
 
 using namespace strider;
@@ -485,4 +486,31 @@ TEST_CASE("bad filmstrip options are option errors", "[render][data]") {
   options.times = 20;
   options.width = 300;
   CHECK_THROWS_WITH(filmstrip_layout(tracks, options), Catch::Contains("too little room"));
+}
+
+TEST_CASE("overlaid filmstrip: one row with every take in every cell", "[render][data]") {
+  const Take walk = golden_take("dataset-2_walk_normal_013.bvh");
+  const std::vector<Take> takes = {walk, {"corrupted", corrupt(walk.doc, {})}};
+  FilmstripOptions options;
+  options.times = 4;
+  options.overlay = true;
+  options.profiles_dir = kProfiles;
+  const auto path = scratch("overlay.png");
+  render_filmstrip(takes, options, path.string());
+  const Image image(path);
+  REQUIRE(image.ok());
+  std::vector<FigureTrack> tracks;
+  for (const auto& t : takes) tracks.push_back(make_track(t, kProfiles));
+  const FilmstripLayout layout = filmstrip_layout(tracks, options);
+  REQUIRE(layout.cells.size() == 4);  // one row
+  CHECK(image.height() == layout.height);
+  options.overlay = false;
+  CHECK(filmstrip_layout(tracks, options).height > layout.height);  // two rows side by side
+  for (std::size_t column = 0; column < 4; ++column) {
+    CHECK(&layout.cell(1, column) == &layout.cell(0, column));
+    for (std::size_t take = 0; take < 2; ++take) {
+      INFO("time " << layout.times[column] << ", take " << take);
+      CHECK(pixels_showing(image, layout.cell(take, column), default_color(take)) >= 300);
+    }
+  }
 }

@@ -117,8 +117,8 @@ void draw_frame(Canvas& c, const AnimationLayout& l, const std::vector<FigureTra
   const double time = l.times[k];
   std::vector<SceneFigure> figures;
   for (std::size_t i = 0; i < tracks.size(); ++i)
-    figures.push_back({&tracks[i], AnimationLayout::frame_at(tracks[i], time),
-                       colour_of(options.colors, i), AnimationLayout::ended_at(tracks[i], time)});
+    figures.push_back({&tracks[i], tracks[i].frame_at(time), colour_of(options.colors, i),
+                       tracks[i].ended_at(time)});
   if (options.overlay) {
     draw_scene(c, l.cells[0], options.view, l.pixels_per_metre, figures);
   } else {
@@ -145,14 +145,6 @@ void draw_frame(Canvas& c, const AnimationLayout& l, const std::vector<FigureTra
 }
 
 }  // namespace
-
-int AnimationLayout::frame_at(const FigureTrack& track, double time) {
-  return std::clamp(int(std::lround(time / track.frame_time)), 0, track.frames - 1);
-}
-
-bool AnimationLayout::ended_at(const FigureTrack& track, double time) {
-  return time > track.duration() + track.frame_time / 2;
-}
 
 AnimationLayout animation_layout(const std::vector<FigureTrack>& tracks,
                                  const AnimationOptions& options) {

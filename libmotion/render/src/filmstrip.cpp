@@ -132,11 +132,22 @@ double anchor_fraction(const View& v) {
   return 0.78 - 0.28 * std::clamp(v.elevation_deg, 0.0, 90.0) / 90.0;
 }
 
-void draw_cell(Canvas& c, const FilmstripLayout& layout, const FilmstripOptions& options,
-               const FigureTrack& t, std::size_t row, std::size_t column) {
-  const std::size_t i = layout.index(row, column);
-  draw_scene(c, layout.cells[i], options.view, layout.pixels_per_metre,
-             {{&t, layout.frames[i], colour_of(options.colors, row), layout.ended[i] != 0}});
+// Draws the column's cells: one per take, or one for them all when overlaid.
+void draw_column(Canvas& c, const FilmstripLayout& layout, const FilmstripOptions& options,
+                 const std::vector<FigureTrack>& tracks, std::size_t column) {
+  std::vector<SceneFigure> figures;
+  for (std::size_t take = 0; take < tracks.size(); ++take) {
+    const std::size_t i = layout.index(take, column);
+    figures.push_back(
+        {&tracks[take], layout.frames[i], colour_of(options.colors, take), layout.ended[i] != 0});
+  }
+  if (layout.overlay) {
+    draw_scene(c, layout.cell(0, column), options.view, layout.pixels_per_metre, figures);
+    return;
+  }
+  for (std::size_t take = 0; take < tracks.size(); ++take)
+    draw_scene(c, layout.cell(take, column), options.view, layout.pixels_per_metre,
+               {figures[take]});
 }
 
 void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<FigureTrack>& tracks,
@@ -146,9 +157,18 @@ void draw_labels(Canvas& c, const FilmstripLayout& layout, const std::vector<Fig
     c.text(cell.x + cell.w / 2, kHeader - 11, "t = " + format_time(layout.times[col]), 14, kText,
            Align::centre);
   }
+  if (layout.overlay) {  // the labels in a row, in their colours
+    double x = layout.cells[0].x;
+    for (std::size_t take = 0; take < tracks.size(); ++take) {
+      c.text(x, layout.cells[0].y - 8, tracks[take].label, 14, colour_of(options.colors, take),
+             Align::left, true);
+      x += c.text_width(tracks[take].label, 14, true) + 14;
+    }
+    return;
+  }
   for (std::size_t row = 0; row < tracks.size(); ++row) {
     const FigureTrack& t = tracks[row];
-    const Rect& first = layout.cells[layout.index(row, 0)];
+    const Rect& first = layout.cell(row, 0);
     const double y = first.y - 8;
     c.text(first.x, y, t.label, 14, colour_of(options.colors, row), Align::left, true);
     char info[128];
@@ -230,8 +250,9 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
                                  const FilmstripOptions& options) {
   if (tracks.empty()) throw std::invalid_argument("a filmstrip needs at least one take");
   if (options.times < 1) throw OptionError("--times must be at least 1");
-  const auto rows = tracks.size(), columns = std::size_t(options.times);
+  const auto rows = options.overlay ? 1 : tracks.size(), columns = std::size_t(options.times);
   FilmstripLayout l;
+  l.overlay = options.overlay;
   l.width = options.width > 0 ? options.width : int(2 * kMargin) + int(columns) * kCellWidth;
   l.height = options.height > 0 ? options.height
                                 : int(kHeader + kMargin) + int(rows) * int(kRowTitle + kCellHeight);
@@ -254,14 +275,14 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
   l.pixels_per_metre = scene_scale(cell_w, cell_h, tallest, options.view);
 
   for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t c = 0; c < columns; ++c) {
-      const FigureTrack& t = tracks[r];
+    for (std::size_t c = 0; c < columns; ++c)
       l.cells.push_back({kMargin + double(c) * cell_w + kGap,
                          kHeader + double(r) * (kRowTitle + cell_h) + kRowTitle, cell_w - 2 * kGap,
                          cell_h});
-      const double time = l.times[c];
-      l.frames.push_back(std::clamp(int(std::lround(time / t.frame_time)), 0, t.frames - 1));
-      l.ended.push_back(time > t.duration() + t.frame_time / 2);
+  for (const FigureTrack& t : tracks)
+    for (std::size_t c = 0; c < columns; ++c) {
+      l.frames.push_back(t.frame_at(l.times[c]));
+      l.ended.push_back(t.ended_at(l.times[c]));
     }
   return l;
 }
@@ -278,9 +299,8 @@ std::vector<std::string> render_filmstrip(const std::vector<Take>& takes,
   for (const auto& take : takes) title += " " + take.label;
   const FilmstripLayout layout = filmstrip_layout(tracks, options);
   render_to_file(output, layout.width, layout.height, title, [&](Canvas& c) {
-    for (std::size_t r = 0; r < tracks.size(); ++r)
-      for (std::size_t col = 0; col < layout.times.size(); ++col)
-        draw_cell(c, layout, options, tracks[r], r, col);
+    for (std::size_t col = 0; col < layout.times.size(); ++col)
+      draw_column(c, layout, options, tracks, col);
     draw_labels(c, layout, tracks, options);
   });
   return warnings;

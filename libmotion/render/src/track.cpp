@@ -139,4 +139,10 @@ FigureTrack make_track(const Take& take, const std::string& profiles_dir,
   return t;
 }
 
+int FigureTrack::frame_at(double time) const {
+  return std::clamp(int(std::lround(time / frame_time)), 0, frames - 1);
+}
+
+bool FigureTrack::ended_at(double time) const { return time > duration() + frame_time / 2; }
+
 }  // namespace strider::render

@@ -82,6 +82,10 @@ struct FigureTrack {
   bool is_planted(int frame, std::size_t foot) const {
     return planted[std::size_t(frame) * feet.size() + foot] != 0;
   }
+  // The frame shown at `time` seconds: the nearest one, the last after the end.
+  int frame_at(double time) const;
+  // Whether the take has ended by `time` (more than half a frame after its last frame).
+  bool ended_at(double time) const;
 };
 
 // Runs forward kinematics over `take` and finds its profile among `profiles_dir`/*.json
@@ -98,6 +102,7 @@ FigureTrack make_track(const Take& take, const std::string& profiles_dir,
 struct FilmstripOptions {
   int times = 6;  // figures per take, at evenly spaced times over the longest take
   View view;
+  bool overlay = false;            // all takes in one row, each cell following the first take
   std::vector<Rgb> colors;         // per take; missing ones come from default_color
   int width = 0, height = 0;       // pixels; 0 chooses from the number of times and takes
   std::string profiles_dir;        // configs/skeletons, for units and feet; empty: none
@@ -109,18 +114,24 @@ struct Rect {
 };
 
 // Where the filmstrip puts things: one row per take (titled with its label) and one column per
-// time (headed with the time); cells[index(take, column)] holds one figure, centred on the
-// ground point of its path node, so the fixed grid slides beneath a moving figure. All cells
-// share one scale. A take shorter than a time shows its last frame, dimmed (`ended`).
+// time (headed with the time); cell(take, column) holds one figure, centred on the ground point
+// of its path node, so the fixed grid slides beneath a moving figure. Overlaid, one row holds
+// every take, centred on the first take's path node. All cells share one scale. A take shorter
+// than a time shows its last frame, dimmed (`ended`).
 struct FilmstripLayout {
   int width = 0, height = 0;
   std::vector<double> times;        // seconds: 0, evenly spaced, the longest take's duration last
-  std::vector<Rect> cells;          // takes x times, row-major
+  std::vector<Rect> cells;          // rows x times, row-major: a row per take, or one overlaid
   std::vector<int> frames;          // takes x times: the frame drawn in each cell
   std::vector<std::uint8_t> ended;  // takes x times: 1 where the take ended before that time
   double pixels_per_metre = 0;
+  bool overlay = false;
+  // The index of a take's frame and ended flag at a column.
   std::size_t index(std::size_t take, std::size_t column) const {
     return take * times.size() + column;
+  }
+  const Rect& cell(std::size_t take, std::size_t column) const {
+    return cells[(overlay ? 0 : take) * times.size() + column];
   }
 };
 // The layout for these tracks. Throws OptionError if times < 1 or the size leaves a cell
@@ -165,8 +176,8 @@ struct AnimationOptions {
 
 // Where the animation puts things: a header line with the time and frame counter, then one
 // panel per take side by side (or one panel for all when overlaid), each titled with its
-// label(s). Frame k shows time times[k] = range start + k / fps; a take shows its frame nearest
-// that time (its last, dimmed, once it has ended), centred on the ground point of its path node
+// label(s). Frame k shows time times[k] = range start + k / fps; a take shows its frame_at that
+// time (its last, dimmed, once it has ended_at it), centred on the ground point of its path node
 // (overlaid: of the first take's), so the grid slides beneath a moving figure. All panels share
 // one scale. Frame k lasts 1 / fps.
 struct AnimationLayout {
@@ -175,9 +186,6 @@ struct AnimationLayout {
   std::vector<double> times;  // seconds, one per animation frame
   std::vector<Rect> cells;    // one per take, or one when overlaid
   double pixels_per_metre = 0;
-  // The frame of `track` shown at `time`, and whether the take has ended by then.
-  static int frame_at(const FigureTrack& track, double time);
-  static bool ended_at(const FigureTrack& track, double time);
 };
 // The layout for these tracks. Throws OptionError for an fps outside (0, 120], a range that
 // starts at or after the end of the longest take (a range past the end is cut there), a size
