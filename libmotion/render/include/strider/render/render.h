@@ -196,15 +196,16 @@ AnimationLayout animation_layout(const std::vector<FigureTrack>& tracks,
 
 // Draws the animation of `takes` to `output` (.gif or .webp; OptionError for another format):
 // every frame as the filmstrip draws a cell (ground grid, root path, stick figure, planted feet
-// at that frame), plus the counter "t 1.23 s  frame 74/600". GIF: a fixed palette of the
-// figure, path, grid, marker and text colours with their antialiasing shades, every frame
-// quantised to it (no dithering), frames after the first stored as the rectangle that changed
-// with unchanged pixels transparent, delays in hundredths of a second rounded so that they add
-// up to the frames' times (a GIF needs fps <= 50: players slow shorter delays down; OptionError
-// otherwise); loops forever. WebP: lossless, timestamps in milliseconds; loops forever. Frames
-// are drawn on `options.threads` threads and encoded in order. Returns the warnings of
-// render_filmstrip; throws OptionError for bad options and std::runtime_error naming `output`
-// if it cannot be encoded or written.
+// at that frame), plus the counter "t 1.23 s  frame 74/600". Both formats quantise every frame,
+// without dithering, to one fixed palette of at most 255 colours: the figure, path, grid, marker
+// and text colours with their depth shades and antialiasing blends. GIF: frames after the first
+// stored as the rectangle that changed, unchanged pixels transparent; delays in hundredths of a
+// second, rounded so that they add up to the frames' times (a GIF needs fps <= 50, as players
+// slow shorter delays down; OptionError otherwise). WebP: lossless over that palette, timestamps
+// in milliseconds. Both loop forever. Frames are drawn on `options.threads` threads and encoded
+// in order on the calling thread. Returns the warnings of render_filmstrip; throws OptionError
+// for bad options (before writing anything) and std::runtime_error naming `output` if it cannot
+// be encoded or written; a failed run leaves any earlier `output` as it was.
 std::vector<std::string> render_animation(const std::vector<Take>& takes,
                                           const AnimationOptions& options,
                                           const std::string& output);
