@@ -3,6 +3,10 @@
 // WebP.
 #include <algorithm>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
@@ -33,6 +37,13 @@ std::string label_of(const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // libwebp's animation encoder allocates and frees frame-sized buffers for every frame, which
+  // glibc hands back to the kernel and faults in afresh each time: half the CPU time of a WebP
+  // preview (8.7 s against 4.2 s for 10 s of three takes). Keep freed memory in the process.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   namespace render = strider::render;
   CLI::App app{
       "Draw BVH takes as a filmstrip of stick figures (one row per file, one column per time, "

@@ -238,8 +238,8 @@ std::vector<std::string> render_animation(const std::vector<Take>& takes,
 
   // Both formats take the frames quantised to one fixed palette, without dithering: what does
   // not move stays the same from frame to frame and compresses away. For WebP it is also what
-  // makes lossless encoding fast and small (a 10 s, three-take preview: 2.2 MB in 7.6 s of CPU,
-  // against 5.1 MB in 12 s with cairo's full-colour antialiasing).
+  // makes lossless encoding small and fast (a 10 s, three-take preview: 2.2 MB, against 5.1 MB
+  // and more time with cairo's full-colour antialiasing).
   std::vector<Rgb> colours;
   for (std::size_t i = 0; i < tracks.size(); ++i) colours.push_back(colour_of(options.colors, i));
   const Palette palette(colours);

@@ -36,8 +36,8 @@ WebpEncoder::~WebpEncoder() { WebPAnimEncoderDelete(encoder(encoder_)); }
 
 void WebpEncoder::add(const std::uint8_t* rgb, int timestamp_ms) {
   WebPConfig config;
-  // Level 1 of 9: on a 10 s, three-take preview 2.2 MB in 7.6 s of CPU, against 4.4 MB in 8.7 s
-  // at level 0 and 1.9 MB in 11 s at level 2.
+  // Level 1 of 9: a 10 s, three-take preview takes 2.2 MB, against 4.4 MB at level 0 (no faster)
+  // and 1.9 MB at level 2 (1.5 times the CPU time).
   if (!WebPConfigInit(&config) || !WebPConfigLosslessPreset(&config, 1))
     throw std::runtime_error("libwebp cannot set up lossless encoding");
   WebPPicture picture;
