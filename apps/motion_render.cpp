@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
   app.add_option("--width", width, "Picture width in pixels (default: from the content)")
       ->type_name("W")
       ->check(CLI::Range(16, 16384));
-  app.add_option("--height", height, "Picture height in pixels (default: from the content)")
+  app.add_option("--height", height,
+                 "Picture height in pixels (default: from the content; an animation 480)")
       ->type_name("H")
       ->check(CLI::Range(16, 16384));
   auto* fps_option = app.add_option("--fps", fps,
