@@ -1,6 +1,11 @@
-// motion-render: pictures of BVH takes (a filmstrip of stick figures, or one joint's curves over
-// time) and of training runs (loss against epoch), as PNG or SVG.
+// motion-render: pictures of BVH takes (a filmstrip of stick figures, an animation of them, or
+// one joint's curves over time) and of training runs (loss against epoch), as PNG, SVG, GIF or
+// WebP.
 #include <algorithm>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <spdlog/spdlog.h>
 
@@ -33,20 +38,31 @@ std::string label_of(const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // libwebp's animation encoder allocates and frees frame-sized buffers for every frame, which
+  // glibc hands back to the kernel and faults in afresh each time: half the CPU time of a WebP
+  // preview (8.7 s against 4.2 s for 10 s of three takes). Keep freed memory in the process.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   namespace render = strider::render;
   CLI::App app{
       "Draw BVH takes as a filmstrip of stick figures (one row per file, one column per time, "
-      "ground "
-      "grid, path on the floor, planted feet marked), or one joint's curves over time (--curves), "
-      "or "
-      "training and validation loss against epoch (--loss). PNG or SVG, by the output's extension.",
+      "ground grid, path on the floor, planted feet marked, or all in one row with --overlay; PNG "
+      "or SVG), as an animation of them "
+      "(side by side; GIF or WebP), or one joint's curves over time (--curves), or "
+      "training and validation loss against epoch (--loss). The format is the output's "
+      "extension.",
       "motion-render"};
   const std::string profiles = strider::cli::config_dir() + "/skeletons";
   std::vector<std::string> files, losses, colours;
-  std::string output, view = "side", joint;
-  int times = 6, width = 0, height = 0;
+  std::string output, view = "side", joint, fps, seconds;
+  int times = 6, width = 0, height = 0, threads = 0;
+  bool overlay = false;
   app.add_option("FILE", files, "BVH files ('-' reads stdin)");
-  app.add_option("-o,--output", output, "Picture to write, PATH.png or PATH.svg")
+  app.add_option("-o,--output", output,
+                 "Picture to write: PATH.png or PATH.svg (a filmstrip), PATH.gif or PATH.webp (an "
+                 "animation)")
       ->required()
       ->type_name("PATH")
       ->check(accepted_by(render::format_for_path));
@@ -70,9 +86,29 @@ int main(int argc, char** argv) {
   app.add_option("--width", width, "Picture width in pixels (default: from the content)")
       ->type_name("W")
       ->check(CLI::Range(16, 16384));
-  app.add_option("--height", height, "Picture height in pixels (default: from the content)")
+  app.add_option("--height", height,
+                 "Picture height in pixels (default: from the content; an animation 480)")
       ->type_name("H")
       ->check(CLI::Range(16, 16384));
+  auto* fps_option = app.add_option("--fps", fps,
+                                    "Animation frames per second, above 0, at most 120 (50 for "
+                                    "GIF) (default 30, or the fastest take's rate if lower)")
+                         ->type_name("F")
+                         ->check(accepted_by(render::parse_fps));
+  auto* seconds_option =
+      app.add_option("--seconds", seconds,
+                     "Animation time range in seconds, A:B, A: or :B (default the whole of the "
+                     "longest take)")
+          ->type_name("A:B")
+          ->check(accepted_by(render::parse_seconds));
+  auto* overlay_option = app.add_flag(
+      "--overlay", overlay,
+      "All files in one panel (one row of a filmstrip), following the first file, instead of "
+      "side by side");
+  auto* threads_option = app.add_option("--threads", threads,
+                                        "Animation: threads drawing frames (default one per core)")
+                             ->type_name("N")
+                             ->check(CLI::Range(1, 64));
   auto* curves_option = app.add_option("--curves", joint,
                                        "Instead of a filmstrip, chart JOINT's world position "
                                        "and rotation channels over time, one colour per file")
@@ -82,12 +118,14 @@ int main(int argc, char** argv) {
                                      "from these CSV files (as motion-train writes them)")
                           ->type_name("CSV");
   loss_option->excludes(curves_option);
-  for (auto* filmstrip_only : {times_option, view_option})
+  for (auto* filmstrip_only :
+       {times_option, view_option, fps_option, seconds_option, overlay_option, threads_option})
     filmstrip_only->excludes(curves_option)->excludes(loss_option);
   strider::cli::add_common(
       app,
       "motion-render ../shared/data/golden/dataset-2_walk_normal_013.bvh "
-      "../shared/data/golden/dataset-2_walk_elderly_001.bvh -o strip.png --times 8");
+      "../shared/data/golden/dataset-2_walk_elderly_001.bvh -o strip.png --times 8\n  "
+      "motion-render ../shared/data/golden/dataset-2_walk_normal_013.bvh -o walk.gif --fps 15");
   return strider::cli::run(app, argc, argv, [&] {
     if (!losses.empty() && !files.empty()) {
       strider::cli::print_error(
@@ -101,6 +139,21 @@ int main(int argc, char** argv) {
     if (std::count(files.begin(), files.end(), "-") > 1) {
       strider::cli::print_error("'-' (stdin) can be given only once");
       return strider::cli::kUsage;
+    }
+    const bool animation = render::is_animation(render::format_for_path(output));
+    if (animation && (times_option->count() > 0 || !joint.empty() || !losses.empty())) {
+      strider::cli::print_error("an animation (" + output +
+                                ") plays BVH files: --times, --curves and --loss draw still "
+                                "pictures (.png or .svg)");
+      return strider::cli::kUsage;
+    }
+    if (!animation) {
+      for (auto* animation_only : {fps_option, seconds_option, threads_option})
+        if (animation_only->count() > 0) {
+          strider::cli::print_error(animation_only->get_name() +
+                                    " is for animations: write .gif or .webp");
+          return strider::cli::kUsage;
+        }
     }
     std::vector<render::Rgb> palette;
     for (const auto& c : colours) palette.push_back(render::parse_color(c));
@@ -118,8 +171,23 @@ int main(int argc, char** argv) {
         render::render_curves(takes, joint, {palette, width, height, profiles}, output);
         return strider::cli::kOk;
       }
+      if (animation) {
+        render::AnimationOptions options;
+        options.fps = fps.empty() ? 0 : render::parse_fps(fps);
+        if (!seconds.empty()) options.range = render::parse_seconds(seconds);
+        options.view = render::parse_view(view);
+        options.colors = palette;
+        options.width = width;
+        options.height = height;
+        options.overlay = overlay;
+        options.profiles_dir = profiles;
+        options.threads = threads;
+        for (const auto& warning : render::render_animation(takes, options, output))
+          spdlog::warn("{}", warning);
+        return strider::cli::kOk;
+      }
       const render::FilmstripOptions options{
-          times, render::parse_view(view), palette, width, height, profiles, {}};
+          times, render::parse_view(view), overlay, palette, width, height, profiles, {}};
       for (const auto& warning : render::render_filmstrip(takes, options, output))
         spdlog::warn("{}", warning);
       return strider::cli::kOk;
