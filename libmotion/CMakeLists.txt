@@ -11,6 +11,7 @@ add_library(strider_motion
   src/prep.cpp
   src/metrics.cpp
   src/ik.cpp
+  src/humanoid.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(OpenMP REQUIRED)

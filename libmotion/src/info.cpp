@@ -9,13 +9,26 @@
 
 namespace strider::motion {
 
+namespace {
+const LengthUnit kUnits[] = {{"m", 1.0},     {"cm", 0.01},   {"mm", 0.001},
+                             {"in", 0.0254}, {"ft", 0.3048}, {"cmu", 0.0254 / 0.45}};
+}  // namespace
+
+std::optional<LengthUnit> length_unit_named(const std::string& name) {
+  for (const auto& u : kUnits)
+    if (name == u.name) return u;
+  return std::nullopt;
+}
+
 LengthUnit guess_length_unit(double height_in_units) {
-  static const LengthUnit units[] = {{"m", 1.0},     {"cm", 0.01},   {"mm", 0.001},
-                                     {"in", 0.0254}, {"ft", 0.3048}, {"cmu", 0.0254 / 0.45}};
-  LengthUnit best = units[0];
+  return length_unit_for(height_in_units, 1.7);
+}
+
+LengthUnit length_unit_for(double units, double expected_metres) {
+  LengthUnit best = kUnits[0];
   double best_cost = std::numeric_limits<double>::infinity();
-  for (const auto& u : units) {
-    const double cost = std::fabs(std::log(std::max(height_in_units * u.metres, 1e-12) / 1.7));
+  for (const auto& u : kUnits) {
+    const double cost = std::fabs(std::log(std::max(units * u.metres, 1e-12) / expected_metres));
     if (cost < best_cost) {
       best_cost = cost;
       best = u;

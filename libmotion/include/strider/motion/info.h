@@ -17,6 +17,11 @@ struct LengthUnit {
 // Picks the unit that makes `height_in_units` closest (on a log scale) to a person's height of
 // 1.7 m, among m, cm, mm, inch, foot and the CMU conversion's unit (1/0.45 inch).
 LengthUnit guess_length_unit(double height_in_units);
+// The same choice for any length: the unit that puts `units` nearest `expected_metres` on a
+// log scale (guess_length_unit(h) is length_unit_for(h, 1.7)).
+LengthUnit length_unit_for(double units, double expected_metres);
+// The unit of that list with this name ("m", "cm", "mm", "in", "ft", "cmu"), or nothing.
+std::optional<LengthUnit> length_unit_named(const std::string& name);
 
 struct BvhSummary {
   std::string source;
