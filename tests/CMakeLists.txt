@@ -17,6 +17,7 @@ add_executable(strider_motion_tests
   motion/test_prep.cpp
   motion/test_ik.cpp
   motion/test_metrics.cpp
+  motion/test_humanoid.cpp
 )
 target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"

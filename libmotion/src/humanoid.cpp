@@ -1041,8 +1041,7 @@ BvhDocument change_up_axis(const BvhDocument& doc, SignedAxis from, SignedAxis t
       const Transform t = local_transform(j, src);
       set_local_translation(out.joints[k], dst, turn(t.translation));
       if (rot[k].size() == 3)
-        set_local_rotation(out.joints[k], dst, r * t.rotation * ri,
-                           f > 0 ? out.frame(f - 1) : nullptr);
+        set_local_rotation(out.joints[k], dst, r * t.rotation * ri, f > 0 ? out.frame(f - 1) : src);
     }
   }
   return out;
