@@ -1,13 +1,16 @@
 // bvh-edit: trim, resample, mirror and rescale a BVH file.
 #include "cli.h"
 #include "strider/motion/edit.h"
+#include "strider/motion/humanoid.h"
+#include "strider/motion/info.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Edit a BVH file: trim (in source frames), then resample, mirror, rescale, corrupt. With no "
-      "option the file is rewritten unchanged in meaning.",
+      "Edit a BVH file: trim (in source frames), then resample, mirror, rescale, turn to another "
+      "up "
+      "axis and unit, corrupt. With no option the file is rewritten unchanged in meaning.",
       "bvh-edit"};
-  std::string input, output, frames;
+  std::string input, output, frames, up, units;
   double fps = 0, scale = 0;
   bool mirror = false;
   strider::motion::Corruption corruption;
@@ -30,6 +33,23 @@ int main(int argc, char** argv) {
   app.add_flag("--mirror", mirror, "Mirror left/right (x -> -x, Left/Right joints swapped)");
   app.add_option("--scale", scale, "Multiply all lengths by this factor")
       ->check(CLI::PositiveNumber);
+  app.add_option("--up", up,
+                 "Turn the take so that this axis is up (y, z, x, -y, ...), from the up axis "
+                 "the humanoid mapping finds")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            try {
+              strider::motion::signed_axis_from_string(v);
+              return std::string();
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+          },
+          "AXIS"));
+  app.add_option("--units", units,
+                 "Convert lengths to this unit (m, cm, mm, in, ft, cmu), from the unit the "
+                 "humanoid mapping finds")
+      ->check(CLI::IsMember({"m", "cm", "mm", "in", "ft", "cmu"}));
   auto* seed = app.add_option(
       "--corrupt", corruption.seed,
       "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
@@ -63,6 +83,12 @@ int main(int argc, char** argv) {
     }
     if (mirror) doc = strider::motion::mirror(doc);
     if (scale > 0) strider::motion::scale_lengths(doc, scale);
+    if (!up.empty() || !units.empty())
+      doc = strider::motion::convert_up_and_units(
+          doc, name,
+          up.empty() ? std::nullopt : std::optional(strider::motion::signed_axis_from_string(up)),
+          units.empty() ? std::nullopt
+                        : std::optional(strider::motion::length_unit_named(units)->metres));
     if (*seed) doc = strider::motion::corrupt(doc, corruption);
     strider::motion::write_bvh_file(doc, output);
     return strider::cli::kOk;

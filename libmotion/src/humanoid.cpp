@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "strider/motion/edit.h"
 #include "strider/motion/info.h"
 #include "strider/motion/kinematics.h"
 
@@ -1044,6 +1045,23 @@ BvhDocument change_up_axis(const BvhDocument& doc, SignedAxis from, SignedAxis t
         set_local_rotation(out.joints[k], dst, r * t.rotation * ri, f > 0 ? out.frame(f - 1) : src);
     }
   }
+  return out;
+}
+
+BvhDocument convert_up_and_units(const BvhDocument& doc, const std::string& source,
+                                 std::optional<SignedAxis> up,
+                                 std::optional<double> metres_per_unit) {
+  if (metres_per_unit && !(*metres_per_unit > 0 && std::isfinite(*metres_per_unit)))
+    throw std::invalid_argument("metres per unit must be positive");
+  HumanoidMap map;
+  try {
+    map = detect_humanoid(doc, source);
+  } catch (const HumanoidError& e) {
+    throw HumanoidError(std::string(e.what()) +
+                        " (--up and --units need the file's own up axis and unit)");
+  }
+  BvhDocument out = up ? change_up_axis(doc, map.up, *up) : doc;
+  if (metres_per_unit) scale_lengths(out, map.metres_per_unit / *metres_per_unit);
   return out;
 }
 

@@ -49,15 +49,25 @@ BvhSummary summarize(const BvhDocument& doc, const std::string& source,
   s.duration = doc.frame_count * doc.frame_time;
   s.root = doc.joints.empty() ? "" : doc.joints[0].name;
 
+  try {
+    s.humanoid = detect_humanoid(doc, source);
+    s.up = s.humanoid->up;
+    s.forward = to_string(s.humanoid->forward);
+  } catch (const HumanoidError& e) {
+    s.humanoid_error = e.what();
+  }
+  const vec3 up = direction(s.up);
+
   const double inf = std::numeric_limits<double>::infinity();
   s.box_min = {inf, inf, inf};
   s.box_max = {-inf, -inf, -inf};
   const std::size_t n = doc.joints.size();
   std::vector<quat> rot(n);
   std::vector<vec3> pos(n);
-  std::vector<double> extents;
+  std::vector<double> extents, floors;
   const int frames = std::max(doc.frame_count, 1);  // no frames: the rest pose
   extents.reserve(static_cast<std::size_t>(frames));
+  floors.reserve(static_cast<std::size_t>(frames));
   for (int f = 0; f < frames; ++f) {
     if (doc.frame_count > 0)
       forward_kinematics_frame(doc, f, rot.data(), pos.data());
@@ -69,45 +79,63 @@ BvhSummary summarize(const BvhDocument& doc, const std::string& source,
                    std::min(s.box_min.z, p.z)};
       s.box_max = {std::max(s.box_max.x, p.x), std::max(s.box_max.y, p.y),
                    std::max(s.box_max.z, p.z)};
-      lo = std::min(lo, p.y);
-      hi = std::max(hi, p.y);
+      const double h = dot(p, up);
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
     }
     extents.push_back(hi - lo);
+    floors.push_back(lo);
   }
-  std::nth_element(extents.begin(),
-                   extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2),
-                   extents.end());
-  s.height_units = extents[extents.size() / 2];
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  s.height_units = median(extents);
+  s.floor_units = median(floors);
   if (metres_per_unit) {
     s.unit = "given";
     s.metres_per_unit = *metres_per_unit;
+  } else if (s.humanoid) {
+    s.metres_per_unit = s.humanoid->metres_per_unit;
+    s.unit = length_unit_for(1.0 / s.metres_per_unit, 1.0).name;
   } else {
     const LengthUnit u = guess_length_unit(s.height_units);
     s.unit = u.name;
     s.metres_per_unit = u.metres;
   }
+  if (s.humanoid) s.humanoid->metres_per_unit = s.metres_per_unit;
   s.height_m = s.height_units * s.metres_per_unit;
   return s;
 }
 
 nlohmann::ordered_json to_json(const BvhSummary& s) {
   auto v = [](vec3 p) { return nlohmann::ordered_json::array({p.x, p.y, p.z}); };
-  return {{"file", s.source},
-          {"root", s.root},
-          {"joints", s.joints},
-          {"end_sites", s.end_sites},
-          {"channels", s.channels},
-          {"frames", s.frames},
-          {"frame_rate", s.frame_rate},
-          {"duration_s", s.duration},
-          {"unit", s.unit},
-          {"metres_per_unit", s.metres_per_unit},
-          {"height_units", s.height_units},
-          {"height_m", s.height_m},
-          {"bbox_min", v(s.box_min)},
-          {"bbox_max", v(s.box_max)},
-          {"bbox_min_m", v(s.box_min * s.metres_per_unit)},
-          {"bbox_max_m", v(s.box_max * s.metres_per_unit)}};
+  nlohmann::ordered_json j = {{"file", s.source},
+                              {"root", s.root},
+                              {"joints", s.joints},
+                              {"end_sites", s.end_sites},
+                              {"channels", s.channels},
+                              {"frames", s.frames},
+                              {"frame_rate", s.frame_rate},
+                              {"duration_s", s.duration},
+                              {"unit", s.unit},
+                              {"metres_per_unit", s.metres_per_unit},
+                              {"height_units", s.height_units},
+                              {"height_m", s.height_m},
+                              {"bbox_min", v(s.box_min)},
+                              {"bbox_max", v(s.box_max)},
+                              {"bbox_min_m", v(s.box_min * s.metres_per_unit)},
+                              {"bbox_max_m", v(s.box_max * s.metres_per_unit)}};
+  j["up"] = to_string(s.up);
+  j["forward"] = s.forward.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(s.forward);
+  j["floor_m"] = s.floor_units * s.metres_per_unit;
+  if (s.humanoid) {
+    j["humanoid"] = to_json(*s.humanoid);
+  } else {
+    j["humanoid"] = nullptr;
+    j["humanoid_error"] = s.humanoid_error;
+  }
+  return j;
 }
 
 std::string to_text(const BvhSummary& s) {
@@ -122,7 +150,22 @@ std::string to_text(const BvhSummary& s) {
                 s.source.c_str(), s.joints, s.root.c_str(), s.end_sites, s.channels, s.frames,
                 s.frame_rate, s.duration, s.height_m, s.height_units, s.unit.c_str(),
                 s.metres_per_unit, a.x, b.x, a.y, b.y, a.z, b.z);
-  return buf;
+  std::string out = buf;
+  if (s.humanoid) {
+    int mapped = 0;
+    for (const auto& bone : s.humanoid->bones) mapped += !bone.empty();
+    std::snprintf(buf, sizeof buf,
+                  "  up %s, forward %s, floor %.3f m; humanoid: %d of %d bones mapped (Hips %s)\n",
+                  to_string(s.up).c_str(), s.forward.c_str(), s.floor_units * s.metres_per_unit,
+                  mapped, kHumanBoneCount, (*s.humanoid)[HumanBone::Hips].c_str());
+    out += buf;
+  } else {
+    // The error names the file already; the summary's first line does too.
+    const std::string why =
+        s.humanoid_error.substr(std::min(s.humanoid_error.size(), s.source.size() + 2));
+    out += "  up +y (assumed), " + why + "\n";
+  }
+  return out;
 }
 
 }  // namespace strider::motion

@@ -59,6 +59,21 @@ cli_test(bvh-info_stdin_error "printf 'HIERARCHY\\nJOINT x' | ${info} -" "^error
 cli_test(bvh-info_one_bad_of_two "${info} ${work}/short.bvh ${golden}/cmu_131_01.bvh"
   "error: .*short\\.bvh:12:1: .*frames 994.*exit code: 1\n")
 
+# bvh-info and bvh-edit on the humanoid mapping: up axis, unit, bones; a non-humanoid file.
+file(WRITE ${work}/chain.bvh "HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n\tJOINT b\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 10 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n0 90 0 0 0 0\n")
+cli_test(bvh-info_humanoid_json "${info} --json ${golden}/cmu_131_01.bvh"
+  "\"up\": \"\\+y\",.*\"humanoid\": {\n    \"up\": \"\\+y\",\n    \"metres_per_unit\": 0\\.0564.*\"forward\": \"\\+z\",.*\"LeftUpperLeg\": \"LeftHip\",.*exit code: 0\n")
+cli_test(bvh-info_not_humanoid "${info} --json ${work}/chain.bvh"
+  "\"humanoid\": null,\n  \"humanoid_error\": \".*chain\\.bvh: not a humanoid: no Hips: no joint has two legs and a spine hanging from it\"\n}\nexit code: 0\n")
+cli_test(bvh-info_z_up_mm "${edit} ${golden}/dataset-2_walk_normal_013.bvh --up z --units mm -o - | ${info} -"
+  "height 1\\.36[0-9] m \\(136[0-9]\\.?[0-9]* mm units.*up \\+z, forward -y, floor 0\\.000 m; humanoid: 21 of 22 bones mapped.*exit code: 0\n")
+cli_test(bvh-edit_up_units_roundtrip "${edit} ${golden}/cmu_131_01.bvh --frames 0:60 -o ${work}/r0.bvh && ${edit} ${work}/r0.bvh --up -y --units in -o - | ${edit} - --up y --units cmu -o - | ${info} --json - | grep -c '\"up\": \"+y\"'"
+  "^2\nexit code: 0\n")
+cli_test(bvh-edit_bad_up "${edit} ${golden}/cmu_131_01.bvh --up w -o ${work}/x.bvh" "^error: --up: 'w' is not an axis.*exit code: 2\n")
+cli_test(bvh-edit_bad_units "${edit} ${golden}/cmu_131_01.bvh --units furlong -o ${work}/x.bvh" "^error: --units: furlong not in.*exit code: 2\n")
+cli_test(bvh-edit_up_not_humanoid "${edit} ${work}/chain.bvh --up z -o ${work}/never.bvh; test -e ${work}/never.bvh || echo no file"
+  "^error: .*chain\\.bvh: not a humanoid: no Hips: .* \\(--up and --units need the file's own up axis and unit\\)\nno file\nexit code: 0\n")
+
 # bvh-edit
 cli_test(bvh-edit_no_output "${edit} ${golden}/cmu_131_01.bvh" "^error: --output is required.*exit code: 2\n")
 cli_test(bvh-edit_bad_fps "${edit} ${golden}/cmu_131_01.bvh --fps 0 -o ${work}/x.bvh" "^error: --fps.*exit code: 2\n")

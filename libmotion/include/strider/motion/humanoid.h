@@ -150,4 +150,12 @@ quat up_axis_rotation(SignedAxis from, SignedAxis to);
 // one or two rotation channels cannot hold the turned values.
 BvhDocument change_up_axis(const BvhDocument& doc, SignedAxis from, SignedAxis to);
 
+// bvh-edit --up / --units: the document turned to the up axis `up` (change_up_axis) and scaled
+// to `metres_per_unit` metres per file unit (scale_lengths), each only where given, from the
+// up axis and unit that detect_humanoid finds in it. Throws HumanoidError naming `source` if
+// the file is not a humanoid, std::invalid_argument as change_up_axis or for a unit <= 0.
+BvhDocument convert_up_and_units(const BvhDocument& doc, const std::string& source,
+                                 std::optional<SignedAxis> up,
+                                 std::optional<double> metres_per_unit);
+
 }  // namespace strider::motion

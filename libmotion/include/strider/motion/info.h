@@ -1,11 +1,13 @@
 #pragma once
-// A summary of a BVH document: counts, timing, size in metres, bounding box.
+// A summary of a BVH document: counts, timing, the humanoid mapping (up axis, facing, unit,
+// bone roles) and the size in metres along the real up axis, bounding box.
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "strider/motion/bvh.h"
+#include "strider/motion/humanoid.h"
 
 namespace strider::motion {
 
@@ -27,17 +29,28 @@ struct BvhSummary {
   std::string source;
   int joints = 0, end_sites = 0, channels = 0, frames = 0;
   double frame_rate = 0, duration = 0;  // frames per second, seconds (frames x frame time)
-  double height_units = 0;              // median over frames of the vertical extent of all nodes
+  double height_units = 0;              // median over frames of the extent of all nodes along up
   std::string unit;                     // "m", "cm", ... or "given" for --scale
   double metres_per_unit = 1;
   double height_m = 0;
   vec3 box_min, box_max;  // over all nodes and frames, file units
   std::string root;
+  SignedAxis up{1, 1};     // the humanoid mapping's up axis; +y when the file is no humanoid
+  std::string forward;     // the mapping's facing ("+z"), empty when the file is no humanoid
+  double floor_units = 0;  // median over frames of the lowest node's coordinate along up
+  std::optional<HumanoidMap> humanoid;  // the detected mapping (metres_per_unit as above)
+  std::string humanoid_error;           // why there is none
 };
 
-// Summarises `doc`; a given `metres_per_unit` replaces the unit guess.
+// Summarises `doc`. The up axis and unit come from the humanoid mapping (detect_humanoid);
+// for a file that is no humanoid up is +y and the unit is guessed from the height
+// (guess_length_unit). A given `metres_per_unit` replaces the unit either way.
 BvhSummary summarize(const BvhDocument& doc, const std::string& source,
                      std::optional<double> metres_per_unit = std::nullopt);
+// The summary as JSON: file, root, joints, end_sites, channels, frames, frame_rate, duration_s,
+// unit, metres_per_unit, height_units, height_m, bbox_min, bbox_max, bbox_min_m, bbox_max_m,
+// up, forward (null for no humanoid), floor_m, and "humanoid": the mapping's to_json, or null
+// with "humanoid_error".
 nlohmann::ordered_json to_json(const BvhSummary& s);
 // A few human-readable lines.
 std::string to_text(const BvhSummary& s);
