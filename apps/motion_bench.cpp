@@ -101,10 +101,11 @@ int main(int argc, char** argv) {
       const auto& c = r[key];
       std::printf(
           "%-18s %4d files %7.1f MB  parse %7.1f MB/s  from_chars baseline %7.1f MB/s  "
-          "ratio %.2f  FK %.1f M joint-frames/s\n",
+          "ratio %.2f  FK %.1f M joint-frames/s  humanoid mapping %.0f us/file (parse %.0f)\n",
           key, c["files"].get<int>(), c["megabytes"].get<double>(), c["parse_mb_s"].get<double>(),
           c["from_chars_baseline_mb_s"].get<double>(), c["parse_to_baseline"].get<double>(),
-          c["fk_joint_frames_per_s"].get<double>() / 1e6);
+          c["fk_joint_frames_per_s"].get<double>() / 1e6, c["humanoid_us_per_file"].get<double>(),
+          c["parse_us_per_file"].get<double>());
     }
     return strider::cli::kOk;
   });

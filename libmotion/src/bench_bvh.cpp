@@ -9,6 +9,7 @@
 
 #include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
+#include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
 
 namespace strider::motion {
@@ -83,15 +84,27 @@ nlohmann::ordered_json bench_corpus(const Corpus& corpus, int repeats) {
       }
     sink = s;
   });
+  // The humanoid mapping of each file (detect_humanoid) against parsing the same file.
+  std::size_t mapped = 0;
+  const double map_s = median_seconds(repeats, [&] {
+    mapped = 0;
+    for (std::size_t i = 0; i < docs.size(); ++i)
+      mapped += !detect_humanoid(docs[i], corpus.names[i]).bones[0].empty();
+  });
   (void)sink;
   const double mb = static_cast<double>(corpus.bytes) / 1e6;
+  const double per_file = 1e6 / static_cast<double>(std::max<std::size_t>(docs.size(), 1));
   return {{"files", corpus.texts.size()},
           {"megabytes", mb},
           {"parse_mb_s", mb / parse_s},
           {"from_chars_baseline_mb_s", mb / base_s},
           {"parse_to_baseline", base_s / parse_s},
           {"fk_joint_frames", joint_frames},
-          {"fk_joint_frames_per_s", static_cast<double>(joint_frames) / fk_s}};
+          {"fk_joint_frames_per_s", static_cast<double>(joint_frames) / fk_s},
+          {"humanoid_mapped_files", mapped},
+          {"humanoid_us_per_file", map_s * per_file},
+          {"parse_us_per_file", parse_s * per_file},
+          {"humanoid_to_parse", map_s / parse_s}};
 }
 
 Corpus load(const std::vector<std::filesystem::path>& files) {

@@ -15,7 +15,9 @@ struct BvhBenchOptions {
 // Measures, over all of data_dir/bandai-locomotion and over golden/cmu_131_01.bvh: parse
 // throughput into the validated document model (MB/s), a baseline that only converts the same
 // bytes with std::from_chars (MB/s), their ratio, and forward-kinematics throughput
-// (joint-frames per second, End Sites not counted). Throws std::runtime_error if data is missing.
+// (joint-frames per second, End Sites not counted), and the humanoid mapping (detect_humanoid)
+// per file in microseconds next to parsing the same file, and their ratio. Throws
+// std::runtime_error if data is missing.
 nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options);
 
 }  // namespace strider::motion
