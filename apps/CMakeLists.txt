@@ -11,6 +11,7 @@ endfunction()
 
 strider_tool(bvh-info bvh_info.cpp)
 strider_tool(bvh-edit bvh_edit.cpp)
+strider_tool(bvh-retarget bvh_retarget.cpp)
 strider_tool(motion-bench motion_bench.cpp strider_nn strider_synth)
 strider_tool(motion-prep motion_prep.cpp)
 strider_tool(motion-train motion_train.cpp strider_synth)

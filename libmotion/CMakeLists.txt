@@ -12,6 +12,7 @@ add_library(strider_motion
   src/metrics.cpp
   src/ik.cpp
   src/humanoid.cpp
+  src/retarget.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(OpenMP REQUIRED)

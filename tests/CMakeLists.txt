@@ -18,6 +18,7 @@ add_executable(strider_motion_tests
   motion/test_ik.cpp
   motion/test_metrics.cpp
   motion/test_humanoid.cpp
+  motion/test_retarget.cpp
 )
 target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"

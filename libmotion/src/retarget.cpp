@@ -1,0 +1,341 @@
+#include "strider/motion/retarget.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "strider/motion/kinematics.h"
+
+namespace strider::motion {
+
+namespace {
+
+using B = HumanBone;
+
+// The smallest rotation taking direction a onto direction b (neither need be unit).
+quat swing(vec3 a, vec3 b) {
+  const double la = length(a), lb = length(b);
+  if (la == 0 || lb == 0) return {};
+  a = a * (1 / la);
+  b = b * (1 / lb);
+  const double c = dot(a, b);
+  if (c < -1 + 1e-12) {
+    vec3 axis = std::abs(a.x) < 0.9 ? cross(a, {1, 0, 0}) : cross(a, {0, 1, 0});
+    axis = axis * (1 / length(axis));
+    return {0, axis.x, axis.y, axis.z};
+  }
+  const vec3 v = cross(a, b);
+  return normalize({1 + c, v.x, v.y, v.z});
+}
+
+// The proper rotation R minimising sum |R a_i - b_i|^2 (Kabsch).
+quat best_fit(const std::vector<vec3>& a, const std::vector<vec3>& b) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) *
+         Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.m[std::size_t(i)][std::size_t(j)] = r(i, j);
+  return quat_from_mat3(m);
+}
+
+// Where each bone points: the next mapped bone along its chain.
+std::vector<B> next_bones(B b) {
+  switch (b) {
+    case B::Spine:
+      return {B::Chest, B::UpperChest, B::Neck, B::Head};
+    case B::Chest:
+      return {B::UpperChest, B::Neck, B::Head};
+    case B::UpperChest:
+      return {B::Neck, B::Head};
+    case B::Neck:
+      return {B::Head};
+    case B::LeftShoulder:
+      return {B::LeftUpperArm};
+    case B::LeftUpperArm:
+      return {B::LeftLowerArm};
+    case B::LeftLowerArm:
+      return {B::LeftHand};
+    case B::RightShoulder:
+      return {B::RightUpperArm};
+    case B::RightUpperArm:
+      return {B::RightLowerArm};
+    case B::RightLowerArm:
+      return {B::RightHand};
+    case B::LeftUpperLeg:
+      return {B::LeftLowerLeg};
+    case B::LeftLowerLeg:
+      return {B::LeftFoot};
+    case B::LeftFoot:
+      return {B::LeftToes};
+    case B::RightUpperLeg:
+      return {B::RightLowerLeg};
+    case B::RightLowerLeg:
+      return {B::RightFoot};
+    case B::RightFoot:
+      return {B::RightToes};
+    default:
+      return {};
+  }
+}
+
+// Two-bone IK: the turns su (of the upper bone, about the hip h) and sl (of the lower bone,
+// after su) that put the end a on the goal, or as near as the bones reach, with the knee kn
+// kept on its side of the hip-goal line. False when nothing needs to or can be turned.
+bool two_bone(vec3 h, vec3 kn, vec3 a, vec3 goal, quat& su, quat& sl) {
+  const double la = length(kn - h), lb = length(a - kn);
+  const vec3 d = goal - h;
+  const double reach = length(d);
+  if (la == 0 || lb == 0 || reach == 0 || length(goal - a) < 1e-12 * (la + lb)) return false;
+  const double l = std::clamp(reach, std::fabs(la - lb) + 1e-9 * (la + lb), (la + lb) * (1 - 1e-9));
+  const vec3 u = d * (1 / reach);
+  vec3 pole = (kn - h) - u * dot(kn - h, u);
+  if (length(pole) < 1e-9 * la) pole = (a - h) - u * dot(a - h, u);
+  if (length(pole) < 1e-9 * la) return false;
+  pole = pole * (1 / length(pole));
+  const double x = (la * la - lb * lb + l * l) / (2 * l);
+  const double y = std::sqrt(std::max(la * la - x * x, 0.0));
+  const vec3 knee = h + u * x + pole * y;
+  su = swing(kn - h, knee - h);
+  sl = swing(rotate(su, a - kn), h + u * l - knee);
+  return true;
+}
+
+double leg_length(const BvhDocument& doc, const std::array<int, kHumanBoneCount>& j,
+                  const std::vector<vec3>& rest) {
+  auto path = [&](B from, B to) {
+    double l = 0;
+    const int top = j[std::size_t(from)];
+    for (int k = j[std::size_t(to)]; k >= 0 && k != top; k = doc.joints[std::size_t(k)].parent)
+      l += length(rest[std::size_t(k)] - rest[std::size_t(doc.joints[std::size_t(k)].parent)]);
+    return l;
+  };
+  return 0.5 * (path(B::LeftUpperLeg, B::LeftFoot) + path(B::RightUpperLeg, B::RightFoot));
+}
+
+}  // namespace
+
+RetargetResult retarget(const BvhDocument& source, const std::string& source_name,
+                        const BvhDocument& target, const std::string& target_name,
+                        const std::optional<nlohmann::json>& source_map,
+                        const std::optional<nlohmann::json>& target_map) {
+  if (source.frame_count == 0)
+    throw std::invalid_argument(source_name + ": the source has no frames to retarget");
+  RetargetResult result;
+  result.source = source_map ? apply_mapping(source, *source_map, source_name)
+                             : detect_humanoid(source, source_name);
+  result.target = target_map ? apply_mapping(target, *target_map, target_name)
+                             : detect_humanoid(target, target_name);
+  const auto sj = resolve_bones(result.source, source, source_name);
+  const auto tj = resolve_bones(result.target, target, target_name);
+  const auto rs = rest_positions(source), rt = rest_positions(target);
+
+  // Source file coordinates -> target file coordinates (rotation m, lengths times k).
+  const quat m = conjugate(up_axis_rotation(result.target.up, {1, 1})) *
+                 up_axis_rotation(result.source.up, {1, 1});
+  const quat mi = conjugate(m);
+  const double ls = leg_length(source, sj, rs) * result.source.metres_per_unit;
+  const double lt = leg_length(target, tj, rt) * result.target.metres_per_unit;
+  result.leg_ratio = ls > 0 ? lt / ls : 1;
+  const double k = result.leg_ratio * result.source.metres_per_unit / result.target.metres_per_unit;
+
+  // Per mapped target joint: the bone it is, the next bone it points at (or -1), and the rest
+  // alignment (target rest direction onto the source rest direction, target coordinates).
+  const int n = static_cast<int>(target.joints.size());
+  std::vector<int> bone_of(std::size_t(n), -1), next_of(std::size_t(n), -1);
+  std::vector<quat> align(static_cast<std::size_t>(n));
+  const double eps_t = 1e-9 * (lt / result.target.metres_per_unit + 1e-300);
+  const double eps_s = 1e-9 * (ls / result.source.metres_per_unit + 1e-300);
+  for (int b = 0; b < kHumanBoneCount; ++b) {
+    const int t = tj[std::size_t(b)];
+    if (t < 0 || sj[std::size_t(b)] < 0) continue;
+    bone_of[std::size_t(t)] = b;
+    for (B c : next_bones(static_cast<B>(b))) {
+      const int tc = tj[std::size_t(c)], sc = sj[std::size_t(c)];
+      if (tc < 0 || sc < 0) continue;
+      const vec3 dt = rt[std::size_t(tc)] - rt[std::size_t(t)];
+      const vec3 ds = rs[std::size_t(sc)] - rs[std::size_t(sj[std::size_t(b)])];
+      if (length(dt) <= eps_t || length(ds) <= eps_s) continue;
+      next_of[std::size_t(t)] = static_cast<int>(c);
+      align[std::size_t(t)] = swing(dt, rotate(m, ds));
+      break;
+    }
+  }
+  // Bones without a next bone keep their parent bone's alignment.
+  for (int t = 0; t < n; ++t)
+    if (bone_of[std::size_t(t)] >= 0 && next_of[std::size_t(t)] < 0)
+      for (int p = target.joints[std::size_t(t)].parent; p >= 0;
+           p = target.joints[std::size_t(p)].parent)
+        if (bone_of[std::size_t(p)] >= 0) {
+          align[std::size_t(t)] = align[std::size_t(p)];
+          break;
+        }
+  // The Hips: fitted to both hip sockets and the first spine bone away from the hips.
+  const int t_hips = tj[std::size_t(B::Hips)], s_hips = sj[std::size_t(B::Hips)];
+  std::vector<std::pair<int, int>> hip_points;  // (target node, source node)
+  for (B b : {B::LeftUpperLeg, B::RightUpperLeg})
+    hip_points.push_back({tj[std::size_t(b)], sj[std::size_t(b)]});
+  for (B b : {B::Spine, B::Chest, B::UpperChest, B::Neck, B::Head}) {
+    const int t = tj[std::size_t(b)], s = sj[std::size_t(b)];
+    if (t >= 0 && s >= 0 && length(rt[std::size_t(t)] - rt[std::size_t(t_hips)]) > eps_t &&
+        length(rs[std::size_t(s)] - rs[std::size_t(s_hips)]) > eps_s) {
+      hip_points.push_back({t, s});
+      break;
+    }
+  }
+  // The joint that carries the hips' position: the Hips, or the nearest ancestor with position
+  // channels.
+  auto has_positions = [&](int j) {
+    for (Channel c : target.joints[std::size_t(j)].channels)
+      if (is_position(c)) return true;
+    return false;
+  };
+  int carrier = t_hips;
+  while (carrier >= 0 && !has_positions(carrier))
+    carrier = target.joints[std::size_t(carrier)].parent;
+  if (carrier < 0)
+    throw HumanoidError(target_name + ": no joint from the root to the Hips has position channels");
+
+  // Unmapped joints between mapped bones (CMU's LHipJoint and Neck): where the source has an
+  // unmapped joint of the same name they turn as it does, else they stay at rest.
+  std::vector<char> mapped_below(std::size_t(n), 0);
+  for (int j = n - 1; j >= 0; --j) {
+    const int p = target.joints[std::size_t(j)].parent;
+    if (p >= 0 && (bone_of[std::size_t(j)] >= 0 || mapped_below[std::size_t(j)]))
+      mapped_below[std::size_t(p)] = 1;
+  }
+  std::vector<int> match(std::size_t(n), -1);
+  std::vector<char> source_mapped(source.joints.size(), 0);
+  for (int s : sj)
+    if (s >= 0) source_mapped[std::size_t(s)] = 1;
+  for (int j = 0; j < n; ++j) {
+    const BvhJoint& joint = target.joints[std::size_t(j)];
+    if (joint.end_site || bone_of[std::size_t(j)] >= 0 || !mapped_below[std::size_t(j)]) continue;
+    bool above_mapped = false;
+    for (int p = joint.parent; p >= 0; p = target.joints[std::size_t(p)].parent)
+      above_mapped = above_mapped || bone_of[std::size_t(p)] >= 0;
+    const int s = source.find_joint(joint.name);
+    if (above_mapped && s >= 0 && !source_mapped[std::size_t(s)]) match[std::size_t(j)] = s;
+  }
+  std::vector<quat> between(static_cast<std::size_t>(n));
+  // The vector from joint `from` to its descendant `to` in `from`'s frame, with the joints in
+  // between turned by `between`.
+  auto chain_vector = [&](int from, int to) {
+    std::vector<int> path;
+    for (int q = to; q >= 0 && q != from; q = target.joints[std::size_t(q)].parent)
+      path.push_back(q);
+    vec3 p;
+    quat r;
+    for (auto it = path.rbegin(); it != path.rend(); ++it) {
+      p = p + rotate(r, target.joints[std::size_t(*it)].offset);
+      r = r * between[std::size_t(*it)];
+    }
+    return p;
+  };
+
+  // The legs for IK: target upper leg, lower leg and foot, and the source foot.
+  std::vector<std::array<int, 4>> legs;
+  for (auto [u, l, ft] : {std::array<B, 3>{B::LeftUpperLeg, B::LeftLowerLeg, B::LeftFoot},
+                          std::array<B, 3>{B::RightUpperLeg, B::RightLowerLeg, B::RightFoot}})
+    legs.push_back(
+        {tj[std::size_t(u)], tj[std::size_t(l)], tj[std::size_t(ft)], sj[std::size_t(ft)]});
+  std::vector<quat> override_world(static_cast<std::size_t>(n));
+  std::vector<char> override_set(static_cast<std::size_t>(n), 0);
+
+  BvhDocument out = target;
+  out.frame_count = source.frame_count;
+  out.frame_time = source.frame_time;
+  out.motion.assign(std::size_t(out.frame_count) * std::size_t(out.channel_count), 0.0);
+  const std::size_t sn = source.joints.size();
+  std::vector<quat> srot(sn), wr(static_cast<std::size_t>(n));
+  std::vector<vec3> spos(sn), wp(static_cast<std::size_t>(n));
+  for (int f = 0; f < source.frame_count; ++f) {
+    forward_kinematics_frame(source, f, srot.data(), spos.data());
+    for (int j = 0; j < n; ++j)
+      between[std::size_t(j)] =
+          match[std::size_t(j)] < 0
+              ? quat{}
+              : local_transform(source.joints[std::size_t(match[std::size_t(j)])], source.frame(f))
+                    .rotation;
+    double* row = out.frame(f);
+    const double* near = f > 0 ? out.frame(f - 1) : nullptr;
+    auto src_point = [&](int s) { return rotate(m, spos[std::size_t(s)]) * k; };
+    const vec3 hips_at = src_point(s_hips);
+    std::fill(override_set.begin(), override_set.end(), 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int j = 0; j < n; ++j) {
+        const BvhJoint& joint = out.joints[std::size_t(j)];
+        if (joint.end_site) continue;
+        const int parent = joint.parent;
+        const quat pr = parent >= 0 ? wr[std::size_t(parent)] : quat{};
+        const vec3 pp = parent >= 0 ? wp[std::size_t(parent)] : vec3{};
+        set_local_translation(joint, row, joint.offset);  // rest, unless set below
+        const int b = bone_of[std::size_t(j)];
+        quat world = pr;  // rest: no rotation of its own
+        if (b >= 0) {
+          if (j == t_hips) {
+            std::vector<vec3> from, to;
+            // The sockets decide; the spine only settles a turn about the line between them.
+            for (std::size_t i = 0; i < hip_points.size(); ++i) {
+              const auto [t, s] = hip_points[i];
+              const double w = i < 2 ? 1.0 : 0.01;
+              from.push_back(chain_vector(t_hips, t) * w);
+              to.push_back((src_point(s) - hips_at) * w);
+            }
+            world = best_fit(from, to);
+          } else {
+            const int s = sj[std::size_t(b)];
+            world = m * srot[std::size_t(s)] * mi * align[std::size_t(j)];
+            const int c = next_of[std::size_t(j)];
+            if (c >= 0) {
+              const vec3 rest_dir = chain_vector(j, tj[std::size_t(c)]);
+              const vec3 now = src_point(sj[std::size_t(c)]) - src_point(s);
+              world = swing(rotate(world, rest_dir), now) * world;
+            }
+          }
+          if (override_set[std::size_t(j)]) world = override_world[std::size_t(j)];
+          set_local_rotation(joint, row, conjugate(pr) * world, near);
+        } else if (match[std::size_t(j)] >= 0) {
+          set_local_rotation(joint, row, between[std::size_t(j)], near);
+        }
+        if (j == carrier) {
+          // The hips land where the source's are; joints between the carrier and the Hips are at
+          // rest, so the carrier sits at the hips less their rest offsets, turned by its rotation.
+          const quat carrier_world = j == t_hips ? world : pr;
+          vec3 below;
+          for (int q = t_hips; q != j; q = target.joints[std::size_t(q)].parent)
+            below = below + target.joints[std::size_t(q)].offset;
+          const vec3 at = hips_at - rotate(carrier_world, below);
+          set_local_translation(joint, row, rotate(conjugate(pr), at - pp));
+        }
+        const Transform local = local_transform(joint, row);
+        wr[std::size_t(j)] = pr * local.rotation;
+        wp[std::size_t(j)] = pp + rotate(pr, local.translation);
+      }
+      if (pass == 1) break;
+      // Leg IK: each ankle on the source's ankle, scaled like the hips, so that a foot the source
+      // plants stays planted (two bones, the knee kept in the plane it bends in).
+      for (const auto& leg : legs) {
+        const vec3 h = wp[std::size_t(leg[0])], kn = wp[std::size_t(leg[1])],
+                   a = wp[std::size_t(leg[2])];
+        const vec3 goal = src_point(leg[3]);
+        quat su, sl;
+        if (!two_bone(h, kn, a, goal, su, sl)) continue;
+        override_world[std::size_t(leg[0])] = su * wr[std::size_t(leg[0])];
+        override_world[std::size_t(leg[1])] = sl * su * wr[std::size_t(leg[1])];
+        override_set[std::size_t(leg[0])] = override_set[std::size_t(leg[1])] = 1;
+      }
+    }
+  }
+  result.motion = std::move(out);
+  return result;
+}
+
+}  // namespace strider::motion
