@@ -74,6 +74,20 @@ cli_test(bvh-edit_bad_units "${edit} ${golden}/cmu_131_01.bvh --units furlong -o
 cli_test(bvh-edit_up_not_humanoid "${edit} ${work}/chain.bvh --up z -o ${work}/never.bvh; test -e ${work}/never.bvh || echo no file"
   "^error: .*chain\\.bvh: not a humanoid: no Hips: .* \\(--up and --units need the file's own up axis and unit\\)\nno file\nexit code: 0\n")
 
+# bvh-retarget: a Bandai walk on the CMU skeleton and back; mappings from bvh-info --json.
+set(retarget "$<TARGET_FILE:bvh-retarget>")
+cli_test(bvh-retarget_help "${retarget} --help" "Usage: .*--to.*--source-map.*Example:.*exit code: 0\n")
+cli_test(bvh-retarget_version "${retarget} --version" "^bvh-retarget \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
+cli_test(bvh-retarget_no_target "${retarget} ${golden}/cmu_131_01.bvh -o ${work}/x.bvh" "^error: --to is required.*exit code: 2\n")
+cli_test(bvh-retarget_bandai_to_cmu "${retarget} ${golden}/dataset-2_walk_normal_013.bvh --to ${golden}/cmu_131_01.bvh -o - | ${info} -"
+  "joints 31 \\(root Hips\\), end sites 7, channels 96\n  frames 210 at 30 fps.*cmu units.*up \\+y, forward \\+z.*22 of 22 bones mapped.*exit code: 0\n")
+cli_test(bvh-retarget_with_maps "${info} --json ${golden}/cmu_131_01.bvh > ${work}/cmu-info.json && sed -n '/\"humanoid\": {/,/^  }/p' ${work}/cmu-info.json | sed '1s/.*/{/' > ${work}/cmu-map.json && ${retarget} ${golden}/dataset-2_run_normal_001.bvh --to ${golden}/cmu_131_01.bvh --target-map ${work}/cmu-map.json -o ${work}/run-cmu.bvh && ${info} ${work}/run-cmu.bvh"
+  "frames 68 at 30 fps.*exit code: 0\n")
+cli_test(bvh-retarget_bad_map "printf '{\"bones\": {\"Hips\": \"Pelvis\"}}' > ${work}/bad-map.json && ${retarget} ${golden}/cmu_131_01.bvh --to ${golden}/cmu_131_01.bvh --target-map ${work}/bad-map.json -o ${work}/never2.bvh; test -e ${work}/never2.bvh || echo no file"
+  "^error: .*bad-map\\.json: mapping: Hips names joint 'Pelvis', which the file does not have\nno file\nexit code: 0\n")
+cli_test(bvh-retarget_not_humanoid "${retarget} ${golden}/cmu_131_01.bvh --to ${work}/chain.bvh -o ${work}/never3.bvh"
+  "^error: .*chain\\.bvh: not a humanoid: no Hips: no joint has two legs and a spine hanging from it\nexit code: 1\n")
+
 # bvh-edit
 cli_test(bvh-edit_no_output "${edit} ${golden}/cmu_131_01.bvh" "^error: --output is required.*exit code: 2\n")
 cli_test(bvh-edit_bad_fps "${edit} ${golden}/cmu_131_01.bvh --fps 0 -o ${work}/x.bvh" "^error: --fps.*exit code: 2\n")
