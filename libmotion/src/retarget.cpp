@@ -282,12 +282,19 @@ RetargetResult retarget(const BvhDocument& source, const std::string& source_nam
         if (b >= 0) {
           if (j == t_hips) {
             std::vector<vec3> from, to;
-            // The sockets decide; the spine only settles a turn about the line between them.
+            // The two sockets decide; the spine joins in only where they lie on one line
+            // through the hips, which leaves the turn about that line open.
             for (std::size_t i = 0; i < hip_points.size(); ++i) {
               const auto [t, s] = hip_points[i];
-              const double w = i < 2 ? 1.0 : 0.01;
-              from.push_back(chain_vector(t_hips, t) * w);
-              to.push_back((src_point(s) - hips_at) * w);
+              from.push_back(chain_vector(t_hips, t));
+              to.push_back(src_point(s) - hips_at);
+            }
+            if (from.size() == 3) {
+              const double c = dot(from[0], from[1]) / (length(from[0]) * length(from[1]) + 1e-300);
+              if (c > -0.996) {  // sockets more than 5 degrees off one line
+                from.pop_back();
+                to.pop_back();
+              }
             }
             world = best_fit(from, to);
           } else {

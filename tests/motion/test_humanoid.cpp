@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 
+#include "rest_pose.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
@@ -15,6 +16,8 @@
 
 using namespace strider;
 using namespace strider::motion;
+using strider::test::axis_angle;
+using strider::test::turn_rest_below;
 
 namespace {
 
@@ -397,38 +400,6 @@ Case with_extras(const Case& c) {
 }
 
 // --- Rest poses ---------------------------------------------------------------------------
-
-// Turns the rest pose below joint j by `a` (in j's frame) without changing the motion: the
-// offsets of j's children turn by a, j's rotation becomes Q a^-1 and each child's a Q.
-void turn_rest_below(BvhDocument& doc, int j, quat a) {
-  const quat ai = conjugate(a);
-  std::vector<int> kids;
-  for (std::size_t k = 0; k < doc.joints.size(); ++k)
-    if (doc.joints[k].parent == j) kids.push_back(int(k));
-  const BvhDocument before = doc;
-  for (int k : kids)
-    doc.joints[std::size_t(k)].offset = rotate(a, doc.joints[std::size_t(k)].offset);
-  for (int f = 0; f < doc.frame_count; ++f) {
-    const Transform tj = local_transform(before.joints[std::size_t(j)], before.frame(f));
-    set_local_rotation(doc.joints[std::size_t(j)], doc.frame(f), tj.rotation * ai,
-                       f > 0 ? doc.frame(f - 1) : before.frame(f));
-    for (int k : kids) {
-      const BvhJoint& kj = before.joints[std::size_t(k)];
-      if (kj.end_site) continue;
-      const Transform tk = local_transform(kj, before.frame(f));
-      set_local_translation(doc.joints[std::size_t(k)], doc.frame(f), rotate(a, tk.translation));
-      set_local_rotation(doc.joints[std::size_t(k)], doc.frame(f), a * tk.rotation,
-                         f > 0 ? doc.frame(f - 1) : before.frame(f));
-    }
-  }
-}
-
-quat axis_angle(vec3 axis, double angle) {
-  const double l = length(axis);
-  const vec3 u = axis * (1.0 / l);
-  const double s = std::sin(angle / 2);
-  return {std::cos(angle / 2), u.x * s, u.y * s, u.z * s};
-}
 
 // A-pose: each upper arm's rest bone turned 45 degrees towards the floor.
 Case a_pose(const Case& c) {

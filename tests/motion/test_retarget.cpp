@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "rest_pose.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
@@ -145,4 +146,29 @@ TEST_CASE("retargeting writes the target's layout, unit and up axis", "[retarget
   chain.motion.resize(std::size_t(chain.channel_count) * std::size_t(chain.frame_count));
   CHECK_THROWS_WITH(retarget(bandai, "bandai", chain, "two.bvh"),
                     Catch::StartsWith("two.bvh: not a humanoid: no Hips"));
+}
+
+TEST_CASE("retargeting does not depend on the target's rest pose", "[retarget][data]") {
+  const auto bandai = take("golden/dataset-2_walk_normal_013.bvh", 90);
+  const auto cmu = take("golden/cmu_131_01.bvh", 2);
+  // The CMU skeleton with its arms in an A-pose and every limb bone's rest turned at random.
+  BvhDocument other = cmu;
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // a small LCG: the test only needs some spread of turns
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return double(state >> 11) / 9007199254740992.0 * 2 - 1;
+  };
+  for (const char* name : {"LeftShoulder", "RightShoulder", "LeftElbow", "RightElbow", "LeftHip",
+                           "RightHip", "LeftKnee", "RightKnee", "lowerback"}) {
+    const vec3 axis{uniform(), uniform(), uniform()};
+    test::turn_rest_below(other, other.find_joint(name), test::axis_angle(axis, 0.8 * uniform()));
+  }
+  test::turn_rest_below(other, other.find_joint("LeftShoulder"),
+                        test::axis_angle({0, 0, 1}, -kPi / 4));
+  REQUIRE(length(other.joints[std::size_t(other.find_joint("LeftElbow"))].offset -
+                 cmu.joints[std::size_t(cmu.find_joint("LeftElbow"))].offset) > 1);
+  const auto a = retarget(bandai, "bandai", cmu, "cmu");
+  const auto b = retarget(bandai, "bandai", other, "other");
+  CHECK(b.target.bones == a.target.bones);
+  CHECK(mapped_distance(a.motion, b.motion, a.target) < 1e-6);
 }
