@@ -484,8 +484,8 @@ std::optional<Limb> arm_of(const Body& body, int base, int entry) {
                                               {kUpperArm, 0.30, 0.08, true, 0},
                                               {kLowerArm, 0.68, 0.08, true, 0},
                                               {kHand, 1.0, 0.08, true, 0}};
-  // Joints at the chest's place may only be a clavicle: keep the role search from giving them
-  // an arm role by trying the clavicle first among them.
+  // Joints at the chest's place (CMU's LeftCollar) can only be a clavicle: an assignment that
+  // gives one of them an arm role is no arm.
   const auto pick = assign_roles(body, el, roles, 0);
   if (pick.empty()) return std::nullopt;
   for (std::size_t r = 1; r < 4; ++r)
@@ -654,9 +654,10 @@ Torso find_torso(const Body& body, const std::string& source) {
           t.legs[1] = *leg2;
           t.arms[0] = *arm1;
           t.arms[1] = *arm2;
+          // Opposite legs and head, like legs, like arms; among equals the larger body.
+          const double body_size = body.reach[0] > 0 ? body.reach[0] : 1;
           t.score = -opposite + std::min(ra, rb) / std::max(ra, rb) + arm_ratio +
-                    1e-3 * (ra + rb + body.reach[std::size_t(ls)]) /
-                        std::max(body.reach[std::size_t(0)] + 1e-300, 1e-300);
+                    1e-3 * (ra + rb + body.reach[std::size_t(ls)]) / body_size;
           if (t.score > best.score) best = t;
         }
   }

@@ -101,8 +101,9 @@ class HumanoidError : public std::runtime_error {
 };
 
 // Finds the roles, the up axis, the facing and the unit of `doc` (see the header comment).
-// Throws HumanoidError naming the first required bone that could not be found. Takes a few
-// microseconds per joint; it does not depend on the number of frames beyond the 32 it samples.
+// Throws HumanoidError naming the first required bone that could not be found. Costs about
+// 0.1-0.3 ms for a 20-30 joint skeleton (motion-bench bvh), whatever the number of frames: it
+// samples 32 of them.
 HumanoidMap detect_humanoid(const BvhDocument& doc, const std::string& source);
 
 // The indices into doc.joints of every role (-1 where not mapped). Throws HumanoidError if a
