@@ -108,6 +108,36 @@ bool two_bone(vec3 h, vec3 kn, vec3 a, vec3 goal, quat& su, quat& sl) {
   return true;
 }
 
+// A rotation with columns e1 = a, e2 = b made orthogonal to a, e3 = e1 x e2; false if b is
+// (nearly) parallel to a.
+bool frame_of(vec3 a, vec3 b, mat3& f) {
+  const vec3 e1 = a * (1 / length(a));
+  vec3 e2 = b - e1 * dot(e1, b);
+  if (length(e2) < 1e-6 * length(b)) return false;
+  e2 = e2 * (1 / length(e2));
+  const vec3 e3 = cross(e1, e2);
+  for (int r = 0; r < 3; ++r) {
+    f.m[std::size_t(r)][0] = at(e1, r);
+    f.m[std::size_t(r)][1] = at(e2, r);
+    f.m[std::size_t(r)][2] = at(e3, r);
+  }
+  return true;
+}
+
+// The rest alignment of one bone: the turn taking the target's rest bone direction `dt` onto
+// the source's `ds`, and the body axis least parallel to the bone (up the spine or across the
+// shoulders, `t_axes` and `s_axes`) onto its counterpart; the smallest turn of dt onto ds
+// where the axes do not fix it.
+quat rest_turn(vec3 dt, vec3 ds, const std::array<vec3, 2>& t_axes,
+               const std::array<vec3, 2>& s_axes) {
+  auto parallel = [&](vec3 v) { return std::fabs(dot(dt, v)) / (length(dt) * length(v) + 1e-300); };
+  const int k = parallel(t_axes[0]) < parallel(t_axes[1]) ? 0 : 1;
+  mat3 ft, fs;
+  if (!frame_of(dt, t_axes[std::size_t(k)], ft) || !frame_of(ds, s_axes[std::size_t(k)], fs))
+    return swing(dt, ds);
+  return quat_from_mat3(fs * transpose(ft));
+}
+
 double leg_length(const BvhDocument& doc, const std::array<int, kHumanBoneCount>& j,
                   const std::vector<vec3>& rest) {
   auto path = [&](B from, B to) {
@@ -146,6 +176,19 @@ RetargetResult retarget(const BvhDocument& source, const std::string& source_nam
   result.leg_ratio = ls > 0 ? lt / ls : 1;
   const double k = result.leg_ratio * result.source.metres_per_unit / result.target.metres_per_unit;
 
+  // Each rest pose's own body axes (up the spine, across the shoulders), so that the rest
+  // alignment also fixes the turn about the bone (Bandai's rest lies along +x).
+  auto axes_of = [](const std::array<int, kHumanBoneCount>& j, const std::vector<vec3>& rest,
+                    quat turn) {
+    auto at_bone = [&](B b) { return rest[std::size_t(j[std::size_t(b)])]; };
+    std::array<vec3, 2> a = {at_bone(B::Head) - at_bone(B::Hips),
+                             at_bone(B::LeftUpperArm) - at_bone(B::RightUpperArm)};
+    if (length(cross(a[0], a[1])) < 1e-6 * length(a[0]) * length(a[1]))
+      a[1] = at_bone(B::LeftUpperLeg) - at_bone(B::RightUpperLeg);
+    return std::array<vec3, 2>{rotate(turn, a[0]), rotate(turn, a[1])};
+  };
+  const auto t_axes = axes_of(tj, rt, quat{}), s_axes = axes_of(sj, rs, m);
+
   // Per mapped target joint: the bone it is, the next bone it points at (or -1), and the rest
   // alignment (target rest direction onto the source rest direction, target coordinates).
   const int n = static_cast<int>(target.joints.size());
@@ -164,7 +207,7 @@ RetargetResult retarget(const BvhDocument& source, const std::string& source_nam
       const vec3 ds = rs[std::size_t(sc)] - rs[std::size_t(sj[std::size_t(b)])];
       if (length(dt) <= eps_t || length(ds) <= eps_s) continue;
       next_of[std::size_t(t)] = static_cast<int>(c);
-      align[std::size_t(t)] = swing(dt, rotate(m, ds));
+      align[std::size_t(t)] = rest_turn(dt, rotate(m, ds), t_axes, s_axes);
       break;
     }
   }

@@ -172,3 +172,21 @@ TEST_CASE("retargeting does not depend on the target's rest pose", "[retarget][d
   CHECK(b.target.bones == a.target.bones);
   CHECK(mapped_distance(a.motion, b.motion, a.target) < 1e-6);
 }
+
+TEST_CASE("retargeting keeps the facing across rest poses", "[retarget][data]") {
+  // Bandai's rest lies along +x, CMU's stands up: the shoulders must still face where the
+  // source's face (the rest alignment fixes the turn about each bone, not only its direction).
+  const auto bandai_profile =
+      load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/bandai.json");
+  const auto cmu_profile =
+      load_profile(std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons/cmu.json");
+  const auto cmu = take("golden/cmu_131_01.bvh", 480);
+  const auto bandai = take("golden/dataset-2_walk_normal_013.bvh");
+  const auto to_bandai = retarget(cmu, "cmu", bandai, "bandai").motion;
+  const auto c1 = compare_motion(to_bandai, bandai_profile, cmu, cmu_profile);
+  CHECK(c1["heading_error_deg"].get<double>() < 3.0);
+  CHECK(c1["root_path_error_m"].get<double>() < 0.01);
+  const auto to_cmu = retarget(bandai, "bandai", cmu, "cmu").motion;
+  const auto c2 = compare_motion(to_cmu, cmu_profile, bandai, bandai_profile);
+  CHECK(c2["heading_error_deg"].get<double>() < 3.0);
+}

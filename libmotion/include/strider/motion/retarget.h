@@ -6,13 +6,18 @@
 // coordinates are turned onto the target's up axis (up_axis_rotation) and scaled to its unit.
 // Per frame, parents first, every mapped target bone gets the world rotation of its source bone
 // (the change from the source's rest, carried over), first turned so that the target's rest
-// bone direction (towards the next mapped bone) lies on the source's rest direction, and then
+// bone direction (towards the next mapped bone) lies on the source's rest direction and the
+// rest's body axis least parallel to it (up the spine, or across the shoulders) on the
+// source's, so the turn about the bone is fixed too, and then
 // swung onto the source's current direction of that bone, so that zero-length and unmapped
 // joints between mapped bones, T-, A- or any rest poses do not bend the result. The Hips get
 // the rotation that best fits the two hip sockets and the spine (Kabsch). The Hips' world
 // position is the source's scaled by the ratio of the legs' hip-to-ankle lengths; the joint
 // that carries it is the Hips, or the nearest ancestor with position channels. Unmapped target
-// joints (fingers, twist, helpers, a floor root) stay at rest (zero rotation, OFFSET position).
+// joints (fingers, twist, helpers, a floor root) stay at rest (zero rotation, OFFSET position),
+// except unmapped joints between mapped bones that the source has by the same name (CMU's
+// LHipJoint, Neck), which turn as the source's do. Last, two-bone leg IK puts each ankle on the
+// source's ankle (scaled like the hips) in every frame, so planted feet stay planted.
 #include <optional>
 #include <string>
 
