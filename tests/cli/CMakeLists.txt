@@ -59,6 +59,35 @@ cli_test(bvh-info_stdin_error "printf 'HIERARCHY\\nJOINT x' | ${info} -" "^error
 cli_test(bvh-info_one_bad_of_two "${info} ${work}/short.bvh ${golden}/cmu_131_01.bvh"
   "error: .*short\\.bvh:12:1: .*frames 994.*exit code: 1\n")
 
+# bvh-info and bvh-edit on the humanoid mapping: up axis, unit, bones; a non-humanoid file.
+file(WRITE ${work}/chain.bvh "HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n\tJOINT b\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 10 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n0 90 0 0 0 0\n")
+cli_test(bvh-info_humanoid_json "${info} --json ${golden}/cmu_131_01.bvh"
+  "\"up\": \"\\+y\",.*\"humanoid\": {\n    \"up\": \"\\+y\",\n    \"metres_per_unit\": 0\\.0564.*\"forward\": \"\\+z\",.*\"LeftUpperLeg\": \"LeftHip\",.*exit code: 0\n")
+cli_test(bvh-info_not_humanoid "${info} --json ${work}/chain.bvh"
+  "\"humanoid\": null,\n  \"humanoid_error\": \".*chain\\.bvh: not a humanoid: no Hips: no joint has two legs and a spine hanging from it\"\n}\nexit code: 0\n")
+cli_test(bvh-info_z_up_mm "${edit} ${golden}/dataset-2_walk_normal_013.bvh --up z --units mm -o - | ${info} -"
+  "height 1\\.36[0-9] m \\(136[0-9]\\.?[0-9]* mm units.*up \\+z, forward -y, floor 0\\.000 m; humanoid: 21 of 22 bones mapped.*exit code: 0\n")
+cli_test(bvh-edit_up_units_roundtrip "${edit} ${golden}/cmu_131_01.bvh --frames 0:60 -o ${work}/r0.bvh && ${edit} ${work}/r0.bvh --up -y --units in -o - | ${edit} - --up y --units cmu -o - | ${info} --json - | grep -c '\"up\": \"+y\"'"
+  "^2\nexit code: 0\n")
+cli_test(bvh-edit_bad_up "${edit} ${golden}/cmu_131_01.bvh --up w -o ${work}/x.bvh" "^error: --up: 'w' is not an axis.*exit code: 2\n")
+cli_test(bvh-edit_bad_units "${edit} ${golden}/cmu_131_01.bvh --units furlong -o ${work}/x.bvh" "^error: --units: furlong not in.*exit code: 2\n")
+cli_test(bvh-edit_up_not_humanoid "${edit} ${work}/chain.bvh --up z -o ${work}/never.bvh; test -e ${work}/never.bvh || echo no file"
+  "^error: .*chain\\.bvh: not a humanoid: no Hips: .* \\(--up and --units need the file's own up axis and unit\\)\nno file\nexit code: 0\n")
+
+# bvh-retarget: a Bandai walk on the CMU skeleton and back; mappings from bvh-info --json.
+set(retarget "$<TARGET_FILE:bvh-retarget>")
+cli_test(bvh-retarget_help "${retarget} --help" "Usage: .*--to.*--source-map.*Example:.*exit code: 0\n")
+cli_test(bvh-retarget_version "${retarget} --version" "^bvh-retarget \\(strider\\) ${PROJECT_VERSION}\nexit code: 0\n")
+cli_test(bvh-retarget_no_target "${retarget} ${golden}/cmu_131_01.bvh -o ${work}/x.bvh" "^error: --to is required.*exit code: 2\n")
+cli_test(bvh-retarget_bandai_to_cmu "${retarget} ${golden}/dataset-2_walk_normal_013.bvh --to ${golden}/cmu_131_01.bvh -o - | ${info} -"
+  "joints 31 \\(root Hips\\), end sites 7, channels 96\n  frames 210 at 30 fps.*cmu units.*up \\+y, forward \\+z.*22 of 22 bones mapped.*exit code: 0\n")
+cli_test(bvh-retarget_with_maps "${info} --json ${golden}/cmu_131_01.bvh > ${work}/cmu-info.json && sed -n '/\"humanoid\": {/,/^  }/p' ${work}/cmu-info.json | sed '1s/.*/{/' > ${work}/cmu-map.json && ${retarget} ${golden}/dataset-2_run_normal_001.bvh --to ${golden}/cmu_131_01.bvh --target-map ${work}/cmu-map.json -o ${work}/run-cmu.bvh && ${info} ${work}/run-cmu.bvh"
+  "frames 68 at 30 fps.*exit code: 0\n")
+cli_test(bvh-retarget_bad_map "printf '{\"bones\": {\"Hips\": \"Pelvis\"}}' > ${work}/bad-map.json && ${retarget} ${golden}/cmu_131_01.bvh --to ${golden}/cmu_131_01.bvh --target-map ${work}/bad-map.json -o ${work}/never2.bvh; test -e ${work}/never2.bvh || echo no file"
+  "^error: .*bad-map\\.json: mapping: Hips names joint 'Pelvis', which the file does not have\nno file\nexit code: 0\n")
+cli_test(bvh-retarget_not_humanoid "${retarget} ${golden}/cmu_131_01.bvh --to ${work}/chain.bvh -o ${work}/never3.bvh"
+  "^error: .*chain\\.bvh: not a humanoid: no Hips: no joint has two legs and a spine hanging from it\nexit code: 1\n")
+
 # bvh-edit
 cli_test(bvh-edit_no_output "${edit} ${golden}/cmu_131_01.bvh" "^error: --output is required.*exit code: 2\n")
 cli_test(bvh-edit_bad_fps "${edit} ${golden}/cmu_131_01.bvh --fps 0 -o ${work}/x.bvh" "^error: --fps.*exit code: 2\n")
