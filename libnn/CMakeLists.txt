@@ -2,7 +2,6 @@
 # about motion.
 find_package(OpenMP REQUIRED)
 add_library(strider_nn
-  src/rng.cpp
   src/layers.cpp
   src/loss.cpp
   src/adam.cpp

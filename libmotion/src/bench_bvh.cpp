@@ -1,5 +1,7 @@
 #include "strider/motion/bench.h"
 
+#include "strider/common/timing.h"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -16,18 +18,10 @@ namespace strider::motion {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
+// The median seconds of `repeats` runs.
 template <class F>
 double median_seconds(int repeats, F&& run) {
-  std::vector<double> t;
-  for (int r = 0; r < std::max(repeats, 1); ++r) {
-    const auto start = Clock::now();
-    run();
-    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return median_ms(repeats, run) / 1000;
 }
 
 // Converts every number in the bytes with std::from_chars and nothing else: words are skipped.

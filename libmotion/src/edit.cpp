@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "strider/common/random.h"
 #include "strider/motion/kinematics.h"
 
 namespace strider::motion {
@@ -217,31 +218,9 @@ void scale_lengths(BvhDocument& doc, double factor) {
   }
 }
 
-namespace {
-
-// splitmix64: a tiny generator whose stream is fixed by its definition (no library
-// implementation differences across machines).
-struct SplitMix {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
-  std::uint64_t below(std::uint64_t n) { return next() % n; }
-  double normal() {  // Box-Muller, one value per call
-    const double u = 1.0 - uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * kPi * v);
-  }
-};
-
-}  // namespace
-
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
   BvhDocument out = doc;
-  SplitMix rng{c.seed};
+  SplitMix64 rng(c.seed);  // a stream fixed by its definition on every machine
   std::vector<int> rotating;
   for (std::size_t j = 0; j < doc.joints.size(); ++j)
     if (!rotation_channels(doc.joints[j]).empty()) rotating.push_back(int(j));

@@ -1,5 +1,7 @@
 #include "strider/nn/bench.h"
 
+#include "strider/common/timing.h"
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -12,19 +14,10 @@ namespace strider::nn {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
+// The median milliseconds of `repeats` runs after `warmup` untimed ones.
 template <class F>
-double median_ms(int repeats, int warmup, F&& run) {
-  for (int i = 0; i < warmup; ++i) run();
-  std::vector<double> t;
-  for (int r = 0; r < std::max(repeats, 1); ++r) {
-    const auto start = Clock::now();
-    run();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+double median_ms_warm(int repeats, int warmup, F&& run) {
+  return strider::median_ms(repeats, run, warmup);
 }
 
 Tensor<float> random_tensor(int b, int c, int f, Rng& rng) {
@@ -42,7 +35,7 @@ double gemm_gflops(int threads) {
   const int n = 1536;
   Eigen::setNbThreads(threads);
   Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
-  const double ms = median_ms(5, 1, [&] { c.noalias() = a * b; });
+  const double ms = median_ms_warm(5, 1, [&] { c.noalias() = a * b; });
   Eigen::setNbThreads(1);
   return 2.0 * n * n * double(n) / (ms * 1e6);
 }
@@ -64,7 +57,7 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
 
   auto ae_params = ae.parameters();
   Tensor<float> dh;  // sized on the first step, reused after: no allocation in a step
-  const double ae_ms = median_ms(o.repeats, 3, [&] {
+  const double ae_ms = median_ms_warm(o.repeats, 3, [&] {
     zero_grad(ae_params);
     const auto& h = ae.encode(X, true, rng);
     const auto& y = ae.decode(h, true, rng);
@@ -78,7 +71,7 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
 
   auto reg_params = reg.parameters();
   Tensor<float> dh_reg;
-  const double reg_ms = median_ms(o.repeats, 3, [&] {
+  const double reg_ms = median_ms_warm(o.repeats, 3, [&] {
     ae.set_frozen(true);
     zero_grad(reg_params);
     const auto& h = reg.forward(Tr, true, rng);
@@ -94,9 +87,9 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
 
   const auto x1 = random_tensor(1, D, N, rng), t1 = random_tensor(1, T, N, rng);
   const double content_ms =
-      median_ms(50, 3, [&] { ae.decode(reg.forward(t1, false, rng), false, rng); });
+      median_ms_warm(50, 3, [&] { ae.decode(reg.forward(t1, false, rng), false, rng); });
   const double roundtrip_ms =
-      median_ms(50, 3, [&] { ae.decode(ae.encode(x1, false, rng), false, rng); });
+      median_ms_warm(50, 3, [&] { ae.decode(ae.encode(x1, false, rng), false, rng); });
 
   auto style_transfer = [&] {
     std::vector<float> gs;
@@ -125,7 +118,7 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
     ae.decode(h, false, rng);
     ae.set_frozen(false);
   };
-  const double style_ms = median_ms(3, 1, style_transfer);
+  const double style_ms = median_ms_warm(3, 1, style_transfer);
 
   // FLOPs of one training step: forward, plus backward to weights and (but for the first
   // layer) to inputs, each as much as the forward product.

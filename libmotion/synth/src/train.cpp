@@ -167,7 +167,7 @@ Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t se
   for (const auto& l : clips.labels) names.insert(l.file);
   std::vector<std::string> takes(names.begin(), names.end());
   Rng rng(seed ^ 0x5eed5911ULL);  // its own stream: the split does not move with the training draws
-  for (std::size_t i = takes.size(); i > 1; --i) std::swap(takes[i - 1], takes[rng.below(i)]);
+  shuffle(takes, rng);
   std::size_t n_valid = std::size_t(std::ceil(share * double(takes.size())));
   if (takes.size() < 2) n_valid = 0;
   const std::set<std::string> valid(takes.begin(), takes.begin() + std::ptrdiff_t(n_valid));
@@ -244,7 +244,7 @@ void resume_from_checkpoint(Run& run) {
 double train_epoch(Run& run, const std::function<void(int, int, int, double)>& on_batch) {
   const TrainConfig& config = run.config;
   std::vector<int> order = run.split.train;
-  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[run.rng.below(i)]);
+  shuffle(order, run.rng);
   const int batches =
       int((order.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
   double sum = 0;

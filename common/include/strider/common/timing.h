@@ -64,4 +64,18 @@ inline double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
 }
 
+// The median wall-clock milliseconds of `repeats` calls of `run` (at least one), after `warmup`
+// untimed calls.
+template <class F>
+double median_ms(int repeats, F&& run, int warmup = 0) {
+  for (int i = 0; i < warmup; ++i) run();
+  std::vector<double> t;
+  for (int r = 0; r < std::max(repeats, 1); ++r) {
+    Stopwatch watch;
+    run();
+    t.push_back(watch.elapsed_ms());
+  }
+  return median(std::move(t));
+}
+
 }  // namespace strider

@@ -1,5 +1,5 @@
 #pragma once
-// Training windows cut from features, and the normalisation of DESIGN §3 (points 7 and 8).
+// Training windows cut from features, and the normalisation of docs/design.md §3 (points 7 and 8).
 #include <string>
 #include <vector>
 

@@ -1,6 +1,7 @@
 #pragma once
-// Whole-document edits: resampling, left/right mirroring, trimming and unit scaling. Each
-// returns a document with the same joint tree and channel layout as its input.
+// Whole-document edits: resampling, left/right mirroring, trimming, unit scaling and seeded
+// corruption (the repair benchmark). Each returns a document with the same joint tree and
+// channel layout as its input.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Skeleton profiles and the network's view of a take (DESIGN §3): per frame, the root-local
+// Skeleton profiles and the network's view of a take (docs/design.md §3): per frame, the root-local
 // positions of the reference point and the J profile joints, the root's local velocity and
 // turning rate, and four foot contacts.
 // The channel layout is FeatureLayout's.

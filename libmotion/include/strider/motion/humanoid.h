@@ -1,6 +1,6 @@
 #pragma once
 // Any humanoid BVH skeleton seen through the bone roles of the Unity Humanoid convention
-// (DESIGN §12), with the take's world up axis, facing and length unit.
+// (docs/design.md §12), with the take's world up axis, facing and length unit.
 //
 // Roles: Hips (the pelvis joint the legs and spine hang from), Spine, Chest, UpperChest, Neck,
 // Head, and per side Shoulder (clavicle), UpperArm (shoulder joint), LowerArm (elbow), Hand

@@ -1,6 +1,6 @@
 #pragma once
-// Positions -> BVH (DESIGN §7): the rotations and root translation of a target skeleton that
-// put its profile joints on given world positions, frame by frame, in the target's own channel
+// Positions -> BVH (docs/design.md §7): the rotations and root translation of a target skeleton
+// that put its profile joints on given world positions, frame by frame, in the target's own channel
 // layout, so the result imports like any file of that skeleton.
 //
 // Per frame, parents before children: the node nearest the root that has position channels, on

@@ -3,10 +3,11 @@
 // field measures"). Both takes are resampled to a common rate and seen through their skeleton
 // profiles, so the two may come from different skeleton families and frame rates.
 //
-//  - MPJPE: mean distance of the root-local positions (DESIGN §3) of the profile joints, cm.
+//  - MPJPE: mean distance of the root-local positions (docs/design.md §3) of the profile joints,
+//  cm.
 //  - Foot skate: mean horizontal speed (cm/s) of the four foot joints from frame t to t+1 over
-//    the frames t labelled as contacts (DESIGN §3 point 6: slower than 1 m/s and below 18 cm
-//    for an ankle, 10 cm for a toe), and the share of those frames sliding faster than
+//    the frames t labelled as contacts (docs/design.md §3 point 6: slower than 1 m/s and below 18
+//    cm for an ankle, 10 cm for a toe), and the share of those frames sliding faster than
 //    skate_limit. Against a reference, the take's feet are measured on the reference's contact
 //    frames, so a foot that slides too fast to label itself planted still counts.
 //  - Bone-length error: mean |length - reference length| over the profile's bones and frames

@@ -1,6 +1,6 @@
 #pragma once
-// Retargeting (DESIGN §12): one take's motion on another humanoid skeleton, written with the
-// target's hierarchy, offsets, names, channel layout, unit and up axis.
+// Retargeting (docs/design.md §12): one take's motion on another humanoid skeleton, written with
+// the target's hierarchy, offsets, names, channel layout, unit and up axis.
 //
 // Both skeletons are seen through their humanoid mappings (humanoid.h). Source world
 // coordinates are turned onto the target's up axis (up_axis_rotation) and scaled to its unit.

@@ -1,5 +1,5 @@
 #pragma once
-// The two networks of the design (DESIGN §4), as reusable modules over layers.h.
+// The two networks of the design (docs/design.md §4), as reusable modules over layers.h.
 //
 // Autoencoder (the motion manifold), shapes channels x frames per sample:
 //   encode: Dropout -> Conv1d(C -> H, width) -> MaxPool2 -> PReLU|ReLU : C x F -> H x F/2

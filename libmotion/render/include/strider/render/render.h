@@ -1,7 +1,7 @@
 #pragma once
-// Pictures of motion (DESIGN §1, motion-render): filmstrips of stick figures, animations of them
-// (GIF, animated WebP), curves of one joint over time, and training-loss charts. Every picture is
-// drawn through cairo and written in the format its output's extension names, through a
+// Pictures of motion (docs/design.md §1, motion-render): filmstrips of stick figures, animations of
+// them (GIF, animated WebP), curves of one joint over time, and training-loss charts. Every picture
+// is drawn through cairo and written in the format its output's extension names, through a
 // temporary file renamed into place, so a failed render never leaves a partial picture.
 //
 // Coordinates: BVH files here are Y up (rotation.h); figures are drawn in metres, converted with

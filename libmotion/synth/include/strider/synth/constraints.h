@@ -1,6 +1,6 @@
 #pragma once
-// The costs of DESIGN §5 on decoded, un-normalised motion (one window, the network's layout:
-// channels x frames, channel c of frame t at c * frames + t), with their gradients. Lengths
+// The costs of docs/design.md §5 on decoded, un-normalised motion (one window, the network's
+// layout: channels x frames, channel c of frame t at c * frames + t), with their gradients. Lengths
 // are in centimetres and turning in degrees inside the costs, so that the four terms have
 // comparable sizes with unit weights.
 //

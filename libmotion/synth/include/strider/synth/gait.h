@@ -1,6 +1,6 @@
 #pragma once
-// The gait model (DESIGN §6): how the training takes step against their speed, so that a path
-// drawn in a file (speeds only) gets foot contacts like those of real motion.
+// The gait model (docs/design.md §6): how the training takes step against their speed, so that a
+// path drawn in a file (speeds only) gets foot contacts like those of real motion.
 //
 // Per training window: speed = mean horizontal root speed (m/s); cadence = gait cycles per
 // second of one foot (contact onsets of an ankle per second, both feet averaged); the share of

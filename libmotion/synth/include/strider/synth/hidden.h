@@ -1,7 +1,7 @@
 #pragma once
-// Working in the manifold's hidden space (DESIGN §5, §6): a take's features cut into windows
-// and encoded, hidden units optimised against the constraint costs through the frozen decoder,
-// and decoded windows blended back into one take of features and world positions.
+// Working in the manifold's hidden space (docs/design.md §5, §6): a take's features cut into
+// windows and encoded, hidden units optimised against the constraint costs through the frozen
+// decoder, and decoded windows blended back into one take of features and world positions.
 #include <functional>
 #include <string>
 #include <vector>
@@ -64,9 +64,10 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
                                     const std::vector<double>& bone_lengths,
                                     const OptimiseOptions& options, const HiddenTerm& extra = {});
 
-// Contact labels of the decoded motion of h (DESIGN §3 point 6, the thresholds of `options`,
-// at `fps`): a foot joint is planted at frame t when its world speed from t to t+1, in the local
-// terms of the foot cost, and its height are below the thresholds. Replaces targets[b].contacts.
+// Contact labels of the decoded motion of h (docs/design.md §3 point 6, the thresholds of
+// `options`, at `fps`): a foot joint is planted at frame t when its world speed from t to t+1, in
+// the local terms of the foot cost, and its height are below the thresholds. Replaces
+// targets[b].contacts.
 void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile,
                       const nn::Tensor<float>& h, double fps, const motion::FeatureOptions& options,
                       std::vector<ConstraintTargets>& targets);

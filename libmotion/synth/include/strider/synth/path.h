@@ -1,9 +1,9 @@
 #pragma once
-// Paths drawn in a file (DESIGN §6, samples/paths/README.md): line, arc and stop segments with
-// speeds, turned into the root-motion feature channels (local x/z velocity, turning rate) that
+// Paths drawn in a file (docs/design.md §6, samples/paths/README.md): line, arc and stop segments
+// with speeds, turned into the root-motion feature channels (local x/z velocity, turning rate) that
 // motion-synth follows, with foot contacts from the checkpoint's gait model.
 //
-// Conventions are those of the features (DESIGN §3): Y up, metres; a yaw turns the facing
+// Conventions are those of the features (docs/design.md §3): Y up, metres; a yaw turns the facing
 // direction onto +Z, so the facing direction is (-sin yaw, 0, cos yaw); the character's left is
 // +X when it faces +Z; a LEFT turn (counter-clockwise seen from above) has NEGATIVE turning.
 #include <string>

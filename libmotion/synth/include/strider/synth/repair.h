@@ -1,7 +1,7 @@
 #pragma once
-// motion-repair's work (DESIGN §5, §7): a take projected onto the motion manifold and pulled,
-// in hidden space, towards its own foot contacts, the floor, its skeleton's bone lengths and
-// its root trajectory; then back to world positions and, by IK, onto its own skeleton.
+// motion-repair's work (docs/design.md §5, §7): a take projected onto the motion manifold and
+// pulled, in hidden space, towards its own foot contacts, the floor, its skeleton's bone lengths
+// and its root trajectory; then back to world positions and, by IK, onto its own skeleton.
 #include <string>
 
 #include <nlohmann/json.hpp>

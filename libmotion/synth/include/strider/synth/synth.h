@@ -1,7 +1,7 @@
 #pragma once
-// motion-synth's work (DESIGN §6): a new take with the style of a content clip (or of a named
-// entry of the model's style bank) that follows a path (a clip's trajectory and contacts, or a
-// path spec with contacts from the gait model).
+// motion-synth's work (docs/design.md §6): a new take with the style of a content clip (or of a
+// named entry of the model's style bank) that follows a path (a clip's trajectory and contacts, or
+// a path spec with contacts from the gait model).
 //
 // Seed method (Zhou et al.): H_c = regressor(path); start at H = H_c; minimise
 //   alpha * sum (Gram(H) - G_s)^2 + beta * sum (H - H_c)^2          (Gram(H) = H H^T / frames)
