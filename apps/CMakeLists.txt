@@ -1,6 +1,7 @@
 add_library(strider_cli STATIC cli.cpp)
 target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_version PRIVATE strider_warnings)
+target_link_libraries(strider_cli PUBLIC strider_common)
 target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
   STRIDER_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt")
 

@@ -1,5 +1,6 @@
 // bvh-edit: trim, resample, mirror and rescale a BVH file.
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 
 int main(int argc, char** argv) {
@@ -9,7 +10,7 @@ int main(int argc, char** argv) {
       "bvh-edit"};
   std::string input, output, frames;
   double fps = 0, scale = 0;
-  bool mirror = false;
+  bool mirror = false, force = false;
   strider::motion::Corruption corruption;
   app.add_option("IN", input, "Input BVH ('-' reads stdin)")->required();
   app.add_option("-o,--output", output, "Output BVH ('-' writes stdout)")->required();
@@ -47,9 +48,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->needs(seed);
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
   return strider::cli::run(app, argc, argv, [&] {
+    strider::check_output_path(output, {input}, strider::FileKind::bvh, force);
     strider::motion::BvhDocument doc = strider::motion::read_bvh_file(input);
     const std::string name = input == "-" ? "<stdin>" : input;
     try {
@@ -58,12 +61,12 @@ int main(int argc, char** argv) {
         doc = strider::motion::trim(doc, r.begin, r.end);
       }
       if (fps > 0) doc = strider::motion::resample(doc, fps);
+      if (mirror) doc = strider::motion::mirror(doc);
+      if (scale > 0) strider::motion::scale_lengths(doc, scale);
+      if (*seed) doc = strider::motion::corrupt(doc, corruption);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
-    if (mirror) doc = strider::motion::mirror(doc);
-    if (scale > 0) strider::motion::scale_lengths(doc, scale);
-    if (*seed) doc = strider::motion::corrupt(doc, corruption);
     strider::motion::write_bvh_file(doc, output);
     return strider::cli::kOk;
   });

@@ -1,19 +1,49 @@
 #include "cli.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <iostream>
 
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "strider/common/fileio.h"
 #include "strider/version.h"
 
 namespace strider::cli {
 
 namespace {
 int verbosity = 0;
+
+// Flushes stdout and reports a write error that happened at any time during the run (a full
+// disk, /dev/full, a closed pipe without SIGPIPE): output that was lost is a failed run.
+int check_stdout(int status) {
+  errno = 0;
+  std::cout.flush();
+  const bool flushed = std::fflush(stdout) == 0;
+  if (flushed && !std::ferror(stdout) && std::cout.good()) return status;
+  const int err = errno != 0 ? errno : EIO;
+  print_error(std::string("writing standard output: ") + std::strerror(err));
+  return status == kOk ? kFailed : status;
 }
+// CLI11's message, with the subcommands named when one is missing or unknown.
+std::string usage_message(CLI::App& app, const CLI::ParseError& e) {
+  std::string message = e.what();
+  const auto subcommands = app.get_subcommands([](CLI::App*) { return true; });
+  if (subcommands.empty() || message.find("subcommand") == std::string::npos) return message;
+  std::string names;
+  for (std::size_t i = 0; i < subcommands.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == subcommands.size() ? " or " : ", ") +
+             subcommands[i]->get_name();
+  message = "A subcommand is required: " + names;
+  const auto extra = app.remaining();
+  if (!extra.empty()) message += " ('" + extra.front() + "' is not one)";
+  return message;
+}
+}  // namespace
 
 void add_common(CLI::App& app, const std::string& example) {
   app.set_version_flag("--version", std::string(app.get_name()) + " (strider) " + kVersion);
@@ -45,13 +75,13 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return check_stdout(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return check_stdout(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return check_stdout(app.exit(e));
   } catch (const CLI::ParseError& e) {
-    print_error(std::string(e.what()) + " (see " + app.get_name() + " --help)");
+    print_error(usage_message(app, e) + " (see " + app.get_name() + " --help)");
     return kUsage;
   }
   auto logger = spdlog::stderr_logger_st("strider");
@@ -60,12 +90,17 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   spdlog::set_level(verbosity > 0   ? spdlog::level::debug
                     : verbosity < 0 ? spdlog::level::err
                                     : spdlog::level::info);
+  int status = kFailed;
   try {
-    return body();
+    status = body();
+  } catch (const strider::UsageError& e) {
+    print_error(e.what());
+    status = kUsage;
   } catch (const std::exception& e) {
     print_error(e.what());
-    return kFailed;
+    status = kFailed;
   }
+  return check_stdout(status);
 }
 
 }  // namespace strider::cli

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/motion/prep.h"
 
 int main(int argc, char** argv) {
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
   const std::string configs = strider::cli::config_dir();
   std::string config_path, output, skeleton, export_dir;
   std::vector<std::string> inputs;
-  bool stats = false, print_config = false, json = false;
+  bool stats = false, print_config = false, json = false, force = false;
   app.add_option("INPUT", inputs, "BVH files or directories (searched recursively)");
   app.add_option("-o,--output", output, "Clip set to write (clips.bin)");
   app.add_option("--config", config_path,
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
   app.add_flag("--json", json,
                "Print a JSON summary (takes, windows, padding share, profile, output) on stdout");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-prep -o clips.bin ../shared/data/bandai-locomotion --stats");
   return strider::cli::run(app, argc, argv, [&] {
@@ -50,6 +52,9 @@ int main(int argc, char** argv) {
     }
     const auto files = strider::motion::collect_bvh_files(inputs);
     if (files.empty()) throw std::runtime_error("no .bvh files in the inputs");
+    auto read = files;
+    read.push_back(config_path);
+    strider::check_output_path(output, read, strider::FileKind::clip_set, force);
     const auto profile =
         skeleton.empty() ? strider::motion::detect_profile(strider::motion::read_bvh_file(files[0]),
                                                            files[0], configs + "/skeletons")

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/render/render.h"
 
 namespace {
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> files, losses, colours;
   std::string output, view = "side", joint;
   int times = 6, width = 0, height = 0;
+  bool force = false;
   app.add_option("FILE", files, "BVH files ('-' reads stdin)");
   app.add_option("-o,--output", output, "Picture to write, PATH.png or PATH.svg")
       ->required()
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
   loss_option->excludes(curves_option);
   for (auto* filmstrip_only : {times_option, view_option})
     filmstrip_only->excludes(curves_option)->excludes(loss_option);
+  app.add_flag("--force", force, "Write the picture even over an existing file of another kind");
   strider::cli::add_common(
       app,
       "motion-render ../shared/data/golden/dataset-2_walk_normal_013.bvh "
@@ -101,6 +104,13 @@ int main(int argc, char** argv) {
       strider::cli::print_error("'-' (stdin) can be given only once");
       return strider::cli::kUsage;
     }
+    auto inputs = files;
+    inputs.insert(inputs.end(), losses.begin(), losses.end());
+    strider::check_output_path(output, inputs,
+                               render::format_for_path(output) == render::ImageFormat::svg
+                                   ? strider::FileKind::svg
+                                   : strider::FileKind::png,
+                               force);
     std::vector<render::Rgb> palette;
     for (const auto& c : colours) palette.push_back(render::parse_color(c));
     try {

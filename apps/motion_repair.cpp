@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   std::string model_path = strider::cli::default_model(), input, output, report, config, skeleton;
   int iterations = -1;
   double learning_rate = 0, smoothing = -1;
-  bool print_config = false;
+  bool print_config = false, force = false;
   int threads = 2;
   app.add_option("INPUT", input, "BVH take ('-' reads stdin)");
   app.add_option("-o,--output", output, "BVH to write ('-' writes stdout)");
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app, "motion-repair noisy.bvh -o clean.bvh --report report.json");
   return strider::cli::run(app, argc, argv, [&] {
     const std::string default_config = strider::cli::config_dir() + "/repair.json";
@@ -64,6 +65,13 @@ int main(int argc, char** argv) {
     if (output == "-" && report == "-") {
       strider::cli::print_error("--output and --report cannot both be stdout");
       return strider::cli::kUsage;
+    }
+    const std::vector<std::string> inputs = {input, model_path, config, skeleton};
+    strider::check_output_path(output, inputs, strider::FileKind::bvh, force);
+    if (!report.empty() && report != "-") {
+      auto read = inputs;
+      read.push_back(output);
+      strider::check_output_path(report, read, strider::FileKind::json, force);
     }
     strider::nn::set_threads(threads);
     auto model = strider::synth::load_model(model_path, strider::cli::config_dir() + "/skeletons");

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   }
   int iterations = -1, threads = 2;
   double fps = 0;
-  bool list_styles = false, print_config = false;
+  bool list_styles = false, print_config = false, force = false;
   app.add_option("--model", model_path, "Model written by motion-train")->capture_default_str();
   app.add_option("--content", content, "BVH clip whose style to keep");
   app.add_option("--style", style,
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
       "--config", config,
       "Synthesis settings (default: configs/synth.json); options given here override it");
   app.add_flag("--print-config", print_config, "Print the settings in force as JSON and exit");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(
       app, "motion-synth --style elderly --path samples/paths/circle.json -o out.bvh");
   // Options given on the command line win over --config's values.
@@ -121,6 +122,13 @@ int main(int argc, char** argv) {
     if (output == "-" && report == "-") {
       strider::cli::print_error("--output and --report cannot both be stdout");
       return strider::cli::kUsage;
+    }
+    const std::vector<std::string> inputs = {model_path, content, path, skeleton, config};
+    strider::check_output_path(output, inputs, strider::FileKind::bvh, force);
+    if (!report.empty() && report != "-") {
+      auto read = inputs;
+      read.push_back(output);
+      strider::check_output_path(report, read, strider::FileKind::json, force);
     }
     const std::string profiles = strider::cli::config_dir() + "/skeletons";
     auto profile_of = [&](const strider::motion::BvhDocument& doc, const std::string& file) {

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
       "frozen decoder (regressor stage), from a JSON config.",
       "motion-train"};
   std::string config_path, report;
-  bool resume = false, print_config = false;
+  bool resume = false, print_config = false, force = false;
   int stop_after = 0;
   app.add_option("--config", config_path,
                  "Training config (configs/autoencoder.json, configs/regressor.json)")
@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_option(
       "--report", report,
       "Write a JSON report (the epochs of this run with their losses and seconds); '-' for stdout");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-train --config configs/autoencoder.json && motion-train "
                            "--config configs/regressor.json");
@@ -37,6 +38,16 @@ int main(int argc, char** argv) {
     if (print_config) {
       std::printf("%s\n", config.to_json().dump(2).c_str());
       return strider::cli::kOk;
+    }
+    // Every output checked before the first epoch: none may be an input, and each directory
+    // must be writable.
+    const std::vector<std::string> inputs = {config_path, config.data, config.autoencoder};
+    strider::check_output_path(config.output, inputs, strider::FileKind::checkpoint, force);
+    strider::check_output_path(config.output + ".csv", inputs, strider::FileKind::csv, force);
+    if (report != "-" && !report.empty()) {
+      auto read = inputs;
+      read.push_back(config.output);
+      strider::check_output_path(report, read, strider::FileKind::json, force);
     }
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
     const auto start = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@ add_library(strider_motion
   src/rotation.cpp
   src/bvh.cpp
   src/bvh_parse.cpp
+  src/plausible.cpp
   src/kinematics.cpp
   src/edit.cpp
   src/info.cpp

@@ -54,6 +54,7 @@ target_compile_definitions(strider_render_tests PRIVATE STRIDER_DEFAULT_DATA="${
 catch_discover_tests(strider_render_tests TEST_PREFIX "render." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_subdirectory(cli)
+add_subdirectory(hostile)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
   add_subdirectory(blender)
 endif()

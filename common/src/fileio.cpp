@@ -1,46 +1,202 @@
 #include "strider/common/fileio.h"
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
+#include <cctype>
 #include <cerrno>
+#include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <iterator>
-#include <sstream>
+#include <mutex>
 #include <stdexcept>
 
 namespace strider {
 
-std::string read_text_file(const std::string& path) {
-  if (path == "-") {
-    std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
-    if (std::cin.bad()) throw std::runtime_error("cannot read standard input");
-    return text;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string size_text(std::uint64_t bytes) {
+  if (bytes % (std::uint64_t(1) << 30) == 0) return std::to_string(bytes >> 30) + " GiB";
+  if (bytes % (std::uint64_t(1) << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+std::runtime_error too_large(std::uint64_t max_bytes) {
+  return std::runtime_error("larger than the " + size_text(max_bytes) +
+                            " limit for this kind of input");
+}
+
+// Temporary files being written, for the signal handler: fixed slots, so that the handler only
+// reads memory that is never reallocated, and a lock-free flag per slot.
+constexpr int kTempSlots = 32;
+struct TempSlot {
+  std::atomic<bool> live{false};
+  char path[PATH_MAX];
+};
+TempSlot temp_slots[kTempSlots];
+std::mutex temp_mutex;
+constexpr std::array<int, 3> kCleanupSignals = {SIGINT, SIGTERM, SIGHUP};
+
+extern "C" void remove_temps_and_reraise(int sig) {
+  const int saved = errno;
+  for (auto& slot : temp_slots)
+    if (slot.live.load()) ::unlink(slot.path);
+  errno = saved;
+  // SA_RESETHAND restored the default action; SA_NODEFER lets it act now.
+  ::raise(sig);
+}
+
+void install_cleanup_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : kCleanupSignals) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;
+      struct sigaction sa {};
+      sa.sa_handler = remove_temps_and_reraise;
+      sigemptyset(&sa.sa_mask);
+      sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+      ::sigaction(sig, &sa, nullptr);
+    }
+  });
+}
+
+// Blocks the cleanup signals for its lifetime, so a temporary file is never created unregistered.
+class SignalBlock {
+ public:
+  SignalBlock() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : kCleanupSignals) sigaddset(&set, sig);
+    ::pthread_sigmask(SIG_BLOCK, &set, &old_);
   }
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw std::runtime_error("is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(std::string("cannot read: ") + std::strerror(errno));
-  return std::move(buffer).str();
+  ~SignalBlock() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  SignalBlock(const SignalBlock&) = delete;
+  SignalBlock& operator=(const SignalBlock&) = delete;
+
+ private:
+  sigset_t old_;
+};
+
+int register_temp(const std::string& path) {
+  if (path.size() >= PATH_MAX) return -1;
+  std::lock_guard<std::mutex> lock(temp_mutex);
+  for (int i = 0; i < kTempSlots; ++i) {
+    if (temp_slots[i].live.load()) continue;
+    std::memcpy(temp_slots[i].path, path.c_str(), path.size() + 1);
+    temp_slots[i].live.store(true);
+    return i;
+  }
+  return -1;
+}
+
+void unregister_temp(int slot) {
+  if (slot >= 0) temp_slots[slot].live.store(false);
+}
+
+// Removes `.NAME.tmp-PID-XXXXXX` files of `filename` in `dir` whose writer no longer runs.
+void remove_stale_temps(const fs::path& dir, const std::string& filename) {
+  std::string prefix(1, '.');
+  prefix.append(filename).append(".tmp-");
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string_view name(e->d_name);
+    if (name.size() <= prefix.size() || name.substr(0, prefix.size()) != prefix) continue;
+    const std::string_view rest = name.substr(prefix.size());
+    const auto dash = rest.find('-');
+    if (dash == 0 || dash == std::string_view::npos || rest.size() - dash - 1 != 6) continue;
+    long long pid = 0;
+    bool digits = true;
+    for (char c : rest.substr(0, dash)) {
+      if (c < '0' || c > '9' || pid > INT_MAX / 10) {
+        digits = false;
+        break;
+      }
+      pid = pid * 10 + (c - '0');
+    }
+    if (!digits || pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask)
+    ::unlink((dir / std::string(name)).c_str());
+  }
+  ::closedir(d);
+}
+
+}  // namespace
+
+std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
+                           const std::function<void(std::string_view head)>& check_head) {
+  int fd = 0;
+  if (path != "-") {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw std::runtime_error("is a directory, not a file");
+    fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw std::runtime_error(std::string("cannot open: ") + std::strerror(errno));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() {
+      if (fd > 0) ::close(fd);
+    }
+  } closer{fd};
+  std::string text;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    if (std::uint64_t(st.st_size) > max_bytes) throw too_large(max_bytes);
+    text.reserve(std::size_t(st.st_size));
+  }
+  bool head_checked = !check_head;
+  for (;;) {
+    // The head first, in full, then the rest in pieces of 1 MiB.
+    const std::size_t want = text.size() < kHeadBytes ? kHeadBytes - text.size() : 1 << 20;
+    const std::size_t old = text.size();
+    text.resize(old + want);
+    const ssize_t n = ::read(fd, text.data() + old, want);
+    if (n < 0) {
+      text.resize(old);
+      if (errno == EINTR) continue;
+      throw std::runtime_error(path == "-" ? std::string("cannot read standard input: ") +
+                                                 std::strerror(errno)
+                                           : std::string("cannot read: ") + std::strerror(errno));
+    }
+    text.resize(old + std::size_t(n));
+    if (!head_checked && (n == 0 || text.size() >= kHeadBytes)) {
+      head_checked = true;
+      check_head(std::string_view(text).substr(0, kHeadBytes));
+    }
+    if (n == 0) break;
+    if (text.size() > max_bytes) throw too_large(max_bytes);
+  }
+  return text;
 }
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
+  write_file_atomic(path, [&](const std::function<void(std::string_view)>& put) { put(bytes); });
+}
+
+void write_file_atomic(const std::string& path,
+                       const std::function<void(const std::function<void(std::string_view)>& put)>&
+                           produce) {
   if (path == "-") {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() ||
-        std::fflush(stdout) != 0)
-      throw std::runtime_error("cannot write standard output");
+    produce([](std::string_view piece) {
+      if (std::fwrite(piece.data(), 1, piece.size(), stdout) != piece.size())
+        throw std::runtime_error(std::string("cannot write standard output: ") +
+                                 std::strerror(errno));
+    });
+    if (std::fflush(stdout) != 0)
+      throw std::runtime_error(std::string("cannot write standard output: ") +
+                               std::strerror(errno));
     return;
   }
-  namespace fs = std::filesystem;
+  if (path.empty()) throw std::runtime_error("an output path is required (it is empty)");
   const fs::path target(path);
   std::error_code ec;
   const auto status = fs::status(target, ec);
@@ -49,30 +205,55 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
     if (fs::is_directory(status)) throw std::runtime_error(path + ": is a directory");
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    bool ok = true;
+    try {
+      produce([&](std::string_view piece) {
+        ok = ok && std::fwrite(piece.data(), 1, piece.size(), f) == piece.size();
+      });
+    } catch (...) {
+      std::fclose(f);
+      throw;
+    }
     if (std::fclose(f) != 0 || !ok)
       throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
     return;
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string filename = target.filename().string();
+  remove_stale_temps(dir, filename);
+  install_cleanup_handlers();
   // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
   std::string hidden(1, '.');
-  hidden.append(target.filename().string()).append(".tmp-XXXXXX");
+  hidden.append(filename).append(".tmp-").append(std::to_string(::getpid())).append("-XXXXXX");
   std::string tmpl = (dir / hidden).string();
-  const int fd = ::mkstemp(tmpl.data());
+  int fd = -1, slot = -1;
+  {
+    const SignalBlock block;
+    fd = ::mkstemp(tmpl.data());
+    if (fd >= 0) slot = register_temp(tmpl);
+  }
   if (fd < 0)
     throw std::runtime_error(path + ": cannot create a temporary file: " + std::strerror(errno));
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw std::runtime_error(path + ": cannot write: " + why);
-    }
-    written += static_cast<std::size_t>(n);
+  auto discard = [&] {
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    unregister_temp(slot);
+  };
+  try {
+    produce([&](std::string_view piece) {
+      std::size_t written = 0;
+      while (written < piece.size()) {
+        const ssize_t n = ::write(fd, piece.data() + written, piece.size() - written);
+        if (n < 0) {
+          if (errno == EINTR) continue;
+          throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+        }
+        written += static_cast<std::size_t>(n);
+      }
+    });
+  } catch (...) {
+    discard();
+    throw;
   }
   // mkstemp creates 0600; give the file the usual permissions of a new file.
   const mode_t mask = ::umask(0);
@@ -81,19 +262,99 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   if (::close(fd) != 0 || std::rename(tmpl.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     ::unlink(tmpl.c_str());
+    unregister_temp(slot);
     throw std::runtime_error(path + ": cannot write: " + why);
   }
+  unregister_temp(slot);
 }
 
 nlohmann::json read_json_object(const std::string& path, const std::string& what) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_text_file(path));
+    j = nlohmann::json::parse(read_text_file(path, kMaxJsonBytes));
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read " + what + ": " + e.what());
   }
   if (!j.is_object()) throw std::runtime_error(path + ": " + what + " must be a JSON object");
   return j;
+}
+
+FileKind sniff_file_kind(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return FileKind::empty;
+  char buf[64];
+  ssize_t n;
+  do n = ::read(fd, buf, sizeof buf);
+  while (n < 0 && errno == EINTR);
+  ::close(fd);
+  if (n <= 0) return FileKind::empty;
+  const std::string_view all(buf, std::size_t(n));
+  if (all.substr(0, 8) == "STRIDRCL") return FileKind::clip_set;
+  if (all.substr(0, 8) == "STRIDRNN") return FileKind::checkpoint;
+  if (all.substr(0, 4) == "\x89PNG") return FileKind::png;
+  std::string_view s = all;
+  if (s.substr(0, 3) == "\xEF\xBB\xBF") s.remove_prefix(3);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  auto starts_nocase = [&](std::string_view word) {
+    if (s.size() < word.size()) return false;
+    for (std::size_t i = 0; i < word.size(); ++i)
+      if (std::toupper(static_cast<unsigned char>(s[i])) != word[i]) return false;
+    return true;
+  };
+  if (starts_nocase("HIERARCHY")) return FileKind::bvh;
+  if (starts_nocase("<?XML") || starts_nocase("<SVG")) return FileKind::svg;
+  if (!s.empty() && (s.front() == '{' || s.front() == '[')) return FileKind::json;
+  if (starts_nocase("EPOCH,")) return FileKind::csv;
+  return s.empty() ? FileKind::empty : FileKind::other;
+}
+
+const char* describe(FileKind kind) {
+  switch (kind) {
+    case FileKind::empty: return "an empty file";
+    case FileKind::bvh: return "a BVH file";
+    case FileKind::clip_set: return "a clip set";
+    case FileKind::checkpoint: return "a model or checkpoint";
+    case FileKind::png: return "a PNG picture";
+    case FileKind::svg: return "an SVG picture";
+    case FileKind::json: return "a JSON file";
+    case FileKind::csv: return "a loss CSV";
+    case FileKind::other: break;
+  }
+  return "a file of another kind";
+}
+
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs,
+                       FileKind expected, bool force) {
+  if (output == "-") return;
+  if (output.empty()) throw UsageError("an output path is required (it is empty)");
+  struct stat out {};
+  const bool exists = ::stat(output.c_str(), &out) == 0;
+  if (exists && S_ISDIR(out.st_mode)) throw UsageError(output + ": is a directory, not a file");
+  for (const auto& input : inputs) {
+    if (input.empty() || input == "-") continue;
+    struct stat in {};
+    const bool same_path = fs::path(input).lexically_normal() == fs::path(output).lexically_normal();
+    const bool same_file = exists && ::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev &&
+                           in.st_ino == out.st_ino;
+    if (same_path || same_file)
+      throw UsageError(output + ": is also an input of this run (" + input +
+                       "); writing it would destroy the input: choose another output");
+  }
+  if (exists && !S_ISREG(out.st_mode)) return;  // a device or FIFO: written in place
+  const fs::path dir = fs::path(output).has_parent_path() ? fs::path(output).parent_path()
+                                                          : fs::path(".");
+  struct stat d {};
+  if (::stat(dir.c_str(), &d) != 0 || !S_ISDIR(d.st_mode))
+    throw std::runtime_error(output + ": cannot write: directory '" + dir.string() +
+                             "' does not exist");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(output + ": cannot write in directory '" + dir.string() +
+                             "': " + std::strerror(errno));
+  if (!exists || force) return;
+  const FileKind found = sniff_file_kind(output);
+  if (found != FileKind::empty && found != expected)
+    throw UsageError(output + ": exists and is " + describe(found) + ", not " +
+                     describe(expected) + "; choose another output or pass --force");
 }
 
 namespace {

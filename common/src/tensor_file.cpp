@@ -131,7 +131,14 @@ void TensorFile::save(const std::string& path) const { write_file_atomic(path, s
 void TensorFile::load(const std::string& path) {
   std::string bytes;
   try {
-    bytes = read_text_file(path);
+    // The magic is checked on the first bytes, so a file of another kind is never read whole.
+    bytes = read_text_file(path, kMaxInputBytes, [&](std::string_view head) {
+      if (head.size() < 8 || std::memcmp(head.data(), kind_.magic, 8) != 0)
+        throw TensorFileError(path + ": not a strider " + kind_.noun + " (wrong magic); " +
+                              kind_.hint);
+    });
+  } catch (const TensorFileError&) {
+    throw;
   } catch (const std::exception& e) {
     throw TensorFileError(path + ": " + e.what());
   }
@@ -172,6 +179,7 @@ void TensorFile::parse(const std::string& bytes, const std::string& source) {
   const std::size_t data_size = body - data_start;
   try {
     meta = header.at("meta");
+    std::uint64_t previous_end = 0;
     for (const auto& entry : header.at("tensors")) {
       NamedTensor t;
       t.name = entry.at("name").get<std::string>();
@@ -189,6 +197,13 @@ void TensorFile::parse(const std::string& bytes, const std::string& source) {
       }
       if (count * width != size || offset > data_size || size > data_size - offset)
         throw fail("tensor '" + t.name + "' does not fit its shape or the file");
+      // The writer lays tensors out in header order without gaps; a range that starts before the
+      // previous one ends would alias its bytes.
+      if (offset < previous_end)
+        throw fail("tensor '" + t.name + "' overlaps the previous tensor's bytes (offset " +
+                   std::to_string(offset) + " < " + std::to_string(previous_end) +
+                   "); the file is corrupted");
+      previous_end = offset + size;
       t.bytes.assign(bytes.begin() + std::ptrdiff_t(data_start + offset),
                      bytes.begin() + std::ptrdiff_t(data_start + offset + size));
       tensors_.push_back(std::move(t));

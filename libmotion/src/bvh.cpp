@@ -145,6 +145,7 @@ std::string write_bvh(const BvhDocument& doc) {
 }
 
 void write_bvh_file(const BvhDocument& doc, const std::string& path) {
+  check_plausible(doc, path == "-" ? "<stdout>" : path);
   write_file_atomic(path, write_bvh(doc));
 }
 

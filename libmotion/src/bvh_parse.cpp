@@ -462,13 +462,25 @@ BvhDocument parse_bvh(std::string_view text, const std::string& source_name,
 }
 
 BvhDocument read_bvh_file(const std::string& path, const BvhLimits& limits) {
+  const std::string name = path == "-" ? "<stdin>" : path;
   std::string text;
   try {
-    text = read_text_file(path);
+    // A BVH starts with HIERARCHY (after a byte order mark and white space): anything else is
+    // reported by the parser from the first bytes, so `yes |` or /dev/zero is not read whole.
+    text = read_text_file(path, kMaxInputBytes, [&](std::string_view head) {
+      std::string_view s = head;
+      if (s.substr(0, 3) == "\xEF\xBB\xBF") s.remove_prefix(3);
+      while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+      if (s.empty() || (s.size() >= 9 && iequals(s.substr(0, 9), "HIERARCHY"))) return;
+      if (s.size() < 9 && iequals(s, std::string_view("HIERARCHY").substr(0, s.size()))) return;
+      parse_bvh(head, name, limits);  // throws at the first token
+    });
+  } catch (const BvhError&) {
+    throw;
   } catch (const std::exception& e) {
-    throw BvhError(path == "-" ? "<stdin>" : path, 0, 0, e.what());
+    throw BvhError(name, 0, 0, e.what());
   }
-  return parse_bvh(text, path == "-" ? "<stdin>" : path, limits);
+  return parse_bvh(text, name, limits);
 }
 
 }  // namespace strider::motion

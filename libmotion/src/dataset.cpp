@@ -140,9 +140,84 @@ void save_clips(const ClipSet& clips, const std::string& path) {
   file.save(path);
 }
 
+namespace {
+
+std::string shape_text(const std::vector<std::int64_t>& s) {
+  std::string t = "[";
+  for (std::size_t i = 0; i < s.size(); ++i) t += (i ? "," : "") + std::to_string(s[i]);
+  return t + "]";
+}
+
+// Checks the header of a loaded clip set against the feature layout and the tensors actually
+// present, before anything is sized by it.
+void check_clip_header(const TensorFile& file, const std::string& path) {
+  auto fail = [&](const std::string& what) { return TensorFileError(path + ": " + what); };
+  const auto& meta = file.meta;
+  for (const char* key : {"fps", "window", "stride", "channels"})
+    if (!meta.contains(key) || !meta.at(key).is_number())
+      throw fail(std::string("bad clip set header: '") + key + "' is missing or not a number");
+  if (!meta.contains("labels") || !meta.at("labels").is_array())
+    throw fail("bad clip set header: 'labels' is missing or not an array");
+  const double fps = meta.at("fps").get<double>();
+  if (!std::isfinite(fps) || fps <= 0 || fps > kMaxClipFps)
+    throw fail("clip set fps " + std::to_string(fps) + " is outside (0, " +
+               std::to_string(int(kMaxClipFps)) + "]");
+  const auto window = meta.at("window").get<double>(), stride = meta.at("stride").get<double>(),
+             channels = meta.at("channels").get<double>();
+  if (window != std::floor(window) || window < kMinClipWindow || window > kMaxClipWindow ||
+      std::fmod(window, 2) != 0)
+    throw fail("clip set window " + std::to_string(window) + " must be an even number of frames in [" +
+               std::to_string(kMinClipWindow) + ", " + std::to_string(kMaxClipWindow) +
+               "] (the networks pool pairs of frames)");
+  if (stride != std::floor(stride) || stride < 1 || stride > window)
+    throw fail("clip set stride " + std::to_string(stride) + " must be in [1, window]");
+  // The feature layout: 3 (J + 1) positions, 3 root-motion channels and 4 contacts.
+  int joints = -1;
+  if (meta.contains("profile_definition") && meta.at("profile_definition").is_object() &&
+      meta.at("profile_definition").contains("joints") &&
+      meta.at("profile_definition").at("joints").is_array())
+    joints = int(meta.at("profile_definition").at("joints").size());
+  const int layout = joints >= 1 ? 3 * (joints + 1) + 7 : -1;
+  if (layout > 0 && channels != layout)
+    throw fail("clip set channels " + std::to_string(std::int64_t(channels)) +
+               " do not match its profile's feature layout: 3 * (" + std::to_string(joints) +
+               " joints + 1) + 7 = " + std::to_string(layout));
+  if (layout < 0 && (channels != std::floor(channels) || channels < 13 ||
+                     std::fmod(channels - 7, 3) != 0 || channels > 3 * (10000 + 1) + 7))
+    throw fail("clip set channels " + std::to_string(std::int64_t(channels)) +
+               " are not a feature layout 3 * (J + 1) + 7 with J >= 1 joints");
+  const auto n = std::int64_t(meta.at("labels").size()), c = std::int64_t(channels),
+             w = std::int64_t(window);
+  const std::vector<std::pair<const char*, std::vector<std::int64_t>>> expected = {
+      {"windows", {n, c, w}}, {"mask", {n, w}}, {"stats.mean", {c}}, {"stats.std", {c}}};
+  for (const auto& [name, shape] : expected) {
+    if (!file.has(name)) throw fail(std::string("clip set has no tensor '") + name + "'");
+    const auto& actual = file.tensor(name).shape;
+    if (actual != shape)
+      throw fail(std::string("clip set tensor '") + name + "' has shape " + shape_text(actual) +
+                 ", but its header (" + std::to_string(n) + " labels, " + std::to_string(c) +
+                 " channels, window " + std::to_string(w) + ") says " + shape_text(shape));
+  }
+}
+
+void check_clip_values(const std::vector<float>& values, const std::vector<float>& mask,
+                       const Normalisation& stats, const std::string& path) {
+  for (float v : values)
+    if (!std::isfinite(v)) throw TensorFileError(path + ": clip set windows hold NaN or Inf");
+  for (float m : mask)
+    if (!(m >= 0 && m <= 1)) throw TensorFileError(path + ": clip set mask is not within [0, 1]");
+  for (std::size_t i = 0; i < stats.mean.size(); ++i)
+    if (!std::isfinite(stats.mean[i]) || !std::isfinite(stats.std[i]) || !(stats.std[i] > 0))
+      throw TensorFileError(path + ": clip set statistics of channel " + std::to_string(i) +
+                            " are not finite with a positive std");
+}
+
+}  // namespace
+
 ClipSet load_clips(const std::string& path) {
   TensorFile file(kClipsKind);
   file.load(path);
+  check_clip_header(file, path);
   ClipSet clips;
   try {
     clips.profile = file.meta.at("profile").get<std::string>();
@@ -160,8 +235,12 @@ ClipSet load_clips(const std::string& path) {
     const auto mask = file.values<float>("mask", {n, w});
     clips.stats.mean = file.values<double>("stats.mean", {c});
     clips.stats.std = file.values<double>("stats.std", {c});
+    check_clip_values(values, mask, clips.stats, path);
     for (std::int64_t i = 0; i < n; ++i) {
       const auto& l = labels.at(std::size_t(i));
+      if (l.at("start").get<int>() < 0 || l.at("source").get<int>() < 0)
+        throw TensorFileError(path + ": clip set label " + std::to_string(i) +
+                              " has a negative start or source");
       clips.labels.push_back({l.at("file").get<std::string>(), l.at("content").get<std::string>(),
                               l.at("style").get<std::string>(), l.at("start").get<int>(),
                               l.at("mirrored").get<bool>()});

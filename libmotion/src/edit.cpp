@@ -1,5 +1,6 @@
 #include "strider/motion/edit.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -24,13 +25,21 @@ double source_frame_time(const BvhDocument& doc) {
 
 BvhDocument resample(const BvhDocument& doc, double fps) {
   if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("frame rate must be positive");
+  if (fps > kMaxFps)
+    throw std::invalid_argument("frame rate " + std::to_string(fps) + " is above the " +
+                                std::to_string(int(kMaxFps)) + " fps limit");
   if (doc.frame_count == 0)
     throw std::invalid_argument("cannot resample a document without frames");
-  BvhDocument out = doc;
   const double dt = source_frame_time(doc);
   const double duration = (doc.frame_count - 1) * dt;
-  const long long count = static_cast<long long>(std::floor(duration * fps + 1e-6)) + 1;
-  if (count > 100000000) throw std::invalid_argument("resampling would make more than 1e8 frames");
+  const double frames = std::floor(duration * fps + 1e-6) + 1;
+  if (!(frames * std::max(doc.channel_count, 1) <= double(kMaxResampleValues)))
+    throw std::invalid_argument("resampling to " + std::to_string(fps) + " fps would make " +
+                                std::to_string((long long)std::min(frames, 9e18)) +
+                                " frames, more than the limit of " +
+                                std::to_string(kMaxResampleValues) + " motion values");
+  BvhDocument out = doc;
+  const long long count = static_cast<long long>(frames);
   out.frame_count = static_cast<int>(count);
   out.frame_time = 1.0 / fps;
   out.motion.assign(static_cast<std::size_t>(count) * doc.channel_count, 0.0);
@@ -208,6 +217,23 @@ FrameRange parse_frame_range(const std::string& text, int frame_count) {
 }
 
 void scale_lengths(BvhDocument& doc, double factor) {
+  if (!std::isfinite(factor) || factor <= 0)
+    throw std::invalid_argument("the scale factor must be finite and positive");
+  double largest = 0;
+  for (const auto& j : doc.joints)
+    largest = std::max({largest, std::abs(j.offset.x), std::abs(j.offset.y), std::abs(j.offset.z)});
+  for (int f = 0; f < doc.frame_count; ++f) {
+    const double* row = doc.frame(f);
+    for (const auto& j : doc.joints)
+      for (std::size_t c = 0; c < j.channels.size(); ++c)
+        if (is_position(j.channels[c]))
+          largest = std::max(largest, std::abs(row[j.first_channel + c]));
+  }
+  if (!(largest * factor <= kMaxCoordinate))
+    throw std::invalid_argument("scaling by " + std::to_string(factor) +
+                                " makes a length of " + std::to_string(largest * factor) +
+                                ", more than the " + std::to_string(kMaxCoordinate) +
+                                " file units a take may hold");
   for (auto& j : doc.joints) j.offset = j.offset * factor;
   for (int f = 0; f < doc.frame_count; ++f) {
     double* row = doc.frame(f);
@@ -240,6 +266,11 @@ struct SplitMix {
 }  // namespace
 
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
+  if (!std::isfinite(c.noise_degrees) || c.noise_degrees < 0 || c.noise_degrees > 1e6 ||
+      !std::isfinite(c.spike_degrees) || c.spike_degrees < 0 || c.spike_degrees > 1e6 ||
+      !(c.spike_share >= 0 && c.spike_share <= 1))
+    throw std::invalid_argument(
+        "corruption needs finite noise and spike degrees in [0, 1e6] and a spike share in [0, 1]");
   BvhDocument out = doc;
   SplitMix rng{c.seed};
   std::vector<int> rotating;

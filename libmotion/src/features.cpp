@@ -1,8 +1,10 @@
 #include "strider/motion/features.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -20,7 +22,10 @@ int index_of(const std::vector<std::string>& names, const std::string& name) {
   return -1;
 }
 
-// Gaussian smoothing along time, edges clamped to the first and last value.
+// Gaussian smoothing along time, edges clamped to the first and last value. The kernel reaches
+// 4 sigma (sigma at most kMaxSigmaFrames); where that is past both ends of the take, the taps
+// beyond an end all read the end's value and are summed into one weight, so the work is bounded
+// by the take's length squared.
 std::vector<double> smooth(const std::vector<double>& x, double sigma) {
   if (sigma <= 0 || x.size() < 2) return x;
   const int radius = int(std::ceil(4 * sigma));
@@ -31,6 +36,19 @@ std::vector<double> smooth(const std::vector<double>& x, double sigma) {
   for (auto& k : kernel) k /= sum;
   const int n = int(x.size());
   std::vector<double> y(x.size());
+  if (radius >= n) {
+    // tail[m] = sum of the kernel's taps m..radius (the kernel is symmetric).
+    std::vector<double> tail(std::size_t(radius + 2), 0.0);
+    for (int m = radius; m >= 0; --m)
+      tail[std::size_t(m)] = tail[std::size_t(m + 1)] + kernel[std::size_t(m + radius)];
+    for (int t = 0; t < n; ++t) {
+      // Taps t+1.. before the start read x[0]; taps n-t.. after the end read x[n-1].
+      double acc = tail[std::size_t(t + 1)] * x.front() + tail[std::size_t(n - t)] * x.back();
+      for (int j = 0; j < n; ++j) acc += kernel[std::size_t(j - t + radius)] * x[std::size_t(j)];
+      y[std::size_t(t)] = acc;
+    }
+    return y;
+  }
   for (int t = 0; t < n; ++t) {
     double acc = 0;
     for (int i = -radius; i <= radius; ++i)
@@ -135,6 +153,7 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
                           const std::vector<int>& joint_map, const FeatureOptions& options) {
   const int J = int(profile.joints.size()), T = doc.frame_count;
   if (T < 2) throw std::invalid_argument("features need at least two frames");
+  check_feature_options(options);
   const auto world = forward_kinematics(doc);
   const double unit = profile.metres_per_unit, fps = 1.0 / doc.frame_time;
   std::vector<vec3> p(std::size_t(T) * J);
@@ -256,6 +275,26 @@ void mirror_features(Features& f, const std::vector<std::pair<int, int>>& pairs)
     std::swap(row[root + 3], row[root + 5]);
     std::swap(row[root + 4], row[root + 6]);
   }
+}
+
+}  // namespace strider::motion
+
+namespace strider::motion {
+
+void check_feature_options(const FeatureOptions& options) {
+  const std::pair<const char*, double> sigmas[] = {
+      {"the reference smoothing sigma", options.reference_sigma},
+      {"the facing smoothing sigma", options.facing_sigma},
+      {"the position smoothing sigma", options.position_sigma}};
+  for (const auto& [what, sigma] : sigmas)
+    if (!std::isfinite(sigma) || sigma < 0 || sigma > kMaxSigmaFrames) {
+      char text[160];
+      std::snprintf(text, sizeof text, "%s %g frames is outside [0, %g] frames", what, sigma,
+                    kMaxSigmaFrames);
+      throw std::invalid_argument(text);
+    }
+  for (double v : {options.contact_speed, options.contact_height_ankle, options.contact_height_toe})
+    if (!std::isfinite(v)) throw std::invalid_argument("contact thresholds must be finite");
 }
 
 }  // namespace strider::motion

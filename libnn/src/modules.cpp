@@ -23,11 +23,51 @@ int poly_half(int width) {
   const int left = (width - 1) / 2;
   return std::max(-poly_offset(0, 0, left), poly_offset(1, width - 1, left));
 }
+
+void check_size(const char* what, int value) {
+  if (value < 1 || value > kMaxLayerSize)
+    throw std::invalid_argument(std::string("network ") + what + " " + std::to_string(value) +
+                                " is outside [1, " + std::to_string(kMaxLayerSize) + "]");
+}
+
+void check_parameters(const char* network, long double count) {
+  if (count > (long double)kMaxParameters)
+    throw std::invalid_argument(std::string("the ") + network + " would have " +
+                                std::to_string((long long)count) + " parameters, more than the " +
+                                std::to_string(kMaxParameters) + " limit");
+}
+
+const AutoencoderConfig& checked(const AutoencoderConfig& c) {
+  check_size("channels", c.channels);
+  check_size("hidden units", c.hidden);
+  check_size("width", c.width);
+  const long double C = c.channels, H = c.hidden, K = c.width;
+  // Encoder, decoder and the decoder's polyphase form (2C outputs, at most K taps).
+  check_parameters("autoencoder", C * H * K * 4 + 2 * H + 3 * C);
+  return c;
+}
+
+const RegressorConfig& checked(const RegressorConfig& c) {
+  check_size("inputs", c.inputs);
+  check_size("hidden units", c.hidden);
+  if (c.widths.size() != 3 || c.channels.size() != 2)
+    throw std::invalid_argument("the regressor needs 3 widths and 2 inner channel counts");
+  for (int w : c.widths) check_size("width", w);
+  for (int ch : c.channels) check_size("channels", ch);
+  const long double in[3] = {(long double)c.inputs, (long double)c.channels[0],
+                             (long double)c.channels[1]};
+  const long double out[3] = {(long double)c.channels[0], (long double)c.channels[1],
+                              (long double)c.hidden};
+  long double count = c.hidden;
+  for (int i = 0; i < 3; ++i) count += in[i] * out[i] * c.widths[std::size_t(i)] + out[i];
+  check_parameters("regressor", count);
+  return c;
+}
 }  // namespace
 
 template <class T>
 Autoencoder<T>::Autoencoder(const AutoencoderConfig& c)
-    : config_(c),
+    : config_(checked(c)),
       drop_in_(c.dropout),
       drop_hidden_(c.dropout),
       enc_("ae.enc", c.channels, c.hidden, c.width),
@@ -191,7 +231,7 @@ void Autoencoder<T>::backward_decode(const Tensor<T>& dy, Tensor<T>* dh) {
 
 template <class T>
 Regressor<T>::Regressor(const RegressorConfig& c)
-    : config_(c),
+    : config_(checked(c)),
       drop1_(c.dropout),
       drop2_(c.dropout),
       drop3_(c.dropout),

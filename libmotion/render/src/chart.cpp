@@ -60,8 +60,10 @@ Axis axis_for(const std::vector<double>& values, bool log) {
     return a;
   }
   if (hi - lo < 1e-12 * std::max(1.0, std::fabs(hi))) {
-    lo -= 0.5;
-    hi += 0.5;
+    // Widened by at least a few units in the last place, so the range is never empty.
+    const double w = std::max(0.5, std::fabs(hi) * 1e-9);
+    lo -= w;
+    hi += w;
   }
   const double pad = 0.05 * (hi - lo);
   a.lo = lo - pad;
@@ -82,9 +84,13 @@ std::vector<double> ticks_for(const Axis& a, int target) {
     return ticks;
   }
   const double step = nice_step((a.hi - a.lo) / std::max(target, 1));
-  // Multiples of the step, counted in integers so that rounding does not accumulate.
-  for (auto k = std::ceil(a.lo / step); k * step <= a.hi + step * 1e-9; k += 1)
-    ticks.push_back(k * step);
+  if (!(step > 0) || !std::isfinite(step)) return ticks;
+  // Multiples of the step, counted in integers so that rounding does not accumulate, and at
+  // most kMaxTicks of them (far from zero k + 1 may not advance).
+  constexpr int kMaxTicks = 1000;
+  const double first = std::ceil(a.lo / step);
+  for (int i = 0; i < kMaxTicks && (first + i) * step <= a.hi + step * 1e-9; ++i)
+    ticks.push_back((first + i) * step);
   return ticks;
 }
 

@@ -50,13 +50,22 @@ void line(Canvas& c, const Projector& p, motion::vec3 a, motion::vec3 b) {
 
 // A 0.5 m grid on the floor around the figure, fixed to the world, so it slides under a moving
 // figure.
+constexpr int kMaxGridLines = 1000;
+
 void draw_grid(Canvas& c, const Projector& p, const Rect& cell) {
   const double step = 0.5, reach = 0.75 * std::max(cell.w, cell.h) / p.scale + 0.5;
   const double x0 = std::floor((p.focus.x - reach) / step) * step,
                z0 = std::floor((p.focus.z - reach) / step) * step;
   const double x1 = p.focus.x + reach, z1 = p.focus.z + reach;
-  for (double x = x0; x <= x1; x += step) line(c, p, {x, 0, z0}, {x, 0, z1});
-  for (double z = z0; z <= z1; z += step) line(c, p, {x0, 0, z}, {x1, 0, z});
+  // Lines counted from the range (far from the origin x += step would not advance), at most
+  // kMaxGridLines a side.
+  const double nx = std::floor((x1 - x0) / step), nz = std::floor((z1 - z0) / step);
+  const int lines_x = nx >= 0 && nx < kMaxGridLines ? int(nx) : kMaxGridLines;
+  const int lines_z = nz >= 0 && nz < kMaxGridLines ? int(nz) : kMaxGridLines;
+  for (int i = 0; i <= lines_x; ++i)
+    line(c, p, {x0 + i * step, 0, z0}, {x0 + i * step, 0, z1});
+  for (int i = 0; i <= lines_z; ++i)
+    line(c, p, {x0, 0, z0 + i * step}, {x1, 0, z0 + i * step});
   c.set_colour(kGrid);
   c.set_dash(Dash::solid, 1);
   cairo_stroke(c.cr());

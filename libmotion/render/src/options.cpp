@@ -56,6 +56,7 @@ Rgb default_color(std::size_t k) {
 }
 
 ImageFormat format_for_path(const std::string& path) {
+  if (path.empty()) throw OptionError("an output path is required: -o PATH.png or PATH.svg");
   const std::string s = lower(path);
   if (ends_with(s, ".png") && s.size() > 4) return ImageFormat::png;
   if (ends_with(s, ".svg") && s.size() > 4) return ImageFormat::svg;

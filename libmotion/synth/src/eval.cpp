@@ -44,6 +44,7 @@ double position_error(const float* predicted, const motion::Window& truth,
 nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::string& clips_path,
                                       bool all_takes) {
   const auto ck = Checkpoint::load(model_path);
+  check_model_header(ck, model_path);
   const auto config = ck.meta.at("config");
   const motion::ClipSet clips = motion::load_clips(clips_path);
   const motion::Normalisation& stats = clips.stats;

@@ -1,6 +1,7 @@
 #include "strider/synth/hidden.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "strider/nn/adam.h"
 
@@ -144,6 +145,21 @@ ConstraintCosts costs_of(Model& model, const motion::SkeletonProfile& profile,
   return window_costs(model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
 }
 
+void check_descent(const std::string& what, int step, double first, double loss) {
+  const bool finite = std::isfinite(loss);
+  if (finite && !(loss > 1 && loss > kMaxLossGrowth * first)) return;
+  char text[256];
+  if (!finite)
+    std::snprintf(text, sizeof text, "%s diverged at step %d: the loss is %g", what.c_str(), step,
+                  loss);
+  else
+    std::snprintf(text, sizeof text,
+                  "%s diverged at step %d: the loss grew from %.4g to %.4g (more than %g times)",
+                  what.c_str(), step, first, loss, kMaxLossGrowth);
+  throw std::runtime_error(std::string(text) +
+                           "; lower the learning rate or the loss weights (--alpha, --beta)");
+}
+
 OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile& profile,
                                     Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
@@ -164,13 +180,15 @@ OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile&
     result.after = costs;
     result.iterations = it;
     totals.push_back(costs.total());
+    check_descent("the constraint optimisation", it, totals.front(), costs.total());
     if (it == options.iterations) break;
     if (it >= 10 && totals[std::size_t(it) - 10] - costs.total() <
                         options.tolerance * totals[std::size_t(it) - 10])
       break;
     dh.resize_zero(h.batch, h.channels, h.frames);
     model.autoencoder.backward_decode(dy, &dh);
-    if (extra) extra(h, dh);  // after: it may run the networks again, overwriting their buffers
+    // After: it may run the networks again, overwriting their buffers.
+    if (extra) check_descent("the constraint optimisation's extra term", it, HUGE_VAL, extra(h, dh));
     hidden.grad = dh.data;
     adam.step({&hidden}, it + 1);
   }

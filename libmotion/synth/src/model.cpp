@@ -19,6 +19,7 @@ AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& c, 
 
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir) {
   const auto ck = Checkpoint::load(path);
+  check_model_header(ck, path);
   try {
     const int channels = ck.meta.at("channels").get<int>();
     auto model =

@@ -34,11 +34,20 @@ std::string segment_problem(const PathSegment& s) {
   switch (s.kind) {
     case PathSegment::Kind::line:
       if (!(s.length > 0)) return "line length must be > 0, not " + number(s.length);
+      if (!(s.length <= kMaxPathMetres))
+        return "line length " + number(s.length) + " m is more than the " +
+               number(kMaxPathMetres) + " m limit";
       break;
     case PathSegment::Kind::arc:
       if (!(s.radius > 0)) return "arc radius must be > 0, not " + number(s.radius);
+      if (!(s.radius <= kMaxPathMetres))
+        return "arc radius " + number(s.radius) + " m is more than the " +
+               number(kMaxPathMetres) + " m limit";
       if (s.angle == 0 || !std::isfinite(s.angle))
         return "arc angle must not be " + number(s.angle);
+      if (!(s.path_length() <= kMaxPathMetres))
+        return "arc length " + number(s.path_length()) + " m is more than the " +
+               number(kMaxPathMetres) + " m limit";
       break;
     case PathSegment::Kind::stop:
       if (!(s.seconds >= 0) || !std::isfinite(s.seconds))
@@ -47,6 +56,9 @@ std::string segment_problem(const PathSegment& s) {
   }
   if (!(s.speed > 0) || !std::isfinite(s.speed))
     return (s.speed < 0 ? "negative speed " : "speed must be > 0, not ") + number(s.speed);
+  if (s.speed > kMaxPathSpeed)
+    return "speed " + number(s.speed) + " m/s is more than the " + number(kMaxPathSpeed) +
+           " m/s limit";
   return "";
 }
 
@@ -167,6 +179,13 @@ PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source) {
         else
           throw std::runtime_error(at + "start: unknown key '" + k + "' (x, z, heading)");
       }
+      if (!(std::abs(spec.start_position.x) <= kMaxPathMetres &&
+            std::abs(spec.start_position.z) <= kMaxPathMetres))
+        throw std::runtime_error(at + "start: x and z must be within +-" + number(kMaxPathMetres) +
+                                 " m");
+      if (!(std::abs(spec.start_heading) <= 360))
+        throw std::runtime_error(at + "start: heading must be within +-360 degrees, not " +
+                                 number(spec.start_heading));
     } else {
       throw std::runtime_error(at + "unknown key '" + key +
                                "' (segments, acceleration, start, description)");
@@ -325,6 +344,11 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
   if (duration * fps > kMaxFrames)
     throw std::runtime_error("path: " + number(duration * fps) + " frames, more than the " +
                              number(kMaxFrames) + " limit");
+  if (duration * fps > double(kMaxPathFrames))
+    throw std::runtime_error("path: lasts " + number(duration) + " s, " +
+                             number(std::ceil(duration * fps)) + " frames at " + number(fps) +
+                             " fps, more than the " + std::to_string(kMaxPathFrames) +
+                             " frames a path may produce");
   PathTrajectory out;
   out.fps = fps;
   out.duration = duration;

@@ -135,7 +135,13 @@ PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::st
   if (!model.gait)
     throw std::runtime_error(
         model.source + ": holds no gait model, so it cannot follow a path spec (" + source + ")");
-  const PathTrajectory t = trajectory_of(spec, model.fps);
+  const PathTrajectory t = [&] {
+    try {
+      return trajectory_of(spec, model.fps);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(source + ": " + e.what());
+    }
+  }();
   const auto channels = path_channels(*model.gait, t);
   PathInput p;
   p.source = source;
@@ -231,6 +237,7 @@ SynthResult synthesize(Model& model, const PathInput& path, const std::vector<fl
     const double loss =
         squared_distance(h, hc, options.beta, &dh) + style_loss(h, dh, options.alpha);
     if (it == 0) style_before = loss;
+    check_descent("the style descent", it, style_before, loss);
     style_after = loss;
     if (it == steps) break;
     hidden.grad = dh.data;

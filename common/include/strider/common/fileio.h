@@ -1,26 +1,77 @@
 #pragma once
-// File I/O shared by libmotion and libnn (and knowing neither): whole-file reads, writes that
-// never leave a partial file, and CRC-32.
+// File I/O shared by libmotion and libnn (and knowing neither): bounded whole-file reads, writes
+// that never leave a partial file, the checks every tool makes on its output paths, and CRC-32.
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace strider {
 
-// Reads a whole file, or stdin for "-". Throws std::runtime_error("cannot open: ...") and the
-// like, without the path (callers put the path in front).
-std::string read_text_file(const std::string& path);
+// The most any read takes in (a regular file or standard input): 4 GiB. A BVH of several GB
+// reads; an endless stream (`yes |`, /dev/zero) stops with an error at this size.
+inline constexpr std::uint64_t kMaxInputBytes = std::uint64_t(4) << 30;
+// The most a JSON file (configs, path specs, skeleton profiles) may hold: 16 MiB.
+inline constexpr std::uint64_t kMaxJsonBytes = std::uint64_t(16) << 20;
+// How many leading bytes `read_text_file` hands to its head check (fewer if the file is shorter).
+inline constexpr std::size_t kHeadBytes = 4096;
 
-// Writes bytes to `path` through a temporary file in the same directory renamed into place, so
-// an interrupted or failed write never leaves a partial file ("-" writes stdout). Throws
+// A usage mistake found after option parsing (an output that would destroy an input, ...): the
+// tools report it with exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a whole file, or stdin for "-", of at most `max_bytes` bytes. When `check_head` is
+// given it is called with the first kHeadBytes bytes (all of them for a shorter input) before
+// the rest is read, so a file of the wrong kind is rejected without reading it whole; whatever
+// it throws propagates. Throws std::runtime_error("cannot open: ...", "is a directory, not a
+// file", "larger than the N MiB limit ...") and the like, without the path (callers put the path
+// in front).
+std::string read_text_file(const std::string& path, std::uint64_t max_bytes = kMaxInputBytes,
+                           const std::function<void(std::string_view head)>& check_head = {});
+
+// Writes bytes to `path` through a temporary file `.NAME.tmp-PID-XXXXXX` in the same directory
+// renamed into place, so a failed write never leaves a partial file ("-" writes stdout; a device
+// or FIFO is written directly). SIGINT and SIGTERM during the write remove the temporary file
+// before the process ends (the signal is then re-raised with its default action). SIGKILL
+// cannot be caught: its temporary file stays until the next write of the same target, which
+// removes the temporary files of that target left by processes no longer running. Throws
 // std::runtime_error naming the path.
 void write_file_atomic(const std::string& path, std::string_view bytes);
+// The same with the bytes produced in pieces: `produce` calls `put` for each piece, in order.
+// An exception from `produce` removes the temporary file and propagates.
+void write_file_atomic(const std::string& path,
+                       const std::function<void(const std::function<void(std::string_view)>& put)>&
+                           produce);
 
-// Reads and parses a JSON object file; `what` names it in errors ("the prep config"). Throws
-// std::runtime_error "PATH: cannot read WHAT: ..." or "PATH: WHAT must be a JSON object".
+// Reads and parses a JSON object file of at most kMaxJsonBytes; `what` names it in errors ("the
+// prep config"). Throws std::runtime_error "PATH: cannot read WHAT: ..." or "PATH: WHAT must be
+// a JSON object".
 nlohmann::json read_json_object(const std::string& path, const std::string& what);
+
+// The kinds of file the tools write, told apart by their first bytes.
+enum class FileKind { empty, bvh, clip_set, checkpoint, png, svg, json, csv, other };
+// The kind of an existing regular file from its first bytes (BVH "HIERARCHY" after an optional
+// byte order mark and white space, the clip-set and checkpoint magics, PNG, SVG/XML, a JSON
+// object or array, a loss CSV "epoch,"). Returns FileKind::empty for an empty or unreadable file.
+FileKind sniff_file_kind(const std::string& path);
+// "a BVH file", "a clip set", ... for messages.
+const char* describe(FileKind kind);
+
+// Checks, before any work starts, that a tool may write `output` (a file of kind `expected`):
+// "-" (stdout) and existing devices or FIFOs always pass. Otherwise the directory must exist and
+// be writable, `output` must not be a directory, and it must not be one of `inputs` (same path,
+// or the same file by device and inode); unless `force`, an existing non-empty file must be of
+// the expected kind. Throws UsageError naming the output for an input or a file of another kind
+// (exit code 2), std::runtime_error naming it for a missing or unwritable directory (exit 1).
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs,
+                       FileKind expected, bool force);
 
 // CRC-32 (IEEE 802.3, the zlib polynomial), continuing from `crc` (0 to start).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);

@@ -85,14 +85,27 @@ struct BvhLimits {
 // count that the data does not hold and a non-positive frame time.
 BvhDocument parse_bvh(std::string_view text, const std::string& source_name,
                       const BvhLimits& limits = {});
-// Reads the whole file (or stdin for "-") and parses it. Throws BvhError if unreadable.
+// Reads the whole file (or stdin for "-", at most kMaxInputBytes of strider/common/fileio.h)
+// and parses it. Input that does not start like a BVH is rejected from its first bytes. Throws
+// BvhError if unreadable, too large or malformed.
 BvhDocument read_bvh_file(const std::string& path, const BvhLimits& limits = {});
 
 // Writes the document as BVH text with tab indentation, LF line ends and every number in its
 // shortest round-trip form, so parse_bvh(write_bvh(d)) reproduces d exactly.
 std::string write_bvh(const BvhDocument& doc);
+// The largest coordinate a written take may reach, in file units: 100 km in millimetres, the
+// smallest unit in use. Applies to OFFSETs, position channels and every joint's world position.
+inline constexpr double kMaxCoordinate = 1e8;
+// The largest rotation channel value a written take may hold, in degrees.
+inline constexpr double kMaxAngleDegrees = 1e9;
+// Checks that a document is fit to be written: a finite positive frame time, every OFFSET and
+// motion value finite, coordinates (local and world, by forward kinematics) within
+// kMaxCoordinate and angles within kMaxAngleDegrees. Throws std::runtime_error "WHAT: ..." naming
+// the joint and frame of the first offending value (diverged or absurd motion).
+void check_plausible(const BvhDocument& doc, const std::string& what);
 // Writes to `path` ("-" for stdout) through a temporary file renamed into place, so a failed
-// run never leaves a partial file. Throws std::runtime_error naming the path on failure.
+// run never leaves a partial file. Checks the document first (check_plausible). Throws
+// std::runtime_error naming the path on failure.
 void write_bvh_file(const BvhDocument& doc, const std::string& path);
 
 }  // namespace strider::motion

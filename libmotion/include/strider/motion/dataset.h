@@ -68,7 +68,14 @@ struct ClipSet {
   Normalisation stats;
 };
 void save_clips(const ClipSet& clips, const std::string& path);
-// Throws TensorFileError naming the file for a damaged or foreign file.
+// What a clip set's header may say: frame rate, window length (even: the networks pool pairs of
+// frames).
+inline constexpr double kMaxClipFps = 1000;
+inline constexpr int kMinClipWindow = 2, kMaxClipWindow = 100000;
+// Throws TensorFileError naming the file for a damaged or foreign file: a header whose fps,
+// window, stride or channels are out of range or disagree with the feature layout
+// 3 * (J + 1) + 7 of its profile (J joints) or with the tensors' shapes, NaN or Inf values, a mask
+// outside [0, 1], statistics that are not finite with a positive std.
 ClipSet load_clips(const std::string& path);
 
 }  // namespace strider::motion

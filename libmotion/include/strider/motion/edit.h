@@ -14,11 +14,17 @@ namespace strider::motion {
 // place over long takes instead of drifting by the rounding; any other frame time as written.
 double source_frame_time(const BvhDocument& doc);
 
+// The highest frame rate resampling (bvh-edit --fps, motion-prep, motion-synth --fps) makes.
+inline constexpr double kMaxFps = 1000;
+// The most motion values (frames x channels) a resampled document may hold: 2^27 (1 GiB).
+inline constexpr long long kMaxResampleValues = 1LL << 27;
+
 // Resamples to `fps` frames per second over the same duration: the new frame m sits at time
 // m / fps (source frame f at f * source_frame_time); rotations of joints with three rotation
 // channels are slerped and written back in the joint's own order, continuous with the source
 // angles; other channels are interpolated linearly. A new frame that falls on a source frame copies
-// it exactly. Throws std::invalid_argument for fps <= 0 or a document without frames.
+// it exactly. Throws std::invalid_argument for fps <= 0 or above kMaxFps, a document without
+// frames, or an output of more than kMaxResampleValues motion values (frames x channels).
 BvhDocument resample(const BvhDocument& doc, double fps);
 // The document itself when it already runs at `fps` (within 1e-6 relative), else resample().
 BvhDocument at_frame_rate(const BvhDocument& doc, double fps);
@@ -52,7 +58,9 @@ struct FrameRange {
 // std::invalid_argument with a message naming the text.
 FrameRange parse_frame_range(const std::string& text, int frame_count);
 
-// Multiplies every length (OFFSETs and position channels) by `factor`.
+// Multiplies every length (OFFSETs and position channels) by `factor`. Throws
+// std::invalid_argument, changing nothing, for a factor that is not finite and positive or that
+// would make a length beyond kMaxCoordinate (bvh.h).
 void scale_lengths(BvhDocument& doc, double factor);
 
 // The documented, seeded corruption the repair is measured against: Gaussian noise of
@@ -66,6 +74,8 @@ struct Corruption {
   double spike_degrees = 30;
   std::uint64_t seed = 1;
 };
+// Throws std::invalid_argument for noise or spike degrees that are not finite or outside
+// [0, 1e6], or a spike share outside [0, 1].
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& corruption);
 
 }  // namespace strider::motion

@@ -62,8 +62,16 @@ struct Features {
   double* row(int f) { return values.data() + std::size_t(f) * channels; }
   const double* row(int f) const { return values.data() + std::size_t(f) * channels; }
 };
+// Throws std::invalid_argument (checked by check_feature_options) for a sigma that is not
+// finite or outside [0, kMaxSigmaFrames], or contact thresholds that are not finite.
 Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile,
                           const std::vector<int>& joint_map, const FeatureOptions& options = {});
+
+// The widest Gaussian smoothing, in frames: 1000 (17 s at 60 fps; wider is flat over a take).
+inline constexpr double kMaxSigmaFrames = 1000;
+// Throws std::invalid_argument naming the option for a sigma that is not finite or outside
+// [0, kMaxSigmaFrames] frames, or a contact threshold that is not finite.
+void check_feature_options(const FeatureOptions& options);
 
 // World positions (metres) of the reference point and the J joints for every feature row:
 // rows x (J + 1), from integrating the root motion from the start yaw and reference point.

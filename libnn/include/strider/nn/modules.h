@@ -25,6 +25,13 @@ namespace strider::nn {
 
 enum class Activation : std::uint8_t { ReLU, PReLU };
 
+// The largest network a module is built for: each of channels, hidden units, widths and inner
+// channels at most kMaxLayerSize, and at most kMaxParameters parameters in all (the default
+// autoencoder has about 0.94 M, with its polyphase decoder 1.9 M). Constructors throw
+// std::invalid_argument naming the limit beyond them, before allocating.
+inline constexpr int kMaxLayerSize = 16384;
+inline constexpr long long kMaxParameters = 1LL << 24;
+
 struct AutoencoderConfig {
   int channels = 73, hidden = 256, width = 25;
   double dropout = 0.25;

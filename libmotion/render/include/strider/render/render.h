@@ -37,7 +37,8 @@ Rgb default_color(std::size_t k);
 
 enum class ImageFormat { png, svg };
 // The format an output path names by its extension (.png or .svg, any letter case). Throws
-// OptionError ("OUTPUT must end in .png or .svg") otherwise.
+// OptionError ("an output path is required" for an empty path, "OUTPUT must end in .png or
+// .svg") otherwise.
 ImageFormat format_for_path(const std::string& path);
 
 // Where the camera looks from. The camera looks horizontally along (sin A, 0, cos A) for the

@@ -48,6 +48,13 @@ void check_optimise_options(const OptimiseOptions& o, const std::string& source)
 // The keys read_optimise_option reads, as JSON.
 nlohmann::ordered_json optimise_options_json(const OptimiseOptions& o);
 
+// A descent is diverging when its loss is not finite, or when it is above 1 and has grown past
+// kMaxLossGrowth times its first value.
+inline constexpr double kMaxLossGrowth = 1e3;
+// Throws std::runtime_error "WHAT diverged at step STEP: ..." (with what to lower) when `loss`,
+// the loss at `step` of a descent whose loss at step 0 was `first`, is diverging.
+void check_descent(const std::string& what, int step, double first, double loss);
+
 struct OptimiseResult {
   ConstraintCosts before, after;  // mean over the windows
   int iterations = 0;
@@ -64,6 +71,7 @@ using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<f
 
 // Minimises the constraint costs of decode(h) (plus `extra` when given, e.g. synthesis's style
 // loss, which is not part of the reported costs) over h with Adam (fresh moments), in place.
+// Throws std::runtime_error (check_descent) when the costs diverge.
 OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile& profile,
                                     nn::Tensor<float>& h,
                                     const std::vector<ConstraintTargets>& targets,

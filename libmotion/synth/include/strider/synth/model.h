@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "strider/common/tensor_file.h"
 #include "strider/motion/dataset.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/gait.h"
@@ -36,7 +37,14 @@ struct Model {
 nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json& train_config,
                                                    int channels);
 
-// Loads `path`. A model written before profiles were stored gets its profile by name from
+// Checks a model file's header before anything is built from it: channels, window and fps in
+// range (the clip-set limits of dataset.h), config.hidden and config.width within
+// nn::kMaxLayerSize, every tensor the header implies present with the shape it implies (names
+// and shapes: autoencoder, regressor if present, statistics, styles) and every value finite.
+// Throws TensorFileError "PATH: ..." for the first problem found.
+void check_model_header(const TensorFile& file, const std::string& path);
+
+// Loads `path` (checked by check_model_header first). A model written before profiles were stored gets its profile by name from
 // `profiles_dir` (configs/skeletons). Throws TensorFileError naming the file for a damaged or
 // foreign file, std::runtime_error for a missing part.
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir);

@@ -35,11 +35,19 @@ struct PathSpec {
   double start_heading = 0;  // degrees counter-clockwise seen from above, 0 = facing +Z (= -yaw)
 };
 
+// Limits of a path spec: lengths, radii, arcs and start coordinates within kMaxPathMetres,
+// speeds up to kMaxPathSpeed, and at most kMaxPathFrames frames sampled (5 minutes at 60 fps),
+// which bounds the memory and time of synthesising along it (besides the 3,600 s duration cap).
+inline constexpr double kMaxPathMetres = 100000;
+inline constexpr double kMaxPathSpeed = 50;
+inline constexpr int kMaxPathFrames = 18000;
+
 // Reads a path spec from a parsed JSON object (format in samples/paths/README.md); `source`
 // names it in errors. Throws std::runtime_error with one line "SOURCE: segment N: WHAT" (N from
 // 1) or "SOURCE: WHAT" for: missing or empty segments, a segment that is not an object, with no
 // kind or two kinds or an unknown key, a missing or non-number value, speed/radius/length <= 0,
-// a negative stop, an arc of 0 degrees, acceleration <= 0, an unknown top-level key.
+// a negative stop, an arc of 0 degrees, acceleration <= 0, an unknown top-level key, a value
+// beyond the limits above, a start heading beyond +-360 degrees.
 PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source);
 // The same from a file (read_json_object); errors name the path.
 PathSpec load_path_spec(const std::string& path);
