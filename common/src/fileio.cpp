@@ -54,19 +54,21 @@ extern "C" void remove_temps_and_reraise(int sig) {
   ::raise(sig);
 }
 
+// Installs the handler for each cleanup signal whose action is the default (an ignored signal
+// or a handler of the program's own is left alone). Checked on every write: SA_RESETHAND and
+// fork() leave the default action behind.
 void install_cleanup_handlers() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    for (int sig : kCleanupSignals) {
-      struct sigaction old {};
-      if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;
-      struct sigaction sa {};
-      sa.sa_handler = remove_temps_and_reraise;
-      sigemptyset(&sa.sa_mask);
-      sa.sa_flags = SA_RESETHAND | SA_NODEFER;
-      ::sigaction(sig, &sa, nullptr);
-    }
-  });
+  for (int sig : kCleanupSignals) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) ||
+        old.sa_handler != SIG_DFL)
+      continue;
+    struct sigaction sa {};
+    sa.sa_handler = remove_temps_and_reraise;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+    ::sigaction(sig, &sa, nullptr);
+  }
 }
 
 // Blocks the cleanup signals for its lifetime, so a temporary file is never created unregistered.

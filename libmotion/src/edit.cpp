@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "strider/motion/kinematics.h"
@@ -23,10 +24,18 @@ double source_frame_time(const BvhDocument& doc) {
   return (whole >= 1 && std::fabs(rate - whole) <= 1e-4 * whole) ? 1.0 / whole : doc.frame_time;
 }
 
+namespace {
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+}  // namespace
+
 BvhDocument resample(const BvhDocument& doc, double fps) {
   if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("frame rate must be positive");
   if (fps > kMaxFps)
-    throw std::invalid_argument("frame rate " + std::to_string(fps) + " is above the " +
+    throw std::invalid_argument("frame rate " + short_number(fps) + " is above the " +
                                 std::to_string(int(kMaxFps)) + " fps limit");
   if (doc.frame_count == 0)
     throw std::invalid_argument("cannot resample a document without frames");
@@ -34,7 +43,7 @@ BvhDocument resample(const BvhDocument& doc, double fps) {
   const double duration = (doc.frame_count - 1) * dt;
   const double frames = std::floor(duration * fps + 1e-6) + 1;
   if (!(frames * std::max(doc.channel_count, 1) <= double(kMaxResampleValues)))
-    throw std::invalid_argument("resampling to " + std::to_string(fps) + " fps would make " +
+    throw std::invalid_argument("resampling to " + short_number(fps) + " fps would make " +
                                 std::to_string((long long)std::min(frames, 9e18)) +
                                 " frames, more than the limit of " +
                                 std::to_string(kMaxResampleValues) + " motion values");
@@ -230,10 +239,9 @@ void scale_lengths(BvhDocument& doc, double factor) {
           largest = std::max(largest, std::abs(row[j.first_channel + c]));
   }
   if (!(largest * factor <= kMaxCoordinate))
-    throw std::invalid_argument("scaling by " + std::to_string(factor) +
-                                " makes a length of " + std::to_string(largest * factor) +
-                                ", more than the " + std::to_string(kMaxCoordinate) +
-                                " file units a take may hold");
+    throw std::invalid_argument("scaling by " + short_number(factor) + " makes a length of " +
+                                short_number(largest * factor) + ", more than the " +
+                                short_number(kMaxCoordinate) + " file units a take may hold");
   for (auto& j : doc.joints) j.offset = j.offset * factor;
   for (int f = 0; f < doc.frame_count; ++f) {
     double* row = doc.frame(f);

@@ -12,7 +12,9 @@
 # stdout and stderr. Variables: $GEN (generated damaged inputs), $DATA (shared data), $SRC
 # (source tree), $T (a golden take), $M (the committed model).
 set -u
-tool=$1 BIN=$2 SRC=$3 DATA=$4 WORK=$5
+tool=$1
+mkdir -p "$5"
+BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd) DATA=$(cd "$4" 2>/dev/null && pwd) WORK=$(cd "$5" && pwd)
 TIME_LIMIT=${HOSTILE_TIME_LIMIT:-60}
 MEMORY_KB=${HOSTILE_MEMORY_KB:-3000000}
 GEN=$WORK/gen

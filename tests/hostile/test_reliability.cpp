@@ -47,6 +47,9 @@ pid_t child_blocked_in_write(const fs::path& target) {
   REQUIRE(pid >= 0);
   if (pid == 0) {
     ::close(ready[0]);
+    // The test framework handles these signals itself; a tool leaves them at their default.
+    ::signal(SIGTERM, SIG_DFL);
+    ::signal(SIGINT, SIG_DFL);
     try {
       strider::write_file_atomic(target.string(), [&](const auto& put) {
         put(std::string(1 << 20, 'x'));
@@ -184,7 +187,7 @@ TEST_CASE("edits reject arguments that make non-finite or absurd values", "[edit
   auto doc = small_take();
   const auto before = doc.motion;
   CHECK_THROWS_WITH(strider::motion::scale_lengths(doc, 1e308),
-                    Catch::Contains("more than the 100000000.000000 file units"));
+                    Catch::Contains("makes a length of inf, more than the 1e+08 file units"));
   CHECK(doc.motion == before);
   CHECK_THROWS_AS(strider::motion::scale_lengths(doc, std::nan("")), std::invalid_argument);
   strider::motion::Corruption c;
