@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace strider::motion {
@@ -148,6 +149,12 @@ std::string shape_text(const std::vector<std::int64_t>& s) {
   return t + "]";
 }
 
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
 // Checks the header of a loaded clip set against the feature layout and the tensors actually
 // present, before anything is sized by it.
 void check_clip_header(const TensorFile& file, const std::string& path) {
@@ -160,17 +167,18 @@ void check_clip_header(const TensorFile& file, const std::string& path) {
     throw fail("bad clip set header: 'labels' is missing or not an array");
   const double fps = meta.at("fps").get<double>();
   if (!std::isfinite(fps) || fps <= 0 || fps > kMaxClipFps)
-    throw fail("clip set fps " + std::to_string(fps) + " is outside (0, " +
+    throw fail("clip set fps " + short_number(fps) + " is outside (0, " +
                std::to_string(int(kMaxClipFps)) + "]");
   const auto window = meta.at("window").get<double>(), stride = meta.at("stride").get<double>(),
              channels = meta.at("channels").get<double>();
   if (window != std::floor(window) || window < kMinClipWindow || window > kMaxClipWindow ||
       std::fmod(window, 2) != 0)
-    throw fail("clip set window " + std::to_string(window) + " must be an even number of frames in [" +
+    throw fail("clip set window " + short_number(window) +
+               " must be an even number of frames in [" +
                std::to_string(kMinClipWindow) + ", " + std::to_string(kMaxClipWindow) +
                "] (the networks pool pairs of frames)");
   if (stride != std::floor(stride) || stride < 1 || stride > window)
-    throw fail("clip set stride " + std::to_string(stride) + " must be in [1, window]");
+    throw fail("clip set stride " + short_number(stride) + " must be in [1, window]");
   // The feature layout: 3 (J + 1) positions, 3 root-motion channels and 4 contacts.
   int joints = -1;
   if (meta.contains("profile_definition") && meta.at("profile_definition").is_object() &&

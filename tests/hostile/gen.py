@@ -77,6 +77,7 @@ def main():
     variant(clips, m("clips-overlap.bin"), alias("stats.std", "stats.mean"))
     variant(clips, m("clips-nan.bin"), nan_in("windows"))
     # Models.
+    variant(model, m("model-hidden1000.ckpt"), config(hidden=1000))
     variant(model, m("model-hidden100000.ckpt"), config(hidden=100000))
     variant(model, m("model-hidden2e9.ckpt"), config(hidden=2000000000))
     variant(model, m("model-hidden-negative.ckpt"), config(hidden=-5))

@@ -60,7 +60,7 @@ int column_index(const std::vector<std::string>& header, const std::string& name
 LossCurve read_loss_csv(const std::string& path) {
   std::string text;
   try {
-    text = read_text_file(path);
+    text = read_text_file(path, kMaxLossCsvBytes);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

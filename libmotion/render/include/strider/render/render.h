@@ -161,7 +161,9 @@ struct LossCurve {
 // Reads a CSV whose header names at least the columns epoch and train_loss (validation_loss is
 // optional; other columns are ignored). Throws std::runtime_error "PATH:LINE: ..." for a row with
 // the wrong number of fields or a field that is not a number, and "PATH: ..." for an unreadable
-// file, a header without those columns or no rows. The label is the file name.
+// file, a header without those columns or no rows, or a file over kMaxLossCsvBytes. The label is
+// the file name.
+inline constexpr std::uint64_t kMaxLossCsvBytes = std::uint64_t(16) << 20;
 LossCurve read_loss_csv(const std::string& path);
 
 // Whether the loss chart uses a logarithmic y axis: when its positive losses span more than a
