@@ -21,19 +21,15 @@ int main(int argc, char** argv) {
   return strider::cli::run(app, argc, argv, [&] {
     int status = strider::cli::kOk;
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
-    for (const auto& file : files) {
-      try {
-        const auto doc = strider::motion::read_bvh_file(file);
-        const auto summary =
-            strider::motion::summarize(doc, file == "-" ? "<stdin>" : file,
-                                       scale > 0 ? std::optional<double>(scale) : std::nullopt);
-        if (json)
-          all.push_back(strider::motion::to_json(summary));
-        else
-          std::fputs(strider::motion::to_text(summary).c_str(), stdout);
-      } catch (const std::exception& e) {
-        strider::cli::print_error(e.what());
+    for (const auto& r : strider::motion::summarize_files(
+             files, scale > 0 ? std::optional<double>(scale) : std::nullopt)) {
+      if (!r.summary) {
+        strider::cli::print_error(r.error);
         status = strider::cli::kFailed;
+      } else if (json) {
+        all.push_back(strider::motion::to_json(*r.summary));
+      } else {
+        std::fputs(strider::motion::to_text(*r.summary).c_str(), stdout);
       }
     }
     if (json) std::cout << (files.size() == 1 && all.size() == 1 ? all[0] : all).dump(2) << '\n';

@@ -36,7 +36,9 @@ std::string usage_message(CLI::App& app, const CLI::ParseError& e) {
   if (subcommands.empty() || message.find("subcommand") == std::string::npos) return message;
   std::string names;
   for (std::size_t i = 0; i < subcommands.size(); ++i)
-    names += (i == 0 ? "" : i + 1 == subcommands.size() ? " or " : ", ") +
+    names += (i == 0                        ? ""
+              : i + 1 == subcommands.size() ? " or "
+                                            : ", ") +
              subcommands[i]->get_name();
   message = "A subcommand is required: " + names;
   const auto extra = app.remaining();

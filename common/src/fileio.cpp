@@ -150,12 +150,42 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
     }
   } closer{fd};
   std::string text;
+  bool head_checked = !check_head;
+  auto read_error = [&] {
+    return std::runtime_error(path == "-" ? std::string("cannot read standard input: ") +
+                                                std::strerror(errno)
+                                          : std::string("cannot read: ") + std::strerror(errno));
+  };
   struct stat st {};
   if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    // A regular file: read straight into a buffer of its size, the head first.
     if (std::uint64_t(st.st_size) > max_bytes) throw too_large(max_bytes);
-    text.reserve(std::size_t(st.st_size));
+    text.resize(std::size_t(st.st_size));
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const std::size_t want =
+          done < kHeadBytes ? std::min(kHeadBytes, text.size()) - done : text.size() - done;
+      const ssize_t n = ::read(fd, text.data() + done, want);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw read_error();
+      if (n == 0) break;  // the file shrank
+      done += std::size_t(n);
+      if (!head_checked && (done >= kHeadBytes || done == text.size())) {
+        head_checked = true;
+        check_head(std::string_view(text).substr(0, std::min(done, kHeadBytes)));
+      }
+    }
+    text.resize(done);
+    if (done < std::size_t(st.st_size)) return text;
+    // Whatever the file grew by since fstat is read below.
+    char more;
+    ssize_t n;
+    do n = ::read(fd, &more, 1);
+    while (n < 0 && errno == EINTR);
+    if (n < 0) throw read_error();
+    if (n == 0) return text;
+    text.push_back(more);
   }
-  bool head_checked = !check_head;
   for (;;) {
     // The head first, in full, then the rest in pieces of 1 MiB.
     const std::size_t want = text.size() < kHeadBytes ? kHeadBytes - text.size() : 1 << 20;
@@ -165,9 +195,7 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
     if (n < 0) {
       text.resize(old);
       if (errno == EINTR) continue;
-      throw std::runtime_error(path == "-" ? std::string("cannot read standard input: ") +
-                                                 std::strerror(errno)
-                                           : std::string("cannot read: ") + std::strerror(errno));
+      throw read_error();
     }
     text.resize(old + std::size_t(n));
     if (!head_checked && (n == 0 || text.size() >= kHeadBytes)) {
@@ -184,9 +212,9 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   write_file_atomic(path, [&](const std::function<void(std::string_view)>& put) { put(bytes); });
 }
 
-void write_file_atomic(const std::string& path,
-                       const std::function<void(const std::function<void(std::string_view)>& put)>&
-                           produce) {
+void write_file_atomic(
+    const std::string& path,
+    const std::function<void(const std::function<void(std::string_view)>& put)>& produce) {
   if (path == "-") {
     produce([](std::string_view piece) {
       if (std::fwrite(piece.data(), 1, piece.size(), stdout) != piece.size())
@@ -312,15 +340,24 @@ FileKind sniff_file_kind(const std::string& path) {
 
 const char* describe(FileKind kind) {
   switch (kind) {
-    case FileKind::empty: return "an empty file";
-    case FileKind::bvh: return "a BVH file";
-    case FileKind::clip_set: return "a clip set";
-    case FileKind::checkpoint: return "a model or checkpoint";
-    case FileKind::png: return "a PNG picture";
-    case FileKind::svg: return "an SVG picture";
-    case FileKind::json: return "a JSON file";
-    case FileKind::csv: return "a loss CSV";
-    case FileKind::other: break;
+    case FileKind::empty:
+      return "an empty file";
+    case FileKind::bvh:
+      return "a BVH file";
+    case FileKind::clip_set:
+      return "a clip set";
+    case FileKind::checkpoint:
+      return "a model or checkpoint";
+    case FileKind::png:
+      return "a PNG picture";
+    case FileKind::svg:
+      return "an SVG picture";
+    case FileKind::json:
+      return "a JSON file";
+    case FileKind::csv:
+      return "a loss CSV";
+    case FileKind::other:
+      break;
   }
   return "a file of another kind";
 }
@@ -335,7 +372,8 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   for (const auto& input : inputs) {
     if (input.empty() || input == "-") continue;
     struct stat in {};
-    const bool same_path = fs::path(input).lexically_normal() == fs::path(output).lexically_normal();
+    const bool same_path =
+        fs::path(input).lexically_normal() == fs::path(output).lexically_normal();
     const bool same_file = exists && ::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev &&
                            in.st_ino == out.st_ino;
     if (same_path || same_file)
@@ -343,8 +381,8 @@ void check_output_path(const std::string& output, const std::vector<std::string>
                        "); writing it would destroy the input: choose another output");
   }
   if (exists && !S_ISREG(out.st_mode)) return;  // a device or FIFO: written in place
-  const fs::path dir = fs::path(output).has_parent_path() ? fs::path(output).parent_path()
-                                                          : fs::path(".");
+  const fs::path dir =
+      fs::path(output).has_parent_path() ? fs::path(output).parent_path() : fs::path(".");
   struct stat d {};
   if (::stat(dir.c_str(), &d) != 0 || !S_ISDIR(d.st_mode))
     throw std::runtime_error(output + ": cannot write: directory '" + dir.string() +
@@ -355,8 +393,8 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   if (!exists || force) return;
   const FileKind found = sniff_file_kind(output);
   if (found != FileKind::empty && found != expected)
-    throw UsageError(output + ": exists and is " + describe(found) + ", not " +
-                     describe(expected) + "; choose another output or pass --force");
+    throw UsageError(output + ": exists and is " + describe(found) + ", not " + describe(expected) +
+                     "; choose another output or pass --force");
 }
 
 namespace {

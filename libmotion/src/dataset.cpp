@@ -174,9 +174,8 @@ void check_clip_header(const TensorFile& file, const std::string& path) {
   if (window != std::floor(window) || window < kMinClipWindow || window > kMaxClipWindow ||
       std::fmod(window, 2) != 0)
     throw fail("clip set window " + short_number(window) +
-               " must be an even number of frames in [" +
-               std::to_string(kMinClipWindow) + ", " + std::to_string(kMaxClipWindow) +
-               "] (the networks pool pairs of frames)");
+               " must be an even number of frames in [" + std::to_string(kMinClipWindow) + ", " +
+               std::to_string(kMaxClipWindow) + "] (the networks pool pairs of frames)");
   if (stride != std::floor(stride) || stride < 1 || stride > window)
     throw fail("clip set stride " + short_number(stride) + " must be in [1, window]");
   // The feature layout: 3 (J + 1) positions, 3 root-motion channels and 4 contacts.

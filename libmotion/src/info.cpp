@@ -77,6 +77,23 @@ BvhSummary summarize(const BvhDocument& doc, const std::string& source,
   return s;
 }
 
+std::vector<FileSummary> summarize_files(const std::vector<std::string>& files,
+                                         std::optional<double> metres_per_unit) {
+  std::vector<FileSummary> out(files.size());
+  const long long n = static_cast<long long>(files.size());
+#pragma omp parallel for schedule(dynamic, 1) if (n > 1)
+  for (long long i = 0; i < n; ++i) {
+    const std::string& file = files[std::size_t(i)];
+    try {
+      const BvhDocument doc = read_bvh_file(file);
+      out[std::size_t(i)].summary = summarize(doc, file == "-" ? "<stdin>" : file, metres_per_unit);
+    } catch (const std::exception& e) {
+      out[std::size_t(i)].error = e.what();
+    }
+  }
+  return out;
+}
+
 nlohmann::ordered_json to_json(const BvhSummary& s) {
   auto v = [](vec3 p) { return nlohmann::ordered_json::array({p.x, p.y, p.z}); };
   return {{"file", s.source},

@@ -49,9 +49,9 @@ void check_plausible(const BvhDocument& doc, const std::string& what) {
         const double v = row[joint.first_channel + int(c)];
         const double limit = is_position(joint.channels[c]) ? kMaxCoordinate : kMaxAngleDegrees;
         if (!std::isfinite(v) || std::abs(v) > limit)
-          fail(std::string("a ") + to_string(joint.channels[c]) + " of " + number_text(v) +
-               " on " + joint_text(doc, j) + " in frame " + std::to_string(f + 1) +
-               " (the limit is " + number_text(limit) + ")");
+          fail(std::string("a ") + to_string(joint.channels[c]) + " of " + number_text(v) + " on " +
+               joint_text(doc, j) + " in frame " + std::to_string(f + 1) + " (the limit is " +
+               number_text(limit) + ")");
       }
     }
   }
@@ -62,8 +62,8 @@ void check_plausible(const BvhDocument& doc, const std::string& what) {
     for (std::size_t j = 0; j < doc.joints.size(); ++j)
       for (double v : components(positions[j]))
         if (!std::isfinite(v) || std::abs(v) > kMaxCoordinate)
-          fail("a world position of " + number_text(v) + " for " +
-               joint_text(doc, j) + " in frame " + std::to_string(f + 1) + " (the limit is " +
+          fail("a world position of " + number_text(v) + " for " + joint_text(doc, j) +
+               " in frame " + std::to_string(f + 1) + " (the limit is " +
                number_text(kMaxCoordinate) + " file units)");
   }
 }

@@ -69,7 +69,7 @@ cli_test(bvh-edit_pipeline "${edit} ${golden}/cmu_131_01.bvh --frames 100:221 --
   "frames 61 at 60 fps.*exit code: 0\n")
 cli_test(bvh-edit_scale "${edit} ${golden}/dataset-2_run_normal_001.bvh --scale 0.01 -o - | ${info} --json -" "\"unit\": \"m\".*exit code: 0\n")
 cli_test(bvh-edit_unwritable "${edit} ${golden}/cmu_131_01.bvh -o ${work}/no/such/dir/x.bvh"
-  "^error: .*x\\.bvh: cannot create a temporary file: No such file or directory\nexit code: 1\n")
+  "^error: .*x\\.bvh: cannot write: directory '.*/no/such/dir' does not exist\nexit code: 1\n")
 cli_test(bvh-edit_bad_input_leaves_no_file
   "rm -f ${work}/never.bvh; ${edit} ${work}/short.bvh -o ${work}/never.bvh; ls ${work}/never.bvh"
   "^error: .*short\\.bvh:12:1: .*\nls: cannot access .*never\\.bvh.*exit code: 2\n")

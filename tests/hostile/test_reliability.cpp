@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("strider-reliability-" + name + "-" +
-                                                    std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("strider-reliability-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -151,9 +151,9 @@ TEST_CASE("output paths: inputs, other kinds, missing directories", "[fileio][ou
   CHECK_NOTHROW(strider::check_output_path(take, {}, FileKind::bvh, false));
   CHECK_NOTHROW(strider::check_output_path("/dev/null", {}, FileKind::bvh, false));
   CHECK_NOTHROW(strider::check_output_path("-", {"-"}, FileKind::bvh, false));
-  CHECK_THROWS_WITH(strider::check_output_path((dir / "no/x.bvh").string(), {}, FileKind::bvh,
-                                               false),
-                    Catch::Contains("does not exist"));
+  CHECK_THROWS_WITH(
+      strider::check_output_path((dir / "no/x.bvh").string(), {}, FileKind::bvh, false),
+      Catch::Contains("does not exist"));
   std::ofstream(dir / "m.ckpt") << "STRIDRNN....";
   CHECK(strider::sniff_file_kind((dir / "m.ckpt").string()) == FileKind::checkpoint);
   std::ofstream(dir / "r.json") << " {\"a\": 1}";

@@ -63,6 +63,7 @@ std::pair<int, int> longest_stand(const PathTrajectory& p) {
 }  // namespace
 
 TEST_CASE("bad path specs fail with one line naming the file and the segment", "[path]") {
+  using Catch::Matchers::Contains;
   using Catch::Matchers::Equals;
   using Catch::Matchers::StartsWith;
   CHECK_THROWS_WITH(spec_of(R"({"acceleration": 1})"), Equals("p.json: no segments"));
@@ -115,11 +116,23 @@ TEST_CASE("bad path specs fail with one line naming the file and the segment", "
                     StartsWith("/nonexistent/q.json: "));
   // Paths too long to sample fail before sampling.
   CHECK_THROWS_WITH(
-      synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e13, "speed": 1e9}, {"stop": 1}]})")),
+      synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e5, "speed": 10}, {"stop": 1}]})")),
       Equals("path: lasts at least 10001 s, more than the 3600 s limit"));
+  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(
+                        R"({"segments": [{"line": 1e5, "speed": 50}], "acceleration": 1e-3})")),
+                    StartsWith("path: lasts 20000 s, more than the 3600 s limit"));
+  // Within the duration cap, the frames a path may produce are bounded too.
   CHECK_THROWS_WITH(
-      synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e12, "speed": 1e9}]})")),
-      StartsWith("path: lasts 2e+06 s, more than the 3600 s limit"));
+      synth::trajectory_of(spec_of(R"({"segments": [{"line": 4600, "speed": 1.3}]})")),
+      Contains("more than the 18000 frames a path may produce"));
+  // Absurd lengths, radii, speeds and start coordinates are rejected when read.
+  CHECK_THROWS_WITH(
+      spec_of(R"({"segments": [{"line": 1e13, "speed": 1}]})"),
+      Equals("p.json: segment 1: line length 1e+13 m is more than the 100000 m limit"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 1, "speed": 1e9}]})"),
+                    Equals("p.json: segment 1: speed 1e+09 m/s is more than the 50 m/s limit"));
+  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 1, "speed": 1}], "start": {"x": 1e300}})"),
+                    Equals("p.json: start: x and z must be within +-100000 m"));
   CHECK_THROWS_WITH(synth::trajectory_of(spec_of(R"({"segments": [{"stop": 1}]})"), 0),
                     StartsWith("path: fps must be > 0"));
   // A good one reads back what it says.

@@ -62,10 +62,8 @@ void draw_grid(Canvas& c, const Projector& p, const Rect& cell) {
   const double nx = std::floor((x1 - x0) / step), nz = std::floor((z1 - z0) / step);
   const int lines_x = nx >= 0 && nx < kMaxGridLines ? int(nx) : kMaxGridLines;
   const int lines_z = nz >= 0 && nz < kMaxGridLines ? int(nz) : kMaxGridLines;
-  for (int i = 0; i <= lines_x; ++i)
-    line(c, p, {x0 + i * step, 0, z0}, {x0 + i * step, 0, z1});
-  for (int i = 0; i <= lines_z; ++i)
-    line(c, p, {x0, 0, z0 + i * step}, {x1, 0, z0 + i * step});
+  for (int i = 0; i <= lines_x; ++i) line(c, p, {x0 + i * step, 0, z0}, {x0 + i * step, 0, z1});
+  for (int i = 0; i <= lines_z; ++i) line(c, p, {x0, 0, z0 + i * step}, {x1, 0, z0 + i * step});
   c.set_colour(kGrid);
   c.set_dash(Dash::solid, 1);
   cairo_stroke(c.cr());

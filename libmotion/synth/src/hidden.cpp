@@ -188,7 +188,8 @@ OptimiseResult optimise_constraints(Model& model, const motion::SkeletonProfile&
     dh.resize_zero(h.batch, h.channels, h.frames);
     model.autoencoder.backward_decode(dy, &dh);
     // After: it may run the networks again, overwriting their buffers.
-    if (extra) check_descent("the constraint optimisation's extra term", it, HUGE_VAL, extra(h, dh));
+    if (extra)
+      check_descent("the constraint optimisation's extra term", it, HUGE_VAL, extra(h, dh));
     hidden.grad = dh.data;
     adam.step({&hidden}, it + 1);
   }

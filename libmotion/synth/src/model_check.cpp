@@ -44,8 +44,8 @@ void check_model_header(const TensorFile& file, const std::string& path) {
       throw fail("bad model header: " + where + key + " is missing or not a number");
     const double v = obj.at(key).get<double>();
     if (v != std::floor(v) || v < double(lo) || v > double(hi))
-      throw fail("bad model header: " + where + key + " = " + obj.at(key).dump() +
-                 " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      throw fail("bad model header: " + where + key + " = " + obj.at(key).dump() + " is outside [" +
+                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return int(v);
   };
   const int C = integer(meta, "channels", "", 13, nn::kMaxLayerSize);
@@ -66,8 +66,8 @@ void check_model_header(const TensorFile& file, const std::string& path) {
   const bool prelu = config.at("activation").get<std::string>() == "prelu";
   // The tensor table must hold what the header describes, before anything is sized by it.
   std::vector<std::pair<std::string, std::vector<std::int64_t>>> expected = {
-      {"ae.enc.weight", {H, C, K}}, {"ae.enc.bias", {H}},   {"ae.dec.weight", {C, H, K}},
-      {"ae.dec.bias", {C}},         {"stats.mean", {C}},    {"stats.std", {C}}};
+      {"ae.enc.weight", {H, C, K}}, {"ae.enc.bias", {H}}, {"ae.dec.weight", {C, H, K}},
+      {"ae.dec.bias", {C}},         {"stats.mean", {C}},  {"stats.std", {C}}};
   if (prelu) expected.push_back({"ae.act.slope", {H}});
   if (file.has("reg.conv1.weight")) {
     const nn::RegressorConfig rc;

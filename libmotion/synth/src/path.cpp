@@ -35,14 +35,14 @@ std::string segment_problem(const PathSegment& s) {
     case PathSegment::Kind::line:
       if (!(s.length > 0)) return "line length must be > 0, not " + number(s.length);
       if (!(s.length <= kMaxPathMetres))
-        return "line length " + number(s.length) + " m is more than the " +
-               number(kMaxPathMetres) + " m limit";
+        return "line length " + number(s.length) + " m is more than the " + number(kMaxPathMetres) +
+               " m limit";
       break;
     case PathSegment::Kind::arc:
       if (!(s.radius > 0)) return "arc radius must be > 0, not " + number(s.radius);
       if (!(s.radius <= kMaxPathMetres))
-        return "arc radius " + number(s.radius) + " m is more than the " +
-               number(kMaxPathMetres) + " m limit";
+        return "arc radius " + number(s.radius) + " m is more than the " + number(kMaxPathMetres) +
+               " m limit";
       if (s.angle == 0 || !std::isfinite(s.angle))
         return "arc angle must not be " + number(s.angle);
       if (!(s.path_length() <= kMaxPathMetres))

@@ -46,9 +46,9 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes = kM
 void write_file_atomic(const std::string& path, std::string_view bytes);
 // The same with the bytes produced in pieces: `produce` calls `put` for each piece, in order.
 // An exception from `produce` removes the temporary file and propagates.
-void write_file_atomic(const std::string& path,
-                       const std::function<void(const std::function<void(std::string_view)>& put)>&
-                           produce);
+void write_file_atomic(
+    const std::string& path,
+    const std::function<void(const std::function<void(std::string_view)>& put)>& produce);
 
 // Reads and parses a JSON object file of at most kMaxJsonBytes; `what` names it in errors ("the
 // prep config"). Throws std::runtime_error "PATH: cannot read WHAT: ..." or "PATH: WHAT must be

@@ -2,6 +2,7 @@
 // A summary of a BVH document: counts, timing, size in metres, bounding box.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,17 @@ struct BvhSummary {
 // Summarises `doc`; a given `metres_per_unit` replaces the unit guess.
 BvhSummary summarize(const BvhDocument& doc, const std::string& source,
                      std::optional<double> metres_per_unit = std::nullopt);
+// One file's outcome in summarize_files: its summary, or the error message of a file that could
+// not be read or parsed.
+struct FileSummary {
+  std::optional<BvhSummary> summary;
+  std::string error;
+};
+// Reads ("-" is stdin, named "<stdin>") and summarises each file, in parallel over the files on
+// the OpenMP threads (OMP_NUM_THREADS; one document in memory per thread at a time); results in
+// the order of `files`. Never throws for a bad file: its error is in the result.
+std::vector<FileSummary> summarize_files(const std::vector<std::string>& files,
+                                         std::optional<double> metres_per_unit = std::nullopt);
 nlohmann::ordered_json to_json(const BvhSummary& s);
 // A few human-readable lines.
 std::string to_text(const BvhSummary& s);

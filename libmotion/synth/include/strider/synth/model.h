@@ -44,9 +44,9 @@ nn::AutoencoderConfig inference_autoencoder_config(const nlohmann::ordered_json&
 // Throws TensorFileError "PATH: ..." for the first problem found.
 void check_model_header(const TensorFile& file, const std::string& path);
 
-// Loads `path` (checked by check_model_header first). A model written before profiles were stored gets its profile by name from
-// `profiles_dir` (configs/skeletons). Throws TensorFileError naming the file for a damaged or
-// foreign file, std::runtime_error for a missing part.
+// Loads `path` (checked by check_model_header first). A model written before profiles were stored
+// gets its profile by name from `profiles_dir` (configs/skeletons). Throws TensorFileError naming
+// the file for a damaged or foreign file, std::runtime_error for a missing part.
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir);
 
 // The profile to see `doc` through: `name_or_file` if given (a name in `profiles_dir` or a
