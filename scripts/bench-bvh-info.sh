@@ -17,7 +17,7 @@ times=""
 for i in 1 2 3 4 5; do
   start=$(date +%s.%N)
   "$build/apps/bvh-info" "$dir"/*.bvh >/dev/null
-  times="$times $(echo "$(date +%s.%N) - $start" | bc)"
+  times="$times $(awk -v a="$(date +%s.%N)" -v b="$start" 'BEGIN { print a - b }')"
 done
 median=$(echo $times | tr ' ' '\n' | sort -g | sed -n 3p)
 python3 -c "

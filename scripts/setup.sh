@@ -3,7 +3,7 @@
 # from Debian/Ubuntu packages. Idempotent: only missing packages are installed.
 set -euo pipefail
 
-packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev)
+packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev python3)
 for arg in "$@"; do
   case "$arg" in
     --blender) packages+=(blender) ;;

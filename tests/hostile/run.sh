@@ -55,7 +55,7 @@ while IFS= read -r line; do
   start=$(date +%s.%N)
   out=$(cd "$S" && ulimit -v "$MEMORY_KB" && eval "timeout -k 5 $TIME_LIMIT $BIN/$t $args" 2>&1)
   rc=$?
-  seconds=$(echo "$(date +%s.%N) - $start" | bc)
+  seconds=$(awk -v a="$(date +%s.%N)" -v b="$start" 'BEGIN { print a - b }')
   after=$(snapshot "$S")
   problems=""
   [ "$rc" = "$code" ] || problems+=" exit $rc (expected $code)"
