@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
       "bvh-edit"};
   std::string input, output, frames, up, units;
   double fps = 0, scale = 0;
-  bool mirror = false;
+  bool mirror = false, force = false;
   strider::motion::Corruption corruption;
   app.add_option("IN", input, "Input BVH ('-' reads stdin)")->required();
   app.add_option("-o,--output", output, "Output BVH ('-' writes stdout)")->required();
@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
                       : "'" + v + "' is not of the form A:B (e.g. 0:120, 30:, -60:)";
           },
           "A:B"));
-  app.add_option("--fps", fps, "Resample to this frame rate")->check(CLI::PositiveNumber);
+  app.add_option("--fps", fps, "Resample to this frame rate")
+      ->check(strider::cli::number_in(1e-3, 1000));
   app.add_flag("--mirror", mirror, "Mirror left/right (x -> -x, Left/Right joints swapped)");
   app.add_option("--scale", scale, "Multiply all lengths by this factor")
-      ->check(CLI::PositiveNumber);
+      ->check(strider::cli::number_in(1e-9, 1e9));
   app.add_option("--up", up,
                  "Turn the take so that this axis is up (y, z, x, -y, ...), from the up axis "
                  "the humanoid mapping finds")
@@ -56,21 +57,25 @@ int main(int argc, char** argv) {
       "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
       "and spikes on random joints in a share of the frames (the repair benchmark)");
   app.add_option("--noise", corruption.noise_degrees, "With --corrupt: noise sigma in degrees")
-      ->check(CLI::NonNegativeNumber)
+      ->check(strider::cli::number_in(0, 1e6))
       ->capture_default_str()
       ->needs(seed);
   app.add_option("--spikes", corruption.spike_share, "With --corrupt: share of frames with a spike")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(strider::cli::number_in(0, 1))
       ->capture_default_str()
       ->needs(seed);
   app.add_option("--spike-degrees", corruption.spike_degrees,
                  "With --corrupt: size of a spike in degrees")
-      ->check(CLI::NonNegativeNumber)
+      ->check(strider::cli::number_in(0, 1e6))
       ->capture_default_str()
       ->needs(seed);
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
-                           "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -");
+                           "bvh-edit walk.bvh --frames 0:120 --fps 60 --mirror -o - | bvh-info -\n"
+                           "  bvh-edit walk.bvh --mirror -o mirrored.bvh && motion-view walk.bvh "
+                           "mirrored.bvh -o view.html   # watch them in a browser");
   return strider::cli::run(app, argc, argv, [&] {
+    strider::check_output_path(output, {input}, strider::FileKind::bvh, force);
     strider::motion::BvhDocument doc = strider::motion::read_bvh_file(input);
     const std::string name = strider::input_name(input);
     try {
@@ -79,18 +84,18 @@ int main(int argc, char** argv) {
         doc = strider::motion::trim(doc, r.begin, r.end);
       }
       if (fps > 0) doc = strider::motion::resample(doc, fps);
+      if (mirror) doc = strider::motion::mirror(doc);
+      if (scale > 0) strider::motion::scale_lengths(doc, scale);
+      if (!up.empty() || !units.empty())
+        doc = strider::motion::convert_up_and_units(
+            doc, name,
+            up.empty() ? std::nullopt : std::optional(strider::motion::signed_axis_from_string(up)),
+            units.empty() ? std::nullopt
+                          : std::optional(strider::motion::length_unit_named(units)->metres));
+      if (*seed) doc = strider::motion::corrupt(doc, corruption);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
-    if (mirror) doc = strider::motion::mirror(doc);
-    if (scale > 0) strider::motion::scale_lengths(doc, scale);
-    if (!up.empty() || !units.empty())
-      doc = strider::motion::convert_up_and_units(
-          doc, name,
-          up.empty() ? std::nullopt : std::optional(strider::motion::signed_axis_from_string(up)),
-          units.empty() ? std::nullopt
-                        : std::optional(strider::motion::length_unit_named(units)->metres));
-    if (*seed) doc = strider::motion::corrupt(doc, corruption);
     strider::motion::write_bvh_file(doc, output);
     return strider::cli::kOk;
   });

@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--source-map", source_map,
                  "Humanoid mapping of IN (the \"humanoid\" object of bvh-info --json)");
   app.add_option("--target-map", target_map, "Humanoid mapping of the target");
-  strider::cli::add_common(app, "bvh-retarget walk.bvh --to character.bvh -o character-walk.bvh");
+  strider::cli::add_common(app,
+                           "bvh-retarget walk.bvh --to character.bvh -o character-walk.bvh\n"
+                           "  motion-view walk.bvh character-walk.bvh -o view.html   # watch both");
   return strider::cli::run(app, argc, argv, [&] {
     const auto source = strider::motion::read_bvh_file(input);
     const auto skeleton = strider::motion::read_bvh_file(target);

@@ -41,6 +41,27 @@ void print_error(const std::string& message);
 // are refused, and the message is short).
 CLI::Validator number_in(double lo, double hi);
 
+// A CLI11 check that accepts what `parse` accepts and reports its message otherwise, so that a
+// bad value is a usage error (exit code 2) with the library's own words.
+template <class Parse>
+CLI::Validator accepted_by(Parse parse) {
+  return CLI::Validator(
+      [parse](std::string& value) {
+        try {
+          parse(value);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      },
+      "");
+}
+
+// How pictures and pages label a take: its file name without directories ("<stdin>" for "-").
+inline std::string label_of(const std::string& file) {
+  return file == "-" ? "<stdin>" : file.substr(file.find_last_of('/') + 1);
+}
+
 // The JSON value of an option's text for a setting of `info`'s kind ("100" -> 100 for a number,
 // the text itself for a string or a choice). Throws settings::SettingsError naming `name` for
 // text that is not a finite number where one is expected.

@@ -21,20 +21,21 @@ int main(int argc, char** argv) {
   bvh_cmd->add_option("--data", bvh.data_dir,
                       "Data directory (default: $STRIDER_DATA or ../shared/data)");
   bvh_cmd->add_option("--repeats", bvh.repeats, "Runs per figure; the median is reported")
-      ->check(CLI::PositiveNumber);
+      ->check(strider::cli::number_in(1, 1e6));
   bvh_cmd->add_flag("--json", json, "JSON output");
   strider::nn::NnBenchOptions nn;
   auto* nn_cmd =
       app.add_subcommand("nn",
                          "Training steps, inference and style transfer of the two networks, "
                          "with the shapes of the PyTorch peer, and the GEMM roofline");
-  nn_cmd->add_option("--threads", nn.threads, "Threads (default 2)")->check(CLI::PositiveNumber);
+  nn_cmd->add_option("--threads", nn.threads, "Threads (default 2)")
+      ->check(strider::cli::number_in(1, 1e6));
   nn_cmd->add_option("--batch", nn.batch, "Training batch (default 32)")
-      ->check(CLI::PositiveNumber);
+      ->check(strider::cli::number_in(1, 1e6));
   nn_cmd->add_option("--iters", nn.style_iterations, "Style-transfer descent steps (default 250)")
-      ->check(CLI::PositiveNumber);
+      ->check(strider::cli::number_in(1, 1e6));
   nn_cmd->add_option("--repeats", nn.repeats, "Timed training steps; the median is reported")
-      ->check(CLI::PositiveNumber);
+      ->check(strider::cli::number_in(1, 1e6));
   nn_cmd->add_flag("--json", json, "JSON output");
   strider::synth::SynthBenchOptions sb;
   sb.model = strider::cli::default_model();
@@ -51,10 +52,10 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--path", sb.path,
                         "Path clip (default: the golden normal walk turning left)");
   synth_cmd->add_option("--repeats", sb.repeats, "Runs per method; medians are reported")
-      ->check(CLI::PositiveNumber)
+      ->check(strider::cli::number_in(1, 1e6))
       ->capture_default_str();
   synth_cmd->add_option("--threads", sb.threads, "Threads")
-      ->check(CLI::PositiveNumber)
+      ->check(strider::cli::number_in(1, 1e6))
       ->capture_default_str();
   synth_cmd->add_flag("--json", json, "JSON output");
   strider::cli::add_common(

@@ -14,27 +14,20 @@
 #include "strider/render/render.h"
 
 namespace {
-
-// A CLI11 check that accepts what `parse` accepts and reports its message otherwise, so that a
-// bad value is a usage error (exit code 2) with the library's own words.
-template <class Parse>
-CLI::Validator accepted_by(Parse parse) {
-  return CLI::Validator(
-      [parse](std::string& value) {
-        try {
-          parse(value);
-          return std::string();
-        } catch (const std::invalid_argument& e) {
-          return std::string(e.what());
-        }
-      },
-      "");
+strider::FileKind output_kind(strider::render::ImageFormat format) {
+  using strider::render::ImageFormat;
+  switch (format) {
+    case ImageFormat::png:
+      return strider::FileKind::png;
+    case ImageFormat::svg:
+      return strider::FileKind::svg;
+    case ImageFormat::gif:
+      return strider::FileKind::gif;
+    case ImageFormat::webp:
+      return strider::FileKind::webp;
+  }
+  return strider::FileKind::other;
 }
-
-std::string label_of(const std::string& file) {
-  return file == "-" ? strider::input_name(file) : file.substr(file.find_last_of('/') + 1);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,14 +51,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> files, losses, colours;
   std::string output, view = "side", joint, fps, seconds;
   int times = 6, width = 0, height = 0, threads = 0;
-  bool overlay = false;
+  bool overlay = false, force = false;
   app.add_option("FILE", files, "BVH files ('-' reads stdin)");
   app.add_option("-o,--output", output,
                  "Picture to write: PATH.png or PATH.svg (a filmstrip), PATH.gif or PATH.webp (an "
                  "animation)")
       ->required()
       ->type_name("PATH")
-      ->check(accepted_by(render::format_for_path));
+      ->check(strider::cli::accepted_by(render::format_for_path));
   auto* times_option = app.add_option("--times", times,
                                       "Figures per file, at evenly spaced times over the longest "
                                       "take (default 6)")
@@ -76,13 +69,13 @@ int main(int argc, char** argv) {
                  "cyan, magenta, red, blue, grey (default green,yellow,white,...)")
       ->delimiter(',')
       ->type_name("COLOUR")
-      ->check(accepted_by(render::parse_color));
+      ->check(strider::cli::accepted_by(render::parse_color));
   auto* view_option = app.add_option("--view", view,
                                      "side (looking along +X, +Z to the right), front (looking "
                                      "along -Z), top, or an azimuth in degrees (90 = side, "
                                      "180 = front); seen from 15 degrees above (default side)")
                           ->type_name("side|front|top|DEG")
-                          ->check(accepted_by(render::parse_view));
+                          ->check(strider::cli::accepted_by(render::parse_view));
   app.add_option("--width", width, "Picture width in pixels (default: from the content)")
       ->type_name("W")
       ->check(CLI::Range(16, 16384));
@@ -94,13 +87,13 @@ int main(int argc, char** argv) {
                                     "Animation frames per second, above 0, at most 120 (50 for "
                                     "GIF) (default 30, or the fastest take's rate if lower)")
                          ->type_name("F")
-                         ->check(accepted_by(render::parse_fps));
+                         ->check(strider::cli::accepted_by(render::parse_fps));
   auto* seconds_option =
       app.add_option("--seconds", seconds,
                      "Animation time range in seconds, A:B, A: or :B (default the whole of the "
                      "longest take)")
           ->type_name("A:B")
-          ->check(accepted_by(render::parse_seconds));
+          ->check(strider::cli::accepted_by(render::parse_seconds));
   auto* overlay_option = app.add_flag(
       "--overlay", overlay,
       "All files in one panel (one row of a filmstrip), following the first file, instead of "
@@ -121,6 +114,7 @@ int main(int argc, char** argv) {
   for (auto* filmstrip_only :
        {times_option, view_option, fps_option, seconds_option, overlay_option, threads_option})
     filmstrip_only->excludes(curves_option)->excludes(loss_option);
+  app.add_flag("--force", force, "Write the picture even over an existing file of another kind");
   strider::cli::add_common(
       app,
       "motion-render ../shared/data/golden/dataset-2_walk_normal_013.bvh "
@@ -155,6 +149,9 @@ int main(int argc, char** argv) {
           return strider::cli::kUsage;
         }
     }
+    auto inputs = files;
+    inputs.insert(inputs.end(), losses.begin(), losses.end());
+    strider::check_output_path(output, inputs, output_kind(render::format_for_path(output)), force);
     std::vector<render::Rgb> palette;
     for (const auto& c : colours) palette.push_back(render::parse_color(c));
     try {
@@ -166,7 +163,7 @@ int main(int argc, char** argv) {
       }
       std::vector<render::Take> takes;
       for (const auto& file : files)
-        takes.push_back({label_of(file), strider::motion::read_bvh_file(file)});
+        takes.push_back({strider::cli::label_of(file), strider::motion::read_bvh_file(file)});
       if (!joint.empty()) {
         render::render_curves(takes, joint, {palette, width, height, profiles}, output);
         return strider::cli::kOk;

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
       "skeleton to the result (IK). Output keeps the input's skeleton, channels and frame rate.",
       "motion-repair"};
   std::string model_path = strider::cli::default_model(), input, output, report, skeleton;
+  bool force = false;
   int threads = 2;
   app.add_option("INPUT", input, "BVH take ('-' reads stdin)");
   app.add_option("-o,--output", output, "BVH to write ('-' writes stdout)");
@@ -31,7 +32,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Threads for the network")
       ->check(strider::cli::number_in(1, 1024))
       ->capture_default_str();
-  strider::cli::add_common(app, "motion-repair noisy.bvh -o clean.bvh --report report.json");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
+  strider::cli::add_common(app,
+                           "motion-repair noisy.bvh -o clean.bvh --report report.json\n"
+                           "  motion-view noisy.bvh clean.bvh -o view.html   # watch both");
   return strider::cli::run(app, argc, argv, [&] {
     const synth::RepairOptions options = settings.resolve();
     if (settings.print_config()) {
@@ -45,6 +49,13 @@ int main(int argc, char** argv) {
     if (output == "-" && report == "-") {
       strider::cli::print_error("--output and --report cannot both be stdout");
       return strider::cli::kUsage;
+    }
+    const std::vector<std::string> inputs = {input, model_path, settings.config_path(), skeleton};
+    strider::check_output_path(output, inputs, strider::FileKind::bvh, force);
+    if (!report.empty() && report != "-") {
+      auto read = inputs;
+      read.push_back(output);
+      strider::check_output_path(report, read, strider::FileKind::json, force);
     }
     strider::nn::set_threads(threads);
     const auto model = synth::load_model(model_path, strider::cli::config_dir() + "/skeletons");

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   std::string model_path = strider::cli::default_model(), report;
   synth::SynthFiles files;
   int threads = 2;
-  bool list_styles = false;
+  bool list_styles = false, force = false;
   app.add_option("--model", model_path, "Model written by motion-train")->capture_default_str();
   app.add_option("--content", files.content, "BVH clip whose style to keep");
   app.add_option("--style", files.style,
@@ -50,9 +50,10 @@ int main(int argc, char** argv) {
   app.add_option("--report", report,
                  "Write a JSON report (times per stage, losses, scores); '-' for stdout");
   app.add_flag("--list-styles", list_styles, "Print the model's style names and exit");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-synth --style elderly --path samples/paths/circle.json -o "
-                           "out.bvh");
+                           "out.bvh\n  motion-view out.bvh -o out.html   # watch it in a browser");
   return strider::cli::run(app, argc, argv, [&] {
     const synth::SynthOptions options = settings.resolve();
     if (settings.print_config()) {
@@ -74,6 +75,14 @@ int main(int argc, char** argv) {
     if (files.output == "-" && report == "-") {
       strider::cli::print_error("--output and --report cannot both be stdout");
       return strider::cli::kUsage;
+    }
+    const std::vector<std::string> inputs = {model_path, files.content, files.path, files.skeleton,
+                                             settings.config_path()};
+    strider::check_output_path(files.output, inputs, strider::FileKind::bvh, force);
+    if (!report.empty() && report != "-") {
+      auto read = inputs;
+      read.push_back(files.output);
+      strider::check_output_path(report, read, strider::FileKind::json, force);
     }
     synth::Workspace ws(*model);
     const auto result =

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
       "frozen decoder (regressor stage), from a JSON config.",
       "motion-train"};
   std::string report;
-  bool resume = false;
+  bool resume = false, force = false;
   int stop_after = 0;
   strider::cli::LayeredSettings settings(
       app, strider::synth::train_settings(),
@@ -23,10 +23,11 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
   app.add_option("--stop-after", stop_after,
                  "Stop after this many epochs of this run (to split a long run)")
-      ->check(CLI::PositiveNumber);
+      ->check(strider::cli::number_in(1, 100000));
   app.add_option(
       "--report", report,
       "Write a JSON report (the epochs of this run with their losses and seconds); '-' for stdout");
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-train --config configs/autoencoder.json && motion-train "
                            "--config configs/regressor.json");
@@ -35,6 +36,17 @@ int main(int argc, char** argv) {
     if (settings.print_config()) {
       std::printf("%s\n", settings.to_json(config).dump(2).c_str());
       return strider::cli::kOk;
+    }
+    // Every output checked before the first epoch: none may be an input, and each directory
+    // must be writable.
+    const std::vector<std::string> inputs = {settings.config_path(), config.data,
+                                             config.autoencoder};
+    strider::check_output_path(config.output, inputs, strider::FileKind::checkpoint, force);
+    strider::check_output_path(config.output + ".csv", inputs, strider::FileKind::csv, force);
+    if (report != "-" && !report.empty()) {
+      auto read = inputs;
+      read.push_back(config.output);
+      strider::check_output_path(report, read, strider::FileKind::json, force);
     }
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
     const strider::Stopwatch watch;

@@ -6,30 +6,6 @@
 #include "cli.h"
 #include "strider/view/view.h"
 
-namespace {
-
-// A CLI11 check that accepts what `check` accepts and reports its message otherwise, so that a
-// bad value is a usage error (exit code 2) with the library's own words.
-template <class Check>
-CLI::Validator accepted_by(Check check) {
-  return CLI::Validator(
-      [check](std::string& value) {
-        try {
-          check(value);
-          return std::string();
-        } catch (const std::invalid_argument& e) {
-          return std::string(e.what());
-        }
-      },
-      "");
-}
-
-std::string label_of(const std::string& file) {
-  return file == "-" ? "<stdin>" : file.substr(file.find_last_of('/') + 1);
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   namespace view = strider::view;
   namespace render = strider::render;
@@ -45,13 +21,13 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "Page to write, PATH.html")
       ->required()
       ->type_name("PATH")
-      ->check(accepted_by(view::check_output_path));
+      ->check(strider::cli::accepted_by(view::check_output_path));
   app.add_option("--colors", colours,
                  "Colours per file, comma-separated: #rrggbb or green, yellow, white, orange, "
                  "cyan, magenta, red, blue, grey (default green,yellow,white,...)")
       ->delimiter(',')
       ->type_name("COLOUR")
-      ->check(accepted_by(render::parse_color));
+      ->check(strider::cli::accepted_by(render::parse_color));
   app.add_option("--title", title, "The page title (default: the file names)");
   strider::cli::add_common(app,
                            "motion-view ../shared/data/golden/dataset-2_walk_elderly_001.bvh "
@@ -67,7 +43,7 @@ int main(int argc, char** argv) {
     for (const auto& c : colours) options.colors.push_back(render::parse_color(c));
     std::vector<render::Take> takes;
     for (const auto& file : files)
-      takes.push_back({label_of(file), strider::motion::read_bvh_file(file)});
+      takes.push_back({strider::cli::label_of(file), strider::motion::read_bvh_file(file)});
     for (const auto& warning : view::write_view(takes, options, output))
       spdlog::warn("{}", warning);
     spdlog::info("wrote {}", output);

@@ -61,6 +61,7 @@ catch_discover_tests(strider_render_tests TEST_PREFIX "render." PROPERTIES ENVIR
 
 add_subdirectory(cli)
 add_subdirectory(view)
+add_subdirectory(hostile)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
   add_subdirectory(blender)
 endif()

@@ -1,7 +1,9 @@
 #include "strider/motion/edit.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "strider/common/random.h"
@@ -23,15 +25,31 @@ double source_frame_time(const BvhDocument& doc) {
   return (whole >= 1 && std::fabs(rate - whole) <= 1e-4 * whole) ? 1.0 / whole : doc.frame_time;
 }
 
+namespace {
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+}  // namespace
+
 BvhDocument resample(const BvhDocument& doc, double fps) {
   if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("frame rate must be positive");
+  if (fps > kMaxFps)
+    throw std::invalid_argument("frame rate " + short_number(fps) + " is above the " +
+                                std::to_string(int(kMaxFps)) + " fps limit");
   if (doc.frame_count == 0)
     throw std::invalid_argument("cannot resample a document without frames");
-  BvhDocument out = doc;
   const double dt = source_frame_time(doc);
   const double duration = (doc.frame_count - 1) * dt;
-  const long long count = static_cast<long long>(std::floor(duration * fps + 1e-6)) + 1;
-  if (count > 100000000) throw std::invalid_argument("resampling would make more than 1e8 frames");
+  const double frames = std::floor(duration * fps + 1e-6) + 1;
+  if (!(frames * std::max(doc.channel_count, 1) <= double(kMaxResampleValues)))
+    throw std::invalid_argument("resampling to " + short_number(fps) + " fps would make " +
+                                std::to_string((long long)std::min(frames, 9e18)) +
+                                " frames, more than the limit of " +
+                                std::to_string(kMaxResampleValues) + " motion values");
+  BvhDocument out = doc;
+  const long long count = static_cast<long long>(frames);
   out.frame_count = static_cast<int>(count);
   out.frame_time = 1.0 / fps;
   out.motion.assign(static_cast<std::size_t>(count) * doc.channel_count, 0.0);
@@ -209,6 +227,22 @@ FrameRange parse_frame_range(const std::string& text, int frame_count) {
 }
 
 void scale_lengths(BvhDocument& doc, double factor) {
+  if (!std::isfinite(factor) || factor <= 0)
+    throw std::invalid_argument("the scale factor must be finite and positive");
+  double largest = 0;
+  for (const auto& j : doc.joints)
+    largest = std::max({largest, std::abs(j.offset.x), std::abs(j.offset.y), std::abs(j.offset.z)});
+  for (int f = 0; f < doc.frame_count; ++f) {
+    const double* row = doc.frame(f);
+    for (const auto& j : doc.joints)
+      for (std::size_t c = 0; c < j.channels.size(); ++c)
+        if (is_position(j.channels[c]))
+          largest = std::max(largest, std::abs(row[j.first_channel + c]));
+  }
+  if (!(largest * factor <= kMaxCoordinate))
+    throw std::invalid_argument("scaling by " + short_number(factor) + " makes a length of " +
+                                short_number(largest * factor) + ", more than the " +
+                                short_number(kMaxCoordinate) + " file units a take may hold");
   for (auto& j : doc.joints) j.offset = j.offset * factor;
   for (int f = 0; f < doc.frame_count; ++f) {
     double* row = doc.frame(f);
@@ -219,6 +253,11 @@ void scale_lengths(BvhDocument& doc, double factor) {
 }
 
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
+  if (!std::isfinite(c.noise_degrees) || c.noise_degrees < 0 || c.noise_degrees > 1e6 ||
+      !std::isfinite(c.spike_degrees) || c.spike_degrees < 0 || c.spike_degrees > 1e6 ||
+      !(c.spike_share >= 0 && c.spike_share <= 1))
+    throw std::invalid_argument(
+        "corruption needs finite noise and spike degrees in [0, 1e6] and a spike share in [0, 1]");
   BvhDocument out = doc;
   SplitMix64 rng(c.seed);  // a stream fixed by its definition on every machine
   std::vector<int> rotating;

@@ -24,10 +24,10 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .flag("mirror", &PrepConfig::mirror, "Also add every window mirrored left to right")
         .number(
             "reference_sigma_frames", [](auto& c) -> auto& { return c.features.reference_sigma; },
-            0, 1e6, "Gaussian smoothing (frames) of the reference point")
+            0, 1000, "Gaussian smoothing (frames) of the reference point")
         .number(
-            "facing_sigma_frames", [](auto& c) -> auto& { return c.features.facing_sigma; }, 0, 1e6,
-            "Gaussian smoothing (frames) of the facing direction")
+            "facing_sigma_frames", [](auto& c) -> auto& { return c.features.facing_sigma; }, 0,
+            1000, "Gaussian smoothing (frames) of the facing direction")
         .number(
             "contact_speed_m_s", [](auto& c) -> auto& { return c.features.contact_speed; }, 0, 100,
             "A foot joint slower than this (m/s) ...")

@@ -9,6 +9,7 @@ using namespace strider::nn;
 
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir) {
   const auto ck = Checkpoint::load(path);
+  check_model_header(ck, path);
   try {
     const int format = ck.meta.value("model_format", 1);
     if (format > kModelFormat)

@@ -102,7 +102,13 @@ PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::st
   if (!model.gait)
     throw std::runtime_error(
         model.source + ": holds no gait model, so it cannot follow a path spec (" + source + ")");
-  const PathTrajectory t = trajectory_of(spec, model.fps);
+  const PathTrajectory t = [&] {
+    try {
+      return trajectory_of(spec, model.fps);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(source + ": " + e.what());
+    }
+  }();
   const auto channels = path_channels(*model.gait, t);
   PathInput p;
   p.source = source;
@@ -198,6 +204,7 @@ Tensor<float> descend_style(const Tensor<float>& hc, StyleLoss& style_loss, bool
     const double loss =
         squared_distance(h, hc, options.beta, &dh) + style_loss(h, dh, options.alpha);
     if (it == 0) report.style_loss_before = loss;
+    check_descent("the style descent", it, report.style_loss_before, loss);
     report.style_loss_after = loss;
     if (it == steps) break;
     hidden.grad = dh.data;
@@ -358,9 +365,11 @@ nlohmann::ordered_json to_json(const SynthReport& r) {
 
 namespace {
 // Whether `path` holds a JSON object (a path spec) rather than a BVH clip: its first non-blank
-// byte is '{'. Reads at most a few kilobytes. Standard input ("-") is a clip.
+// byte is '{', or its name ends in .json. Reads at most a few kilobytes. Standard input ("-")
+// is a clip.
 bool is_json_object_file(const std::string& path) {
   if (path == "-") return false;  // a clip piped in
+  if (path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0) return true;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
   int c = 0;

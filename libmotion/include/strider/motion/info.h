@@ -3,6 +3,7 @@
 // bone roles) and the size in metres along the real up axis, bounding box.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -51,6 +52,17 @@ BvhSummary summarize(const BvhDocument& doc, const std::string& source,
 // unit, metres_per_unit, height_units, height_m, bbox_min, bbox_max, bbox_min_m, bbox_max_m,
 // up, forward (null for no humanoid), floor_m, and "humanoid": the mapping's to_json, or null
 // with "humanoid_error".
+// One file's outcome in summarize_files: its summary, or the error message of a file that could
+// not be read or parsed.
+struct FileSummary {
+  std::optional<BvhSummary> summary;
+  std::string error;
+};
+// Reads ("-" is stdin, named "<stdin>") and summarises each file, in parallel over the files on
+// the OpenMP threads (OMP_NUM_THREADS; one document in memory per thread at a time); results in
+// the order of `files`. Never throws for a bad file: its error is in the result.
+std::vector<FileSummary> summarize_files(const std::vector<std::string>& files,
+                                         std::optional<double> metres_per_unit = std::nullopt);
 nlohmann::ordered_json to_json(const BvhSummary& s);
 // A few human-readable lines.
 std::string to_text(const BvhSummary& s);

@@ -124,7 +124,8 @@ struct SynthFiles {
 };
 
 // Reads the files, synthesises and writes the output atomically. The path is a path spec when
-// the file is a JSON object (its first non-blank byte is '{'), else a BVH clip. The output
+// the file's name ends in .json or it is a JSON object (its first non-blank byte is '{'), else a
+// BVH clip. The output
 // skeleton is files.skeleton, else the content clip's, else the model's rest skeleton. Throws
 // std::runtime_error naming the file that is missing or bad; std::invalid_argument when neither
 // or both of content and style are given.
