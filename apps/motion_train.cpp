@@ -20,7 +20,11 @@ int main(int argc, char** argv) {
   strider::cli::LayeredSettings settings(
       app, strider::synth::train_settings(),
       "Training config (configs/autoencoder.json, configs/regressor.json)", true);
+  std::vector<std::string> allow_changes;
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
+  app.add_option("--allow-config-change", allow_changes,
+                 "With --resume: accept a change of these config keys (e.g. learning_rate)")
+      ->needs("--resume");
   app.add_option("--stop-after", stop_after,
                  "Stop after this many epochs of this run (to split a long run)")
       ->check(strider::cli::number_in(1, 100000));
@@ -73,7 +77,8 @@ int main(int argc, char** argv) {
           const double elapsed = watch.elapsed_s();
           spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)",
                        r.epoch, r.epochs, r.train_loss, r.validation_loss, r.seconds, elapsed);
-        });
+        },
+        allow_changes);
     if (config.stage == strider::synth::TrainStage::regressor && summary.complete &&
         !summary.has_gait)
       spdlog::warn("{}: no gait model ({}); synthesis from a path spec will refuse this model",

@@ -11,23 +11,6 @@ namespace strider::motion {
 
 namespace {
 
-// The smallest rotation taking direction a onto direction b (neither needs unit length).
-quat swing(vec3 a, vec3 b) {
-  const double na = length(a), nb = length(b);
-  if (na < 1e-12 || nb < 1e-12) return {};
-  a = a * (1 / na);
-  b = b * (1 / nb);
-  const double c = dot(a, b);
-  if (c < -1 + 1e-12) {
-    // Opposite: a half turn about any axis orthogonal to a.
-    vec3 axis = std::abs(a.x) < 0.9 ? cross(a, {1, 0, 0}) : cross(a, {0, 1, 0});
-    axis = axis * (1 / length(axis));
-    return {0, axis.x, axis.y, axis.z};
-  }
-  const vec3 v = cross(a, b);
-  return normalize({1 + c, v.x, v.y, v.z});
-}
-
 // The rotation R minimising sum |R a_i - b_i|^2 (Kabsch, proper rotations only), pulled
 // slightly towards the identity: when the a_i are (nearly) collinear, as when some children sit
 // at the joint itself, the turn about their common line is left where it was instead of being
@@ -173,7 +156,7 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
           from.push_back(v);
           to.push_back(nd > 1e-12 ? d * (length(v) / nd) : v);
         }
-        const quat turn = from.size() == 1 ? swing(from[0], to[0]) : best_fit(from, to);
+        const quat turn = from.size() == 1 ? rotation_between(from[0], to[0]) : best_fit(from, to);
         world = normalize(turn * world);
         set_local_rotation(joint, row, conjugate(parent_rotation) * world, previous);
         world =

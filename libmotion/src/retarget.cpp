@@ -14,22 +14,6 @@ namespace {
 
 using B = HumanBone;
 
-// The smallest rotation taking direction a onto direction b (neither need be unit).
-quat swing(vec3 a, vec3 b) {
-  const double la = length(a), lb = length(b);
-  if (la == 0 || lb == 0) return {};
-  a = a * (1 / la);
-  b = b * (1 / lb);
-  const double c = dot(a, b);
-  if (c < -1 + 1e-12) {
-    vec3 axis = std::abs(a.x) < 0.9 ? cross(a, {1, 0, 0}) : cross(a, {0, 1, 0});
-    axis = axis * (1 / length(axis));
-    return {0, axis.x, axis.y, axis.z};
-  }
-  const vec3 v = cross(a, b);
-  return normalize({1 + c, v.x, v.y, v.z});
-}
-
 // The proper rotation R minimising sum |R a_i - b_i|^2 (Kabsch).
 quat best_fit(const std::vector<vec3>& a, const std::vector<vec3>& b) {
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -103,8 +87,8 @@ bool two_bone(vec3 h, vec3 kn, vec3 a, vec3 goal, quat& su, quat& sl) {
   const double x = (la * la - lb * lb + l * l) / (2 * l);
   const double y = std::sqrt(std::max(la * la - x * x, 0.0));
   const vec3 knee = h + u * x + pole * y;
-  su = swing(kn - h, knee - h);
-  sl = swing(rotate(su, a - kn), h + u * l - knee);
+  su = rotation_between(kn - h, knee - h);
+  sl = rotation_between(rotate(su, a - kn), h + u * l - knee);
   return true;
 }
 
@@ -134,7 +118,7 @@ quat rest_turn(vec3 dt, vec3 ds, const std::array<vec3, 2>& t_axes,
   const int k = parallel(t_axes[0]) < parallel(t_axes[1]) ? 0 : 1;
   mat3 ft, fs;
   if (!frame_of(dt, t_axes[std::size_t(k)], ft) || !frame_of(ds, s_axes[std::size_t(k)], fs))
-    return swing(dt, ds);
+    return rotation_between(dt, ds);
   return quat_from_mat3(fs * transpose(ft));
 }
 
@@ -347,7 +331,7 @@ RetargetResult retarget(const BvhDocument& source, const std::string& source_nam
             if (c >= 0) {
               const vec3 rest_dir = chain_vector(j, tj[std::size_t(c)]);
               const vec3 now = src_point(sj[std::size_t(c)]) - src_point(s);
-              world = swing(rotate(world, rest_dir), now) * world;
+              world = rotation_between(rotate(world, rest_dir), now) * world;
             }
           }
           if (override_set[std::size_t(j)]) world = override_world[std::size_t(j)];

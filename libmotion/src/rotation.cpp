@@ -217,4 +217,19 @@ std::array<double, 3> euler_from_quat_near(EulerOrder order, quat q,
   return best;
 }
 
+quat rotation_between(vec3 a, vec3 b) {
+  const double na = length(a), nb = length(b);
+  if (na < 1e-12 || nb < 1e-12) return {};
+  a = a * (1 / na);
+  b = b * (1 / nb);
+  const double c = dot(a, b);
+  if (c < -1 + 1e-12) {
+    vec3 axis = std::abs(a.x) < 0.9 ? cross(a, {1, 0, 0}) : cross(a, {0, 1, 0});
+    axis = axis * (1 / length(axis));
+    return {0, axis.x, axis.y, axis.z};
+  }
+  const vec3 v = cross(a, b);
+  return normalize({1 + c, v.x, v.y, v.z});
+}
+
 }  // namespace strider::motion

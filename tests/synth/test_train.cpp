@@ -114,3 +114,23 @@ TEST_CASE("training configs: errors name the file; NaN losses stop with the epoc
   CHECK_THROWS_WITH(synth::train(c, false, 0, {}, {}),
                     Catch::Matches("epoch [0-9]+: the loss is (NaN|infinite).*"));
 }
+
+TEST_CASE("resume refuses a changed config, naming each key, unless the change is allowed",
+          "[train]") {
+  std::filesystem::create_directories(kWork);
+  const auto data = golden_clips();
+  auto c = small(data, (kWork / "resume-config.ckpt").string());
+  c.epochs = 1;
+  synth::train(c, false, 0, {}, {});
+  auto more = c;
+  more.epochs = 2;  // extending a run is always allowed
+  more.learning_rate = 0.01;
+  more.seed = 6;  // moves the validation split
+  CHECK_THROWS_WITH(synth::train(more, true, 0, {}, {}),
+                    Catch::Contains("resume-config.ckpt: cannot resume with a changed config "
+                                    "(learning_rate 0.001 -> 0.01; seed 5 -> 6)"));
+  more.seed = 5;
+  int epochs = 0;
+  synth::train(more, true, 0, {}, [&](const synth::EpochReport&) { ++epochs; }, {"learning_rate"});
+  CHECK(epochs == 1);
+}

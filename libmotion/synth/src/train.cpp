@@ -228,11 +228,20 @@ struct Run {
 };
 
 // Continues from the checkpoint at config.output: weights, Adam state, epoch, history, draws.
-void resume_from_checkpoint(Run& run) {
+void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_changes) {
   const auto ck = Checkpoint::load(run.config.output);
   if (ck.meta.value("stage", "") != to_string(run.config.stage))
     throw std::runtime_error(run.config.output + ": is not a checkpoint of the " +
                              std::string(to_string(run.config.stage)) + " stage; cannot resume");
+  if (ck.meta.contains("config")) {
+    const auto changed = changed_settings(run.config, ck.meta["config"], allow_changes);
+    if (!changed.empty()) {
+      std::string list;
+      for (const auto& c : changed) list += (list.empty() ? "" : "; ") + c;
+      throw std::runtime_error(run.config.output + ": cannot resume with a changed config (" +
+                               list + "); restore it, or pass --allow-config-change KEY");
+    }
+  }
   ck.get_parameters(run.params);
   run.step = ck.get_optimizer("adam", run.adam);
   run.epoch = ck.meta.at("epoch").get<int>();
@@ -335,12 +344,27 @@ void finish_model(Run& run, TrainSummary& summary) {
 
 }  // namespace
 
+std::vector<std::string> changed_settings(const TrainConfig& config, const nlohmann::json& saved,
+                                          const std::vector<std::string>& allow_changes) {
+  std::vector<std::string> out;
+  const auto now = train_settings().to_json(config);
+  for (const auto& [key, value] : now.items()) {
+    if (key == "epochs" || key == "threads" || key == "output") continue;
+    if (std::find(allow_changes.begin(), allow_changes.end(), key) != allow_changes.end()) continue;
+    const nlohmann::json was = saved.contains(key) ? nlohmann::json(saved[key]) : nlohmann::json();
+    if (nlohmann::json::parse(value.dump()) != was)
+      out.push_back(key + " " + was.dump() + " -> " + value.dump());
+  }
+  return out;
+}
+
 TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                    const std::function<void(int, int, int, double)>& on_batch,
-                   const std::function<void(const EpochReport&)>& on_epoch) {
+                   const std::function<void(const EpochReport&)>& on_epoch,
+                   const std::vector<std::string>& allow_changes) {
   set_threads(config.threads);
   Run run(config);
-  if (resume) resume_from_checkpoint(run);
+  if (resume) resume_from_checkpoint(run, allow_changes);
   TrainSummary summary;
   while (run.epoch < config.epochs && (stop_after <= 0 || summary.epochs_run < stop_after)) {
     ++run.epoch;

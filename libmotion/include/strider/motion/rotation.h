@@ -93,6 +93,11 @@ std::array<double, 3> euler_from_quat_near(EulerOrder order, quat q,
 
 inline constexpr double kPi = 3.14159265358979323846;
 
+// The smallest rotation taking direction a onto direction b (neither needs unit length; the
+// identity when either is shorter than 1e-12, a half turn about an axis orthogonal to a when
+// they are opposite).
+quat rotation_between(vec3 a, vec3 b);
+
 // v turned by `yaw` radians about +Y (right-handed: +Z goes towards +X for a positive yaw).
 // The features' heading convention: turn(yaw_t, p) is p seen from a frame facing +Z.
 inline vec3 turn(double yaw, vec3 v) {

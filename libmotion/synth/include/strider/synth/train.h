@@ -65,9 +65,19 @@ struct TrainSummary {
   bool has_gait = false;     // the finished model holds a gait model
   std::string gait_missing;  // why it has none (no stepping takes), when it has none
 };
+//
+// Resuming with a config that differs from the checkpoint's is refused, naming each differing
+// key, except for the keys that cannot change the result so far (epochs, threads, output: a
+// run may be extended, moved or given more threads) and those in `allow_changes`.
 TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                    const std::function<void(int, int, int, double)>& on_batch,
-                   const std::function<void(const EpochReport&)>& on_epoch);
+                   const std::function<void(const EpochReport&)>& on_epoch,
+                   const std::vector<std::string>& allow_changes = {});
+
+// The keys of `config` whose values differ from `saved` (a checkpoint's meta.config), as
+// "key: saved -> now" texts, leaving out epochs, threads, output and `allow_changes`.
+std::vector<std::string> changed_settings(const TrainConfig& config, const nlohmann::json& saved,
+                                          const std::vector<std::string>& allow_changes);
 
 // The split motion-train uses: whole takes (all windows of a file, mirrored ones too) go to
 // validation, a share of the takes chosen by the seed. Indices into clips.windows.
