@@ -1,6 +1,5 @@
 #include "strider/motion/ik.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -10,30 +9,6 @@
 namespace strider::motion {
 
 namespace {
-
-// The rotation R minimising sum |R a_i - b_i|^2 (Kabsch, proper rotations only), pulled
-// slightly towards the identity: when the a_i are (nearly) collinear, as when some children sit
-// at the joint itself, the turn about their common line is left where it was instead of being
-// picked by rounding noise.
-quat best_fit(const std::vector<vec3>& a, const std::vector<vec3>& b) {
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  double scale = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) *
-         Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
-    scale += length(a[i]) * length(b[i]);
-  }
-  h += 1e-3 * scale * Eigen::Matrix3d::Identity();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
-  mat3 m;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m.m[std::size_t(i)][std::size_t(j)] = r(i, j);
-  return quat_from_mat3(m);
-}
-
 // A profile joint whose rotation is solved: its node, and per profile child the child's profile
 // index and the nodes from below the joint down to the child (the child last).
 struct Solved {
@@ -156,7 +131,8 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
           from.push_back(v);
           to.push_back(nd > 1e-12 ? d * (length(v) / nd) : v);
         }
-        const quat turn = from.size() == 1 ? rotation_between(from[0], to[0]) : best_fit(from, to);
+        const quat turn =
+            from.size() == 1 ? rotation_between(from[0], to[0]) : best_fit_rotation(from, to, 1e-3);
         world = normalize(turn * world);
         set_local_rotation(joint, row, conjugate(parent_rotation) * world, previous);
         world =

@@ -1,6 +1,5 @@
 #include "strider/motion/retarget.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -13,23 +12,6 @@ namespace strider::motion {
 namespace {
 
 using B = HumanBone;
-
-// The proper rotation R minimising sum |R a_i - b_i|^2 (Kabsch).
-quat best_fit(const std::vector<vec3>& a, const std::vector<vec3>& b) {
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i)
-    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) *
-         Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
-  mat3 m;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m.m[std::size_t(i)][std::size_t(j)] = r(i, j);
-  return quat_from_mat3(m);
-}
-
 // Where each bone points: the next mapped bone along its chain.
 std::vector<B> next_bones(B b) {
   switch (b) {
@@ -323,7 +305,7 @@ RetargetResult retarget(const BvhDocument& source, const std::string& source_nam
                 to.pop_back();
               }
             }
-            world = best_fit(from, to);
+            world = best_fit_rotation(from, to);
           } else {
             const int s = sj[std::size_t(b)];
             world = m * srot[std::size_t(s)] * mi * align[std::size_t(j)];

@@ -1,5 +1,7 @@
 #include "strider/motion/rotation.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 
 namespace strider::motion {
@@ -230,6 +232,26 @@ quat rotation_between(vec3 a, vec3 b) {
   }
   const vec3 v = cross(a, b);
   return normalize({1 + c, v.x, v.y, v.z});
+}
+
+quat best_fit_rotation(const std::vector<vec3>& a, const std::vector<vec3>& b,
+                       double identity_pull) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    h += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) *
+         Eigen::Vector3d(b[i].x, b[i].y, b[i].z).transpose();
+    scale += length(a[i]) * length(b[i]);
+  }
+  if (identity_pull > 0) h += identity_pull * scale * Eigen::Matrix3d::Identity();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.m[std::size_t(i)][std::size_t(j)] = r(i, j);
+  return quat_from_mat3(m);
 }
 
 }  // namespace strider::motion

@@ -21,7 +21,7 @@ add_library(strider_motion_fuzz STATIC
   ${src}/libmotion/src/bvh.cpp ${src}/libmotion/src/bvh_parse.cpp ${src}/libmotion/src/rotation.cpp
   ${src}/common/src/fileio.cpp)
 target_include_directories(strider_motion_fuzz PUBLIC ${src}/libmotion/include ${src}/common/include)
-target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE strider_warnings)
+target_link_libraries(strider_motion_fuzz PUBLIC nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen strider_warnings)
 # Coverage instrumentation without libFuzzer's main() for the library.
 target_compile_options(strider_motion_fuzz PRIVATE ${strider_fuzz_flags} -fsanitize=fuzzer-no-link)
 

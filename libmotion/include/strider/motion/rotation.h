@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace strider::motion {
 
@@ -97,6 +98,13 @@ inline constexpr double kPi = 3.14159265358979323846;
 // identity when either is shorter than 1e-12, a half turn about an axis orthogonal to a when
 // they are opposite).
 quat rotation_between(vec3 a, vec3 b);
+
+// The proper rotation R minimising sum |R a_i - b_i|^2 (Kabsch). With `identity_pull` > 0 the
+// fit is pulled that share of sum |a_i| |b_i| towards the identity: when the a_i are (nearly)
+// collinear, as when some children sit at the joint itself, the turn about their common line is
+// left where it was instead of being picked by rounding noise.
+quat best_fit_rotation(const std::vector<vec3>& a, const std::vector<vec3>& b,
+                       double identity_pull = 0);
 
 // v turned by `yaw` radians about +Y (right-handed: +Z goes towards +X for a positive yaw).
 // The features' heading convention: turn(yaw_t, p) is p seen from a frame facing +Z.
