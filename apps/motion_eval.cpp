@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   app.add_option("TAKE", take, "BVH take to measure ('-' reads stdin)");
   app.add_option("--reference", reference, "Reference BVH take to compare TAKE with");
   app.add_option("--skeleton", skeleton,
-                 "Skeleton profile NAME or FILE.json of TAKE (default: detected)");
+                 "Skeleton profile NAME or FILE.json, or humanoid mapping FILE.json, of TAKE "
+                 "(default: detected)");
   app.add_option("--reference-skeleton", reference_skeleton,
                  "Skeleton profile of the reference (default: detected)");
   app.add_option("--model", model, "Checkpoint written by motion-train");
@@ -44,8 +45,7 @@ int main(int argc, char** argv) {
     const std::string profiles = strider::cli::config_dir() + "/skeletons";
     auto profile_of = [&](const strider::motion::BvhDocument& doc, const std::string& file,
                           const std::string& name) {
-      return name.empty() ? strider::motion::detect_profile(doc, file, profiles)
-                          : strider::motion::resolve_profile(name, profiles);
+      return strider::motion::profile_for_doc(doc, file, {name, profiles});
     };
     const auto doc = strider::motion::read_bvh_file(take);
     const auto profile = profile_of(doc, take, skeleton);

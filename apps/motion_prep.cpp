@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
   strider::cli::LayeredSettings settings(app, strider::motion::prep_settings(),
                                          "Prep settings (defaults: configs/prep.json)");
   app.add_option("--skeleton", skeleton,
-                 "Skeleton profile NAME (configs/skeletons/NAME.json) or FILE.json "
-                 "(default: detected from the first file)");
+                 "Skeleton profile NAME (configs/skeletons/NAME.json), profile FILE.json, or a "
+                 "humanoid mapping FILE.json (bvh-info --json's \"humanoid\") for every take "
+                 "(default: each take's own, detected)");
   app.add_option("--export-bvh", export_dir,
                  "Also write every window as a BVH into this directory");
   app.add_flag("--stats", stats, "Print per-channel statistics and contact shares");
@@ -49,14 +50,10 @@ int main(int argc, char** argv) {
     auto read = files;
     read.push_back(settings.config_path());
     strider::check_output_path(output, read, strider::FileKind::clip_set, force);
-    const auto profile =
-        skeleton.empty() ? strider::motion::detect_profile(strider::motion::read_bvh_file(files[0]),
-                                                           files[0], configs + "/skeletons")
-                         : strider::motion::resolve_profile(skeleton, configs + "/skeletons");
-    spdlog::info("{} takes, skeleton profile '{}'", files.size(), profile.name);
+    spdlog::info("{} takes", files.size());
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
-    const auto clips =
-        strider::motion::prepare_clips(files, profile, config, [&](int done, int total) {
+    const auto clips = strider::motion::prepare_clips(
+        files, {skeleton, configs + "/skeletons"}, config, [&](int done, int total) {
           if (bar) std::fprintf(stderr, "\rmotion-prep: %d/%d takes", done, total);
         });
     if (bar) std::fputc('\n', stderr);

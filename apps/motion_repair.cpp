@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "BVH to write ('-' writes stdout)");
   app.add_option("--model", model_path, "Model written by motion-train")->capture_default_str();
   app.add_option("--skeleton", skeleton,
-                 "Skeleton profile NAME or FILE.json of the input (default: the model's if it "
-                 "fits, else detected)");
+                 "Skeleton profile NAME or FILE.json, or humanoid mapping FILE.json, of the "
+                 "input (default: the model's if it fits, else detected)");
   strider::cli::LayeredSettings settings(app, synth::repair_settings(),
                                          "Repair settings (defaults: configs/repair.json)");
   settings.option("--iterations", "iterations");

@@ -8,6 +8,7 @@ add_library(strider_motion
   src/info.cpp
   src/bench_bvh.cpp
   src/features.cpp
+  src/profile.cpp
   src/dataset.cpp
   src/prep.cpp
   src/metrics.cpp

@@ -39,7 +39,7 @@ target_compile_definitions(strider_nn_tests PRIVATE
 target_compile_options(strider_nn_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_nn_tests)
 
-add_executable(strider_synth_tests motion/main.cpp synth/test_train.cpp synth/test_gait.cpp synth/test_constraints.cpp
+add_executable(strider_synth_tests motion/main.cpp synth/test_skeletons.cpp synth/test_train.cpp synth/test_gait.cpp synth/test_constraints.cpp
   synth/test_repair.cpp synth/test_path.cpp synth/test_synth.cpp synth/test_settings.cpp)
 target_link_libraries(strider_synth_tests PRIVATE strider_synth Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_synth_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"

@@ -70,8 +70,29 @@ SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& so
   try {
     p.name = j.at("name").get<std::string>();
     p.metres_per_unit = j.at("metres_per_unit").get<double>();
+    if (j.contains("up")) {
+      try {
+        p.up = signed_axis_from_string(j.at("up").get<std::string>());
+      } catch (const std::invalid_argument& e) {
+        throw fail(std::string("up: ") + e.what());
+      }
+    }
+    bool anchored = false;
+    for (const auto& entry : j.at("joints")) anchored = anchored || entry.size() > 2;
     for (const auto& entry : j.at("joints")) {
       const auto name = entry.at(0).get<std::string>();
+      if (entry.size() != 2 && entry.size() != 4)
+        throw fail("joint '" + name +
+                   "': an entry is [name, parent] or [name, parent, anchor, "
+                   "[x, y, z]]");
+      if (anchored) {
+        const bool own = entry.size() == 2;
+        p.anchors.push_back(own ? name : entry.at(2).get<std::string>());
+        const auto o = own ? std::vector<double>{0, 0, 0} : entry.at(3).get<std::vector<double>>();
+        if (o.size() != 3 || !std::isfinite(o[0]) || !std::isfinite(o[1]) || !std::isfinite(o[2]))
+          throw fail("joint '" + name + "': the offset must be three finite numbers");
+        p.offsets.push_back({o[0], o[1], o[2]});
+      }
       if (index_of(p.joints, name) >= 0) throw fail("joint '" + name + "' listed twice");
       int parent = -1;
       if (!entry.at(1).is_null()) {
@@ -113,30 +134,42 @@ SkeletonProfile load_profile(const std::string& path) {
 
 nlohmann::ordered_json profile_to_json(const SkeletonProfile& p) {
   nlohmann::ordered_json joints = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < p.joints.size(); ++i)
-    joints.push_back({p.joints[i], p.parents[i] < 0 ? nlohmann::ordered_json()
-                                                    : nlohmann::ordered_json(
-                                                          p.joints[std::size_t(p.parents[i])])});
+  for (std::size_t i = 0; i < p.joints.size(); ++i) {
+    nlohmann::ordered_json entry = {
+        p.joints[i], p.parents[i] < 0
+                         ? nlohmann::ordered_json()
+                         : nlohmann::ordered_json(p.joints[std::size_t(p.parents[i])])};
+    if (p.is_virtual(int(i)))
+      entry.insert(
+          entry.end(),
+          {nlohmann::ordered_json(p.anchors[i]),
+           nlohmann::ordered_json::array({p.offsets[i].x, p.offsets[i].y, p.offsets[i].z})});
+    joints.push_back(entry);
+  }
   nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
   for (int c : p.contacts) contacts.push_back(p.joints[std::size_t(c)]);
-  return {{"name", p.name},
-          {"metres_per_unit", p.metres_per_unit},
-          {"joints", joints},
-          {"contacts", contacts},
-          {"facing",
-           {{"left_hip", p.joints[std::size_t(p.left_hip)]},
-            {"right_hip", p.joints[std::size_t(p.right_hip)]},
-            {"left_shoulder", p.joints[std::size_t(p.left_shoulder)]},
-            {"right_shoulder", p.joints[std::size_t(p.right_shoulder)]}}}};
+  nlohmann::ordered_json out = {{"name", p.name}, {"metres_per_unit", p.metres_per_unit}};
+  if (!(p.up == SignedAxis{1, 1})) out["up"] = to_string(p.up);
+  out.update(
+      nlohmann::ordered_json{{"joints", joints},
+                             {"contacts", contacts},
+                             {"facing",
+                              {{"left_hip", p.joints[std::size_t(p.left_hip)]},
+                               {"right_hip", p.joints[std::size_t(p.right_hip)]},
+                               {"left_shoulder", p.joints[std::size_t(p.left_shoulder)]},
+                               {"right_shoulder", p.joints[std::size_t(p.right_shoulder)]}}}});
+  return out;
 }
 
 std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc,
                              const std::string& source) {
   std::vector<int> map;
   std::string missing;
-  for (const auto& name : profile.joints) {
+  for (int j = 0; j < int(profile.joints.size()); ++j) {
+    const std::string& name = profile.anchor(j);
     const int i = doc.find_joint(name);
-    if (i < 0) missing += (missing.empty() ? "" : ", ") + name;
+    if (i < 0 || doc.joints[std::size_t(i)].end_site)
+      missing += (missing.empty() ? "" : ", ") + name;
     map.push_back(i);
   }
   if (!missing.empty())
@@ -145,17 +178,54 @@ std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& 
   return map;
 }
 
+std::vector<vec3> profile_positions(const BvhDocument& doc, const SkeletonProfile& profile,
+                                    const std::vector<int>& joint_map, double scale) {
+  const int J = int(profile.joints.size()), T = doc.frame_count;
+  const auto world = forward_kinematics(doc);
+  const quat up = up_axis_rotation(profile.up, {1, 1});
+  const double metres = profile.metres_per_unit * scale;
+  std::vector<vec3> p(std::size_t(T) * J);
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < J; ++j) {
+      const int n = joint_map[std::size_t(j)];
+      vec3 x = world.positions_at(t)[n];
+      if (profile.is_virtual(j))
+        x = x + rotate(world.rotations_at(t)[n], profile.offsets[std::size_t(j)]);
+      p[std::size_t(t) * J + j] = rotate(up, x) * metres;
+    }
+  return p;
+}
+
+vec3 to_file_coordinates(const SkeletonProfile& profile, vec3 feature_point) {
+  return rotate(conjugate(up_axis_rotation(profile.up, {1, 1})), feature_point) *
+         (1 / (profile.metres_per_unit * profile.body_scale));
+}
+
+double leg_length_m(const BvhDocument& doc, const SkeletonProfile& profile,
+                    const std::vector<int>& joint_map) {
+  if (doc.frame_count == 0) throw std::runtime_error("leg length: the take has no frames");
+  const auto p = profile_positions(trim(doc, 0, 1), profile, joint_map, 1);
+  double sum = 0;
+  for (int side : {0, 2}) {
+    const int ankle = profile.contacts[std::size_t(side)];
+    const int knee = profile.parents[std::size_t(ankle)];
+    const int hip = knee >= 0 ? profile.parents[std::size_t(knee)] : -1;
+    if (hip < 0) throw std::runtime_error("leg length: the profile's ankles have no hip above");
+    sum += length(p[std::size_t(hip)] - p[std::size_t(knee)]) +
+           length(p[std::size_t(knee)] - p[std::size_t(ankle)]);
+  }
+  if (!(sum > 0) || !std::isfinite(sum))
+    throw std::runtime_error("leg length: the legs have no length in the first frame");
+  return sum / 2;
+}
+
 Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile,
                           const std::vector<int>& joint_map, const FeatureOptions& options) {
   const int J = int(profile.joints.size()), T = doc.frame_count;
   if (T < 2) throw std::invalid_argument("features need at least two frames");
   check_feature_options(options);
-  const auto world = forward_kinematics(doc);
-  const double unit = profile.metres_per_unit, fps = 1.0 / doc.frame_time;
-  std::vector<vec3> p(std::size_t(T) * J);
-  for (int t = 0; t < T; ++t)
-    for (int j = 0; j < J; ++j)
-      p[std::size_t(t) * J + j] = world.positions_at(t)[joint_map[std::size_t(j)]] * unit;
+  const double fps = 1.0 / doc.frame_time;
+  std::vector<vec3> p = profile_positions(doc, profile, joint_map, profile.body_scale);
   if (options.position_sigma > 0) {
     std::vector<double> track(static_cast<std::size_t>(T));
     for (int j = 0; j < J; ++j)
@@ -240,6 +310,12 @@ std::vector<vec3> world_positions(const Features& f, int joints, double start_ya
 
 std::vector<std::pair<int, int>> profile_mirror_pairs(const SkeletonProfile& profile) {
   std::vector<std::pair<int, int>> pairs;
+  if (profile.joints.size() == kSharedPoints) {
+    // The shared order: left arm 5-8 and right arm 9-12, left leg 13-16 and right leg 17-20.
+    for (int k = 0; k < 4; ++k) pairs.emplace_back(5 + k, 9 + k);
+    for (int k = 0; k < 4; ++k) pairs.emplace_back(13 + k, 17 + k);
+    return pairs;
+  }
   for (std::size_t i = 0; i < profile.joints.size(); ++i)
     for (const auto& candidate : counterpart_names(profile.joints[i])) {
       const int k = index_of(profile.joints, candidate);

@@ -52,8 +52,17 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   if (skeleton.frame_count < 1)
     throw std::invalid_argument("fit_positions: the skeleton has no frame to start from");
   const auto map = map_profile(profile, skeleton, "the target skeleton");
-  const double unit = profile.metres_per_unit;
+  if (profile.is_virtual(0))
+    throw std::invalid_argument("fit_positions: the profile's hips must be a joint");
   const int nodes = int(skeleton.joints.size());
+  // Points without a joint of their own are not solved for: their children hang from the
+  // nearest real point above.
+  std::vector<int> parent_of(static_cast<std::size_t>(J), -1);
+  for (int j = 1; j < J; ++j) {
+    int p = profile.parents[std::size_t(j)];
+    while (p >= 0 && profile.is_virtual(p)) p = profile.parents[std::size_t(p)];
+    parent_of[std::size_t(j)] = p;
+  }
 
   // Which node carries the translation: nearest the root, with position channels, on the path
   // from the root to the hips (the hips themselves if nothing above has any).
@@ -71,10 +80,11 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   std::vector<int> solved_at(static_cast<std::size_t>(nodes), -1);
   std::vector<Solved> solved;
   for (int j = 0; j < J; ++j) {
+    if (profile.is_virtual(j)) continue;
     Solved s;
     s.node = map[std::size_t(j)];
     for (int c = 0; c < J; ++c) {
-      if (profile.parents[std::size_t(c)] != j) continue;
+      if (parent_of[std::size_t(c)] != j || profile.is_virtual(c)) continue;
       auto path = path_between(skeleton, s.node, map[std::size_t(c)]);
       if (path.empty())
         throw std::runtime_error("the target skeleton: profile joint '" +
@@ -97,13 +107,14 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   std::vector<quat> world_rotation(static_cast<std::size_t>(nodes));
   std::vector<vec3> world_position(static_cast<std::size_t>(nodes));
   std::vector<vec3> from, to;
+  double measured = 0;
   for (int f = 0; f < frames; ++f) {
     double* row = out.frame(f);
     const double* source = skeleton.frame(std::min(f, skeleton.frame_count - 1));
     std::copy(source, source + skeleton.channel_count, row);
     const double* previous = f > 0 ? out.frame(f - 1) : source;
     const vec3* target = targets.data() + std::size_t(f) * J;
-    auto goal = [&](int j) { return target[j] * (1 / unit); };  // file units
+    auto goal = [&](int j) { return to_file_coordinates(profile, target[j]); };
 
     for (int n = 0; n < nodes; ++n) {
       const BvhJoint& joint = skeleton.joints[std::size_t(n)];
@@ -141,12 +152,15 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
       world_rotation[std::size_t(n)] = world;
     }
     for (int j = 0; j < J; ++j) {
-      const double e = length(world_position[std::size_t(map[std::size_t(j)])] - goal(j)) * unit;
+      if (profile.is_virtual(j)) continue;
+      const double e = length(world_position[std::size_t(map[std::size_t(j)])] - goal(j)) *
+                       profile.metres_per_unit;
       result.mean_error_m += e;
       result.max_error_m = std::max(result.max_error_m, e);
+      ++measured;
     }
   }
-  result.mean_error_m /= double(frames) * J;
+  result.mean_error_m /= std::max(measured, 1.0);
   return result;
 }
 

@@ -30,12 +30,7 @@ Seen look(const BvhDocument& take, const SkeletonProfile& profile, const Metrics
   s.features = compute_features(doc, profile, map);
   s.frames = doc.frame_count;
   s.joints = int(profile.joints.size());
-  const auto fk = forward_kinematics(doc);
-  s.world.resize(std::size_t(s.frames) * s.joints);
-  for (int t = 0; t < s.frames; ++t)
-    for (int j = 0; j < s.joints; ++j)
-      s.world[std::size_t(t) * s.joints + j] =
-          fk.positions_at(t)[map[std::size_t(j)]] * profile.metres_per_unit;
+  s.world = profile_positions(doc, profile, map, 1);
   return s;
 }
 

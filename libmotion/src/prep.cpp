@@ -12,6 +12,7 @@
 
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
+#include "strider/motion/humanoid.h"
 
 namespace strider::motion {
 
@@ -22,6 +23,9 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .integer("window", &PrepConfig::window, 2, 100000, "Frames per window (even)")
         .integer("stride", &PrepConfig::stride, 1, 100000, "Frames between window starts")
         .flag("mirror", &PrepConfig::mirror, "Also add every window mirrored left to right")
+        .number("canonical_leg_length_m", &PrepConfig::canonical_leg_length_m, 0, 10,
+                "Every body is scaled so its legs (hip to ankle) have this length (m; 0: as "
+                "they are)")
         .number(
             "reference_sigma_frames", [](auto& c) -> auto& { return c.features.reference_sigma; },
             0, 1000, "Gaussian smoothing (frames) of the reference point")
@@ -118,21 +122,86 @@ SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source
 
 namespace {
 
+bool has_joints(const SkeletonProfile& profile, const BvhDocument& doc) {
+  for (int j = 0; j < int(profile.joints.size()); ++j) {
+    const int n = doc.find_joint(profile.anchor(j));
+    if (n < 0 || doc.joints[std::size_t(n)].end_site) return false;
+  }
+  return true;
+}
+
+bool is_mapping_file(const std::string& name_or_file) {
+  const bool json =
+      name_or_file.size() > 5 && name_or_file.compare(name_or_file.size() - 5, 5, ".json") == 0;
+  if (!json) return false;
+  return read_json_object(name_or_file, "the skeleton").contains("bones");
+}
+
+}  // namespace
+
+SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& source,
+                                const SkeletonChoice& choice) {
+  SkeletonProfile profile;
+  bool measured = false;  // unit and up axis from the document, not from the profile
+  if (!choice.name_or_file.empty()) {
+    if (is_mapping_file(choice.name_or_file)) {
+      const auto mapping = read_json_object(choice.name_or_file, "the skeleton mapping");
+      profile = humanoid_profile(apply_mapping(doc, mapping, choice.name_or_file), doc, source);
+    } else {
+      profile = resolve_profile(choice.name_or_file, choice.profiles_dir);
+      map_profile(profile, doc, source);
+    }
+  } else {
+    std::optional<HumanoidMap> map;
+    std::string why;
+    try {
+      map = detect_humanoid(doc, source);
+    } catch (const HumanoidError& e) {
+      why = e.what();
+    }
+    if (choice.preferred && has_joints(*choice.preferred, doc)) {
+      profile = *choice.preferred;
+      measured = true;
+    } else {
+      try {
+        profile = detect_profile(doc, source, choice.profiles_dir);
+        measured = true;
+      } catch (const std::runtime_error& e) {
+        if (!map) throw HumanoidError(why + "; and " + e.what());
+        profile = humanoid_profile(*map, doc, source);
+      }
+    }
+    if (measured && map) {
+      profile.up = map->up;
+      profile.metres_per_unit = map->metres_per_unit;
+    }
+  }
+  profile.body_scale = 1;
+  if (choice.canonical_leg_length_m > 0)
+    profile.body_scale = choice.canonical_leg_length_m /
+                         leg_length_m(doc, profile, map_profile(profile, doc, source));
+  return profile;
+}
+
+namespace {
+
 struct TakeResult {
+  SkeletonProfile profile;
   std::vector<Window> windows;
   std::vector<ClipLabel> labels;
   std::string error;
 };
 
-TakeResult prepare_take(const std::string& file, int index, const SkeletonProfile& profile,
-                        const PrepConfig& config, const std::regex& labels,
-                        const std::vector<std::pair<int, int>>& pairs) {
+TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice& choice,
+                        const PrepConfig& config, const std::regex& labels) {
   TakeResult r;
   try {
     const BvhDocument doc = resample(read_bvh_file(file), config.fps);
-    const auto map = map_profile(profile, doc, file);
     if (doc.frame_count < 2) throw std::runtime_error(file + ": needs at least two frames");
-    Features f = compute_features(doc, profile, map, config.features);
+    r.profile = profile_for_doc(doc, file, choice);
+    const auto pairs = profile_mirror_pairs(r.profile);
+    Features f =
+        compute_features(doc, r.profile, map_profile(r.profile, doc, file), config.features);
     ClipLabel label;
     label.file = file;
     std::smatch m;
@@ -160,18 +229,18 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonProfil
 
 }  // namespace
 
-ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonChoice& given,
                       const PrepConfig& config, const std::function<void(int, int)>& progress) {
   if (files.empty()) throw std::runtime_error("no BVH files to prepare");
   const std::regex labels(config.label_regex);
-  const auto pairs = profile_mirror_pairs(profile);
+  SkeletonChoice choice = given;
+  choice.canonical_leg_length_m = config.canonical_leg_length_m;
   const int n = int(files.size());
   std::vector<TakeResult> results(files.size());
   int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i) {
-    results[std::size_t(i)] =
-        prepare_take(files[std::size_t(i)], i, profile, config, labels, pairs);
+    results[std::size_t(i)] = prepare_take(files[std::size_t(i)], i, choice, config, labels);
 #pragma omp atomic
     ++done;
     if (progress && omp_get_thread_num() == 0) {
@@ -182,6 +251,14 @@ ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfi
     }
   }
   if (progress) progress(n, n);
+  for (const auto& r : results)
+    if (!r.error.empty()) throw std::runtime_error(r.error);
+  const SkeletonProfile& profile = results[0].profile;
+  for (std::size_t i = 1; i < results.size(); ++i)
+    if (results[i].profile.channels() != profile.channels())
+      throw std::runtime_error(files[i] + ": profile '" + results[i].profile.name + "' gives " +
+                               std::to_string(results[i].profile.channels()) + " channels, " +
+                               files[0] + " " + std::to_string(profile.channels()));
   ClipSet clips;
   clips.profile = profile.name;
   clips.profile_definition = profile_to_json(profile);
@@ -194,7 +271,6 @@ ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfi
   clips.channels = profile.channels();
   clips.config = prep_settings().to_json(config);
   for (auto& r : results) {
-    if (!r.error.empty()) throw std::runtime_error(r.error);
     for (std::size_t k = 0; k < r.windows.size(); ++k) {
       clips.windows.push_back(std::move(r.windows[k]));
       clips.labels.push_back(std::move(r.labels[k]));

@@ -54,8 +54,8 @@ TEST_CASE("profiles are detected from joint names; a misfit lists what it lacks"
 TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact round trip",
           "[prep][data]") {
   const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
-  const auto clips =
-      prepare_clips(golden_bandai(), profile, prep_settings().load(kConfigs + "/prep.json"));
+  const auto clips = prepare_clips(golden_bandai(), {"bandai", kConfigs + "/skeletons"},
+                                   prep_settings().load(kConfigs + "/prep.json"));
   // 134, 202, 826 and 418 feature rows -> 1 + 1 + 6 + 3 windows, twice with mirroring.
   REQUIRE(clips.windows.size() == 22);
   CHECK(clips.labels[0].content == "run");

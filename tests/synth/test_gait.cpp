@@ -18,7 +18,7 @@ ClipSet golden_clip_set() {
                         "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"})
     files.push_back(test::golden(n).string());
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
-  return prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"),
+  return prepare_clips(files, {"bandai", configs + "/skeletons"},
                        prep_settings().load(configs + "/prep.json"));
 }
 

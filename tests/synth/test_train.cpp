@@ -23,7 +23,7 @@ std::string golden_clips() {
                         "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh"})
     files.push_back(test::golden(n).string());
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
-  save_clips(prepare_clips(files, resolve_profile("bandai", configs + "/skeletons"),
+  save_clips(prepare_clips(files, {"bandai", configs + "/skeletons"},
                            prep_settings().load(configs + "/prep.json")),
              path);
   return path;

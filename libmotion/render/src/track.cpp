@@ -18,9 +18,9 @@ std::optional<motion::SkeletonProfile> fitting_profile(const motion::BvhDocument
                                                        const std::string& profiles_dir) {
   if (profiles_dir.empty()) return std::nullopt;
   try {
-    return detect_profile(doc, label, profiles_dir);
+    return profile_for_doc(doc, label, {"", profiles_dir});
   } catch (const std::runtime_error&) {
-    return std::nullopt;  // no profile fits (or none can be read): draw without feet, guess units
+    return std::nullopt;  // not a humanoid (or no profile can be read): no feet, guess units
   }
 }
 
@@ -118,6 +118,10 @@ FigureTrack make_track(const Take& take, const std::string& profiles_dir,
   t.positions = node_positions(doc, t.frames);
 
   const auto profile = fitting_profile(doc, take.label, profiles_dir);
+  if (profile && !(profile->up == motion::SignedAxis{1, 1})) {
+    const motion::quat up = motion::up_axis_rotation(profile->up, {1, 1});
+    for (motion::vec3& p : t.positions) p = rotate(up, p);
+  }
   const double height_units = median_height(t);
   t.metres_per_unit =
       profile ? profile->metres_per_unit : motion::guess_length_unit(height_units).metres;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 
 namespace strider::synth {
@@ -145,16 +146,12 @@ ConstraintCosts mean_costs(const std::vector<ConstraintCosts>& each) {
 std::vector<double> profile_bone_lengths(const motion::BvhDocument& skeleton,
                                          const motion::SkeletonProfile& profile) {
   const auto map = map_profile(profile, skeleton, "the output skeleton");
-  std::vector<motion::quat> rotations(skeleton.joints.size());
-  std::vector<motion::vec3> positions(skeleton.joints.size());
-  forward_kinematics_frame(skeleton, 0, rotations.data(), positions.data());
+  const auto positions =
+      profile_positions(motion::trim(skeleton, 0, 1), profile, map, profile.body_scale);
   std::vector<double> lengths(profile.joints.size(), 0.0);
-  for (std::size_t j = 0; j < profile.joints.size(); ++j) {
+  for (std::size_t j = 0; j < profile.joints.size() && !positions.empty(); ++j) {
     const int p = profile.parents[j];
-    if (p >= 0)
-      lengths[j] =
-          length(positions[std::size_t(map[j])] - positions[std::size_t(map[std::size_t(p)])]) *
-          profile.metres_per_unit;
+    if (p >= 0) lengths[j] = length(positions[j] - positions[std::size_t(p)]);
   }
   return lengths;
 }

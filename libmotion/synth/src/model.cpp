@@ -51,6 +51,7 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
                                "' does not give the model's " + std::to_string(channels) +
                                " channels");
     model->skeleton = ck.meta.value("skeleton", "");
+    model->canonical_leg_length_m = ck.meta.value("canonical_leg_length_m", 0.0);
     const int H = model->hidden();
     if (ck.meta.contains("styles"))
       for (const auto& [style, windows] : ck.meta["styles"].items())
@@ -75,6 +76,7 @@ nn::Checkpoint model_checkpoint(const ModelParts& parts) {
   ck.meta["window"] = clips.window;
   ck.meta["channels"] = clips.channels;
   ck.meta["validation_takes_seed"] = config.seed;
+  ck.meta["canonical_leg_length_m"] = clips.config.value("canonical_leg_length_m", 0.0);
   ck.put("stats.mean", {std::int64_t(clips.channels)}, clips.stats.mean.data());
   ck.put("stats.std", {std::int64_t(clips.channels)}, clips.stats.std.data());
   ck.put_parameters(parts.autoencoder->parameters());
@@ -85,10 +87,8 @@ nn::Checkpoint model_checkpoint(const ModelParts& parts) {
 motion::SkeletonProfile profile_for_take(const Model& model, const motion::BvhDocument& doc,
                                          const std::string& source, const std::string& name_or_file,
                                          const std::string& profiles_dir) {
-  if (!name_or_file.empty()) return motion::resolve_profile(name_or_file, profiles_dir);
-  bool fits = true;
-  for (const auto& name : model.profile.joints) fits = fits && doc.find_joint(name) >= 0;
-  return fits ? model.profile : detect_profile(doc, source, profiles_dir);
+  return motion::profile_for_doc(
+      doc, source, {name_or_file, profiles_dir, &model.profile, model.canonical_leg_length_m});
 }
 
 }  // namespace strider::synth

@@ -55,6 +55,11 @@ void check_model_header(const TensorFile& file, const std::string& path) {
       !(meta.at("fps").get<double>() > 0 && meta.at("fps").get<double>() <= motion::kMaxClipFps))
     throw fail("bad model header: fps must be a number in (0, " +
                std::to_string(int(motion::kMaxClipFps)) + "]");
+  if (meta.contains("canonical_leg_length_m") &&
+      !(meta.at("canonical_leg_length_m").is_number() &&
+        meta.at("canonical_leg_length_m").get<double>() >= 0 &&
+        meta.at("canonical_leg_length_m").get<double>() <= 10))
+    throw fail("bad model header: canonical_leg_length_m must be a number in [0, 10] m");
   if (!meta.contains("config") || !meta.at("config").is_object())
     throw fail("bad model header: config is missing");
   const auto& config = meta.at("config");

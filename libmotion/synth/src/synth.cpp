@@ -95,8 +95,33 @@ PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
   p.trajectory = p.motion;
   p.start_yaw = p.motion.yaw[0];
   p.start_reference = p.motion.reference[0];
+  p.body_scale = profile.body_scale;
   return p;
 }
+
+namespace {
+
+// The path with its lengths (root velocity, reference points) in `body_scale` instead of its
+// own.
+PathInput rescaled(const PathInput& path, double body_scale) {
+  PathInput p = path;
+  const double k = body_scale / path.body_scale;
+  p.body_scale = body_scale;
+  if (k == 1) return p;
+  for (motion::Features* f : {&p.trajectory, &p.motion}) {
+    if (f->frames == 0) continue;
+    const auto layout = motion::FeatureLayout::of_channels(f->channels);
+    for (int t = 0; t < f->frames; ++t) {
+      f->row(t)[layout.root_vx()] *= k;
+      f->row(t)[layout.root_vz()] *= k;
+    }
+    for (auto& r : f->reference) r = r * k;
+  }
+  p.start_reference = p.start_reference * k;
+  return p;
+}
+
+}  // namespace
 
 PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source) {
   if (!model.gait)
@@ -264,11 +289,12 @@ void score_written(const motion::BvhDocument& written_take, const motion::Skelet
 
 }  // namespace
 
-SynthResult synthesize(Workspace& ws, const PathInput& path, const std::vector<float>& style,
+SynthResult synthesize(Workspace& ws, const PathInput& given_path, const std::vector<float>& style,
                        const motion::BvhDocument& skeleton,
                        const motion::SkeletonProfile& skeleton_profile,
                        const SynthOptions& options) {
   const Model& model = ws.model;
+  const PathInput path = rescaled(given_path, skeleton_profile.body_scale);
   const bool holden = options.method == SynthMethod::holden;
   if (holden && path.motion.frames == 0)
     throw std::runtime_error(

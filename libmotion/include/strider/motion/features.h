@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "strider/motion/bvh.h"
+#include "strider/motion/humanoid.h"
 
 namespace strider::motion {
 
@@ -59,16 +60,41 @@ struct FeatureLayout {
   int trajectory() const { return root; }            // first of the 7 trajectory channels
 };
 
+// How the features see one skeleton family (docs/design.md §3, §12): J named points, parents
+// before children, in the order and meaning every profile shares (hips, spine, chest, neck, head,
+// per arm clavicle, shoulder, elbow, wrist, per leg hip, knee, ankle, toe), and the frame they
+// are measured in: metres, Y up, the body scaled to the model's canonical leg length.
 struct SkeletonProfile {
   std::string name;
   double metres_per_unit = 1;
-  std::vector<std::string> joints;  // the J feature joints, parents before children
+  SignedAxis up{1, 1};              // the file's up axis; positions are turned from it onto +Y
+  double body_scale = 1;            // canonical metres per metre of this body (1: as it is)
+  std::vector<std::string> joints;  // the J feature points' names, parents before children
   std::vector<int> parents;         // index into joints, -1 for the first (hips)
   std::array<int, 4> contacts{};    // left ankle, left toe, right ankle, right toe (into joints)
   int left_hip = 0, right_hip = 0, left_shoulder = 0, right_shoulder = 0;
+  // A point the skeleton has no joint for (a toe, clavicle, neck or chest it lacks) is fixed to
+  // another joint, its anchor, at an offset in the anchor's frame (file units). Empty when
+  // every point is a joint of its own name; else J entries (the point's own name and a zero
+  // offset for a real joint).
+  std::vector<std::string> anchors;
+  std::vector<vec3> offsets;
   FeatureLayout layout() const { return FeatureLayout(int(joints.size())); }
   int channels() const { return layout().channels; }
+  // The BVH joint point j is measured on.
+  const std::string& anchor(int j) const {
+    return anchors.empty() ? joints[std::size_t(j)] : anchors[std::size_t(j)];
+  }
+  // Whether point j has no joint of its own.
+  bool is_virtual(int j) const {
+    return !anchors.empty() && anchors[std::size_t(j)] != joints[std::size_t(j)];
+  }
 };
+
+// The number of points of the shared order (SkeletonProfile) and their parents.
+inline constexpr std::size_t kSharedPoints = 21;
+inline constexpr std::array<int, kSharedPoints> kSharedParents = {
+    -1, 0, 1, 2, 3, 2, 5, 6, 7, 2, 9, 10, 11, 0, 13, 14, 15, 0, 17, 18, 19};
 
 // Reads a profile (configs/skeletons/*.json). Throws std::runtime_error naming the file and
 // what is wrong (unknown parent, a contact or facing joint not among the joints, ...).
@@ -78,10 +104,35 @@ SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& so
 // The profile as the JSON object load_profile reads (profile_from_json(profile_to_json(p)) == p).
 nlohmann::ordered_json profile_to_json(const SkeletonProfile& profile);
 
-// Indices into doc.joints of the profile's joints. Throws std::runtime_error listing every
-// profile joint the document lacks.
+// Indices into doc.joints of the profile's joints (of their anchors). Throws std::runtime_error
+// listing every profile joint the document lacks.
 std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc,
                              const std::string& source);
+
+// Per frame, the profile's points as the features see them: turned from profile.up onto +Y,
+// in metres times `scale` (profile.body_scale for features; 1 for measures in real metres).
+// frames x J, frame-major. `joint_map` is map_profile's.
+std::vector<vec3> profile_positions(const BvhDocument& doc, const SkeletonProfile& profile,
+                                    const std::vector<int>& joint_map, double scale);
+// A point of the features' frame (profile_positions with profile.body_scale) in the file's own
+// world coordinates and units.
+vec3 to_file_coordinates(const SkeletonProfile& profile, vec3 feature_point);
+
+// The body's leg length: hip socket to knee plus knee to ankle (profile points 13-15 and
+// 17-19 through the contacts' parents), metres, mean of both legs, in the document's first
+// frame. Throws std::runtime_error if the legs have no length.
+double leg_length_m(const BvhDocument& doc, const SkeletonProfile& profile,
+                    const std::vector<int>& joint_map);
+
+// The profile of a humanoid skeleton from its mapping (humanoid.h): the 21 shared points from
+// the mapped bones (the chest point is UpperChest where mapped, else Chest), named by the
+// document's joints, with the mapping's unit and up axis. A role the mapping leaves out is a
+// point fixed to the nearest joint above it at the place such joints have on a typical body,
+// measured in the document's first frame: a toe ahead of and below the ankle, a clavicle
+// between the shoulder joint and the body's middle, a neck between the chest and the head, a
+// chest up the spine. Throws HumanoidError as resolve_bones.
+SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
+                                 const std::string& source);
 
 struct FeatureOptions {
   double reference_sigma = 3;  // frames, Gaussian smoothing of the reference point

@@ -26,7 +26,10 @@ struct IkResult {
 
 // `skeleton` gives the joint tree, OFFSETs, channel layout and source values: output frame f
 // starts from its frame min(f, frame_count - 1) (one rest frame is enough). `targets` holds
-// frames x J world positions in metres of the profile joints (J = profile.joints.size()).
+// frames x J positions of the profile's points in the features' frame (metres, Y up, scaled by
+// profile.body_scale: profile_positions of features.h), J = profile.joints.size(). Points
+// without a joint of their own (SkeletonProfile::is_virtual) are not fitted; the errors are
+// in metres of the file's own scale.
 // The result has `frames` frames of `frame_time` seconds. Throws std::runtime_error if the
 // skeleton does not fit the profile, or std::invalid_argument for a bad target count.
 IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile,

@@ -10,8 +10,14 @@
 
 namespace strider::motion {
 
+// The canonical leg length of the default prep config (m): the Bandai skeleton's, to the mm.
+inline constexpr double kCanonicalLegLength = 0.801;
+
 struct PrepConfig {
   double fps = 60;
+  // m: every body is scaled so that its legs (hip socket to ankle, leg_length_m) have this
+  // length in the features (0: bodies as they are). The default is the Bandai skeleton's.
+  double canonical_leg_length_m = kCanonicalLegLength;
   int window = 240, stride = 120;
   bool mirror = true;
   FeatureOptions features;
@@ -29,15 +35,39 @@ std::vector<std::string> collect_bvh_files(const std::vector<std::string>& input
 
 // A profile by name (looked up as DIR/NAME.json) or by path to a .json file.
 SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir);
+
+// How the takes of a run are to be seen (see profile_for_doc).
+struct SkeletonChoice {
+  std::string name_or_file;  // the user's --skeleton: a profile or a humanoid mapping
+  std::string profiles_dir;  // configs/skeletons
+  const SkeletonProfile* preferred = nullptr;  // a model's own profile, tried first
+  double canonical_leg_length_m = 0;           // body_scale's target (0: scale 1)
+};
+
+// The profile to see `doc` (named `source` in errors) through, docs/design.md §12:
+// - choice.name_or_file, when given: a profile (resolve_profile) kept as it says, or a humanoid
+//   mapping (a JSON object with "bones", as bvh-info --json prints it) applied to the document
+//   (apply_mapping, then humanoid_profile);
+// - else choice.preferred if the document has its joints, else the first profile in
+//   choice.profiles_dir that fits, each with the unit and up axis detect_humanoid measures
+//   (so a Bandai take converted to mm and Z up still is a Bandai take);
+// - else humanoid_profile of the detected mapping, whatever the joint names.
+// body_scale is canonical_leg_length_m / leg_length_m (1 for 0). Throws std::runtime_error
+// (HumanoidError for a skeleton that is not a humanoid) naming `source`, with why each way
+// failed.
+SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& source,
+                                const SkeletonChoice& choice);
 // The first profile in DIR/*.json (by name) that fits `doc`; throws std::runtime_error listing,
 // per profile, the joints the document lacks.
 SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source,
                                const std::string& profiles_dir);
 
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
-// `profile` is used for every file (pass the detected profile of the first file for "auto").
+// Each take is seen through profile_for_doc(take, choice) with config.canonical_leg_length_m,
+// so takes of different skeletons mix; the clip set keeps the first take's profile and
+// skeleton. Throws std::runtime_error naming the first take that fails.
 // `progress(done, total)` is called from the calling thread only.
-ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonChoice& choice,
                       const PrepConfig& config, const std::function<void(int, int)>& progress = {});
 
 // A text table: per-channel mean and std of the real frames, and the contact share per foot

@@ -89,10 +89,11 @@ struct FigureTrack {
   bool ended_at(double time) const;
 };
 
-// Runs forward kinematics over `take` and finds its profile among `profiles_dir`/*.json
-// (detect_profile of prep.h; an empty directory name or no fitting profile means units guessed
-// from the height and no feet). A foot joint is planted in a frame when it moves slower than
-// contact.contact_speed and is lower than contact.contact_height_ankle (ankles) or
+// Runs forward kinematics over `take` and finds its profile (profile_for_doc of prep.h: a
+// profile of `profiles_dir`/*.json or the humanoid mapping; an empty directory name or a
+// skeleton that is not a humanoid means units guessed from the height and no feet); positions
+// are turned so that the take's up axis is +Y. A foot joint is planted in a frame when it moves
+// slower than contact.contact_speed and is lower than contact.contact_height_ankle (ankles) or
 // contact_height_toe (toes), the rule the features use. A parent-to-child line is a bone unless
 // its length changes by more than 10 cm over the take or exceeds half the figure's height (then
 // it is a translation, such as a static ROOT to the moving hips, and is not drawn). A take

@@ -59,8 +59,8 @@ ConstraintCosts constraint_costs(const T* v, int frames, const motion::SkeletonP
                                  const ConstraintTargets& targets, const ConstraintWeights& weights,
                                  T* dv);
 
-// Bone lengths (metres) between each profile joint and its profile parent in the first frame
-// of `skeleton` (0 for the hips).
+// Bone lengths (metres in the features' frame: scaled by profile.body_scale) between each
+// profile point and its profile parent in the first frame of `skeleton` (0 for the hips).
 std::vector<double> profile_bone_lengths(const motion::BvhDocument& skeleton,
                                          const motion::SkeletonProfile& profile);
 

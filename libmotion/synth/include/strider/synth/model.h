@@ -34,6 +34,9 @@ struct Model {
   motion::SkeletonProfile profile;
   std::string skeleton;  // BVH text of the training skeleton (one frame); empty in older models
   double fps = 60;       // frames per second of the features
+  // m: the leg length bodies are scaled to in the features (SkeletonProfile::body_scale); 0 in
+  // models trained before bodies were scaled (bodies as they are).
+  double canonical_leg_length_m = 0;
   int window = 240, channels = 0;
   std::map<std::string, std::vector<float>> styles;  // hidden x hidden mean Gram per style label
   std::optional<GaitModel> gait;
@@ -80,9 +83,11 @@ struct ModelParts {
 // state (epoch, history, optimiser, RNG) before saving it.
 nn::Checkpoint model_checkpoint(const ModelParts& parts);
 
-// The profile to see `doc` through: `name_or_file` if given (a name in `profiles_dir` or a
-// .json file), else the model's own profile if the take fits it, else the first profile in
-// `profiles_dir` that fits (throws std::runtime_error listing what each lacks).
+// The profile to see `doc` through (motion::profile_for_doc): `name_or_file` if given (a
+// profile name in `profiles_dir`, a profile file or a humanoid mapping file), else the model's
+// own profile if the take has its joints, else a profile of `profiles_dir` that fits, else the
+// take's humanoid mapping; scaled to the model's canonical leg length. Throws
+// std::runtime_error naming `source` with why each way failed.
 motion::SkeletonProfile profile_for_take(const Model& model, const motion::BvhDocument& doc,
                                          const std::string& source, const std::string& name_or_file,
                                          const std::string& profiles_dir);

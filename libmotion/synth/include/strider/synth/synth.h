@@ -59,6 +59,10 @@ struct PathInput {
   motion::Features motion;      // the path clip's features (Holden's content), or frames == 0
   double start_yaw = 0;
   motion::vec3 start_reference;
+  // The body scale its lengths are in (SkeletonProfile::body_scale of the clip; 1 for a spec,
+  // in metres): synthesize rescales the path to the output skeleton's, so the written take
+  // follows it in the world's metres.
+  double body_scale = 1;
 };
 // From a BVH clip seen through `profile` (resampled to the model's rate).
 PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
