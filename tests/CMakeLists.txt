@@ -13,6 +13,7 @@ add_executable(strider_motion_tests
   motion/test_edit.cpp
   motion/test_info.cpp
   motion/test_features.cpp
+  motion/test_profile.cpp
   motion/test_dataset.cpp
   motion/test_prep.cpp
   motion/test_ik.cpp

@@ -16,6 +16,40 @@
 
 namespace strider::motion {
 
+namespace {
+
+// Throws SettingsError naming `where` unless `regex` compiles and has the groups named.
+void check_label_rule(const std::string& regex, int content_group, int style_group,
+                      const std::string& where) {
+  std::size_t groups = 0;
+  try {
+    groups = std::regex(regex).mark_count();
+  } catch (const std::regex_error& e) {
+    throw settings::SettingsError(where + ": label_regex: " + e.what());
+  }
+  if (std::size_t(content_group) > groups || std::size_t(style_group) > groups)
+    throw settings::SettingsError(
+        where + ": content_group and style_group must be groups of label_regex (it has " +
+        std::to_string(groups) + ")");
+}
+
+const settings::Schema<LabelRule>& label_rule_settings() {
+  static const auto schema = [] {
+    settings::Schema<LabelRule> s("a label rule");
+    s.text("label_regex", &LabelRule::label_regex, "Regex on the file name")
+        .integer("content_group", &LabelRule::content_group, 0, 99,
+                 "Group with the content (0: none)")
+        .integer("style_group", &LabelRule::style_group, 0, 99, "Group with the style (0: none)")
+        .rule([](const LabelRule& r, const std::string& where) {
+          check_label_rule(r.label_regex, r.content_group, r.style_group, where);
+        });
+    return s;
+  }();
+  return schema;
+}
+
+}  // namespace
+
 const settings::Schema<PrepConfig>& prep_settings() {
   static const auto schema = [] {
     settings::Schema<PrepConfig> s("the prep config");
@@ -48,20 +82,14 @@ const settings::Schema<PrepConfig>& prep_settings() {
                  "Group of label_regex with the content (0: none)")
         .integer("style_group", &PrepConfig::style_group, 0, 99,
                  "Group of label_regex with the style (0: none)")
+        .list("more_labels", &PrepConfig::more_labels, label_rule_settings(),
+              "Further {label_regex, content_group, style_group} rules, tried in order when "
+              "label_regex does not match")
         .rule([](const PrepConfig& c, const std::string& where) {
           if (c.window % 2 != 0)
             throw settings::SettingsError(where + ": window must be even, got " +
                                           std::to_string(c.window));
-          std::size_t groups = 0;
-          try {
-            groups = std::regex(c.label_regex).mark_count();
-          } catch (const std::regex_error& e) {
-            throw settings::SettingsError(where + ": label_regex: " + e.what());
-          }
-          if (std::size_t(c.content_group) > groups || std::size_t(c.style_group) > groups)
-            throw settings::SettingsError(
-                where + ": content_group and style_group must be groups of label_regex (it has " +
-                std::to_string(groups) + ")");
+          check_label_rule(c.label_regex, c.content_group, c.style_group, where);
         });
     return s;
   }();
@@ -192,8 +220,13 @@ struct TakeResult {
   std::string error;
 };
 
+struct CompiledRule {
+  std::regex regex;
+  int content_group = 0, style_group = 0;
+};
+
 TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice& choice,
-                        const PrepConfig& config, const std::regex& labels) {
+                        const PrepConfig& config, const std::vector<CompiledRule>& rules) {
   TakeResult r;
   try {
     const BvhDocument doc = resample(read_bvh_file(file), config.fps);
@@ -206,11 +239,11 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
     label.file = file;
     std::smatch m;
     const std::string name = std::filesystem::path(file).filename().string();
-    if (std::regex_match(name, m, labels)) {
-      if (config.content_group < int(m.size()))
-        label.content = m[std::size_t(config.content_group)].str();
-      if (config.style_group < int(m.size()))
-        label.style = m[std::size_t(config.style_group)].str();
+    for (const auto& rule : rules) {
+      if (!std::regex_match(name, m, rule.regex)) continue;
+      if (rule.content_group > 0) label.content = m[std::size_t(rule.content_group)].str();
+      if (rule.style_group > 0) label.style = m[std::size_t(rule.style_group)].str();
+      break;
     }
     for (int pass = 0; pass < (config.mirror ? 2 : 1); ++pass) {
       if (pass == 1) mirror_features(f, pairs);
@@ -232,7 +265,10 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
 ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonChoice& given,
                       const PrepConfig& config, const std::function<void(int, int)>& progress) {
   if (files.empty()) throw std::runtime_error("no BVH files to prepare");
-  const std::regex labels(config.label_regex);
+  std::vector<CompiledRule> labels = {
+      {std::regex(config.label_regex), config.content_group, config.style_group}};
+  for (const auto& r : config.more_labels)
+    labels.push_back({std::regex(r.label_regex), r.content_group, r.style_group});
   SkeletonChoice choice = given;
   choice.canonical_leg_length_m = config.canonical_leg_length_m;
   const int n = int(files.size());

@@ -30,7 +30,7 @@ class SettingsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Kind { number, integer, flag, text, choice, group };
+enum class Kind { number, integer, flag, text, choice, group, list };
 
 // "1e+06"-style text of a bound, short enough for a message.
 inline std::string format_number(double v) {
@@ -64,6 +64,8 @@ struct FieldInfo {
       }
       case Kind::group:
         return "an object";
+      case Kind::list:
+        return "an array of objects";
     }
     return "";
   }
@@ -182,6 +184,37 @@ class Schema {
           sub.read(std::invoke(get, o), v, where, key + ".");
         },
         [=](const Options& o) { return sub.to_json(std::invoke(get, o)); });
+  }
+
+  // A std::vector of structs written as a JSON array of objects under `key`. Each element is
+  // read from Sub's defaults (so an element names only what differs) and checked by `sub`'s
+  // rules; the array replaces the whole list. Not offered on the command line.
+  template <class Get, class Sub>
+  Schema& list(std::string key, Get get, const Schema<Sub>& sub, std::string doc = "") {
+    FieldInfo info{key, std::move(doc), Kind::list, 0, 0, {}, {}};
+    return add(
+        info,
+        [=](Options& o, const nlohmann::json& v, const std::string& where) {
+          if (!v.is_array())
+            throw SettingsError(where + ": " + key + " must be an array of objects, got " +
+                                v.dump());
+          std::vector<Sub> items;
+          for (std::size_t i = 0; i < v.size(); ++i) {
+            const std::string at = key + "[" + std::to_string(i) + "]";
+            if (!v[i].is_object())
+              throw SettingsError(where + ": " + at + " must be a JSON object, got " + v[i].dump());
+            Sub item{};
+            sub.read(item, v[i], where, at + ".");
+            sub.validate(item, where + ": " + at);
+            items.push_back(std::move(item));
+          }
+          std::invoke(get, o) = std::move(items);
+        },
+        [=](const Options& o) {
+          nlohmann::ordered_json a = nlohmann::ordered_json::array();
+          for (const auto& item : std::invoke(get, o)) a.push_back(sub.to_json(item));
+          return a;
+        });
   }
 
   // A member struct whose keys sit at this level (one flat file for both).

@@ -13,6 +13,13 @@ namespace strider::motion {
 // The canonical leg length of the default prep config (m): the Bandai skeleton's, to the mm.
 inline constexpr double kCanonicalLegLength = 0.801;
 
+// File-name labels: a regex on the file name (without directories) and the numbers of its
+// groups that give the content and the style (0: none).
+struct LabelRule {
+  std::string label_regex;
+  int content_group = 0, style_group = 0;
+};
+
 struct PrepConfig {
   double fps = 60;
   // m: every body is scaled so that its legs (hip socket to ankle, leg_length_m) have this
@@ -24,6 +31,11 @@ struct PrepConfig {
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
   int content_group = 1, style_group = 2;
+  // Tried in order when label_regex does not match: the naming of the other shared data sets
+  // (Xia's STYLE_NN_NNN, m21's style_STYLE-N and content_CONTENT-N).
+  std::vector<LabelRule> more_labels = {{"^([a-z]+)_[0-9]+_[0-9]+\\.bvh$", 0, 1},
+                                        {"^style_([A-Za-z]+)(-[0-9]+)?\\.bvh$", 0, 1},
+                                        {"^content_([a-z-]+?)(-[0-9]+)?\\.bvh$", 1, 0}};
 };
 
 // The settings table of preparation (settings.h; configs/prep.json is its defaults). Its rules:
