@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   app.add_option("--content", files.content, "BVH clip whose style to keep");
   app.add_option("--style", files.style,
                  "A style of the model's style bank instead of --content (see --list-styles)");
+  app.add_option("--content-kind", files.content_kind,
+                 "With --style: the content kind of its bank entry (walk, run, ...; default: the "
+                 "kind whose typical speed is nearest the path's)");
   app.add_option("--path", files.path,
                  "BVH clip whose trajectory and foot contacts to follow, or a path spec FILE.json "
                  "(samples/paths/README.md)");
@@ -49,7 +52,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--report", report,
                  "Write a JSON report (times per stage, losses, scores); '-' for stdout");
-  app.add_flag("--list-styles", list_styles, "Print the model's style names and exit");
+  app.add_flag("--list-styles", list_styles,
+               "Print the model's styles, one a line: name, typical walking speed (m/s) and the "
+               "content kinds with their typical speed and cadence; then exit");
   app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-synth --style elderly --path samples/paths/circle.json -o "
@@ -63,7 +68,8 @@ int main(int argc, char** argv) {
     strider::nn::set_threads(threads);
     const auto model = synth::load_model(model_path, strider::cli::config_dir() + "/skeletons");
     if (list_styles) {
-      for (const auto& [name, gram] : model->styles) std::printf("%s\n", name.c_str());
+      for (const auto& [name, gram] : model->styles)
+        std::printf("%s\n", synth::style_line(*model, name).c_str());
       return strider::cli::kOk;
     }
     if (files.content.empty() == files.style.empty() || files.path.empty() ||
@@ -88,9 +94,13 @@ int main(int argc, char** argv) {
     const auto result =
         synth::synthesize_files(ws, files, options, strider::cli::config_dir() + "/skeletons");
     const synth::SynthReport& r = result.report;
-    spdlog::info("{} frames ({} method): style distance {:.3f}, path error {:.3f} m, {:.0f} ms",
-                 r.frames, synth::to_string(r.method), r.scores.style_distance,
-                 r.scores.path_error_m, r.ms.total());
+    spdlog::info(
+        "{} frames ({} method{}): path error {:.3f} m mean, {:.3f} m max (written take against "
+        "the path); style distance {:.3f}; {:.0f} ms",
+        r.frames, synth::to_string(r.method),
+        r.style.empty() ? "" : ", style " + r.style + " " + r.content_kind,
+        r.scores.written_path_error_m, r.scores.written_path_error_max_m, r.scores.style_distance,
+        r.ms.total());
     strider::cli::write_report(report, synth::to_json(r));
     return strider::cli::kOk;
   });

@@ -111,15 +111,32 @@ GaitBin GaitModel::at(double speed) const {
   return g;
 }
 
+std::string content_kind(const std::string& content) {
+  return content.substr(0, content.find('-'));
+}
+
 GaitModel fit_gait(const motion::ClipSet& clips, const std::vector<int>& windows, double bin_width,
                    int min_windows) {
   GaitModel model;
   std::map<int, std::vector<WindowGait>> bins;
   for (int i : windows) {
     const WindowGait g = measure(clips.windows.at(std::size_t(i)), clips.fps);
-    if (g.stepping && g.speed >= model.standing_speed)
-      bins[int(std::floor(g.speed / bin_width))].push_back(g);
+    if (!g.stepping || g.speed < model.standing_speed) continue;
+    bins[int(std::floor(g.speed / bin_width))].push_back(g);
+    const motion::ClipLabel* label =
+        std::size_t(i) < clips.labels.size() ? &clips.labels[std::size_t(i)] : nullptr;
+    if (label && !label->style.empty() && !label->content.empty()) {
+      StyleGait& s = model.styles[label->style][content_kind(label->content)];
+      s.speed += g.speed;
+      s.cadence += g.cadence;
+      ++s.windows;
+    }
   }
+  for (auto& [style, kinds] : model.styles)
+    for (auto& [kind, s] : kinds) {
+      s.speed /= s.windows;
+      s.cadence /= s.windows;
+    }
   // A small data set may fill no bin to min_windows: then every bin counts.
   const bool any_full = std::any_of(
       bins.begin(), bins.end(), [&](const auto& b) { return int(b.second.size()) >= min_windows; });
@@ -147,8 +164,18 @@ GaitModel fit_gait(const motion::ClipSet& clips, const std::vector<int>& windows
   return model;
 }
 
+double style_cadence_scale(const GaitModel& gait, const std::string& style,
+                           const std::string& kind) {
+  const auto s = gait.styles.find(style);
+  if (s == gait.styles.end()) return 1.0;
+  const auto k = s->second.find(kind);
+  if (k == s->second.end() || !(k->second.cadence > 0)) return 1.0;
+  const double bins = gait.at(k->second.speed).cadence;
+  return bins > 0 ? k->second.cadence / bins : 1.0;
+}
+
 std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<double>& speed,
-                                  double fps) {
+                                  double fps, double cadence_scale) {
   std::vector<double> out(speed.size() * 4, 0.0);
   double phase = 0;  // of the left foot, in cycles
   for (std::size_t t = 0; t < speed.size(); ++t) {
@@ -165,7 +192,7 @@ std::vector<double> gait_contacts(const GaitModel& gait, const std::vector<doubl
       c[2 * foot] = ankle < g.duty_ankle ? 1.0 : 0.0;
       c[2 * foot + 1] = toe < g.duty_toe ? 1.0 : 0.0;
     }
-    phase += g.cadence / fps;
+    phase += cadence_scale * g.cadence / fps;
   }
   return out;
 }
@@ -176,9 +203,15 @@ void put_gait(TensorFile& file, const GaitModel& gait) {
     table.insert(table.end(),
                  {b.speed, b.cadence, b.duty_ankle, b.duty_toe, b.toe_lag, double(b.windows)});
   file.put("gait", {std::int64_t(gait.bins.size()), kColumns}, table.data());
+  nlohmann::ordered_json styles = nlohmann::ordered_json::object();
+  for (const auto& [style, kinds] : gait.styles)
+    for (const auto& [kind, s] : kinds)
+      styles[style][kind] = {
+          {"speed_m_s", s.speed}, {"cadence_hz", s.cadence}, {"windows", s.windows}};
   file.meta["gait"] = {
       {"columns", {"speed_m_s", "cadence_hz", "duty_ankle", "duty_toe", "toe_lag", "windows"}},
-      {"standing_speed_m_s", gait.standing_speed}};
+      {"standing_speed_m_s", gait.standing_speed},
+      {"styles", styles}};
 }
 
 GaitModel get_gait(const TensorFile& file) {
@@ -191,7 +224,21 @@ GaitModel get_gait(const TensorFile& file) {
     throw TensorFileError(file.source() + ": bad gait tensor");
   const auto v = file.values<double>("gait");
   GaitModel g;
-  g.standing_speed = file.meta.at("gait").value("standing_speed_m_s", 0.15);
+  const auto& meta = file.meta.at("gait");
+  g.standing_speed = meta.value("standing_speed_m_s", 0.15);
+  if (meta.contains("styles")) {
+    if (!meta["styles"].is_object()) throw TensorFileError(file.source() + ": bad gait styles");
+    for (const auto& [style, kinds] : meta["styles"].items()) {
+      if (!kinds.is_object()) throw TensorFileError(file.source() + ": bad gait styles");
+      for (const auto& [kind, s] : kinds.items()) {
+        StyleGait sg{s.at("speed_m_s").get<double>(), s.at("cadence_hz").get<double>(),
+                     s.at("windows").get<int>()};
+        if (!(sg.speed > 0 && sg.speed <= 50) || !(sg.cadence >= 0 && sg.cadence <= 50))
+          throw TensorFileError(file.source() + ": bad gait of style " + style + " " + kind);
+        g.styles[style][kind] = sg;
+      }
+    }
+  }
   for (std::int64_t i = 0; i < t.shape[0]; ++i) {
     const double* r = v.data() + i * kColumns;
     g.bins.push_back({r[0], r[1], r[2], r[3], r[4], int(r[5])});

@@ -55,6 +55,11 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
     if (ck.meta.contains("styles"))
       for (const auto& [style, windows] : ck.meta["styles"].items())
         model->styles[style] = ck.values<float>("style." + style, {H, H});
+    if (ck.meta.contains("style_kinds"))
+      for (const auto& [style, kinds] : ck.meta["style_kinds"].items())
+        for (const auto& [kind, windows] : kinds.items())
+          model->style_kinds[style][kind] =
+              ck.values<float>("style_kind." + style + "." + kind, {H, H});
     if (ck.has("gait")) model->gait = get_gait(ck);
     return model;
   } catch (const nlohmann::json::exception& e) {

@@ -85,6 +85,16 @@ void check_model_header(const TensorFile& file, const std::string& path) {
     for (const auto& [style, windows] : meta.at("styles").items())
       expected.push_back({"style." + style, {H, H}});
   }
+  if (meta.contains("style_kinds")) {
+    if (!meta.at("style_kinds").is_object())
+      throw fail("bad model header: style_kinds is not an object");
+    for (const auto& [style, kinds] : meta.at("style_kinds").items()) {
+      if (!kinds.is_object())
+        throw fail("bad model header: style_kinds." + style + " is not an object");
+      for (const auto& [kind, windows] : kinds.items())
+        expected.push_back({"style_kind." + style + "." + kind, {H, H}});
+    }
+  }
   for (const auto& [name, shape] : expected) {
     if (!file.has(name))
       throw fail("has no tensor '" + name + "' (was it written by another kind of model?)");

@@ -24,7 +24,7 @@ std::string number(double v) {
 }
 
 // Checks one segment's values; returns the problem or "".
-std::string segment_problem(const PathSegment& s) {
+std::string segment_problem(const PathSegment& s, bool allow_unset_speed) {
   switch (s.kind) {
     case PathSegment::Kind::line:
       if (!(s.length > 0)) return "line length must be > 0, not " + number(s.length);
@@ -48,6 +48,7 @@ std::string segment_problem(const PathSegment& s) {
         return "negative stop " + number(s.seconds);
       return "";
   }
+  if (s.speed == 0 && allow_unset_speed) return "";
   if (!(s.speed > 0) || !std::isfinite(s.speed))
     return (s.speed < 0 ? "negative speed " : "speed must be > 0, not ") + number(s.speed);
   if (s.speed > kMaxPathSpeed)
@@ -215,8 +216,10 @@ PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source) {
       if (o.contains("speed") || o.contains("radius"))
         throw std::runtime_error(where + "a stop takes no speed or radius");
     } else {
-      if (!o.contains("speed")) throw std::runtime_error(where + kind + " needs a speed (m/s)");
-      s.speed = number_at(o, "speed", where);
+      if (o.contains("speed")) {
+        s.speed = number_at(o, "speed", where);
+        if (s.speed == 0) throw std::runtime_error(where + "speed must be > 0, not 0");
+      }
       if (kind == "line") {
         s.kind = PathSegment::Kind::line;
         s.length = number_at(o, "line", where);
@@ -228,7 +231,7 @@ PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source) {
         s.radius = number_at(o, "radius", where);
       }
     }
-    const std::string problem = segment_problem(s);
+    const std::string problem = segment_problem(s, true);
     if (!problem.empty()) throw std::runtime_error(where + problem);
     spec.segments.push_back(s);
   }
@@ -239,6 +242,29 @@ PathSpec load_path_spec(const std::string& path) {
   return parse_path_spec(read_json_object(path, "the path spec"), path);
 }
 
+bool needs_speed(const PathSpec& spec) {
+  return std::any_of(spec.segments.begin(), spec.segments.end(), [](const PathSegment& s) {
+    return s.kind != PathSegment::Kind::stop && s.speed == 0;
+  });
+}
+
+PathSpec with_speed(PathSpec spec, double speed) {
+  if (!(speed > 0 && speed <= kMaxPathSpeed))
+    throw std::invalid_argument("path: default speed " + number(speed) + " m/s is not in (0, " +
+                                number(kMaxPathSpeed) + "]");
+  for (auto& s : spec.segments)
+    if (s.kind != PathSegment::Kind::stop && s.speed == 0) s.speed = speed;
+  return spec;
+}
+
+double moving_speed(const std::vector<double>& speed, double standing) {
+  double sum = 0;
+  int n = 0;
+  for (double v : speed)
+    if (v >= standing) sum += v, ++n;
+  return n > 0 ? sum / n : 0.0;
+}
+
 PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
   if (!(fps > 0) || !std::isfinite(fps))
     throw std::runtime_error("path: fps must be > 0, not " + number(fps));
@@ -246,7 +272,10 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
   if (!(spec.acceleration > 0) || !std::isfinite(spec.acceleration))
     throw std::runtime_error("path: acceleration must be > 0, not " + number(spec.acceleration));
   for (std::size_t i = 0; i < spec.segments.size(); ++i) {
-    const std::string problem = segment_problem(spec.segments[i]);
+    if (spec.segments[i].kind != PathSegment::Kind::stop && spec.segments[i].speed == 0)
+      throw std::runtime_error("path: segment " + std::to_string(i + 1) +
+                               " gives no speed (with_speed fills it)");
+    const std::string problem = segment_problem(spec.segments[i], false);
     if (!problem.empty())
       throw std::runtime_error("path: segment " + std::to_string(i + 1) + ": " + problem);
   }
@@ -367,12 +396,14 @@ PathTrajectory trajectory_of(const PathSpec& spec, double fps) {
   return out;
 }
 
-std::vector<double> path_contacts(const GaitModel& gait, const PathTrajectory& trajectory) {
-  return gait_contacts(gait, trajectory.speed, trajectory.fps);
+std::vector<double> path_contacts(const GaitModel& gait, const PathTrajectory& trajectory,
+                                  double cadence_scale) {
+  return gait_contacts(gait, trajectory.speed, trajectory.fps, cadence_scale);
 }
 
-std::vector<double> path_channels(const GaitModel& gait, const PathTrajectory& trajectory) {
-  const auto contacts = path_contacts(gait, trajectory);
+std::vector<double> path_channels(const GaitModel& gait, const PathTrajectory& trajectory,
+                                  double cadence_scale) {
+  const auto contacts = path_contacts(gait, trajectory, cadence_scale);
   constexpr int T = motion::FeatureLayout::kTrajectoryChannels;
   std::vector<double> out(std::size_t(trajectory.frames) * T);
   for (std::size_t t = 0; t < std::size_t(trajectory.frames); ++t) {

@@ -98,7 +98,8 @@ PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
   return p;
 }
 
-PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source) {
+PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source,
+                         double cadence_scale) {
   if (!model.gait)
     throw std::runtime_error(
         model.source + ": holds no gait model, so it cannot follow a path spec (" + source + ")");
@@ -109,7 +110,7 @@ PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::st
       throw std::runtime_error(source + ": " + e.what());
     }
   }();
-  const auto channels = path_channels(*model.gait, t);
+  const auto channels = path_channels(*model.gait, t, cadence_scale);
   PathInput p;
   p.source = source;
   p.trajectory.frames = t.frames;
@@ -138,9 +139,74 @@ std::vector<float> style_of_clip(Workspace& ws, const motion::BvhDocument& clip,
   return mean_gram(ws.autoencoder.encode(set.x));
 }
 
-std::vector<float> style_of_name(const Model& model, const std::string& name) {
+double path_speed(const Model& model, const PathInput& path) {
+  const auto layout = motion::FeatureLayout::of_channels(model.channels);
+  std::vector<double> speed;
+  for (int f = 0; f < path.trajectory.frames; ++f)
+    speed.push_back(std::hypot(path.trajectory.row(f)[layout.root_vx()],
+                               path.trajectory.row(f)[layout.root_vz()]) *
+                    model.fps);
+  return moving_speed(speed, model.gait ? model.gait->standing_speed : 0.15);
+}
+
+double typical_speed(const Model& model, const std::string& style, const std::string& kind) {
+  if (!model.gait) return 0;
+  const auto s = model.gait->styles.find(style);
+  if (s == model.gait->styles.end()) return 0;
+  const auto k = s->second.find(kind);
+  return k == s->second.end() ? 0 : k->second.speed;
+}
+
+std::string choose_content_kind(const Model& model, const std::string& style, double speed) {
+  const auto bank = model.style_kinds.find(style);
+  if (bank == model.style_kinds.end() || bank->second.empty()) return "";
+  if (speed <= 0) return bank->second.count("walk") ? "walk" : bank->second.begin()->first;
+  std::string best = bank->second.count("walk") ? "walk" : bank->second.begin()->first;
+  double best_gap = 1e300;
+  for (const auto& [kind, gram] : bank->second) {
+    const double typical = typical_speed(model, style, kind);
+    if (typical <= 0) continue;
+    const double gap = std::abs(std::log(speed / typical));
+    if (gap < best_gap) best_gap = gap, best = kind;
+  }
+  return best;
+}
+
+std::string style_line(const Model& model, const std::string& style) {
+  std::string line = style;
+  const double speed = typical_speed(model, style, choose_content_kind(model, style, 0));
+  char text[96];
+  if (speed > 0) {
+    std::snprintf(text, sizeof text, "  %.2f m/s ", speed);
+    line += text;
+  }
+  const auto kinds = model.style_kinds.find(style);
+  if (kinds == model.style_kinds.end()) return line;
+  std::string list;
+  for (const auto& [kind, gram] : kinds->second) {
+    list += (list.empty() ? " " : ", ") + kind;
+    if (model.gait && model.gait->styles.count(style) && model.gait->styles.at(style).count(kind)) {
+      const StyleGait& g = model.gait->styles.at(style).at(kind);
+      std::snprintf(text, sizeof text, " %.2f m/s %.2f Hz", g.speed, g.cadence);
+      list += text;
+    }
+  }
+  return line + list;
+}
+
+std::vector<float> style_of_name(const Model& model, const std::string& name,
+                                 const std::string& kind) {
   const auto it = model.styles.find(name);
-  if (it != model.styles.end()) return it->second;
+  if (it != model.styles.end()) {
+    const auto kinds = model.style_kinds.find(name);
+    if (kind.empty() || kinds == model.style_kinds.end()) return it->second;
+    const auto k = kinds->second.find(kind);
+    if (k != kinds->second.end()) return k->second;
+    std::string names;
+    for (const auto& [n, v] : kinds->second) names += (names.empty() ? "" : ", ") + n;
+    throw std::runtime_error(model.source + ": style '" + name + "' has no content kind '" + kind +
+                             "' (" + names + ")");
+  }
   std::string names;
   for (const auto& [k, v] : model.styles) names += (names.empty() ? "" : ", ") + k;
   throw std::runtime_error(model.source + ": no style '" + name + "' in the style bank (" +
@@ -247,18 +313,20 @@ void score_written(const motion::BvhDocument& written_take, const motion::Skelet
                    const PathInput& path, SynthScores& scores) {
   const motion::Features written = compute_features(
       written_take, profile, map_profile(profile, written_take, "the synthesised take"));
-  double error = 0, distance = 0, planned = 0;
+  double error = 0, error_max = 0, distance = 0, planned = 0;
   for (int f = 0; f < written.frames; ++f) {
     const auto i = std::size_t(f);
     motion::vec3 d = written.reference[i] - path.trajectory.reference[i];
     d.y = 0;
     error += length(d) / written.frames;
+    error_max = std::max(error_max, length(d));
     distance += length(written.reference[i + 1] - written.reference[i]);
     motion::vec3 p = path.trajectory.reference[i + 1] - path.trajectory.reference[i];
     p.y = 0;
     planned += length(p);
   }
   scores.written_path_error_m = error;
+  scores.written_path_error_max_m = error_max;
   scores.written_speed_ratio = planned > 0 ? distance / planned : 1.0;
 }
 
@@ -312,7 +380,7 @@ SynthResult synthesize(Workspace& ws, const PathInput& path, const std::vector<f
   // Place.
   motion::Features out = decode_blend(ws, h, set);
   const int J = int(skeleton_profile.joints.size());
-  report.scores.path_error_m = mean_root_distance(
+  report.scores.decoded_path_error_m = mean_root_distance(
       world_positions(out, J, path.start_yaw, path.start_reference),
       world_positions(path.trajectory, J, path.start_yaw, path.start_reference), out.frames, J + 1);
   report.root_motion_replaced_max = put_on_path(out, path, model.channels);
@@ -341,6 +409,11 @@ nlohmann::ordered_json to_json(const SynthReport& r) {
   nlohmann::ordered_json j;
   j["method"] = to_string(r.method);
   j["path"] = r.path;
+  if (!r.style.empty()) {
+    j["style"] = r.style;
+    j["content_kind"] = r.content_kind;
+  }
+  if (r.default_speed > 0) j["default_speed_m_s"] = r.default_speed;
   j["frames"] = r.frames;
   j["fps"] = r.fps;
   j["segments"] = r.segments;
@@ -352,8 +425,9 @@ nlohmann::ordered_json to_json(const SynthReport& r) {
                            {"bone_length_error_cm", r.constraints_after.bone_length_error_cm}};
   const SynthScores& s = r.scores;
   j["scores"] = {{"style_distance", s.style_distance},
-                 {"path_error_m", s.path_error_m},
+                 {"decoded_path_error_m", s.decoded_path_error_m},
                  {"written_path_error_m", s.written_path_error_m},
+                 {"written_path_error_max_m", s.written_path_error_max_m},
                  {"written_speed_ratio", s.written_speed_ratio}};
   if (s.path_clip_style_distance)
     j["scores"]["path_clip_style_distance"] = *s.path_clip_style_distance;
@@ -389,17 +463,56 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   auto profile_of = [&](const motion::BvhDocument& doc, const std::string& file) {
     return profile_for_take(model, doc, file, "", profiles_dir);
   };
-  const PathInput route =
-      is_json_object_file(files.path)
-          ? path_from_spec(model, load_path_spec(files.path), files.path)
-          : [&] {
-              const auto clip = motion::read_bvh_file(files.path);
-              return path_from_clip(model, clip, profile_of(clip, files.path), files.path);
-            }();
+  if (!files.content_kind.empty() && files.style.empty())
+    throw std::invalid_argument("a content kind goes with a named style, not a content clip");
   std::optional<motion::BvhDocument> content;
   if (!files.content.empty()) content = motion::read_bvh_file(files.content);
+  std::string kind = files.content_kind;
+  double default_speed = 0;
+  PathInput route;
+  if (is_json_object_file(files.path)) {
+    PathSpec spec = load_path_spec(files.path);
+    if (needs_speed(spec)) {
+      // The style's own pace, or the content clip's.
+      if (content) {
+        PathInput own =
+            path_from_clip(model, *content, profile_of(*content, files.content), files.content);
+        default_speed = path_speed(model, own);
+      } else {
+        default_speed = typical_speed(
+            model, files.style, kind.empty() ? choose_content_kind(model, files.style, 0) : kind);
+      }
+      if (!(default_speed > 0))
+        throw std::runtime_error(
+            files.path + ": a segment gives no speed and " +
+            (content ? files.content + " does not move"
+                     : model.source + " holds no typical speed of style '" + files.style + "'") +
+            "; give each line and arc a speed");
+      spec = with_speed(spec, default_speed);
+    }
+    if (!files.style.empty() && kind.empty()) {
+      const auto t = [&] {
+        try {
+          return trajectory_of(spec, model.fps);
+        } catch (const std::runtime_error& e) {
+          throw std::runtime_error(files.path + ": " + e.what());
+        }
+      }();
+      kind = choose_content_kind(
+          model, files.style, moving_speed(t.speed, model.gait ? model.gait->standing_speed : 0));
+    }
+    const double scale = !files.style.empty() && model.gait
+                             ? style_cadence_scale(*model.gait, files.style, kind)
+                             : 1.0;
+    route = path_from_spec(model, spec, files.path, scale);
+  } else {
+    const auto clip = motion::read_bvh_file(files.path);
+    route = path_from_clip(model, clip, profile_of(clip, files.path), files.path);
+    if (!files.style.empty() && kind.empty())
+      kind = choose_content_kind(model, files.style, path_speed(model, route));
+  }
   const auto target = content ? style_of_clip(ws, *content, profile_of(*content, files.content))
-                              : style_of_name(model, files.style);
+                              : style_of_name(model, files.style, kind);
   motion::BvhDocument skeleton;
   std::string skeleton_name;
   if (!files.skeleton.empty())
@@ -414,6 +527,9 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   const double parse_ms = watch.lap_ms();
   SynthResult result =
       synthesize(ws, route, target, skeleton, profile_of(skeleton, skeleton_name), options);
+  result.report.style = files.style;
+  result.report.content_kind = files.style.empty() ? "" : kind;
+  result.report.default_speed = default_speed;
   watch.lap_ms();
   if (files.fps > 0) result.motion = motion::resample(result.motion, files.fps);
   motion::write_bvh_file(result.motion, files.output);

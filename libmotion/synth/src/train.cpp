@@ -117,22 +117,31 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
   write_file_atomic(path, csv);
 }
 
-// Mean Gram matrix (H H^T / real hidden frames) of the encoded training windows per style label:
-// "style.<label>" [hidden, hidden] and meta.styles {label: windows}.
+// Mean Gram matrix (H H^T / real hidden frames) of the encoded training windows per style label,
+// "style.<label>" [hidden, hidden] and meta.styles {label: windows}, and per style label and
+// content kind (gait.h's content_kind), "style_kind.<label>.<kind>" and meta.style_kinds
+// {label: {kind: windows}}.
 void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const motion::ClipSet& clips,
                     const std::vector<int>& idx, int batch_size, Rng& rng) {
   const int H = ae.config().hidden;
-  std::map<std::string, std::pair<std::vector<double>, int>> bank;
+  using Sum = std::pair<std::vector<double>, int>;
+  std::map<std::string, Sum> bank;
+  std::map<std::string, std::map<std::string, Sum>> kinds;
+  auto add = [&](Sum& entry, const Eigen::MatrixXf& g, double frames) {
+    auto& [sum, n] = entry;
+    if (sum.empty()) sum.assign(std::size_t(H) * H, 0.0);
+    for (int i = 0; i < H; ++i)
+      for (int j = 0; j < H; ++j) sum[std::size_t(i) * H + j] += double(g(i, j)) / frames;
+    ++n;
+  };
   Batch batch;
   for (std::size_t from = 0; from < idx.size(); from += std::size_t(batch_size)) {
     const std::size_t count = std::min(std::size_t(batch_size), idx.size() - from);
     fill_batch(clips, idx, from, count, batch);
     const Tensor<float>& h = ae.encode(batch.x, false, rng);
     for (std::size_t k = 0; k < count; ++k) {
-      const std::string& style = clips.labels[std::size_t(idx[from + k])].style;
-      if (style.empty()) continue;
-      auto& [sum, n] = bank[style];
-      if (sum.empty()) sum.assign(std::size_t(H) * H, 0.0);
+      const motion::ClipLabel& label = clips.labels[std::size_t(idx[from + k])];
+      if (label.style.empty()) continue;
       const float* hs = h.sample(int(k));
       const float* mask = batch.mask.data() + k * std::size_t(clips.window);
       std::vector<int> real;
@@ -144,20 +153,25 @@ void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const motion::ClipSe
         for (std::size_t r = 0; r < real.size(); ++r)
           m(i, int(r)) = hs[std::size_t(i) * h.frames + real[r]];
       const Eigen::MatrixXf g = m * m.transpose();
-      for (int i = 0; i < H; ++i)
-        for (int j = 0; j < H; ++j)
-          sum[std::size_t(i) * H + j] += double(g(i, j)) / double(real.size());
-      ++n;
+      add(bank[label.style], g, double(real.size()));
+      if (!label.content.empty())
+        add(kinds[label.style][content_kind(label.content)], g, double(real.size()));
     }
   }
-  nlohmann::ordered_json styles = nlohmann::ordered_json::object();
-  for (auto& [style, entry] : bank) {
+  auto put = [&](const std::string& name, Sum& entry) {
     auto& [sum, n] = entry;
     for (auto& v : sum) v /= n;
-    ck.put("style." + style, {H, H}, sum.data());
-    styles[style] = n;
-  }
+    ck.put(name, {H, H}, sum.data());
+    return n;
+  };
+  nlohmann::ordered_json styles = nlohmann::ordered_json::object();
+  for (auto& [style, entry] : bank) styles[style] = put("style." + style, entry);
+  nlohmann::ordered_json style_kinds = nlohmann::ordered_json::object();
+  for (auto& [style, by_kind] : kinds)
+    for (auto& [kind, entry] : by_kind)
+      style_kinds[style][kind] = put("style_kind." + style + "." + kind, entry);
   ck.meta["styles"] = styles;
+  ck.meta["style_kinds"] = style_kinds;
 }
 
 }  // namespace
@@ -243,6 +257,8 @@ void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_chan
     }
   }
   ck.get_parameters(run.params);
+  // The frozen autoencoder the regressor was trained through is the one in the model file.
+  if (run.regressor_stage) ck.get_parameters(run.ae.parameters());
   run.step = ck.get_optimizer("adam", run.adam);
   run.epoch = ck.meta.at("epoch").get<int>();
   run.history = ck.meta.at("history");
@@ -315,15 +331,16 @@ void save_checkpoint(Run& run) {
 
 // What synthesis needs besides the networks, added once to a finished model: the style bank,
 // the gait model, the profile and rest skeleton. Resuming a finished run adds whatever a model
-// written by an older build lacks.
+// written by an older build lacks (an older style bank or gait model is fitted again whole:
+// the same windows give the same entries), leaving the networks as they are.
 void finish_model(Run& run, TrainSummary& summary) {
   Checkpoint ck = Checkpoint::load(run.config.output);
   bool changed = false;
-  if (!ck.meta.contains("styles")) {
+  if (!ck.meta.contains("styles") || !ck.meta.contains("style_kinds")) {
     add_style_bank(ck, run.ae, run.clips, run.split.train, run.config.batch, run.rng);
     changed = true;
   }
-  if (!ck.has("gait")) {
+  if (!ck.has("gait") || !ck.meta["gait"].contains("styles")) {
     // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
     // model, and synthesis from a path spec then says so.
     try {

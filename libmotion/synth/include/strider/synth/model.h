@@ -36,6 +36,8 @@ struct Model {
   double fps = 60;       // frames per second of the features
   int window = 240, channels = 0;
   std::map<std::string, std::vector<float>> styles;  // hidden x hidden mean Gram per style label
+  // The same per style label and content kind (walk, run, ...); empty in older models.
+  std::map<std::string, std::map<std::string, std::vector<float>>> style_kinds;
   std::optional<GaitModel> gait;
   int hidden() const { return autoencoder.config().hidden; }
 

@@ -63,30 +63,55 @@ struct PathInput {
 // From a BVH clip seen through `profile` (resampled to the model's rate).
 PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
                          const motion::SkeletonProfile& profile, const std::string& source);
-// From a path spec; contacts from the model's gait model (throws if it has none).
-PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source);
+// From a path spec whose segments all give a speed (with_speed); contacts from the model's gait
+// model (throws if it has none) with its cadence times `cadence_scale` (style_cadence_scale).
+PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source,
+                         double cadence_scale = 1.0);
+
+// The mean horizontal root speed (m/s) of the path's moving frames (those at or above the gait
+// model's standing speed, 0.15 m/s without one); 0 for a path that never moves.
+double path_speed(const Model& model, const PathInput& path);
+
+// The content kind (walk, run, ...) of `style` whose typical speed (the gait model's) is nearest
+// to `speed` m/s, by ratio; "walk" if the style has it and `speed` is 0; "" when the model holds
+// no kinds for the style (a model written before style kinds).
+std::string choose_content_kind(const Model& model, const std::string& style, double speed);
+// The typical speed (m/s) of `style`'s `kind` in the gait model; 0 when it holds none.
+double typical_speed(const Model& model, const std::string& style, const std::string& kind);
+// One line of motion-synth --list-styles: the name, then (when the model knows them) its
+// typical speed on a path spec without speeds and its kinds, e.g.
+// "elderly  0.72 m/s  walk 0.72 m/s 0.81 Hz, run 1.96 m/s 1.20 Hz".
+std::string style_line(const Model& model, const std::string& style);
 
 // The style target: the mean Gram matrix of the encoded content clip (seen through `profile`),
-// or the style bank entry `name` (throws std::runtime_error listing the bank's names).
+// or the style bank entry `name` of content kind `kind` (the style's whole entry when `kind` is
+// empty or the model predates kinds). Throws std::runtime_error listing the bank's names for
+// an unknown style, and the style's kinds for an unknown kind.
 std::vector<float> style_of_clip(Workspace& ws, const motion::BvhDocument& clip,
                                  const motion::SkeletonProfile& profile);
-std::vector<float> style_of_name(const Model& model, const std::string& name);
+std::vector<float> style_of_name(const Model& model, const std::string& name,
+                                 const std::string& kind = "");
 
 // How well the output meets its goals.
 struct SynthScores {
   double style_distance = 0;  // relative Frobenius distance of the output's encoder Gram to the
                               // style target
-  double path_error_m = 0;    // mean distance of the decoded root path to the path's, both from
-                              // the same start, before the poses are put on the path's root motion
-  double written_path_error_m = 0;  // the written take's hips on the floor against the path: mean
-  double written_speed_ratio = 1;   // distance covered over the path's
+  // Mean distance of the decoded root path to the path's, both from the same start, before the
+  // poses are put on the path's root motion (what the network alone would have walked).
+  double decoded_path_error_m = 0;
+  double written_path_error_m = 0;      // the written take's hips on the floor against the path:
+  double written_path_error_max_m = 0;  // mean and largest distance (m)
+  double written_speed_ratio = 1;       // distance covered over the path's
   std::optional<double> path_clip_style_distance;  // a path clip's own Gram distance (baseline)
 };
 
 struct SynthReport {
   SynthMethod method = SynthMethod::seed;
-  std::string path;  // the path's source
-  int frames = 0;    // written frames
+  std::string path;          // the path's source
+  std::string style;         // the named style, or "" for a content clip
+  std::string content_kind;  // the style bank entry's content kind, or ""
+  double default_speed = 0;  // m/s given to the path spec's segments without one (0: none)
+  int frames = 0;            // written frames
   double fps = 0;
   int segments = 0, style_iterations = 0, constraint_iterations = 0;
   double style_loss_before = 0, style_loss_after = 0;
@@ -115,15 +140,20 @@ SynthResult synthesize(Workspace& ws, const PathInput& path, const std::vector<f
 
 // What motion-synth's command line names.
 struct SynthFiles {
-  std::string content;   // BVH whose style to keep, or empty with `style`
-  std::string style;     // a style of the model's bank, or empty with `content`
+  std::string content;  // BVH whose style to keep, or empty with `style`
+  std::string style;    // a style of the model's bank, or empty with `content`
+  // With `style`: the content kind of its bank entry (walk, run, ...); empty: the kind whose
+  // typical speed is nearest the path's (choose_content_kind).
+  std::string content_kind;
   std::string path;      // a BVH clip or a path spec (a JSON file)
   std::string skeleton;  // BVH whose skeleton to write; empty: the content's, else the model's
   std::string output;    // BVH to write ("-" for stdout)
   double fps = 0;        // frame rate to write; 0: the model's
 };
 
-// Reads the files, synthesises and writes the output atomically. The path is a path spec when
+// Reads the files, synthesises and writes the output atomically. A path spec's segments without
+// a speed walk at the typical speed of the named style's content kind (files.content_kind, else
+// walk), or at the content clip's own mean speed. The path is a path spec when
 // the file's name ends in .json or it is a JSON object (its first non-blank byte is '{'), else a
 // BVH clip. The output
 // skeleton is files.skeleton, else the content clip's, else the model's rest skeleton. Throws
