@@ -5,6 +5,7 @@
 #include "cli.h"
 #include "strider/motion/metrics.h"
 #include "strider/motion/prep.h"
+#include "strider/synth/classify.h"
 #include "strider/synth/eval.h"
 
 int main(int argc, char** argv) {
@@ -16,6 +17,8 @@ int main(int argc, char** argv) {
       "and jerk, and with --reference also MPJPE, bone-length, root-path and heading errors.",
       "motion-eval"};
   std::string model, clips, take, reference, skeleton, reference_skeleton;
+  std::vector<std::string> classify;
+  std::string posture;
   bool all = false;
   app.add_option("TAKE", take, "BVH take to measure ('-' reads stdin)");
   app.add_option("--reference", reference, "Reference BVH take to compare TAKE with");
@@ -27,8 +30,26 @@ int main(int argc, char** argv) {
   app.add_option("--clips", clips, "Clip set written by motion-prep");
   app.add_flag("--all-takes", all,
                "With --model: evaluate every take, not only the model's validation takes");
+  app.add_option("--classify", classify,
+                 "With --model: the style and content probabilities of each BVH take (JSON), from "
+                 "the model's classifier");
+  app.add_option("--posture", posture,
+                 "With --classify: classify each take with its joint positions replaced by this "
+                 "style's mean posture (the posture-only baseline)")
+      ->needs("--classify");
   strider::cli::add_common(app, "motion-eval repaired.bvh --reference clean.bvh | jq .mpjpe_cm");
   return strider::cli::run(app, argc, argv, [&] {
+    if (!classify.empty()) {
+      if (model.empty() || !clips.empty() || !take.empty()) {
+        strider::cli::print_error("--classify takes --model and BVH takes only");
+        return strider::cli::kUsage;
+      }
+      std::cout << strider::synth::classify_files(model, classify, posture,
+                                                  strider::cli::config_dir() + "/skeletons")
+                       .dump(2)
+                << '\n';
+      return strider::cli::kOk;
+    }
     if (take.empty() == (model.empty() && clips.empty()) || model.empty() != clips.empty()) {
       strider::cli::print_error(
           "give either TAKE [--reference REF] or --model and --clips (see motion-eval --help)");

@@ -11,15 +11,18 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Train the motion manifold (autoencoder stage) or the trajectory regressor through the "
-      "frozen decoder (regressor stage), from a JSON config.",
+      "Train the motion manifold (autoencoder stage), the trajectory regressor through the "
+      "frozen decoder (regressor stage), or the style and content classifier of a finished model "
+      "(classifier stage), from a JSON config.",
       "motion-train"};
   std::string report;
   bool resume = false, force = false;
   int stop_after = 0;
   strider::cli::LayeredSettings settings(
       app, strider::synth::train_settings(),
-      "Training config (configs/autoencoder.json, configs/regressor.json)", true);
+      "Training config (configs/autoencoder.json, configs/regressor.json, "
+      "configs/classifier.json)",
+      true);
   std::vector<std::string> allow_changes;
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
   app.add_option("--allow-config-change", allow_changes,
@@ -43,10 +46,13 @@ int main(int argc, char** argv) {
     }
     // Every output checked before the first epoch: none may be an input, and each directory
     // must be writable.
-    const std::vector<std::string> inputs = {settings.config_path(), config.data,
-                                             config.autoencoder};
+    // The classifier stage may rewrite its model in place.
+    const bool classifier = config.stage == strider::synth::TrainStage::classifier;
+    std::vector<std::string> inputs = {settings.config_path(), config.data};
+    if (!classifier || config.autoencoder != config.output) inputs.push_back(config.autoencoder);
     strider::check_output_path(config.output, inputs, strider::FileKind::checkpoint, force);
-    strider::check_output_path(config.output + ".csv", inputs, strider::FileKind::csv, force);
+    if (!classifier)
+      strider::check_output_path(config.output + ".csv", inputs, strider::FileKind::csv, force);
     if (report != "-" && !report.empty()) {
       auto read = inputs;
       read.push_back(config.output);
@@ -83,6 +89,10 @@ int main(int argc, char** argv) {
         !summary.has_gait)
       spdlog::warn("{}: no gait model ({}); synthesis from a path spec will refuse this model",
                    config.output, summary.gait_missing);
+    if (!summary.classifier_missing.empty())
+      spdlog::warn("{}: no classifier ({})", config.output, summary.classifier_missing);
+    if (classifier && spdlog::get_level() <= spdlog::level::info)
+      spdlog::info("{}: classifier added", config.output);
     strider::cli::write_report(report, {{"config", settings.to_json(config)},
                                         {"resumed", resume},
                                         {"output", config.output},

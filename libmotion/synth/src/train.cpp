@@ -16,6 +16,7 @@
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/loss.h"
 #include "strider/nn/modules.h"
+#include "strider/synth/classify.h"
 #include "strider/synth/gait.h"
 #include "strider/synth/model.h"
 
@@ -27,13 +28,17 @@ const settings::Schema<TrainConfig>& train_settings() {
   static const auto schema = [] {
     settings::Schema<TrainConfig> s("the training config");
     s.choice("stage", &TrainConfig::stage,
-             {{"autoencoder", TrainStage::autoencoder}, {"regressor", TrainStage::regressor}},
-             "What to train: the manifold, or the regressor through its frozen decoder")
+             {{"autoencoder", TrainStage::autoencoder},
+              {"regressor", TrainStage::regressor},
+              {"classifier", TrainStage::classifier}},
+             "What to train: the manifold, the regressor through its frozen decoder, or the "
+             "style and content classifier of a finished model")
         .text("data", &TrainConfig::data, "Clip set from motion-prep")
         .text("output", &TrainConfig::output,
               "Checkpoint written every epoch (OUTPUT.csv holds the losses)")
         .text("autoencoder", &TrainConfig::autoencoder,
-              "Regressor stage: the trained autoencoder checkpoint")
+              "Regressor stage: the trained autoencoder checkpoint; classifier stage: the "
+              "finished model")
         .integer("hidden", &TrainConfig::hidden, 1, 4096, "Hidden units of the manifold")
         .integer("width", &TrainConfig::width, 1, 255, "Convolution width (frames)")
         .integer("epochs", &TrainConfig::epochs, 1, 100000, "Epochs to train")
@@ -57,6 +62,10 @@ const settings::Schema<TrainConfig>& train_settings() {
             throw settings::SettingsError(where + ": \"data\" and \"output\" are required");
           if (c.stage == TrainStage::regressor && c.autoencoder.empty())
             throw settings::SettingsError(where + ": the regressor stage needs \"autoencoder\"");
+          if (c.stage == TrainStage::classifier && c.autoencoder.empty())
+            throw settings::SettingsError(where +
+                                          ": the classifier stage needs \"autoencoder\" (the "
+                                          "finished model)");
         });
     return s;
   }();
@@ -158,18 +167,22 @@ void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const motion::ClipSe
         add(kinds[label.style][content_kind(label.content)], g, double(real.size()));
     }
   }
-  auto put = [&](const std::string& name, Sum& entry) {
+  // The whole-style entries as ever (f64); the per-kind ones in f32, as the model holds them.
+  auto put = [&](const std::string& name, Sum& entry, bool f32) {
     auto& [sum, n] = entry;
     for (auto& v : sum) v /= n;
-    ck.put(name, {H, H}, sum.data());
+    if (f32)
+      ck.put(name, {H, H}, std::vector<float>(sum.begin(), sum.end()).data());
+    else
+      ck.put(name, {H, H}, sum.data());
     return n;
   };
   nlohmann::ordered_json styles = nlohmann::ordered_json::object();
-  for (auto& [style, entry] : bank) styles[style] = put("style." + style, entry);
+  for (auto& [style, entry] : bank) styles[style] = put("style." + style, entry, false);
   nlohmann::ordered_json style_kinds = nlohmann::ordered_json::object();
   for (auto& [style, by_kind] : kinds)
     for (auto& [kind, entry] : by_kind)
-      style_kinds[style][kind] = put("style_kind." + style + "." + kind, entry);
+      style_kinds[style][kind] = put("style_kind." + style + "." + kind, entry, true);
   ck.meta["styles"] = styles;
   ck.meta["style_kinds"] = style_kinds;
 }
@@ -356,7 +369,47 @@ void finish_model(Run& run, TrainSummary& summary) {
     ck.meta["skeleton"] = run.clips.skeleton;
     changed = true;
   }
+  if (!ck.meta.contains("classifier")) {
+    // A data set with fewer than two labelled styles gets no classifier.
+    try {
+      put_classifier(ck, train_classifier(run.ae, run.clips, run.split, ClassifierOptions{}));
+      changed = true;
+    } catch (const std::runtime_error& e) {
+      summary.classifier_missing = e.what();
+    }
+  }
   if (changed) ck.save(run.config.output);
+}
+
+// The classifier stage: the heads trained on the finished model's frozen encoder, added to it.
+TrainSummary train_classifier_stage(const TrainConfig& config) {
+  Checkpoint ck = Checkpoint::load(config.autoencoder);
+  if (ck.meta.value("kind", "") != "model")
+    throw std::runtime_error(config.autoencoder +
+                             ": is not a finished model (the regressor stage writes one)");
+  TrainConfig saved;
+  train_settings().read(saved, ck.meta.at("config"), config.autoencoder + " (training config)");
+  motion::ClipSet clips = motion::load_clips(config.data);
+  if (clips.channels != ck.meta.at("channels").get<int>())
+    throw std::runtime_error(config.data + ": its channels differ from " + config.autoencoder +
+                             "'s");
+  for (auto& w : clips.windows) normalise(w, clips.stats);
+  Autoencoder<float> ae(autoencoder_config(saved, clips.channels, true));
+  ck.get_parameters(ae.parameters());
+  ae.set_frozen(true);
+  const Split split = split_by_take(clips, saved.validation_share, saved.seed);
+  ClassifierOptions options;
+  options.epochs = config.epochs;
+  options.batch = config.batch;
+  options.learning_rate = config.learning_rate;
+  options.l1 = config.l1;
+  options.seed = config.seed;
+  put_classifier(ck, train_classifier(ae, clips, split, options));
+  ck.save(config.output);
+  TrainSummary summary;
+  summary.complete = true;
+  summary.has_gait = ck.has("gait");
+  return summary;
 }
 
 }  // namespace
@@ -380,6 +433,7 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                    const std::function<void(const EpochReport&)>& on_epoch,
                    const std::vector<std::string>& allow_changes) {
   set_threads(config.threads);
+  if (config.stage == TrainStage::classifier) return train_classifier_stage(config);
   Run run(config);
   if (resume) resume_from_checkpoint(run, allow_changes);
   TrainSummary summary;

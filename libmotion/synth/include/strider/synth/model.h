@@ -13,6 +13,7 @@
 #include "strider/motion/dataset.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/modules.h"
+#include "strider/synth/classify.h"
 #include "strider/synth/gait.h"
 #include "strider/synth/train.h"
 
@@ -39,6 +40,7 @@ struct Model {
   // The same per style label and content kind (walk, run, ...); empty in older models.
   std::map<std::string, std::map<std::string, std::vector<float>>> style_kinds;
   std::optional<GaitModel> gait;
+  std::optional<Classifier> classifier;  // style and content heads (classify.h), if trained
   int hidden() const { return autoencoder.config().hidden; }
 
   explicit Model(const nn::AutoencoderConfig& networks) : autoencoder(networks) {}

@@ -18,16 +18,20 @@ namespace strider::synth {
 enum class TrainStage {
   autoencoder,  // the motion manifold
   regressor,    // trajectory -> hidden units through the frozen decoder
+  classifier,   // style and content heads on the frozen encoder of a finished model (classify.h)
 };
 inline const char* to_string(TrainStage s) {
-  return s == TrainStage::regressor ? "regressor" : "autoencoder";
+  return s == TrainStage::regressor    ? "regressor"
+         : s == TrainStage::classifier ? "classifier"
+                                       : "autoencoder";
 }
 
 struct TrainConfig {
   TrainStage stage = TrainStage::autoencoder;
   std::string data;         // clips.bin from motion-prep
   std::string output;       // checkpoint written every epoch; <output>.csv holds the losses
-  std::string autoencoder;  // regressor stage: the trained autoencoder checkpoint
+  std::string autoencoder;  // regressor stage: the trained autoencoder checkpoint; classifier
+                            // stage: the finished model whose encoder the heads read
   int hidden = 256, width = 25;
   int epochs = 40, batch = 32, threads = 2;
   double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, validation_share = 0.1;
@@ -50,20 +54,29 @@ struct EpochReport {
   double train_loss = 0, validation_loss = 0, seconds = 0;
 };
 
+// The classifier stage reads the finished model `autoencoder` and writes it to `output` (which
+// may be the same file) with the classifier (classify.h) trained on `data` with epochs, batch,
+// learning_rate, l1 and seed of the config; its split is the model's own (the model's
+// validation_share and seed), so the held-out takes are unseen by encoder and heads alike. Its
+// networks and everything else in it stay as they are. It runs whole in one call (resume
+// repeats it).
+//
 // The regressor stage writes the model file: the frozen autoencoder, the regressor, the
 // normalisation stats, and, once the last epoch is done, the style bank ("style.<label>", the
 // mean Gram matrix of the encoded training windows per style label, meta.styles), the gait
 // model (gait.h) and the profile and rest skeleton of the clip set (meta.profile_definition,
-// meta.skeleton).
+// meta.skeleton), and the classifier with the settings of configs/classifier.json
+// (ClassifierOptions{}).
 // Trains (or, with `resume`, continues the run whose checkpoint is config.output) until
 // config.epochs, or stops after `stop_after` epochs of this call when it is positive. Calls
 // `on_batch(epoch, batch, batches, loss)` and `on_epoch(report)` from the calling thread.
 // Throws std::runtime_error on a NaN or Inf loss, naming the epoch.
 struct TrainSummary {
-  int epochs_run = 0;        // epochs this call trained
-  bool complete = false;     // the run has reached config.epochs
-  bool has_gait = false;     // the finished model holds a gait model
-  std::string gait_missing;  // why it has none (no stepping takes), when it has none
+  int epochs_run = 0;              // epochs this call trained
+  bool complete = false;           // the run has reached config.epochs
+  bool has_gait = false;           // the finished model holds a gait model
+  std::string gait_missing;        // why it has none (no stepping takes), when it has none
+  std::string classifier_missing;  // why the finished model has no classifier, when it has none
 };
 //
 // Resuming with a config that differs from the checkpoint's is refused, naming each differing
