@@ -78,6 +78,10 @@ int main(int argc, char** argv) {
           "give --content or --style, --path and --output (see motion-synth --help)");
       return strider::cli::kUsage;
     }
+    if (!files.content_kind.empty() && files.style.empty()) {
+      strider::cli::print_error("a content kind goes with a named style (--style), not --content");
+      return strider::cli::kUsage;
+    }
     if (files.output == "-" && report == "-") {
       strider::cli::print_error("--output and --report cannot both be stdout");
       return strider::cli::kUsage;

@@ -3,7 +3,13 @@
 # validation takes): for each pair of a walk A in a non-normal style and a normal walk B (both
 # validation takes), motion-synth A's style along B's path with the seed's method, and every
 # sample path spec in every style of the model's bank. Measured with motion-synth's report and
-# motion-eval. Prints Markdown tables and the aggregates; JSON under runs/eval-synth/.
+# motion-eval, and judged by the model's style and content classifier (motion-eval --classify):
+# style and content accuracy of the outputs (Aberman et al. 2020, Motion Puzzle), the classifier
+# on the held-out real takes, and the posture-only baseline (the style's mean posture pasted on
+# the path take: B for a pair, the normal-style output for a path spec). Skate, foot-speed jump
+# and jerk at the sources' frame rate (outputs resampled to 30 fps) against the source clips (A
+# and B for a pair, the style's held-out walks for a path spec); "n/a" where motion-eval gives
+# no such key. Prints Markdown tables and the aggregates; JSON under runs/eval-synth/.
 # Usage: scripts/eval-synth.sh [MAX_PAIRS]   (default 12)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,6 +22,13 @@ rm -rf "$out" && mkdir -p "$out"
 [ -f runs/bandai-locomotion.clips.bin ] ||
   "$bin/motion-prep" -q -o runs/bandai-locomotion.clips.bin "$data/bandai-locomotion"
 "$bin/motion-eval" --model "$model" --clips runs/bandai-locomotion.clips.bin > "$out/model.json"
+python3 - "$out/model.json" > "$out/heldout.txt" <<'PY'
+import json, sys
+for f in json.load(open(sys.argv[1]))["files"]:
+    print(f)
+PY
+mapfile -t heldout < "$out/heldout.txt"
+"$bin/motion-eval" --model "$model" --classify "${heldout[@]}" > "$out/heldout.classify.json"
 mapfile -t pairs < <(python3 - "$out/model.json" "$max" <<'PY'
 import json, re, sys
 files = json.load(open(sys.argv[1]))["files"]
@@ -33,12 +46,37 @@ for pair in "${pairs[@]}"; do
   "$bin/motion-eval" "$out/$name.bvh" --reference "$b" > "$out/$name.path.json"
   "$bin/motion-eval" "$out/$name.bvh" --reference "$a" > "$out/$name.style.json"
   "$bin/motion-eval" "$b" --reference "$a" > "$out/$name.baseline.json"
+  "$bin/bvh-edit" -q "$out/$name.bvh" --fps 30 -o "$out/$name.30.bvh"
+  "$bin/motion-eval" "$out/$name.30.bvh" > "$out/$name.m30.json"
+  "$bin/motion-eval" "$a" > "$out/$name.srcA.json"
+  "$bin/motion-eval" "$b" > "$out/$name.srcB.json"
+  style_a=$(basename "$a" .bvh | cut -d_ -f3)
+  "$bin/motion-eval" --model "$model" --classify "$out/$name.bvh" > "$out/$name.classify.json"
+  "$bin/motion-eval" --model "$model" --classify "$b" --posture "$style_a" > "$out/$name.posture.json"
 done
 for spec in samples/paths/*.json; do
-  for style in $("$bin/motion-synth" --model "$model" --list-styles); do
+  for style in $("$bin/motion-synth" --model "$model" --list-styles | cut -d' ' -f1); do
     name="spec_$(basename "$spec" .json)_$style"
     "$bin/motion-synth" -q --model "$model" --style "$style" --path "$spec" -o "$out/$name.bvh" --report "$out/$name.report.json"
     "$bin/motion-eval" "$out/$name.bvh" > "$out/$name.self.json"
+    "$bin/bvh-edit" -q "$out/$name.bvh" --fps 30 -o "$out/$name.30.bvh"
+    "$bin/motion-eval" "$out/$name.30.bvh" > "$out/$name.m30.json"
+    "$bin/motion-eval" --model "$model" --classify "$out/$name.bvh" > "$out/$name.classify.json"
+  done
+  for style in $("$bin/motion-synth" --model "$model" --list-styles | cut -d' ' -f1); do
+    [ "$style" = normal ] && continue
+    name="spec_$(basename "$spec" .json)_$style"
+    "$bin/motion-eval" --model "$model" --classify "$out/spec_$(basename "$spec" .json)_normal.bvh" --posture "$style" > "$out/$name.posture.json"
+  done
+done
+# The sources of the path specs: each style's held-out walks (at most four).
+for style in $("$bin/motion-synth" --model "$model" --list-styles | cut -d' ' -f1); do
+  n=0
+  for f in "${heldout[@]}"; do
+    case "$(basename "$f")" in *_walk_"$style"_*) ;; *) continue ;; esac
+    "$bin/motion-eval" "$f" > "$out/source_${style}_$n.json"
+    n=$((n + 1))
+    [ "$n" -ge 4 ] && break
   done
 done
 python3 - "$out" <<'PY'
@@ -76,4 +114,67 @@ print("|---|---|---|---|---|")
 for x in specs:
     print(f"| {x['name']} | {x['path']:.3f} | {x['speed']:.3f} | {x['gram']:.3f} | {x['skate']:.1f} |")
 print(f"\npath specs: worst mean distance {max(x['path'] for x in specs):.3f} m (goal <= 0.2), speed ratio {min(x['speed'] for x in specs):.3f}-{max(x['speed'] for x in specs):.3f} (goal within 0.9-1.1)")
+
+# Classification and feet (issue 14).
+def top(p):
+    return load(p)["takes"][0]
+def val(j, key):
+    return j.get(key)
+def fmt(v, f="{:.1f}"):
+    return "n/a" if v is None else f.format(v)
+keys = [("foot_skate_weighted_cm_s", "skate weighted cm/s"), ("foot_speed_jump_max_cm_s", "foot speed jump max cm/s"), ("jerk_m_s3", "jerk m/s^3")]
+def feet(take, sources):
+    t = load(take)
+    src = [load(s) for s in sources]
+    out = {}
+    for k, _ in keys:
+        v = val(t, k)
+        s = [val(x, k) for x in src if val(x, k) is not None]
+        ref = (max(s) if k == "foot_speed_jump_max_cm_s" else statistics.mean(s)) if s else None
+        out[k] = (v, ref)
+    return out
+def goal_met(k, v, ref):
+    if v is None or ref is None:
+        return None
+    return v <= ref + 2 if k == "foot_skate_weighted_cm_s" else v <= 1.3 * ref if k == "jerk_m_s3" else v <= ref
+style_of = lambda f: os.path.basename(f).split("_")[2]
+kind_of = lambda f: os.path.basename(f).split("_")[1].split("-")[0]
+table = []
+for rep in sorted(glob.glob(f"{out}/*__*.report.json")):
+    n = rep[: -len(".report.json")]
+    a, b = os.path.basename(n).split("__")
+    c, pst = top(n + ".classify.json"), top(n + ".posture.json")
+    table.append(dict(kind="pair", name=os.path.basename(n), style=style_of(a), content=kind_of(b), got=c["style"], got_content=c["content"],
+                      p=c["style_probabilities"][style_of(a)], posture=pst["style"] == style_of(a),
+                      feet=feet(n + ".m30.json", [n + ".srcA.json", n + ".srcB.json"])))
+for rep in sorted(glob.glob(f"{out}/spec_*.report.json")):
+    n = rep[: -len(".report.json")]
+    spec, style = os.path.basename(n)[5:].rsplit("_", 1)
+    if style == "normal":
+        continue
+    c, pst = top(n + ".classify.json"), top(n + ".posture.json")
+    table.append(dict(kind="spec", name=f"{spec}, {style}", style=style, content="walk", got=c["style"], got_content=c["content"],
+                      p=c["style_probabilities"][style], posture=pst["style"] == style,
+                      feet=feet(n + ".m30.json", sorted(glob.glob(f"{out}/source_{style}_*.json")))))
+print("\n| output | style (classified, p) | content (classified) | posture-only baseline | " + " | ".join(f"{h} (sources)" for _, h in keys) + " |")
+print("|---|---|---|---|" + "---|" * len(keys))
+for x in table:
+    cells = [f"{fmt(v)} ({fmt(r)})" for k, _ in keys for v, r in [x["feet"][k]]]
+    print(f"| {x['name']} | {x['style']} ({x['got']}, {x['p']:.2f}) | {x['content']} ({x['got_content']}) | {'fooled' if x['posture'] else 'not fooled'} | " + " | ".join(cells) + " |")
+acc = lambda rows, f: 100 * sum(f(x) for x in rows) / max(1, len(rows))
+for kind, label in (("spec", "named style x path spec"), ("pair", "content clip A along path B")):
+    rows = [x for x in table if x["kind"] == kind]
+    print(f"\n{label}: {len(rows)} outputs; style accuracy {acc(rows, lambda x: x['got'] == x['style']):.0f} % (goal >= 90), "
+          f"content accuracy {acc(rows, lambda x: x['got_content'] == x['content']):.0f} %, "
+          f"posture-only baseline style accuracy {acc(rows, lambda x: x['posture']):.0f} %")
+    for k, h in keys:
+        met = [goal_met(k, *x["feet"][k]) for x in rows]
+        if any(m is None for m in met) or not met:
+            print(f"  {h}: n/a")
+        else:
+            print(f"  {h}: goal met in {sum(met)}/{len(met)}")
+held = load(f"{out}/heldout.classify.json")["takes"]
+print(f"\nclassifier on the {len(held)} held-out real takes: style accuracy {acc(held, lambda t: t['style'] == style_of(t['file'])):.0f} %, "
+      f"content accuracy {acc(held, lambda t: t['content'] == kind_of(t['file'])):.0f} %")
+print(f"model's own validation record: {json.dumps(load(f'{out}/model.json').get('classifier', {}))}")
 PY

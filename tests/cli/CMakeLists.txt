@@ -151,6 +151,17 @@ cli_test(motion-eval_reference "${eval} ${golden}/cmu_131_01.bvh --reference ${g
   "\"fps\": 30[.]0,
   \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"reference\": \\{.*exit code: 0
 ")
+set(model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt)
+# motion-eval --classify: the default model's classifier on a golden take, alone and as the
+# posture-only baseline, and its usage errors.
+cli_test(motion-eval_classify "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh"
+  "\"style\": \"elderly\",\n      \"style_probabilities\".*\"content\": \"walk\".*exit code: 0\n")
+cli_test(motion-eval_classify_posture "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh --posture normal"
+  "\"posture_style\": \"normal\".*\"style\": \"[a-z]+\".*exit code: 0\n")
+cli_test(motion-eval_classify_usage "${eval} --classify ${golden}/dataset-2_walk_elderly_001.bvh"
+  "^error: --classify takes --model and BVH takes only\nexit code: 2\n")
+cli_test(motion-eval_classify_unknown_posture "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh --posture zombie"
+  "^error: .*the classifier knows no style 'zombie'\nexit code: 1\n")
 cli_test(motion-eval_usage "${eval}" "^error: give either TAKE \\[--reference REF\\] or --model and --clips.*exit code: 2
 ")
 cli_test(motion-eval_both "${eval} ${golden}/cmu_131_01.bvh --model x.ckpt --clips y.bin" "^error: give either.*exit code: 2
@@ -238,7 +249,12 @@ cli_test(motion-synth_clip_path
 cli_test(motion-synth_fps
   "${synth} -q --style normal --path ${paths}/straight.json -o - --fps 30 --style-iterations 5 --iterations 5 | ${info} -"
   "^<stdin>\n  joints 22.* at 30 fps.*exit code: 0\n")
-cli_test(motion-synth_list_styles "${synth} --list-styles" "^active\nelderly\nexhausted\nmasculine\nnormal\nexit code: 0\n")
+cli_test(motion-synth_list_styles "${synth} --list-styles"
+  "^active  1\\.42 m/s  run 3\\.32 m/s 1\\.20 Hz, walk 1\\.42 m/s 1\\.12 Hz\nelderly  0\\.71 m/s  run [^\n]*\nexhausted  1\\.03 m/s [^\n]*\nmasculine [^\n]*\nnormal [^\n]*\nexit code: 0\n")
+cli_test(motion-synth_content_kind_needs_style "${synth} --content ${golden}/dataset-2_walk_elderly_001.bvh --content-kind run --path ${paths}/circle.json -o ${work}/never_synth.bvh"
+  "^error: a content kind goes with a named style.*exit code: 2\n")
+cli_test(motion-synth_unknown_kind "${synth} --style elderly --content-kind swim --path ${paths}/circle.json -o ${work}/never_synth.bvh"
+  "^error: .*style 'elderly' has no content kind 'swim' \\(run, walk\\)\nexit code: 1\n")
 cli_test(motion-synth_no_path "${synth} --style elderly -o ${work}/x.bvh" "^error: give --content or --style, --path and --output.*exit code: 2\n")
 cli_test(motion-synth_both_styles "${synth} --style elderly --content ${golden}/cmu_131_01.bvh --path ${paths}/circle.json -o ${work}/x.bvh"
   "^error: give --content or --style.*exit code: 2\n")

@@ -50,6 +50,20 @@ TEST_CASE("the gait model of the golden takes: walks step slower and stand longe
   CHECK(gait.at(0.5 * (a.speed + b.speed)).cadence == Approx(0.5 * (a.cadence + b.cadence)));
   CHECK(gait.at(-1).cadence == a.cadence);
   CHECK(gait.at(100).cadence == gait.bins.back().cadence);
+  // Per style and content kind: the elderly walk steps slower than the normal walks, the run
+  // faster; the turn counts as a walk.
+  REQUIRE(gait.styles.count("elderly"));
+  REQUIRE(gait.styles.at("normal").count("walk"));
+  REQUIRE(gait.styles.at("normal").count("run"));
+  CHECK(gait.styles.at("normal").size() == 2);
+  CHECK(gait.styles.at("elderly").at("walk").speed < gait.styles.at("normal").at("walk").speed);
+  CHECK(gait.styles.at("normal").at("run").speed > 2 * gait.styles.at("normal").at("walk").speed);
+}
+
+TEST_CASE("content kinds are a content label up to its first dash", "[gait]") {
+  CHECK(synth::content_kind("walk-turn-left") == "walk");
+  CHECK(synth::content_kind("run") == "run");
+  CHECK(synth::content_kind("") == "");
 }
 
 TEST_CASE("contacts from the gait model step at its cadence and duty, feet half a cycle apart",
@@ -73,6 +87,17 @@ TEST_CASE("contacts from the gait model step at its cadence and duty, feet half 
   CHECK(onsets == 9);  // the first contact starts at frame 0, then one per cycle
   // Duty 0.6 with the feet half a cycle apart: both planted 0.6 + 0.6 - 1 = 20 % of the time.
   CHECK(both_ankles == Approx(0.2).margin(0.01));
+  // A style stepping at 1.2 cycles/s where the bins say 1.0 at its speed: scale 1.2, 12 cycles.
+  gait.styles["brisk"]["walk"] = {1.0, 1.2, 10};
+  const double scale = synth::style_cadence_scale(gait, "brisk", "walk");
+  CHECK(scale == Approx(1.2));
+  CHECK(synth::style_cadence_scale(gait, "brisk", "run") == 1.0);
+  CHECK(synth::style_cadence_scale(gait, "other", "walk") == 1.0);
+  const auto brisk = synth::gait_contacts(gait, speed, fps, scale);
+  int brisk_onsets = 0;
+  for (std::size_t t = 1; t < speed.size(); ++t)
+    if (brisk[4 * t] > brisk[4 * (t - 1)]) ++brisk_onsets;
+  CHECK(brisk_onsets == 11);
   // A standing root plants every foot joint.
   const auto still = synth::gait_contacts(gait, std::vector<double>(10, 0.0), fps);
   for (double v : still) CHECK(v == 1.0);
@@ -81,6 +106,7 @@ TEST_CASE("contacts from the gait model step at its cadence and duty, feet half 
 TEST_CASE("the gait model goes through a checkpoint; a model without one says so", "[gait]") {
   synth::GaitModel gait;
   gait.bins = {{1.0, 1.0, 0.6, 0.65, 0.1, 10}, {2.0, 1.5, 0.3, 0.35, 0.05, 12}};
+  gait.styles["elderly"]["walk"] = {0.7, 0.95, 40};
   nn::Checkpoint ck;
   synth::put_gait(ck, gait);
   const auto back = synth::get_gait(nn::Checkpoint::parse(ck.serialize(), "test.ckpt"));
@@ -88,5 +114,9 @@ TEST_CASE("the gait model goes through a checkpoint; a model without one says so
   CHECK(back.bins[1].cadence == 1.5);
   CHECK(back.bins[1].windows == 12);
   CHECK(back.standing_speed == gait.standing_speed);
+  REQUIRE(back.styles.count("elderly"));
+  CHECK(back.styles.at("elderly").at("walk").speed == 0.7);
+  CHECK(back.styles.at("elderly").at("walk").cadence == 0.95);
+  CHECK(back.styles.at("elderly").at("walk").windows == 40);
   CHECK_THROWS_WITH(synth::get_gait(nn::Checkpoint()), Catch::Contains("holds no gait model"));
 }

@@ -57,6 +57,28 @@ std::pair<int, int> longest_stand(const PathTrajectory& p) {
 
 }  // namespace
 
+TEST_CASE("a segment without a speed walks at the speed filled in by with_speed", "[path]") {
+  const auto spec = spec_of(R"({"segments": [{"line": 3}, {"stop": 1}, {"arc": 90, "radius": 2,
+                                 "speed": 0.5}]})");
+  CHECK(synth::needs_speed(spec));
+  CHECK(spec.segments[0].speed == 0);
+  CHECK_THROWS_WITH(synth::trajectory_of(spec, 60),
+                    "path: segment 1 gives no speed (with_speed fills it)");
+  const auto filled = synth::with_speed(spec, 0.7);
+  CHECK_FALSE(synth::needs_speed(filled));
+  CHECK(filled.segments[0].speed == 0.7);
+  CHECK(filled.segments[1].speed == 0);    // a stop has none
+  CHECK(filled.segments[2].speed == 0.5);  // a given speed stays
+  CHECK_THROWS_AS(synth::with_speed(spec, 0), std::invalid_argument);
+  // 3 m at 0.7 m/s with 1 m/s^2: cruising at 0.7 m/s, so the moving mean is a little below it.
+  const auto t = synth::trajectory_of(filled, 60);
+  const double cruise = synth::moving_speed(t.speed, 0.15);
+  CHECK(cruise < 0.7);
+  CHECK(cruise > 0.5);
+  CHECK(synth::moving_speed({0.1, 0.2, 0.4, 0.0}, 0.15) == Approx(0.3));
+  CHECK(synth::moving_speed({0.1}, 0.15) == 0);
+}
+
 TEST_CASE("bad path specs fail with one line naming the file and the segment", "[path]") {
   using Catch::Matchers::Contains;
   using Catch::Matchers::Equals;
@@ -79,8 +101,7 @@ TEST_CASE("bad path specs fail with one line naming the file and the segment", "
       Equals("p.json: segment 2: negative speed -1"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": 0}]})"),
                     Equals("p.json: segment 1: speed must be > 0, not 0"));
-  CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3}]})"),
-                    Equals("p.json: segment 1: line needs a speed (m/s)"));
+
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 90, "radius": 0, "speed": 1}]})"),
                     Equals("p.json: segment 1: arc radius must be > 0, not 0"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"arc": 90, "radius": -2, "speed": 1}]})"),
@@ -298,7 +319,10 @@ TEST_CASE("the samples in samples/paths load and give walkable trajectories", "[
   int found = 0;
   for (const char* name : {"straight", "circle", "s-curve", "stop-and-go"}) {
     CAPTURE(name);
-    const auto spec = synth::load_path_spec((dir / (std::string(name) + ".json")).string());
+    // The samples walk at the style's own pace: here 1.3 m/s, a brisk normal walk.
+    auto spec = synth::load_path_spec((dir / (std::string(name) + ".json")).string());
+    CHECK(synth::needs_speed(spec));
+    spec = synth::with_speed(spec, 1.3);
     const auto p = synth::trajectory_of(spec, 60);
     ++found;
     REQUIRE(p.frames > 120);

@@ -7,6 +7,7 @@
 #include "default_model.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/prep.h"
+#include "strider/synth/classify.h"
 #include "strider/synth/repair.h"
 #include "strider/synth/synth.h"
 #include "strider/synth/train.h"
@@ -33,8 +34,19 @@ TEST_CASE("settings: each committed config is what the tool prints with no --con
   CHECK(same(motion::prep_settings().to_json(motion::PrepConfig{}), committed("prep.json")));
   CHECK(same(synth::repair_settings().to_json(synth::RepairOptions{}), committed("repair.json")));
   CHECK(same(synth::synth_settings().to_json(synth::SynthOptions{}), committed("synth.json")));
-  // The training configs are two settings of one table: each reads back to itself.
-  for (const char* name : {"autoencoder.json", "regressor.json"}) {
+  // The training configs are three settings of one table: each reads back to itself; the
+  // classifier stage's are the settings the regressor stage's finish step trains it with.
+  {
+    const auto c = synth::train_settings().load(kConfigs + "/classifier.json");
+    const synth::ClassifierOptions o;
+    CHECK(c.stage == synth::TrainStage::classifier);
+    CHECK(c.epochs == o.epochs);
+    CHECK(c.batch == o.batch);
+    CHECK(c.learning_rate == o.learning_rate);
+    CHECK(c.l1 == o.l1);
+    CHECK(c.seed == o.seed);
+  }
+  for (const char* name : {"autoencoder.json", "regressor.json", "classifier.json"}) {
     INFO(name);
     const auto& schema = synth::train_settings();
     auto j = committed(name);

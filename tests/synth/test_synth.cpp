@@ -8,6 +8,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
+#include "strider/synth/classify.h"
 #include "strider/synth/synth.h"
 
 using namespace strider;
@@ -59,12 +60,17 @@ TEST_CASE("synthesis along a path spec in a named style follows its geometry and
           "[synth][data]") {
   auto& ws = default_workspace();
   const auto& model = ws.model;
-  const auto spec = synth::load_path_spec(kSource + "/samples/paths/straight.json");
+  // straight.json gives no speed: it walks at the elderly walks' typical pace.
+  const double pace = synth::typical_speed(model, "elderly", "walk");
+  CHECK(pace > 0.5);
+  CHECK(pace < 0.9);
+  const auto spec =
+      synth::with_speed(synth::load_path_spec(kSource + "/samples/paths/straight.json"), pace);
   const auto planned = synth::trajectory_of(spec, model.fps);
   const auto path = synth::path_from_spec(model, spec, "straight.json");
   const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
-  const auto r =
-      synth::synthesize(ws, path, synth::style_of_name(model, "elderly"), skeleton, bandai(), {});
+  const auto r = synth::synthesize(ws, path, synth::style_of_name(model, "elderly", "walk"),
+                                   skeleton, bandai(), {});
   // The output's reference point (hips on the floor, as features see it) against the plan.
   const auto f = compute_features(r.motion, bandai(), map_profile(bandai(), r.motion, "out"));
   double distance = 0, cruise = 0, planned_cruise = 0;
@@ -91,7 +97,8 @@ TEST_CASE(
     "[synth][data]") {
   auto& ws = default_workspace();
   const auto& model = ws.model;
-  const auto spec = synth::load_path_spec(kSource + "/samples/paths/circle.json");
+  const auto spec =
+      synth::with_speed(synth::load_path_spec(kSource + "/samples/paths/circle.json"), 1.1);
   const auto path = synth::path_from_spec(model, spec, "circle.json");
   synth::SynthOptions holden;
   holden.method = synth::SynthMethod::holden;
@@ -101,6 +108,45 @@ TEST_CASE(
                     Catch::Contains("use --method seed"));
   CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"),
                     Catch::Contains("no style 'zombie' in the style bank (active, elderly"));
+  CHECK_THROWS_WITH(synth::style_of_name(model, "elderly", "swim"),
+                    Catch::Contains("style 'elderly' has no content kind 'swim' (run, walk)"));
+}
+
+TEST_CASE("a named style on a path spec without speeds reads as that style and as a walk",
+          "[synth][data]") {
+  auto& ws = default_workspace();
+  const auto& model = ws.model;
+  // The style bank has one entry per style and content kind; the kind follows the path's pace.
+  REQUIRE(model.style_kinds.count("elderly"));
+  CHECK(model.style_kinds.at("elderly").size() == 2);
+  CHECK(synth::choose_content_kind(model, "elderly", 0.7) == "walk");
+  CHECK(synth::choose_content_kind(model, "elderly", 1.6) == "run");
+  CHECK(synth::choose_content_kind(model, "active", 1.6) == "walk");
+  CHECK(synth::typical_speed(model, "elderly", "walk") <
+        synth::typical_speed(model, "active", "walk") - 0.4);
+  const std::string out = std::filesystem::temp_directory_path() / "strider_test_named_style.bvh";
+  synth::SynthFiles files;
+  files.style = "elderly";
+  files.path = kSource + "/samples/paths/circle.json";
+  files.output = out;
+  const auto r = synth::synthesize_files(ws, files, {}, test::kConfigsDir + "/skeletons");
+  CHECK(r.report.content_kind == "walk");
+  CHECK(r.report.default_speed == synth::typical_speed(model, "elderly", "walk"));
+  CHECK(r.report.scores.written_path_error_max_m < 0.2);
+  CHECK(r.report.scores.written_path_error_m <= r.report.scores.written_path_error_max_m);
+  // The model's classifier, trained on real takes only, reads the output as elderly walking.
+  const auto written = read_bvh_file(out);
+  const auto verdict =
+      synth::classify_features(ws, synth::path_from_clip(model, written, bandai(), out).motion);
+  INFO(verdict.style.at("elderly"));
+  CHECK(verdict.best_style == "elderly");
+  CHECK(verdict.style.at("elderly") > 0.9);
+  CHECK(verdict.best_content == "walk");
+  // The same take with the normal walks' mean posture pasted on reads as elderly no more.
+  CHECK(synth::classify_features(ws, synth::path_from_clip(model, written, bandai(), out).motion,
+                                 "normal")
+            .best_style != "elderly");
+  std::filesystem::remove(out);
 }
 
 TEST_CASE("synthesis options: the committed config loads; bad values name the file", "[synth]") {

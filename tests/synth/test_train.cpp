@@ -70,6 +70,7 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
   reg.stage = synth::TrainStage::regressor;
   reg.autoencoder = straight;
   reg.epochs = 2;
+  reg.validation_share = 0;  // every take trains: the style bank and classifier see both styles
   std::vector<double> losses;
   synth::train(reg, false, 0, {},
                [&](const synth::EpochReport& r) { losses.push_back(r.train_loss); });
@@ -90,6 +91,34 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
     for (int j = 0; j < 16; ++j)
       CHECK(gram[std::size_t(i) * 16 + j] == Approx(gram[std::size_t(j) * 16 + i]).margin(1e-6));
   }
+  // Per style and content kind: the normal walks (the turn among them) and the normal run.
+  CHECK(model.meta["style_kinds"]["normal"].contains("walk"));
+  CHECK(model.meta["style_kinds"]["normal"].contains("run"));
+  CHECK(model.meta["style_kinds"]["elderly"].size() == 1);
+  CHECK(model.values<float>("style_kind.normal.run", {16, 16}).size() == 256);
+  CHECK(model.meta["gait"]["styles"]["elderly"]["walk"]["speed_m_s"].get<double>() > 0);
+  // The finish step trains the classifier too: two styles, two content kinds.
+  REQUIRE(model.meta.contains("classifier"));
+  CHECK(model.meta["classifier"]["styles"] == nlohmann::json({"elderly", "normal"}));
+  CHECK(model.meta["classifier"]["contents"] == nlohmann::json({"run", "walk"}));
+
+  // The classifier stage rewrites it on the same model in place, networks untouched.
+  auto cls = reg;
+  cls.stage = synth::TrainStage::classifier;
+  cls.autoencoder = cls.output;
+  cls.epochs = 3;
+  const auto summary = synth::train(cls, false, 0, {}, {});
+  CHECK(summary.complete);
+  const auto again = nn::Checkpoint::load(reg.output);
+  CHECK(again.values<float>("reg.conv3.weight") == model.values<float>("reg.conv3.weight"));
+  CHECK(again.values<float>("ae.enc.weight") == model.values<float>("ae.enc.weight"));
+  CHECK(again.values<double>("classifier.style.weight") !=
+        model.values<double>("classifier.style.weight"));  // 3 epochs, not 150
+  CHECK(again.tensor("classifier.style.weight").shape == std::vector<std::int64_t>{2, 32});
+  // The classifier stage needs a finished model.
+  cls.autoencoder = straight;
+  CHECK_THROWS_WITH(synth::train(cls, false, 0, {}, {}),
+                    Catch::Contains("is not a finished model"));
 }
 
 TEST_CASE("training configs: errors name the file; NaN losses stop with the epoch", "[train]") {

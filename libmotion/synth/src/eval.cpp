@@ -96,6 +96,8 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   if (has_regressor) r["regressor_mpjpe_cm"] = 100 * reg_sum / n2;
   r["mean_pose_mpjpe_cm"] = 100 * mean_sum / n3;
   if (has_regressor) r["regressor_to_mean_pose"] = (reg_sum / n2) / (mean_sum / n3);
+  // The classifier's record on the model's held-out takes, as training measured it.
+  if (model->classifier) r["classifier"] = model->classifier->validation;
   return r;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // motion-eval's model metrics: MPJPE of root-local joint positions (cm) on the validation takes
 // of a clip set, for the autoencoder's reconstruction, the regressor (from the 7 trajectory
-// channels alone) and the mean-pose baseline.
+// channels alone) and the mean-pose baseline; with a classifier, its record on the held-out
+// takes ("classifier": takes, style_accuracy, content_accuracy, posture_baseline_style_accuracy).
 #include <string>
 
 #include <nlohmann/json.hpp>
