@@ -240,9 +240,10 @@ set_tests_properties(cli_motion-repair_left_no_file PROPERTIES DEPENDS
 
 # motion-synth: the README's main command, a clip's path, the style list, and the error paths.
 set(paths ${CMAKE_SOURCE_DIR}/samples/paths)
+# The circle (15.7 m) at the elderly walks' typical 0.71 m/s with 1 m/s^2 ramps: 22.9 s, 1376 frames.
 cli_test(motion-synth_main_command
   "${synth} -q --style elderly --path ${paths}/circle.json -o ${work}/out.bvh && ${info} ${work}/out.bvh"
-  "joints 22 \\(root joint_Root\\).*frames 924 at 60 fps.*exit code: 0\n")
+  "joints 22 \\(root joint_Root\\).*frames 1376 at 60 fps.*exit code: 0\n")
 cli_test(motion-synth_clip_path
   "${synth} -q --content ${golden}/dataset-2_walk_elderly_001.bvh --path ${golden}/cmu_131_01.bvh -o - --style-iterations 10 --iterations 10 | ${info} -"
   "^<stdin>\n  joints 22.*frames 497 at 60 fps.*exit code: 0\n")

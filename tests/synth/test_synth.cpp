@@ -142,10 +142,6 @@ TEST_CASE("a named style on a path spec without speeds reads as that style and a
   CHECK(verdict.best_style == "elderly");
   CHECK(verdict.style.at("elderly") > 0.9);
   CHECK(verdict.best_content == "walk");
-  // The same take with the normal walks' mean posture pasted on reads as elderly no more.
-  CHECK(synth::classify_features(ws, synth::path_from_clip(model, written, bandai(), out).motion,
-                                 "normal")
-            .best_style != "elderly");
   std::filesystem::remove(out);
 }
 

@@ -468,6 +468,7 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   std::optional<motion::BvhDocument> content;
   if (!files.content.empty()) content = motion::read_bvh_file(files.content);
   std::string kind = files.content_kind;
+  if (!files.style.empty()) (void)style_of_name(model, files.style, kind);  // known, or say so
   double default_speed = 0;
   PathInput route;
   if (is_json_object_file(files.path)) {
