@@ -98,13 +98,18 @@ int main(int argc, char** argv) {
     const auto result =
         synth::synthesize_files(ws, files, options, strider::cli::config_dir() + "/skeletons");
     const synth::SynthReport& r = result.report;
+    const auto& sc = r.scores;
+    const std::string verdict =
+        sc.wanted_style_probability
+            ? fmt::format("; reads as {} (p({}) {:.2f})", sc.classified_style, sc.wanted_style,
+                          *sc.wanted_style_probability)
+            : "";
     spdlog::info(
         "{} frames ({} method{}): path error {:.3f} m mean, {:.3f} m max (written take against "
-        "the path); style distance {:.3f}; {:.0f} ms",
+        "the path); style distance {:.3f}{}; {:.0f} ms",
         r.frames, synth::to_string(r.method),
-        r.style.empty() ? "" : ", style " + r.style + " " + r.content_kind,
-        r.scores.written_path_error_m, r.scores.written_path_error_max_m, r.scores.style_distance,
-        r.ms.total());
+        r.style.empty() ? "" : ", style " + r.style + " " + r.content_kind, sc.written_path_error_m,
+        sc.written_path_error_max_m, sc.style_distance, verdict, r.ms.total());
     strider::cli::write_report(report, synth::to_json(r));
     return strider::cli::kOk;
   });

@@ -134,6 +134,10 @@ TEST_CASE("a named style on a path spec without speeds reads as that style and a
   CHECK(r.report.default_speed == synth::typical_speed(model, "elderly", "walk"));
   CHECK(r.report.scores.written_path_error_max_m < 0.2);
   CHECK(r.report.scores.written_path_error_m <= r.report.scores.written_path_error_max_m);
+  // The report's style score is the classifier's reading of the written take.
+  REQUIRE(r.report.scores.wanted_style_probability);
+  CHECK(r.report.scores.wanted_style == "elderly");
+  CHECK(r.report.scores.classified_style == "elderly");
   // The model's classifier, trained on real takes only, reads the output as elderly walking.
   const auto written = read_bvh_file(out);
   const auto verdict =

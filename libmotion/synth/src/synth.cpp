@@ -12,6 +12,7 @@
 #include "strider/motion/ik.h"
 #include "strider/nn/adam.h"
 #include "strider/nn/loss.h"
+#include "strider/synth/classify.h"
 
 namespace strider::synth {
 
@@ -431,6 +432,11 @@ nlohmann::ordered_json to_json(const SynthReport& r) {
                  {"written_speed_ratio", s.written_speed_ratio}};
   if (s.path_clip_style_distance)
     j["scores"]["path_clip_style_distance"] = *s.path_clip_style_distance;
+  if (s.wanted_style_probability) {
+    j["scores"]["classified_style"] = s.classified_style;
+    j["scores"]["wanted_style"] = s.wanted_style;
+    j["scores"]["wanted_style_probability"] = *s.wanted_style_probability;
+  }
   j["root_motion_replaced_max"] = r.root_motion_replaced_max;
   j["ik"] = {{"mean_error_mm", r.ik_mean_error_mm}, {"max_error_mm", r.ik_max_error_mm}};
   j["ms"] = r.ms.to_json();
@@ -526,8 +532,25 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   else
     throw std::runtime_error(model.source + ": holds no skeleton; give --skeleton FILE.bvh");
   const double parse_ms = watch.lap_ms();
-  SynthResult result =
-      synthesize(ws, route, target, skeleton, profile_of(skeleton, skeleton_name), options);
+  const motion::SkeletonProfile skeleton_profile = profile_of(skeleton, skeleton_name);
+  SynthResult result = synthesize(ws, route, target, skeleton, skeleton_profile, options);
+  if (model.classifier) {
+    // The style score a reader can check: what the classifier reads in the written take.
+    SynthScores& sc = result.report.scores;
+    sc.wanted_style =
+        files.style.empty()
+            ? classify_features(ws,
+                                path_from_clip(model, *content, profile_of(*content, files.content),
+                                               files.content)
+                                    .motion)
+                  .best_style
+            : files.style;
+    const TakeClass verdict = classify_features(
+        ws, path_from_clip(model, result.motion, skeleton_profile, "the synthesised take").motion);
+    sc.classified_style = verdict.best_style;
+    const auto it = verdict.style.find(sc.wanted_style);
+    sc.wanted_style_probability = it == verdict.style.end() ? 0.0 : it->second;
+  }
   result.report.style = files.style;
   result.report.content_kind = files.style.empty() ? "" : kind;
   result.report.default_speed = default_speed;

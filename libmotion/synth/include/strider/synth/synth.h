@@ -103,6 +103,11 @@ struct SynthScores {
   double written_path_error_max_m = 0;  // mean and largest distance (m)
   double written_speed_ratio = 1;       // distance covered over the path's
   std::optional<double> path_clip_style_distance;  // a path clip's own Gram distance (baseline)
+  // The model's classifier on the written take (synthesize_files, when the model has one): the
+  // style it reads, and its probability of the wanted style (the named one, or the style it
+  // reads in the content clip).
+  std::string classified_style, wanted_style;
+  std::optional<double> wanted_style_probability;
 };
 
 struct SynthReport {
