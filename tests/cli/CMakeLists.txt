@@ -136,6 +136,13 @@ cli_test(motion-train_missing_config "${train}" "^error: --config is required.*e
 cli_test(motion-train_eval_chain
   "${prep} -q --skeleton bandai -o ${work}/tiny.bin ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${train} -q --config ${work}/tiny_ae.json && ${train} -q --config ${work}/tiny_reg.json && head -2 ${work}/tiny_model.ckpt.csv && ${eval} --model ${work}/tiny_model.ckpt --clips ${work}/tiny.bin"
   "^epoch,train_loss,validation_loss,seconds\n1,[0-9.e-]+,[0-9.e-]+,[0-9.]+\n.*\"autoencoder_mpjpe_cm\": [0-9.]+,.*\"regressor_mpjpe_cm\": [0-9.]+,.*\"mean_pose_mpjpe_cm\": [0-9.]+.*exit code: 0\n")
+# The classifier stage on the tiny model: one of its two takes is held out, so one style is left.
+file(WRITE ${work}/tiny_cls.json "{\"stage\": \"classifier\", \"data\": \"${work}/tiny.bin\", \"autoencoder\": \"${work}/tiny_model.ckpt\", \"output\": \"${work}/tiny_model.ckpt\", \"epochs\": 3}")
+cli_test(motion-train_classifier_one_style "${train} --config ${work}/tiny_cls.json"
+  "^error: the classifier needs training windows of two style labels at least\nexit code: 1\n")
+set_tests_properties(cli_motion-train_classifier_one_style PROPERTIES DEPENDS cli_motion-train_eval_chain)
+cli_test(motion-train_classifier_print_config "${train} --config ${work}/tiny_cls.json --print-config"
+  "\"stage\": \"classifier\".*exit code: 0\n")
 cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --clips ${work}/tiny.bin"
   "^error: .*cmu_131_01\\.bvh: not a strider checkpoint \\(wrong magic\\); pass a \\.ckpt written by motion-train\nexit code: 1\n")
 
