@@ -136,6 +136,13 @@ cli_test(motion-train_missing_config "${train}" "^error: --config is required.*e
 cli_test(motion-train_eval_chain
   "${prep} -q --skeleton bandai -o ${work}/tiny.bin ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${train} -q --config ${work}/tiny_ae.json && ${train} -q --config ${work}/tiny_reg.json && head -2 ${work}/tiny_model.ckpt.csv && ${eval} --model ${work}/tiny_model.ckpt --clips ${work}/tiny.bin"
   "^epoch,train_loss,validation_loss,seconds\n1,[0-9.e-]+,[0-9.e-]+,[0-9.]+\n.*\"autoencoder_mpjpe_cm\": [0-9.]+,.*\"regressor_mpjpe_cm\": [0-9.]+,.*\"mean_pose_mpjpe_cm\": [0-9.]+.*exit code: 0\n")
+# The classifier stage on the tiny model: one of its two takes is held out, so one style is left.
+file(WRITE ${work}/tiny_cls.json "{\"stage\": \"classifier\", \"data\": \"${work}/tiny.bin\", \"autoencoder\": \"${work}/tiny_model.ckpt\", \"output\": \"${work}/tiny_model.ckpt\", \"epochs\": 3}")
+cli_test(motion-train_classifier_one_style "${train} --config ${work}/tiny_cls.json"
+  "^error: the classifier needs training windows of two style labels at least\nexit code: 1\n")
+set_tests_properties(cli_motion-train_classifier_one_style PROPERTIES DEPENDS cli_motion-train_eval_chain)
+cli_test(motion-train_classifier_print_config "${train} --config ${work}/tiny_cls.json --print-config"
+  "\"stage\": \"classifier\".*exit code: 0\n")
 cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --clips ${work}/tiny.bin"
   "^error: .*cmu_131_01\\.bvh: not a strider checkpoint \\(wrong magic\\); pass a \\.ckpt written by motion-train\nexit code: 1\n")
 
@@ -151,6 +158,17 @@ cli_test(motion-eval_reference "${eval} ${golden}/cmu_131_01.bvh --reference ${g
   "\"fps\": 30[.]0,
   \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"reference\": \\{.*exit code: 0
 ")
+set(model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt)
+# motion-eval --classify: the default model's classifier on a golden take, alone and as the
+# posture-only baseline, and its usage errors.
+cli_test(motion-eval_classify "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh"
+  "\"style\": \"elderly\",\n      \"style_probabilities\".*\"content\": \"walk\".*exit code: 0\n")
+cli_test(motion-eval_classify_posture "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh --posture normal"
+  "\"posture_style\": \"normal\".*\"style\": \"[a-z]+\".*exit code: 0\n")
+cli_test(motion-eval_classify_usage "${eval} --classify ${golden}/dataset-2_walk_elderly_001.bvh"
+  "^error: --classify takes --model and BVH takes only\nexit code: 2\n")
+cli_test(motion-eval_classify_unknown_posture "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh --posture zombie"
+  "^error: .*the classifier knows no style 'zombie'\nexit code: 1\n")
 cli_test(motion-eval_usage "${eval}" "^error: give either TAKE \\[--reference REF\\] or --model and --clips.*exit code: 2
 ")
 cli_test(motion-eval_both "${eval} ${golden}/cmu_131_01.bvh --model x.ckpt --clips y.bin" "^error: give either.*exit code: 2
@@ -229,16 +247,22 @@ set_tests_properties(cli_motion-repair_left_no_file PROPERTIES DEPENDS
 
 # motion-synth: the README's main command, a clip's path, the style list, and the error paths.
 set(paths ${CMAKE_SOURCE_DIR}/samples/paths)
+# The circle (15.7 m) at the elderly walks' typical 0.71 m/s with 1 m/s^2 ramps: 22.9 s, 1376 frames.
 cli_test(motion-synth_main_command
   "${synth} -q --style elderly --path ${paths}/circle.json -o ${work}/out.bvh && ${info} ${work}/out.bvh"
-  "joints 22 \\(root joint_Root\\).*frames 924 at 60 fps.*exit code: 0\n")
+  "joints 22 \\(root joint_Root\\).*frames 1376 at 60 fps.*exit code: 0\n")
 cli_test(motion-synth_clip_path
   "${synth} -q --content ${golden}/dataset-2_walk_elderly_001.bvh --path ${golden}/cmu_131_01.bvh -o - --style-iterations 10 --iterations 10 | ${info} -"
   "^<stdin>\n  joints 22.*frames 497 at 60 fps.*exit code: 0\n")
 cli_test(motion-synth_fps
   "${synth} -q --style normal --path ${paths}/straight.json -o - --fps 30 --style-iterations 5 --iterations 5 | ${info} -"
   "^<stdin>\n  joints 22.* at 30 fps.*exit code: 0\n")
-cli_test(motion-synth_list_styles "${synth} --list-styles" "^active\nelderly\nexhausted\nmasculine\nnormal\nexit code: 0\n")
+cli_test(motion-synth_list_styles "${synth} --list-styles"
+  "^active  1\\.42 m/s  run 3\\.32 m/s 1\\.20 Hz, walk 1\\.42 m/s 1\\.12 Hz\nelderly  0\\.71 m/s  run [^\n]*\nexhausted  1\\.03 m/s [^\n]*\nmasculine [^\n]*\nnormal [^\n]*\nexit code: 0\n")
+cli_test(motion-synth_content_kind_needs_style "${synth} --content ${golden}/dataset-2_walk_elderly_001.bvh --content-kind run --path ${paths}/circle.json -o ${work}/never_synth.bvh"
+  "^error: a content kind goes with a named style.*exit code: 2\n")
+cli_test(motion-synth_unknown_kind "${synth} --style elderly --content-kind swim --path ${paths}/circle.json -o ${work}/never_synth.bvh"
+  "^error: .*style 'elderly' has no content kind 'swim' \\(run, walk\\)\nexit code: 1\n")
 cli_test(motion-synth_no_path "${synth} --style elderly -o ${work}/x.bvh" "^error: give --content or --style, --path and --output.*exit code: 2\n")
 cli_test(motion-synth_both_styles "${synth} --style elderly --content ${golden}/cmu_131_01.bvh --path ${paths}/circle.json -o ${work}/x.bvh"
   "^error: give --content or --style.*exit code: 2\n")
