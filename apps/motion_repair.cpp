@@ -9,8 +9,10 @@ int main(int argc, char** argv) {
   namespace synth = strider::synth;
   CLI::App app{
       "Repair a BVH take on the learned motion manifold: encode, minimise foot-skate, floor, "
-      "bone-length and trajectory costs over the hidden units, decode, and fit the take's own "
-      "skeleton to the result (IK). Output keeps the input's skeleton, channels and frame rate.",
+      "bone-length and trajectory costs over the hidden units, decode, keep what is right in "
+      "the input (method robust: its difference from the manifold where that is neither a spike "
+      "nor noise; method projection: nothing), and fit the take's own skeleton to the result "
+      "(IK). Output keeps the input's skeleton, channels and frame rate.",
       "motion-repair"};
   std::string model_path = strider::cli::default_model(), input, output, report, skeleton;
   bool force = false;
@@ -23,6 +25,7 @@ int main(int argc, char** argv) {
                  "fits, else detected)");
   strider::cli::LayeredSettings settings(app, synth::repair_settings(),
                                          "Repair settings (defaults: configs/repair.json)");
+  settings.option("--method", "method");
   settings.option("--iterations", "iterations");
   settings.option("--learning-rate", "learning_rate");
   settings.option("--smoothing", "smoothing");

@@ -260,9 +260,11 @@ BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
         "corruption needs finite noise and spike degrees in [0, 1e6] and a spike share in [0, 1]");
   BvhDocument out = doc;
   SplitMix64 rng(c.seed);  // a stream fixed by its definition on every machine
-  std::vector<int> rotating;
+  std::vector<int>
+      rotating;  // the joints corrupted: with rotation channels, the root only if asked
   for (std::size_t j = 0; j < doc.joints.size(); ++j)
-    if (!rotation_channels(doc.joints[j]).empty()) rotating.push_back(int(j));
+    if (!rotation_channels(doc.joints[j]).empty() && (c.root || doc.joints[j].parent >= 0))
+      rotating.push_back(int(j));
   for (int f = 0; f < out.frame_count; ++f)
     for (int j : rotating)
       for (int ch : rotation_channels(out.joints[std::size_t(j)]))
@@ -276,10 +278,10 @@ BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
     std::swap(frames[std::size_t(i)],
               frames[std::size_t(i) + rng.below(std::uint64_t(out.frame_count - i))]);
     const BvhJoint& joint = out.joints[std::size_t(rotating[rng.below(rotating.size())])];
-    const auto channels = rotation_channels(joint);
-    const int ch = channels[rng.below(channels.size())];
-    const double sign = rng.below(2) ? 1.0 : -1.0;
-    out.frame(frames[std::size_t(i)])[joint.first_channel + ch] += sign * c.spike_degrees;
+    for (int ch : rotation_channels(joint)) {
+      const double sign = rng.below(2) ? 1.0 : -1.0;
+      out.frame(frames[std::size_t(i)])[joint.first_channel + ch] += sign * c.spike_degrees;
+    }
   }
   return out;
 }

@@ -44,6 +44,8 @@ double percentile(std::vector<double> v, double q) {
   return v[std::size_t(std::clamp(q * double(v.size() - 1), 0.0, double(v.size() - 1)))];
 }
 
+double height_weight(double h) { return std::clamp(2 - std::pow(2.0, h / kSkateHeight), 0.0, 1.0); }
+
 double angle_difference(double a, double b) { return std::abs(std::remainder(a - b, 2 * kPi)); }
 
 // Style statistics of a take's poses: per profile joint the mean and the standard deviation of
@@ -91,6 +93,25 @@ nlohmann::ordered_json measures(const Seen& s, const Features& labels,
       if (speed > options.skate_limit) ++sliding;
     }
   }
+  // Height-weighted skate and speed jumps over every frame of the four foot joints, each
+  // joint's floor being its own lowest height over the frames measured.
+  double weighted = 0, jump = 0;
+  int steps = 0;
+  for (int c = 0; c < 4; ++c) {
+    const int joint = profile.contacts[std::size_t(c)];
+    double floor = HUGE_VAL;
+    for (int t = 0; t < frames; ++t) floor = std::min(floor, s.at(t, joint).y);
+    double before = -1;
+    for (int t = 0; t + 1 < frames; ++t) {
+      const vec3 d = s.at(t + 1, joint) - s.at(t, joint);
+      const double h = 0.5 * (s.at(t, joint).y + s.at(t + 1, joint).y) - floor;
+      weighted += height_weight(h) * std::hypot(d.x, d.z) * options.fps;
+      ++steps;
+      const double speed = length(d) * options.fps;
+      if (before >= 0) jump = std::max(jump, std::abs(speed - before));
+      before = speed;
+    }
+  }
   const double f3 = options.fps * options.fps * options.fps;
   for (int t = 0; t + 3 < frames; ++t)
     for (int j = 0; j < s.joints; ++j) {
@@ -104,6 +125,8 @@ nlohmann::ordered_json measures(const Seen& s, const Features& labels,
   r["foot_skate_share"] = contacts ? double(sliding) / contacts : 0.0;
   r["contact_frames"] = contacts;
   r["jerk_m_s3"] = jerks ? jerk / jerks : 0.0;
+  r["foot_skate_weighted_cm_s"] = steps ? 100 * weighted / steps : 0.0;
+  r["foot_speed_jump_max_cm_s"] = 100 * jump;
   return r;
 }
 
@@ -162,6 +185,24 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
     }
   }
 
+  // Bone directions, root-local, of every profile bone on every common row.
+  std::vector<double> directions;
+  for (int t = 0; t < rows; ++t)
+    for (int j = 0; j < J; ++j) {
+      const int parent = take_profile.parents[std::size_t(j)];
+      if (parent < 0) continue;
+      auto vector_of = [&](const Features& f) {
+        const double* p = f.row(t) + layout.position(j);
+        const double* q = f.row(t) + layout.position(parent);
+        return vec3{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+      };
+      const vec3 u = vector_of(a.features), v = vector_of(b.features);
+      const double lu = length(u), lv = length(v);
+      if (lu <= 0 || lv <= 0) continue;
+      const double cosine = std::clamp((u.x * v.x + u.y * v.y + u.z * v.z) / (lu * lv), -1.0, 1.0);
+      directions.push_back(std::acos(cosine) * 180 / kPi);
+    }
+
   double path = 0, path_max = 0;
   std::vector<double> heading;
   const vec3 a0 = a.features.reference[0], b0 = b.features.reference[0];
@@ -191,6 +232,7 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
   double stats = 0;
   for (std::size_t i = 0; i < sa.size(); ++i) stats += (sa[i] - sb[i]) * (sa[i] - sb[i]);
   r["pose_statistics_distance"] = std::sqrt(stats);
+  r["bone_direction_p99_deg"] = directions.empty() ? 0.0 : percentile(directions, 0.99);
   // The take's feet are judged on the reference's contact frames: a foot that slides fast
   // would not label itself as planted.
   r["take"] = measures(a, b.features, take_profile, options, frames);

@@ -1,7 +1,9 @@
 #include "strider/synth/repair.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
@@ -33,15 +35,124 @@ ConstraintCosts input_costs(const WindowSet& set, const motion::SkeletonProfile&
 const settings::Schema<RepairOptions>& repair_settings() {
   static const auto schema = [] {
     settings::Schema<RepairOptions> s("the repair config");
-    s.merge(&RepairOptions::optimise, optimise_settings())
+    s.choice("method", &RepairOptions::method,
+             {{"robust", RepairMethod::robust}, {"projection", RepairMethod::projection}},
+             "robust: keep the input where it is right (neither outlier nor noise) on top of the "
+             "manifold's motion; projection: the manifold's motion alone")
+        .merge(&RepairOptions::optimise, optimise_settings())
         .number("smoothing", &RepairOptions::smoothing, 0, 1000,
                 "Gaussian smoothing (frames at the model's rate) of the input's joint positions "
                 "before encoding; for noisy input")
         .number("relabel_speed", &RepairOptions::relabel_speed, 0.01, 100,
-                "Contact speed limit (m/s) when the contacts are relabelled halfway");
+                "Contact speed limit (m/s) when the contacts are relabelled halfway")
+        .number("keep_sigma", &RepairOptions::keep_sigma, 0.001, 10,
+                "Method robust: Gaussian sigma (seconds) of the kept input residual's smooth part "
+                "and half-width of its running median")
+        .number("outlier_threshold", &RepairOptions::outlier_threshold, 0.1, 1000,
+                "Method robust: robust z beyond which a joint's frame is an outlier")
+        .number("detail_threshold", &RepairOptions::detail_threshold, 0, 1000,
+                "Method robust: multiple of the input's noise level below which the residual's "
+                "detail is dropped");
     return s;
   }();
   return schema;
+}
+
+KeptInput keep_input(const std::vector<motion::vec3>& input,
+                     const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
+                     const RepairOptions& options, const std::vector<std::vector<bool>>& planted) {
+  if (joints < 1 || input.size() != manifold.size() || input.size() % std::size_t(joints) != 0)
+    throw std::invalid_argument("keep_input: position counts do not match");
+  if (!(fps > 0) || step < 1 || !(options.keep_sigma > 0))
+    throw std::invalid_argument("keep_input: fps, step and keep_sigma must be positive");
+  using motion::vec3;
+  const int N = int(input.size() / std::size_t(joints));
+  const double sigma = options.keep_sigma * fps;  // frames
+  const int half = std::max(1, int(std::lround(sigma))), reach = int(std::ceil(3 * sigma));
+  std::vector<double> gauss(std::size_t(reach) + 1);
+  for (int k = 0; k <= reach; ++k) gauss[std::size_t(k)] = std::exp(-0.5 * k * k / (sigma * sigma));
+  KeptInput out;
+  out.positions = manifold;
+  long long outliers = 0;
+  double kept = 0;
+  std::vector<vec3> r(static_cast<std::size_t>(N)), med(static_cast<std::size_t>(N));
+  std::vector<double> dist(static_cast<std::size_t>(N)), w(static_cast<std::size_t>(N));
+  std::vector<double> window, second;
+  for (int j = 0; j < joints; ++j) {
+    auto at = [&](const std::vector<vec3>& v, int t) { return v[std::size_t(t) * joints + j]; };
+    for (int t = 0; t < N; ++t) r[std::size_t(t)] = at(input, t) - at(manifold, t);
+    // Running median, coordinate by coordinate, over the frames within `half` (fewer at ends).
+    for (int t = 0; t < N; ++t) {
+      const int a = std::max(0, t - half), b = std::min(N - 1, t + half);
+      double m[3];
+      for (int c = 0; c < 3; ++c) {
+        window.clear();
+        for (int u = a; u <= b; ++u) {
+          const vec3& q = r[std::size_t(u)];
+          window.push_back(c == 0 ? q.x : c == 1 ? q.y : q.z);
+        }
+        const auto mid = window.begin() + std::ptrdiff_t(window.size() / 2);
+        std::nth_element(window.begin(), mid, window.end());
+        m[c] = *mid;
+      }
+      med[std::size_t(t)] = {m[0], m[1], m[2]};
+      dist[std::size_t(t)] = length(r[std::size_t(t)] - med[std::size_t(t)]);
+    }
+    const double scale = std::max(0.005, median(dist));
+    const double limit = options.outlier_threshold * scale;
+    for (int t = 0; t < N; ++t) {
+      const double d = dist[std::size_t(t)];
+      w[std::size_t(t)] = d <= limit ? 1.0 : (limit / d) * (limit / d);
+      if (d > limit) ++outliers;
+    }
+    // The input's noise level: white noise of norm n per frame gives fourth differences
+    // (1, -4, 6, -4, 1) of norm about sqrt(70) n; smooth motion gives far less.
+    second.clear();
+    for (int t = 2 * step; t + 2 * step < N; ++t)
+      second.push_back(length(at(input, t - 2 * step) - at(input, t - step) * 4 + at(input, t) * 6 -
+                              at(input, t + step) * 4 + at(input, t + 2 * step)));
+    const double tau = options.detail_threshold * median(second) / std::sqrt(70.0);
+    for (int t = 0; t < N; ++t) {
+      vec3 sum{0, 0, 0};
+      double weight = 0;
+      for (int u = std::max(0, t - reach); u <= std::min(N - 1, t + reach); ++u) {
+        const double k = gauss[std::size_t(std::abs(u - t))] * w[std::size_t(u)];
+        sum = sum + r[std::size_t(u)] * k;
+        weight += k;
+      }
+      const vec3 smooth = sum * (1 / weight);
+      const vec3 detail = r[std::size_t(t)] - smooth;
+      const double size = length(detail);
+      const double shrink = size > tau ? (size - tau) / size : 0.0;
+      r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);  // what is kept
+    }
+    if (std::size_t(j) < planted.size() && !planted[std::size_t(j)].empty()) {
+      // A planted foot keeps one residual over its contact, faded in and out over `half`.
+      const auto& p = planted[std::size_t(j)];
+      for (int a = 0; a < N;) {
+        if (!p[std::size_t(a)]) {
+          ++a;
+          continue;
+        }
+        int b = a;
+        while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
+        vec3 mean{0, 0, 0};
+        for (int t = a; t <= b; ++t) mean = mean + r[std::size_t(t)] * (1.0 / (b - a + 1));
+        for (int t = a; t <= b; ++t) {
+          const double k = std::min({1.0, (t - a + 1.0) / half, (b - t + 1.0) / half});
+          r[std::size_t(t)] = mean * k + r[std::size_t(t)] * (1 - k);
+        }
+        a = b + 1;
+      }
+    }
+    for (int t = 0; t < N; ++t) {
+      out.positions[std::size_t(t) * joints + j] = at(manifold, t) + r[std::size_t(t)];
+      kept += length(r[std::size_t(t)]);
+    }
+  }
+  out.outlier_share = double(outliers) / (double(N) * joints);
+  out.kept_residual_cm = 100 * kept / (double(N) * joints);
+  return out;
 }
 
 RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
@@ -86,8 +197,38 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   const motion::Features repaired = decode_blend(ws, h, set);
   report.ms.add("decode", watch.lap_ms());
 
-  const auto positions =
+  auto positions =
       profile_world_positions(repaired, profile, features.yaw[0], features.reference[0]);
+  if (options.method == RepairMethod::robust) {
+    // The input's own positions, through the same features and integration as the manifold's
+    // (unsmoothed), so that both live in one frame.
+    const motion::Features raw = compute_features(take, profile, map);
+    const auto given = profile_world_positions(raw, profile, raw.yaw[0], raw.reference[0]);
+    const int step = std::max(1, int(std::lround(ws.model.fps * source_frame_time(input))));
+    const int J = int(profile.joints.size()), N = take.frame_count;
+    // The manifold's planted feet (the rule of the features, on its decoded motion).
+    std::vector<std::vector<bool>> planted(std::size_t(J), std::vector<bool>{});
+    const motion::FeatureOptions rule;
+    const motion::FeatureLayout layout = profile.layout();
+    for (int k = 0; k < 4; ++k) {
+      const int j = profile.contacts[std::size_t(k)];
+      auto& p = planted[std::size_t(j)];
+      p.assign(std::size_t(N), false);
+      for (int t = 0; t < N; ++t) {
+        const int u = std::min(t, N - 2), row = std::min(t, repaired.frames - 1);
+        const double speed =
+            length(positions[std::size_t(u + 1) * J + j] - positions[std::size_t(u) * J + j]) *
+            ws.model.fps;
+        p[std::size_t(t)] =
+            motion::is_planted(k, speed, repaired.row(row)[layout.position(j) + 1], rule);
+      }
+    }
+    const KeptInput kept = keep_input(given, positions, J, ws.model.fps, step, options, planted);
+    positions = kept.positions;
+    report.outlier_share = kept.outlier_share;
+    report.kept_residual_cm = kept.kept_residual_cm;
+    report.ms.add("keep", watch.lap_ms());
+  }
   motion::IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
   result.motion = at_frame_rate(ik.motion, 1 / source_frame_time(input));
   // resample() keeps the duration, which at the model's rate may end up to one source frame
@@ -131,6 +272,8 @@ nlohmann::ordered_json to_json(const RepairReport& r) {
                 {"projected", to_json(r.projected)},
                 {"repaired", to_json(r.repaired)}};
   j["ik"] = {{"mean_error_mm", r.ik_mean_error_mm}, {"max_error_mm", r.ik_max_error_mm}};
+  if (r.options.method == RepairMethod::robust)
+    j["robust"] = {{"outlier_share", r.outlier_share}, {"kept_residual_cm", r.kept_residual_cm}};
   j["ms"] = r.ms.to_json();
   if (!r.output.empty()) j["output"] = r.output;
   return j;

@@ -64,16 +64,18 @@ FrameRange parse_frame_range(const std::string& text, int frame_count);
 // would make a length beyond kMaxCoordinate (bvh.h).
 void scale_lengths(BvhDocument& doc, double factor);
 
-// The documented, seeded corruption the repair is measured against: Gaussian noise of
-// noise_degrees (sigma) on every rotation channel of every frame; then, in round(spike_share *
-// frames) distinct frames, one joint with rotation channels (chosen uniformly) gets
-// +-spike_degrees (sign chosen uniformly) on one of its rotation channels. Everything is drawn
-// from one splitmix64 stream seeded with `seed`, so a seed gives the same file on every machine.
+// The documented, seeded corruption the repair is measured against (docs/design.md §5): Gaussian
+// noise of noise_degrees (sigma) on every rotation channel of every non-root joint (the root's
+// too when `root`) in every frame; then, in round(spike_share * frames) distinct frames, one of
+// those joints (chosen uniformly) gets +-spike_degrees on each of its rotation channels (each
+// sign chosen uniformly). Position channels are never touched. Everything is drawn from one
+// splitmix64 stream seeded with `seed`, so a seed gives the same file on every machine.
 struct Corruption {
   double noise_degrees = 3;
   double spike_share = 0.02;
   double spike_degrees = 30;
   std::uint64_t seed = 1;
+  bool root = false;  // also corrupt the root joint's rotation channels
 };
 // Throws std::invalid_argument for noise or spike degrees that are not finite or outside
 // [0, 1e6], or a spike share outside [0, 1].

@@ -10,9 +10,20 @@
 //    cm for an ankle, 10 cm for a toe), and the share of those frames sliding faster than
 //    skate_limit. Against a reference, the take's feet are measured on the reference's contact
 //    frames, so a foot that slides too fast to label itself planted still counts.
+//  - Height-weighted foot skate (RSMT and the style-transfer literature): over every step t to
+//    t+1 of the four foot joints (ankles and toes), the horizontal speed (cm/s) times
+//    clamp(2 - 2^(h / kSkateHeight), 0, 1), h the joint's mean height over the step above its
+//    floor, the floor being that joint's lowest height over the frames measured (world y);
+//    the mean over all steps and the four joints.
+//  - Foot speed jump: the largest change, from one step to the next, of a foot joint's speed
+//    (world, cm/s): a foot that snaps from planted to moving.
 //  - Bone-length error: mean |length - reference length| over the profile's bones and frames
 //    (cm, and relative), the reference length being the reference take's mean.
-//  - Jerk: mean norm of the third time difference of the profile joints' world positions, m/s^3.
+//  - Jerk: mean norm of the third time difference of the profile joints' world positions, m/s^3,
+//    at the rate of comparison (the take's own rate when alone, the reference's against one).
+//  - Bone direction: per common frame and profile bone (joint and its profile parent), the
+//    angle between the take's and the reference's root-local bone vectors; its 99th
+//    percentile (degrees).
 //  - Pose statistics distance: per profile joint the mean and spread (standard deviation) of
 //    its root-local position over the whole take, divided by the take's height (the mean local
 //    height of its topmost joint); the Euclidean distance between the two takes' statistics. A
@@ -25,6 +36,10 @@
 
 namespace strider::motion {
 
+// Metres: the height over its floor at which a foot joint's skate weight falls to 0 (1 on the
+// floor, 2 - sqrt(2) = 0.586 at half of it).
+inline constexpr double kSkateHeight = 0.025;
+
 struct MetricsOptions {
   // Common rate of comparison; 0: the reference's own (the take's own when alone), so that a
   // take is not judged on frames interpolated between its own (slerped joint rotations move a
@@ -34,14 +49,14 @@ struct MetricsOptions {
 };
 
 // Measures of one take alone: {"frames", "foot_skate_cm_s", "foot_skate_share", "contact_frames",
-// "jerk_m_s3"}.
+// "jerk_m_s3", "foot_skate_weighted_cm_s", "foot_speed_jump_max_cm_s"}.
 nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
                                        const MetricsOptions& options = {});
 
 // `take` against `reference` over their common frames (the shorter of the two at options.fps):
 // {"frames", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
 // "root_path_error_m", "root_path_error_max_m", "heading_error_deg", "heading_error_median_deg",
-// "pose_statistics_distance",
+// "pose_statistics_distance", "bone_direction_p99_deg",
 // "take" and "reference": the measures of motion_measures over the common frames, both on the
 // reference's contact frames}.
 // Throws std::runtime_error if either take does not fit its profile or has fewer than 4 frames.

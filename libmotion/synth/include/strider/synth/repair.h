@@ -2,6 +2,9 @@
 // motion-repair's work (docs/design.md §5, §7): a take projected onto the motion manifold and
 // pulled, in hidden space, towards its own foot contacts, the floor, its skeleton's bone lengths
 // and its root trajectory; then back to world positions and, by IK, onto its own skeleton.
+// Method robust (the default) keeps what is right in the input: of the difference between the
+// input's joint positions and the manifold's it keeps what is neither an outlier nor noise
+// (keep_input); method projection is the manifold's motion alone.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -12,7 +15,10 @@
 
 namespace strider::synth {
 
+enum class RepairMethod { robust, projection };
+
 struct RepairOptions {
+  RepairMethod method = RepairMethod::robust;
   OptimiseOptions optimise;  // iterations 0: the plain projection onto the manifold
   // Frames (at the model's rate): Gaussian smoothing of the input's joint positions before
   // encoding. The manifold alone removes little of per-frame rotation noise.
@@ -20,10 +26,19 @@ struct RepairOptions {
   // m/s: the contact speed limit of the relabelling between the two halves of the steps.
   double relabel_speed = 1.5;
   int segment_frames = kMaxSegmentFrames;  // longest piece the network sees at once (hidden.h)
+  // Method robust (keep_input): seconds, the Gaussian sigma of the kept residual's smooth part;
+  double keep_sigma = 0.1;
+  // the robust z (distance from the residual's running median over its per-joint median
+  // distance) beyond which a joint's frame is an outlier and its input is dropped;
+  double outlier_threshold = 4;
+  // the multiple of the input's per-joint noise level (from fourth differences) below which
+  // the residual's detail (what its smooth part leaves) is dropped as noise.
+  double detail_threshold = 2;
 };
 
-// The settings table of repair (settings.h; configs/repair.json is its defaults): the
-// constraint pass's keys (optimise_settings) at the top level, smoothing and relabel_speed.
+// The settings table of repair (settings.h; configs/repair.json is its defaults): method, the
+// constraint pass's keys (optimise_settings) at the top level, smoothing, relabel_speed and the
+// robust method's keep_sigma, outlier_threshold and detail_threshold.
 const settings::Schema<RepairOptions>& repair_settings();
 
 struct RepairReport {
@@ -35,6 +50,9 @@ struct RepairReport {
   // The costs of the input's own features, of the plain projection and of the result.
   ConstraintCosts input_costs, projected, repaired;
   double ik_mean_error_mm = 0, ik_max_error_mm = 0;
+  // Method robust: the share of joint frames dropped as outliers and the mean length (cm) of
+  // the input residual kept on top of the manifold's motion.
+  double outlier_share = 0, kept_residual_cm = 0;
   StageTimes ms;  // features, encode, optimise, decode, ik (and parse, write from repair_file)
 };
 // The report as JSON (motion-repair --report).
@@ -51,6 +69,30 @@ struct RepairResult {
 RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
                     const motion::SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options);
+
+struct KeptInput {
+  std::vector<motion::vec3> positions;  // frames x joints, metres
+  double outlier_share = 0, kept_residual_cm = 0;
+};
+// The robust method's blend (docs/design.md §5), per joint j of `joints`, on world positions
+// (metres, frames x joints, frame-major) of the input and of the manifold's motion at `fps`:
+// the residual r = input - manifold; its running median m over +-keep_sigma seconds; a frame is
+// an outlier to the degree that |r - m| exceeds outlier_threshold times the joint's median
+// |r - m| (at least 5 mm), with weight w = min(1, (outlier_threshold * scale / |r - m|)^2);
+// the smooth part s = the w-weighted Gaussian (sigma keep_sigma seconds) of r; the detail
+// d = r - s, shrunk towards zero by detail_threshold times the joint's noise level (the median
+// norm of the input's fourth difference over `step` frames, / sqrt(70)) and weighted by w.
+// The kept residual k = s + w * shrunk(d); where planted[j] is given (a foot joint, one flag
+// per frame), each run of planted frames keeps its mean k instead, faded in and out linearly
+// over keep_sigma seconds, so that a foot planted in the manifold's motion stays planted.
+// Returns manifold + k: the input itself where the manifold differs from it only smoothly and
+// the input is not noisy (a constant residual is kept exactly), the manifold plus the input's
+// smooth difference where a frame is a spike. Throws std::invalid_argument for sizes that do
+// not match or fps, step or keep_sigma not positive.
+KeptInput keep_input(const std::vector<motion::vec3>& input,
+                     const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
+                     const RepairOptions& options,
+                     const std::vector<std::vector<bool>>& planted = {});
 
 // Reads `input_path` ("-" for stdin, named <stdin>), repairs it and writes `output_path` ("-"
 // for stdout) atomically. `skeleton` names the input's profile (empty: detected).
