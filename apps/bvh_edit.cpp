@@ -54,8 +54,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"m", "cm", "mm", "in", "ft", "cmu"}));
   auto* seed = app.add_option(
       "--corrupt", corruption.seed,
-      "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
-      "and spikes on random joints in a share of the frames (the repair benchmark)");
+      "Corrupt the motion with this seed, last (the repair benchmark): Gaussian noise of "
+      "--noise degrees on every rotation channel of every non-root joint in every frame, then "
+      "in a --spikes share of the frames one random non-root joint gets +-spike degrees on "
+      "each of its rotation channels; position channels untouched");
   app.add_option("--noise", corruption.noise_degrees, "With --corrupt: noise sigma in degrees")
       ->check(strider::cli::number_in(0, 1e6))
       ->capture_default_str()
@@ -68,6 +70,9 @@ int main(int argc, char** argv) {
                  "With --corrupt: size of a spike in degrees")
       ->check(strider::cli::number_in(0, 1e6))
       ->capture_default_str()
+      ->needs(seed);
+  app.add_flag("--corrupt-root", corruption.root,
+               "With --corrupt: corrupt the root joint's rotation channels too")
       ->needs(seed);
   app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,

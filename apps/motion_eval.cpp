@@ -25,8 +25,9 @@ int main(int argc, char** argv) {
                  "Skeleton profile of the reference (default: detected)");
   app.add_option("--model", model, "Checkpoint written by motion-train");
   app.add_option("--clips", clips, "Clip set written by motion-prep");
-  app.add_flag("--all-takes", all,
-               "With --model: evaluate every take, not only the model's validation takes");
+  app.add_flag("--all,--all-takes", all,
+               "With --model: evaluate every window of the clip set, not only the model's "
+               "validation takes");
   strider::cli::add_common(app, "motion-eval repaired.bvh --reference clean.bvh | jq .mpjpe_cm");
   return strider::cli::run(app, argc, argv, [&] {
     if (take.empty() == (model.empty() && clips.empty()) || model.empty() != clips.empty()) {

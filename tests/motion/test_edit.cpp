@@ -158,3 +158,69 @@ TEST_CASE("scale_lengths scales every world position", "[edit][data]") {
   CHECK(worst < 1e-9);
   (void)max_distance;
 }
+
+TEST_CASE("corruption: noise and spikes on non-root rotation channels only, unless asked",
+          "[edit][data]") {
+  const auto take = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const BvhJoint& root = take.joints[0];
+  auto differs = [&](const BvhDocument& d, int f, const BvhJoint& j, int c) {
+    return d.frame(f)[j.first_channel + c] != take.frame(f)[j.first_channel + c];
+  };
+  const auto noisy = corrupt(take, {});
+  for (int f = 0; f < take.frame_count; ++f)
+    for (std::size_t c = 0; c < root.channels.size(); ++c)
+      REQUIRE_FALSE(differs(noisy, f, root, int(c)));  // the root is untouched
+  // Every non-root rotation channel moved, by about 3 degrees (sigma), positions not at all.
+  double square = 0;
+  long long count = 0;
+  for (int f = 0; f < take.frame_count; ++f)
+    for (std::size_t j = 1; j < take.joints.size(); ++j) {
+      const BvhJoint& joint = take.joints[j];
+      for (int c : rotation_channels(joint)) {
+        const double d =
+            noisy.frame(f)[joint.first_channel + c] - take.frame(f)[joint.first_channel + c];
+        if (std::abs(d) < 20) {  // leave out the spikes
+          square += d * d;
+          ++count;
+        }
+      }
+      for (std::size_t c = 0; c < joint.channels.size(); ++c)
+        if (is_position(joint.channels[c])) REQUIRE_FALSE(differs(noisy, f, joint, int(c)));
+    }
+  CHECK(std::sqrt(square / double(count)) == Approx(3).epsilon(0.02));
+  // Spikes alone: round(2 % of the frames) frames, each with one non-root joint moved by
+  // exactly +-30 degrees on each of its rotation channels.
+  Corruption spikes_only;
+  spikes_only.noise_degrees = 0;
+  spikes_only.seed = 5;
+  const auto spiked = corrupt(take, spikes_only);
+  int frames = 0;
+  for (int f = 0; f < take.frame_count; ++f) {
+    int joints = 0;
+    for (std::size_t j = 0; j < take.joints.size(); ++j) {
+      const BvhJoint& joint = take.joints[j];
+      bool moved = false;
+      for (int c : rotation_channels(joint))
+        if (differs(spiked, f, joint, c)) {
+          moved = true;
+          CHECK(std::abs(spiked.frame(f)[joint.first_channel + c] -
+                         take.frame(f)[joint.first_channel + c]) == Approx(30));
+        }
+      if (!moved) continue;
+      CHECK(j > 0);
+      for (int c : rotation_channels(joint)) CHECK(differs(spiked, f, joint, c));
+      ++joints;
+    }
+    CHECK(joints <= 1);
+    frames += joints;
+  }
+  CHECK(frames == int(std::lround(0.02 * take.frame_count)));
+  // Seeded: the same seed gives the same take; the root joins in only when asked.
+  CHECK(corrupt(take, {}).motion == noisy.motion);
+  Corruption with_root;
+  with_root.root = true;
+  const auto rooted = corrupt(take, with_root);
+  bool root_moved = false;
+  for (int c : rotation_channels(root)) root_moved = root_moved || differs(rooted, 0, root, c);
+  CHECK(root_moved);
+}

@@ -34,6 +34,18 @@ BvhDocument held_pose(const BvhDocument& take, int frames, F shift) {
   return doc;
 }
 
+// The same with the root also raised by lift(t) (file units).
+template <class F, class G>
+BvhDocument held_pose(const BvhDocument& take, int frames, F shift, G lift) {
+  BvhDocument doc = held_pose(take, frames, shift);
+  const BvhJoint& root = doc.joints[0];
+  for (int f = 0; f < frames; ++f)
+    for (std::size_t c = 0; c < root.channels.size(); ++c)
+      if (root.channels[c] == Channel::Yposition)
+        doc.frame(f)[root.first_channel + int(c)] += lift(f / 60.0);
+  return doc;
+}
+
 }  // namespace
 
 TEST_CASE("a take against itself and against a moved copy: no error", "[metrics][data]") {
@@ -104,4 +116,58 @@ TEST_CASE("takes of different skeleton families and rates compare; short takes a
   const auto take = golden("dataset-2_walk_normal_013.bvh");
   CHECK_THROWS_WITH(motion_measures(trim(take, 0, 1), profile("bandai")),
                     Catch::Contains("too short"));
+}
+
+TEST_CASE("height-weighted foot skate and foot speed jumps by hand", "[metrics][data]") {
+  const auto p = profile("bandai");  // centimetres
+  const auto take = golden("dataset-2_walk_normal_013.bvh");
+  // Sliding at 50 cm/s on its floor (every foot joint's lowest height is its constant height):
+  // weight 1 on every step.
+  const auto flat = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);
+  CHECK(flat["foot_skate_weighted_cm_s"].get<double>() == Approx(50).epsilon(1e-9));
+  CHECK(flat["foot_speed_jump_max_cm_s"].get<double>() == Approx(0).margin(1e-6));
+  // Still on its floor for frames 0-9, then 1 cm up (one step of 1 cm in 1/60 s: a jump of
+  // the feet's speed from 0 to 60 cm/s, then to 50) and sliding at 50 cm/s from frame 10 on:
+  // 109 of the 119 steps slide, with weight 2 - 2^(1 / 2.5) each.
+  auto from10 = [](double t) { return t * 60 < 9.5 ? 0.0 : 50.0 * (t - 10.0 / 60); };
+  auto up = [](double t) { return t * 60 < 9.5 ? 0.0 : 1.0; };
+  const auto raised = motion_measures(held_pose(take, 120, from10, up), p);
+  CHECK(raised["foot_skate_weighted_cm_s"].get<double>() ==
+        Approx(50.0 * 109 / 119 * (2 - std::pow(2.0, 0.4))).epsilon(1e-9));
+  CHECK(raised["foot_speed_jump_max_cm_s"].get<double>() == Approx(60).epsilon(1e-9));
+  // 2.5 cm or more above the floor: no weight.
+  auto high = [](double t) { return t * 60 < 9.5 ? 0.0 : 2.5; };
+  CHECK(motion_measures(held_pose(take, 120, from10, high), p)["foot_skate_weighted_cm_s"]
+            .get<double>() == Approx(0).margin(1e-9));
+}
+
+TEST_CASE("bone direction p99 by hand: one forearm turned by 30 degrees", "[metrics][data]") {
+  const auto p = profile("bandai");
+  const auto take = golden("dataset-2_walk_normal_013.bvh");
+  CHECK(compare_motion(take, p, take, p)["bone_direction_p99_deg"].get<double>() ==
+        Approx(0).margin(1e-4));
+  // LowerArm_L turned by 30 degrees about an axis at right angles to its bone to Hand_L: that
+  // bone (1 of the 20) turns by 30 degrees in every frame, no other bone moves.
+  BvhDocument turned = take;
+  const BvhJoint* elbow = nullptr;
+  const BvhJoint* hand = nullptr;
+  for (const auto& j : turned.joints) {
+    if (j.name == "LowerArm_L") elbow = &j;
+    if (j.name == "Hand_L") hand = &j;
+  }
+  REQUIRE(elbow);
+  REQUIRE(hand);
+  const vec3 bone = hand->offset * (1 / length(hand->offset));
+  vec3 axis = cross(bone, std::abs(bone.y) < 0.9 ? vec3{0, 1, 0} : vec3{1, 0, 0});
+  axis = axis * (1 / length(axis));
+  const double half = deg_to_rad(30) / 2;
+  const quat spin{std::cos(half), axis.x * std::sin(half), axis.y * std::sin(half),
+                  axis.z * std::sin(half)};
+  for (int f = 0; f < turned.frame_count; ++f) {
+    double* row = turned.frame(f);
+    REQUIRE(set_local_rotation(*elbow, row, local_transform(*elbow, row).rotation * spin, row));
+  }
+  const auto r = compare_motion(turned, p, take, p);
+  CHECK(r["bone_direction_p99_deg"].get<double>() == Approx(30).epsilon(1e-6));
+  CHECK(r["reference"]["foot_skate_weighted_cm_s"] == r["take"]["foot_skate_weighted_cm_s"]);
 }
