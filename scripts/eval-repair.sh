@@ -1,58 +1,152 @@
 #!/usr/bin/env bash
-# The repair benchmark of issue 5: every validation take of the default model (takes it never
-# saw in training) corrupted by `bvh-edit --corrupt SEED` (Gaussian noise of 3 degrees on every
-# rotation channel of every frame, 30-degree spikes on one random joint in 2 % of the frames;
-# the seed is the take's number in the list), repaired with configs/repair.json, and measured
-# against the clean take with motion-eval. Prints a Markdown table and the aggregate; the
-# per-take JSON is under runs/eval-repair/.
-# Usage: scripts/eval-repair.sh [MAX_TAKES]   (default: all validation takes)
+# The repair benchmark (issue 13): takes the default model never trained on, per data family,
+# corrupted by `bvh-edit --corrupt SEED` (Gaussian noise of 3 degrees on every non-root rotation
+# channel of every frame, and in 2 % of the frames one random non-root joint +-30 degrees on each
+# of its rotation channels; the seed is the take's number in its family), repaired with
+# configs/repair.json by --method robust and by --method projection, and measured against the
+# clean take with motion-eval. The clean take is repaired too (a repair should not harm it).
+#
+# Families: bandai (the default model's validation takes), xia, m21 (other-skeletons/), cmu (the
+# golden CMU take), and variants of the first Bandai validation take made with bvh-edit (mm:
+# --units mm; zup: --up z; renamed: every joint renamed). A family the model refuses ("fits no
+# skeleton profile") is printed as a refused row.
+#
+# Prints the per-take table, then one row per family and method: the MPJPE ratio repaired /
+# corrupted (goal <= 0.50), the clean take's change (cm, goal <= 1.0), the bone-direction p99
+# against the clean take (degrees, goal <= 10) and the height-weighted foot skate repaired minus
+# clean (cm/s, goal <= +2), each as mean and worst take. Per-take files lie under
+# runs/eval-repair/FAMILY/.
+# Usage: scripts/eval-repair.sh [MAX_TAKES_PER_FAMILY [FAMILIES]]
+#   MAX_TAKES_PER_FAMILY  default 3; 0 takes every take
+#   FAMILIES              comma-separated, default bandai,xia,m21,cmu,mm,zup,renamed
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${BUILD_DIR:-build}/apps"
 data="${STRIDER_DATA:-../shared/data}"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
-max="${1:-0}"
+max="${1:-3}"
+families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
 out=runs/eval-repair
 mkdir -p "$out"
 [ -f runs/bandai-locomotion.clips.bin ] ||
   "$bin/motion-prep" -q -o runs/bandai-locomotion.clips.bin "$data/bandai-locomotion"
 "$bin/motion-eval" --model "$model" --clips runs/bandai-locomotion.clips.bin > "$out/model.json"
-mapfile -t takes < <(python3 -c "import json,sys; print('\n'.join(json.load(open('$out/model.json'))['files']))")
-n=0
-for take in "${takes[@]}"; do
-  n=$((n + 1))
-  [ "$max" -gt 0 ] && [ "$n" -gt "$max" ] && break
-  name=$(basename "$take" .bvh)
-  "$bin/bvh-edit" "$take" --corrupt "$n" -o "$out/$name.corrupt.bvh"
-  "$bin/motion-repair" -q --model "$model" "$out/$name.corrupt.bvh" -o "$out/$name.repaired.bvh" --report "$out/$name.report.json"
-  "$bin/motion-eval" "$out/$name.corrupt.bvh" --reference "$take" > "$out/$name.corrupt.eval.json"
-  "$bin/motion-eval" "$out/$name.repaired.bvh" --reference "$take" > "$out/$name.repaired.eval.json"
+mapfile -t validation < <(python3 -c "import json; print('\n'.join(json.load(open('$out/model.json'))['files']))")
+
+# Runs a command; on failure writes its first error line to the file $1 and returns 1.
+attempt() {
+  local why="$1"
+  shift
+  if ! "$@" 2> "$why.err"; then
+    head -n 1 "$why.err" > "$why"
+    return 1
+  fi
+}
+
+# The takes of a family, one path a line (variants are written under $out/FAMILY/source/).
+takes_of() {
+  case "$1" in
+    bandai) printf '%s\n' "${validation[@]}" ;;
+    xia) ls "$data"/other-skeletons/xia/*.bvh ;;
+    m21) ls "$data"/other-skeletons/m21/*.bvh | grep -v '/t\.bvh$' ;; # t.bvh: a T-pose
+    cmu) ls "$data"/golden/cmu_*.bvh ;;
+    mm | zup | renamed)
+      local dir="$out/$1/source" first="${validation[0]}"
+      mkdir -p "$dir"
+      local made
+      made="$dir/$(basename "$first")"
+      case "$1" in
+        mm) attempt "$out/$1/refused" "$bin/bvh-edit" "$first" --units mm -o "$made" --force || return 0 ;;
+        zup) attempt "$out/$1/refused" "$bin/bvh-edit" "$first" --up z -o "$made" --force || return 0 ;;
+        renamed) sed -E 's/^([[:space:]]*(ROOT|JOINT)[[:space:]]+)(.*)$/\1take_\3/' "$first" > "$made" ;;
+      esac
+      echo "$made"
+      ;;
+    *)
+      echo "eval-repair: unknown family '$1'" >&2
+      exit 2
+      ;;
+  esac
+}
+
+IFS=, read -ra wanted <<< "$families"
+for family in "${wanted[@]}"; do
+  dir="$out/$family"
+  mkdir -p "$dir"
+  rm -f "$dir"/*.json "$dir"/*.bvh "$dir"/refused "$dir"/refused.err
+  mapfile -t takes < <(takes_of "$family")
+  n=0
+  for take in "${takes[@]}"; do
+    [ -n "$take" ] || continue
+    n=$((n + 1))
+    [ "$max" -gt 0 ] && [ "$n" -gt "$max" ] && break
+    name=$(basename "$take" .bvh)
+    w="$dir/$name"
+    "$bin/bvh-edit" "$take" --corrupt "$n" -o "$w.corrupted.bvh" --force
+    "$bin/motion-eval" "$w.corrupted.bvh" --reference "$take" > "$w.corrupted.eval.json" 2> /dev/null ||
+      rm -f "$w.corrupted.eval.json"
+    for method in robust projection; do
+      for input in repaired clean; do
+        src="$w.corrupted.bvh"
+        [ "$input" = clean ] && src="$take"
+        r="$w.$method.$input"
+        if attempt "$dir/refused" "$bin/motion-repair" -q --model "$model" --method "$method" \
+          "$src" -o "$r.bvh" --report "$r.report.json" --force; then
+          "$bin/motion-eval" "$r.bvh" --reference "$take" > "$r.eval.json"
+        fi
+      done
+    done
+    [ -f "$dir/refused" ] && break # the model refuses this family: one try is enough
+  done
 done
-python3 - "$out" "$n" "$max" <<'PY'
+
+python3 - "$out" "$families" << 'PY'
 import glob, json, os, statistics, sys
-out = sys.argv[1]
-rows = []
-for report in sorted(glob.glob(f"{out}/*.report.json")):
-    name = os.path.basename(report)[: -len(".report.json")]
-    r = json.load(open(report))
-    c = json.load(open(f"{out}/{name}.corrupt.eval.json"))
-    p = json.load(open(f"{out}/{name}.repaired.eval.json"))
-    rows.append(dict(name=name, frames=r["frames"], corrupt=c["mpjpe_cm"], repaired=p["mpjpe_cm"],
-                     skate=p["take"]["foot_skate_cm_s"], clean_skate=p["reference"]["foot_skate_cm_s"],
-                     bone0=r["costs"]["projected"]["bone_length_error_cm"], bone=r["costs"]["repaired"]["bone_length_error_cm"],
-                     path=p["root_path_error_m"], ms=r["ms"]["total"]))
-print("| take | frames | MPJPE corrupted (cm) | MPJPE repaired (cm) | ratio | skate repaired / clean (cm/s) | bone error before IK, projection / repaired (cm) | root path (m) | ms |")
-print("|---|---|---|---|---|---|---|---|---|")
+out, families = sys.argv[1], sys.argv[2].split(",")
+load = lambda p: json.load(open(p)) if os.path.exists(p) else None
+rows, summary = [], []
+for family in families:
+    d = f"{out}/{family}"
+    refused = open(f"{d}/refused").read().strip() if os.path.exists(f"{d}/refused") else None
+    names = sorted({os.path.basename(p)[: -len(".corrupted.bvh")] for p in glob.glob(f"{d}/*.corrupted.bvh")})
+    per = {"robust": [], "projection": []}
+    for name in names:
+        c = load(f"{d}/{name}.corrupted.eval.json")
+        for method in per:
+            r = load(f"{d}/{name}.{method}.repaired.eval.json")
+            k = load(f"{d}/{name}.{method}.clean.eval.json")
+            if not (c and r and k):
+                continue
+            x = dict(family=family, name=name, method=method, corrupt=c["mpjpe_cm"],
+                     repaired=r["mpjpe_cm"], ratio=r["mpjpe_cm"] / c["mpjpe_cm"],
+                     clean=k["mpjpe_cm"], p99=r["bone_direction_p99_deg"],
+                     p99_corrupt=c["bone_direction_p99_deg"],
+                     skate=r["take"]["foot_skate_weighted_cm_s"],
+                     clean_skate=r["reference"]["foot_skate_weighted_cm_s"],
+                     jump=r["take"]["foot_speed_jump_max_cm_s"],
+                     clean_jump=r["reference"]["foot_speed_jump_max_cm_s"])
+            per[method].append(x)
+            rows.append(x)
+    summary.append((family, refused, per))
+
+print("| family | take | method | MPJPE corrupted (cm) | repaired (cm) | ratio | clean take's change (cm) | bone dir. p99 corrupted / repaired (deg) | weighted skate repaired / clean (cm/s) | foot speed jump repaired / clean (cm/s) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for x in rows:
-    print(f"| {x['name']} | {x['frames']} | {x['corrupt']:.2f} | {x['repaired']:.2f} | {x['repaired'] / x['corrupt']:.2f} | "
-          f"{x['skate']:.1f} / {x['clean_skate']:.1f} | {x['bone0']:.3f} / {x['bone']:.3f} | {x['path']:.3f} | {x['ms']:.0f} |")
-mean = lambda k: statistics.mean(x[k] for x in rows)
+    print(f"| {x['family']} | {x['name']} | {x['method']} | {x['corrupt']:.2f} | {x['repaired']:.2f} | {x['ratio']:.2f} | "
+          f"{x['clean']:.2f} | {x['p99_corrupt']:.1f} / {x['p99']:.1f} | {x['skate']:.1f} / {x['clean_skate']:.1f} | "
+          f"{x['jump']:.0f} / {x['clean_jump']:.0f} |")
 print()
-print(f"takes: {len(rows)}")
-print(f"MPJPE: corrupted {mean('corrupt'):.2f} cm, repaired {mean('repaired'):.2f} cm, ratio of means {mean('repaired') / mean('corrupt'):.3f}, "
-      f"worst take ratio {max(x['repaired'] / x['corrupt'] for x in rows):.3f} (goal <= 0.50)")
-print(f"foot skate: repaired {mean('skate'):.2f} cm/s, clean {mean('clean_skate'):.2f} cm/s, difference {mean('skate') - mean('clean_skate'):+.2f} "
-      f"(goal <= +2); takes over clean + 2: {sum(x['skate'] > x['clean_skate'] + 2 for x in rows)}")
-print(f"bone-length error before IK: projection {mean('bone0'):.3f} cm, repaired {mean('bone'):.3f} cm, reduced {mean('bone0') / mean('bone'):.1f}x (goal >= 5x)")
-print(f"root path error {mean('path'):.3f} m; repair time median {statistics.median(x['ms'] for x in rows):.0f} ms")
+print("| family | method | takes | MPJPE ratio: mean, worst (goal <= 0.50) | clean change cm: mean, worst (goal <= 1.0) | bone dir. p99 deg: mean, worst (goal <= 10) | weighted skate - clean cm/s: mean, worst (goal <= +2) | at goal |")
+print("|---|---|---|---|---|---|---|---|")
+for family, refused, per in summary:
+    if refused or not per["robust"]:
+        print(f"| {family} | refused | 0 | {refused or 'no takes'} | | | | |")
+        continue
+    for method, xs in per.items():
+        mean = lambda k: statistics.mean(v[k] for v in xs)
+        worst = lambda k: max(v[k] for v in xs)
+        skate = [v["skate"] - v["clean_skate"] for v in xs]
+        ok = worst("ratio") <= 0.5 and worst("clean") <= 1.0 and worst("p99") <= 10 and max(skate) <= 2
+        print(f"| {family} | {method} | {len(xs)} | {mean('ratio'):.2f}, {worst('ratio'):.2f} | {mean('clean'):.2f}, {worst('clean'):.2f} | "
+              f"{mean('p99'):.1f}, {worst('p99'):.1f} | {statistics.mean(skate):+.1f}, {max(skate):+.1f} | {'yes' if ok else 'no'} |")
 PY

@@ -54,6 +54,7 @@ TEST_CASE("zero iterations is the plain projection; a clean take stays close to 
   auto& ws = default_workspace();
   const auto clean = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
   synth::RepairOptions projection;
+  projection.method = synth::RepairMethod::projection;
   projection.optimise.iterations = 0;
   projection.smoothing = 0;
   const auto p = synth::repair(ws, clean, bandai(), "clean", projection);
@@ -111,4 +112,84 @@ TEST_CASE("repair options: the committed config loads; bad values name the file"
   CHECK_THROWS_WITH(schema.load(bad), Catch::Contains("learning_rate must be a number"));
   // What the loader reads back is what the writer wrote.
   CHECK(schema.to_json(schema.load(kConfigs + "/repair.json")) == schema.to_json(o));
+}
+
+namespace {
+
+// Takes the default model never trained on, one line per family: the file under the data
+// directory and the seed of its corruption. The profile is found as motion-repair finds it.
+struct UnseenTake {
+  const char* path;
+  std::uint64_t seed;
+};
+const UnseenTake kUnseen[] = {
+    {"bandai-locomotion/dataset-2_walk-turn-left_active_022.bvh", 3},  // validation walk
+    {"bandai-locomotion/dataset-2_run_elderly_022.bvh", 2},            // validation run
+};
+
+}  // namespace
+
+TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, unlike projection",
+          "[repair][data]") {
+  auto& ws = default_workspace();
+  for (const UnseenTake& u : kUnseen) {
+    const auto path = (test::data_dir() / u.path).string();
+    INFO(u.path);
+    const auto clean = read_bvh_file(path);
+    const auto profile =
+        synth::profile_for_take(ws.model, clean, u.path, "", kConfigs + "/skeletons");
+    Corruption c;
+    c.seed = u.seed;
+    const auto noisy = corrupt(clean, c);
+    synth::RepairOptions robust, projection;
+    projection.method = synth::RepairMethod::projection;
+    const auto repaired = synth::repair(ws, noisy, profile, "noisy", robust);
+    const auto before = compare_motion(noisy, profile, clean, profile);
+    const auto after = compare_motion(repaired.motion, profile, clean, profile);
+    INFO(after.dump(1));
+    CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
+    CHECK(after["bone_direction_p99_deg"].get<double>() <
+          before["bone_direction_p99_deg"].get<double>());
+    CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
+          after["reference"]["foot_skate_weighted_cm_s"].get<double>() + 2);
+    CHECK(synth::to_json(repaired.report)["robust"]["outlier_share"].get<double>() > 0);
+    // A clean take comes out within 1 cm of itself; the projection alone does not keep it.
+    const auto kept = synth::repair(ws, clean, profile, "clean", robust);
+    const auto projected = synth::repair(ws, clean, profile, "clean", projection);
+    const double kept_cm = compare_motion(kept.motion, profile, clean, profile)["mpjpe_cm"];
+    const double projected_cm =
+        compare_motion(projected.motion, profile, clean, profile)["mpjpe_cm"];
+    CHECK(kept_cm <= 1.0);
+    CHECK(projected_cm > 2 * kept_cm);
+    CHECK_FALSE(synth::to_json(projected.report).contains("robust"));
+  }
+}
+
+TEST_CASE("keep_input by hand: a constant residual is kept, a spike is dropped", "[repair]") {
+  using motion::vec3;
+  const int N = 61, J = 1;
+  synth::RepairOptions o;  // keep_sigma 0.1 s: 6 frames at 60 fps
+  std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
+  for (int t = 0; t < N; ++t) input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0};
+  auto kept = synth::keep_input(input, manifold, J, 60, 1, o);
+  for (int t = 0; t < N; ++t)
+    CHECK(length(kept.positions[std::size_t(t)] - input[std::size_t(t)]) < 1e-12);
+  CHECK(kept.outlier_share == 0);
+  CHECK(kept.kept_residual_cm == Approx(2));
+  // A 30 cm spike at frame 30: dropped there (its weight (4 * 5 mm / 30 cm)^2), and its
+  // neighbours keep the constant residual but for its small weighted share.
+  input[30] = input[30] + vec3{0, 0.3, 0};
+  kept = synth::keep_input(input, manifold, J, 60, 1, o);
+  CHECK(kept.outlier_share == Approx(1.0 / N));
+  CHECK(length(kept.positions[30] - (manifold[30] + vec3{0.02, 0, 0})) < 0.002);
+  CHECK(length(kept.positions[10] - input[10]) < 1e-12);  // beyond 3 sigma of the spike
+  // A planted run keeps its mean residual: a residual ramping 0 -> 6 cm over frames 0-60,
+  // planted throughout, is held at 3 cm in the middle of the run.
+  for (int t = 0; t < N; ++t)
+    input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.001 * t, 0, 0};
+  const std::vector<std::vector<bool>> planted = {std::vector<bool>(N, true)};
+  kept = synth::keep_input(input, manifold, J, 60, 1, o, planted);
+  CHECK(kept.positions[30].x - manifold[30].x == Approx(0.03).epsilon(1e-9));
+  CHECK(kept.positions[20].x - manifold[20].x == Approx(0.03).epsilon(1e-9));
+  CHECK_THROWS_AS(synth::keep_input(input, {}, J, 60, 1, o), std::invalid_argument);
 }

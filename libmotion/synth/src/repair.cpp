@@ -113,22 +113,40 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
                               at(input, t + step) * 4 + at(input, t + 2 * step)));
     const double tau = options.detail_threshold * median(second) / std::sqrt(70.0);
     for (int t = 0; t < N; ++t) {
-      vec3 sum{0, 0, 0};
-      double weight = 0;
-      for (int u = std::max(0, t - reach); u <= std::min(N - 1, t + reach); ++u) {
-        const double k = gauss[std::size_t(std::abs(u - t))] * w[std::size_t(u)];
-        sum = sum + r[std::size_t(u)] * k;
-        weight += k;
+      // The smooth part: a local quadratic in time fitted by weighted least squares (weights
+      // Gaussian times w), which follows the residual's peaks where a plain average would
+      // flatten them; its value at t.
+      double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
+      vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
+      for (int v = std::max(0, t - reach); v <= std::min(N - 1, t + reach); ++v) {
+        const double k = gauss[std::size_t(std::abs(v - t))] * w[std::size_t(v)];
+        const double u = double(v - t) / sigma;
+        double p = k;
+        for (int i = 0; i < 5; ++i, p *= u) {
+          m[i] += p;
+          if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
+        }
       }
-      const vec3 smooth = sum * (1 / weight);
+      // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule);
+      // a window too one-sided for a quadratic falls back to the weighted mean.
+      const double det = m[0] * (m[2] * m[4] - m[3] * m[3]) - m[1] * (m[1] * m[4] - m[3] * m[2]) +
+                         m[2] * (m[1] * m[3] - m[2] * m[2]);
+      const vec3 smooth =
+          std::abs(det) > 1e-9 * m[0] * m[0] * m[0]
+              ? (b[0] * (m[2] * m[4] - m[3] * m[3]) - b[1] * (m[1] * m[4] - m[3] * m[2]) +
+                 b[2] * (m[1] * m[3] - m[2] * m[2])) *
+                    (1 / det)
+              : b[0] * (1 / m[0]);
       const vec3 detail = r[std::size_t(t)] - smooth;
       const double size = length(detail);
       const double shrink = size > tau ? (size - tau) / size : 0.0;
       r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);  // what is kept
     }
     if (std::size_t(j) < planted.size() && !planted[std::size_t(j)].empty()) {
-      // A planted foot keeps one residual over its contact, faded in and out over `half`.
+      // A planted foot keeps one residual over its contact, faded in and out over half of
+      // keep_sigma.
       const auto& p = planted[std::size_t(j)];
+      const double fade = std::max(1.0, 0.5 * sigma);
       for (int a = 0; a < N;) {
         if (!p[std::size_t(a)]) {
           ++a;
@@ -139,7 +157,7 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
         vec3 mean{0, 0, 0};
         for (int t = a; t <= b; ++t) mean = mean + r[std::size_t(t)] * (1.0 / (b - a + 1));
         for (int t = a; t <= b; ++t) {
-          const double k = std::min({1.0, (t - a + 1.0) / half, (b - t + 1.0) / half});
+          const double k = std::min({1.0, (t - a + 1.0) / fade, (b - t + 1.0) / fade});
           r[std::size_t(t)] = mean * k + r[std::size_t(t)] * (1 - k);
         }
         a = b + 1;
@@ -206,9 +224,11 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
     const auto given = profile_world_positions(raw, profile, raw.yaw[0], raw.reference[0]);
     const int step = std::max(1, int(std::lround(ws.model.fps * source_frame_time(input))));
     const int J = int(profile.joints.size()), N = take.frame_count;
-    // The manifold's planted feet (the rule of the features, on its decoded motion).
+    // Planted feet: planted in the manifold's motion (the rule of the features, on its decoded
+    // motion, with the relabelling's speed limit).
     std::vector<std::vector<bool>> planted(std::size_t(J), std::vector<bool>{});
-    const motion::FeatureOptions rule;
+    motion::FeatureOptions rule;
+    rule.contact_speed = options.relabel_speed;
     const motion::FeatureLayout layout = profile.layout();
     for (int k = 0; k < 4; ++k) {
       const int j = profile.contacts[std::size_t(k)];

@@ -33,7 +33,7 @@ struct RepairOptions {
   double outlier_threshold = 4;
   // the multiple of the input's per-joint noise level (from fourth differences) below which
   // the residual's detail (what its smooth part leaves) is dropped as noise.
-  double detail_threshold = 2;
+  double detail_threshold = 3;
 };
 
 // The settings table of repair (settings.h; configs/repair.json is its defaults): method, the
@@ -79,12 +79,15 @@ struct KeptInput {
 // the residual r = input - manifold; its running median m over +-keep_sigma seconds; a frame is
 // an outlier to the degree that |r - m| exceeds outlier_threshold times the joint's median
 // |r - m| (at least 5 mm), with weight w = min(1, (outlier_threshold * scale / |r - m|)^2);
-// the smooth part s = the w-weighted Gaussian (sigma keep_sigma seconds) of r; the detail
+// the smooth part s = at each frame, the value there of a quadratic in time fitted to r by least
+// squares with weights w times a Gaussian of sigma keep_sigma seconds (which follows the
+// residual's peaks where an average would flatten them); the detail
 // d = r - s, shrunk towards zero by detail_threshold times the joint's noise level (the median
 // norm of the input's fourth difference over `step` frames, / sqrt(70)) and weighted by w.
 // The kept residual k = s + w * shrunk(d); where planted[j] is given (a foot joint, one flag
 // per frame), each run of planted frames keeps its mean k instead, faded in and out linearly
-// over keep_sigma seconds, so that a foot planted in the manifold's motion stays planted.
+// over half of keep_sigma seconds, so that a planted foot stays planted (repair plants a foot where
+// the manifold's motion plants it, by the features' rule with relabel_speed as the speed limit).
 // Returns manifold + k: the input itself where the manifold differs from it only smoothly and
 // the input is not noisy (a constant residual is kept exactly), the manifold plus the input's
 // smooth difference where a frame is a spike. Throws std::invalid_argument for sizes that do
