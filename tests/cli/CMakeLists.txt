@@ -143,13 +143,15 @@ cli_test(motion-eval_not_a_model "${eval} --model ${golden}/cmu_131_01.bvh --cli
 cli_test(motion-eval_take "${eval} ${golden}/dataset-2_walk_normal_013.bvh"
   "^\\{
   \"frames\": 210,
-  \"foot_skate_cm_s\": [0-9.]+,.*\"jerk_m_s3\": [0-9.]+
+  \"foot_skate_cm_s\": [0-9.]+,.*\"jerk_m_s3\": [0-9.]+,
+  \"foot_skate_weighted_cm_s\": [0-9.]+,
+  \"foot_speed_jump_max_cm_s\": [0-9.]+
 \\}
 exit code: 0
 ")
 cli_test(motion-eval_reference "${eval} ${golden}/cmu_131_01.bvh --reference ${golden}/dataset-2_walk_normal_013.bvh"
   "\"fps\": 30[.]0,
-  \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"reference\": \\{.*exit code: 0
+  \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"bone_direction_p99_deg\": [0-9.]+,.*\"reference\": \\{.*\"foot_skate_weighted_cm_s\": [0-9.]+,.*exit code: 0
 ")
 cli_test(motion-eval_usage "${eval}" "^error: give either TAKE \\[--reference REF\\] or --model and --clips.*exit code: 2
 ")
@@ -168,6 +170,15 @@ exit code: 0
 cli_test(bvh-edit_noise_needs_corrupt "${edit} ${golden}/dataset-2_run_normal_001.bvh --noise 2 -o ${work}/c3.bvh"
   "^error: --noise requires --corrupt.*exit code: 2
 ")
+cli_test(bvh-edit_corrupt_root_needs_corrupt "${edit} ${golden}/dataset-2_run_normal_001.bvh --corrupt-root -o ${work}/c3.bvh"
+  "^error: --corrupt-root requires --corrupt.*exit code: 2
+")
+# The root is left alone unless asked: its values (the first six of a frame) stay as they were.
+cli_test(bvh-edit_corrupt_root_opt_in
+  "${edit} ${golden}/dataset-2_run_normal_001.bvh --frames 0:1 -o ${work}/c4.bvh && ${edit} ${work}/c4.bvh --corrupt 3 -o ${work}/c5.bvh && ${edit} ${work}/c4.bvh --corrupt 3 --corrupt-root -o ${work}/c6.bvh && for f in c4 c5 c6; do tail -n 1 ${work}/$f.bvh | cut -d' ' -f1-6; done | uniq | wc -l"
+  "^2
+exit code: 0
+")
 
 # motion-repair: both skeleton families, the report, and the error paths.
 cli_test(motion-repair_bandai_report
@@ -182,6 +193,15 @@ cli_test(motion-repair_cmu
 cli_test(motion-repair_stdin_stdout
   "${repair} -q - -o - --iterations 5 < ${golden}/dataset-2_run_normal_001.bvh | ${info} -" "^<stdin>
   joints 22.*frames 68 at 30 fps.*exit code: 0
+")
+# --method projection (the manifold alone) writes another take than the default robust repair.
+cli_test(motion-repair_methods
+  "${repair} -q ${golden}/dataset-2_run_normal_001.bvh -o ${work}/robust.bvh --report - && ${repair} -q ${golden}/dataset-2_run_normal_001.bvh -o ${work}/projection.bvh --method projection && ! cmp -s ${work}/robust.bvh ${work}/projection.bvh && echo differ"
+  "\"method\": \"robust\",.*\"robust\": \\{\n    \"outlier_share\": [0-9.e-]+,\n    \"kept_residual_cm\": [0-9.]+.*differ
+exit code: 0
+")
+cli_test(motion-repair_bad_method "${repair} ${golden}/cmu_131_01.bvh -o ${work}/x.bvh --method blend"
+  "^error: --method.*exit code: 2
 ")
 cli_test(motion-repair_no_output "${repair} ${golden}/cmu_131_01.bvh" "^error: INPUT and --output are required.*exit code: 2
 ")
@@ -289,7 +309,7 @@ set_tests_properties(cli_motion-bench_synth PROPERTIES ENVIRONMENT "${STRIDER_TE
 
 # The committed default model loads and reconstructs the golden Bandai takes.
 cli_test(default_model_loads
-  "${prep} -q --skeleton bandai -o ${work}/golden4.bin ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk-turn-left_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${eval} --all-takes --model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt --clips ${work}/golden4.bin"
+  "${prep} -q --skeleton bandai -o ${work}/golden4.bin ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk-turn-left_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ${eval} --all --model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt --clips ${work}/golden4.bin"
   "\"autoencoder_mpjpe_cm\": [01][.][0-9]+,.*\"regressor_mpjpe_cm\": [0-4][.][0-9]+,.*exit code: 0\n")
 
 # motion-render: filmstrips, --curves and --loss charts; bad usage exits 2, bad data 1 and leaves no picture.
