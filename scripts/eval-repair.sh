@@ -17,7 +17,7 @@
 # clean (cm/s, goal <= +2), each as mean and worst take. Per-take files lie under
 # runs/eval-repair/FAMILY/.
 # Usage: scripts/eval-repair.sh [MAX_TAKES_PER_FAMILY [FAMILIES]]
-#   MAX_TAKES_PER_FAMILY  default 3; 0 takes every take
+#   MAX_TAKES_PER_FAMILY  default 3 (spread evenly over the family); 0 takes every take
 #   FAMILIES              comma-separated, default bandai,xia,m21,cmu,mm,zup,renamed
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -74,12 +74,16 @@ for family in "${wanted[@]}"; do
   dir="$out/$family"
   mkdir -p "$dir"
   rm -f "$dir"/*.json "$dir"/*.bvh "$dir"/refused "$dir"/refused.err
-  mapfile -t takes < <(takes_of "$family")
+  # At most MAX takes, spread evenly over the family's list (walks and runs alike).
+  mapfile -t takes < <(takes_of "$family" | python3 -c "
+import sys
+t = [l.strip() for l in sys.stdin if l.strip()]
+m = $max if 0 < $max < len(t) else len(t)
+print('\n'.join(t[i * len(t) // m] for i in range(m)))")
   n=0
   for take in "${takes[@]}"; do
     [ -n "$take" ] || continue
     n=$((n + 1))
-    [ "$max" -gt 0 ] && [ "$n" -gt "$max" ] && break
     name=$(basename "$take" .bvh)
     w="$dir/$name"
     "$bin/bvh-edit" "$take" --corrupt "$n" -o "$w.corrupted.bvh" --force

@@ -183,13 +183,15 @@ TEST_CASE("keep_input by hand: a constant residual is kept, a spike is dropped",
   CHECK(kept.outlier_share == Approx(1.0 / N));
   CHECK(length(kept.positions[30] - (manifold[30] + vec3{0.02, 0, 0})) < 0.002);
   CHECK(length(kept.positions[10] - input[10]) < 1e-12);  // beyond 3 sigma of the spike
-  // A planted run keeps its mean residual: a residual ramping 0 -> 6 cm over frames 0-60,
-  // planted throughout, is held at 3 cm in the middle of the run.
+  // A planted run holds a wide average of its residual: a residual ramping 0 -> 6 cm over
+  // frames 0-60, planted throughout, is held at 3 cm in the middle of the run (the average of
+  // a ramp over a window symmetric about it), and nearer the mean than the ramp elsewhere.
   for (int t = 0; t < N; ++t)
     input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.001 * t, 0, 0};
   const std::vector<std::vector<bool>> planted = {std::vector<bool>(N, true)};
   kept = synth::keep_input(input, manifold, J, 60, 1, o, planted);
   CHECK(kept.positions[30].x - manifold[30].x == Approx(0.03).epsilon(1e-9));
-  CHECK(kept.positions[20].x - manifold[20].x == Approx(0.03).epsilon(1e-9));
+  CHECK(kept.positions[20].x - manifold[20].x > 0.0201);
+  CHECK(kept.positions[20].x - manifold[20].x < 0.03);
   CHECK_THROWS_AS(synth::keep_input(input, {}, J, 60, 1, o), std::invalid_argument);
 }

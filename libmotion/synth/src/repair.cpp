@@ -61,6 +61,7 @@ const settings::Schema<RepairOptions>& repair_settings() {
 KeptInput keep_input(const std::vector<motion::vec3>& input,
                      const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
                      const RepairOptions& options, const std::vector<std::vector<bool>>& planted) {
+  constexpr double kLockSigma = 0.25;  // seconds
   if (joints < 1 || input.size() != manifold.size() || input.size() % std::size_t(joints) != 0)
     throw std::invalid_argument("keep_input: position counts do not match");
   if (!(fps > 0) || step < 1 || !(options.keep_sigma > 0))
@@ -78,6 +79,7 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
   std::vector<vec3> r(static_cast<std::size_t>(N)), med(static_cast<std::size_t>(N));
   std::vector<double> dist(static_cast<std::size_t>(N)), w(static_cast<std::size_t>(N));
   std::vector<double> window, second;
+  std::vector<vec3> held;
   for (int j = 0; j < joints; ++j) {
     auto at = [&](const std::vector<vec3>& v, int t) { return v[std::size_t(t) * joints + j]; };
     for (int t = 0; t < N; ++t) r[std::size_t(t)] = at(input, t) - at(manifold, t);
@@ -143,7 +145,7 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);  // what is kept
     }
     if (std::size_t(j) < planted.size() && !planted[std::size_t(j)].empty()) {
-      // A planted foot keeps one residual over its contact, faded in and out over half of
+      // A planted foot holds its residual over its contact, faded in and out over half of
       // keep_sigma.
       const auto& p = planted[std::size_t(j)];
       const double fade = std::max(1.0, 0.5 * sigma);
@@ -154,11 +156,21 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
         }
         int b = a;
         while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
-        vec3 mean{0, 0, 0};
-        for (int t = a; t <= b; ++t) mean = mean + r[std::size_t(t)] * (1.0 / (b - a + 1));
+        // Held: a wide Gaussian (kLockSigma seconds) average of the kept residual over the
+        // run alone: the mean over a step's contact, a slow drift over a long one.
+        held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
+        for (int t = a; t <= b; ++t) {
+          double weight = 0;
+          for (int u = a; u <= b; ++u) {
+            const double x = (u - t) / (kLockSigma * fps), g = std::exp(-0.5 * x * x);
+            held[std::size_t(t - a)] = held[std::size_t(t - a)] + r[std::size_t(u)] * g;
+            weight += g;
+          }
+          held[std::size_t(t - a)] = held[std::size_t(t - a)] * (1 / weight);
+        }
         for (int t = a; t <= b; ++t) {
           const double k = std::min({1.0, (t - a + 1.0) / fade, (b - t + 1.0) / fade});
-          r[std::size_t(t)] = mean * k + r[std::size_t(t)] * (1 - k);
+          r[std::size_t(t)] = held[std::size_t(t - a)] * k + r[std::size_t(t)] * (1 - k);
         }
         a = b + 1;
       }

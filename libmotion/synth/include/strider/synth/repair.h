@@ -85,9 +85,11 @@ struct KeptInput {
 // d = r - s, shrunk towards zero by detail_threshold times the joint's noise level (the median
 // norm of the input's fourth difference over `step` frames, / sqrt(70)) and weighted by w.
 // The kept residual k = s + w * shrunk(d); where planted[j] is given (a foot joint, one flag
-// per frame), each run of planted frames keeps its mean k instead, faded in and out linearly
-// over half of keep_sigma seconds, so that a planted foot stays planted (repair plants a foot where
-// the manifold's motion plants it, by the features' rule with relabel_speed as the speed limit).
+// per frame), each run of planted frames holds instead a Gaussian average (sigma 0.25 s) of k
+// over the run alone (the mean over a step's contact, a slow drift over a long one), faded in
+// and out linearly over half of keep_sigma seconds, so that a planted foot stays planted
+// (repair plants a foot where the manifold's motion plants it, by the features' rule with
+// relabel_speed as the speed limit).
 // Returns manifold + k: the input itself where the manifold differs from it only smoothly and
 // the input is not noisy (a constant residual is kept exactly), the manifold plus the input's
 // smooth difference where a frame is a spike. Throws std::invalid_argument for sizes that do
