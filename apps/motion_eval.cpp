@@ -29,8 +29,9 @@ int main(int argc, char** argv) {
                  "Skeleton profile of the reference (default: detected)");
   app.add_option("--model", model, "Checkpoint written by motion-train");
   app.add_option("--clips", clips, "Clip set written by motion-prep");
-  app.add_flag("--all-takes", all,
-               "With --model: evaluate every take, not only the model's validation takes");
+  app.add_flag("--all,--all-takes", all,
+               "With --model: evaluate every window of the clip set, not only the model's "
+               "validation takes");
   app.add_option("--classify", classify,
                  "With --model: the style and content probabilities of each BVH take (JSON), from "
                  "the model's classifier");
