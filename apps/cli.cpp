@@ -145,7 +145,11 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     print_error(e.what());
     status = kFailed;
   }
-  return check_stdout(status);
+  status = check_stdout(status);
+  // A failed run leaves nothing behind: not the output written before a later step (a report,
+  // the stdout summary, an export) failed.
+  if (status != kOk) remove_committed_outputs();
+  return status;
 }
 
 }  // namespace strider::cli

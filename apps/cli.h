@@ -21,7 +21,9 @@ void add_common(CLI::App& app, const std::string& example);
 
 // Parses argv into `app` and runs `body`. Help and version print and return 0; a usage error
 // prints "error: ..." and returns 2; an exception from `body` prints "error: what()" and
-// returns 1. Otherwise returns what `body` returns.
+// returns 1. Otherwise returns what `body` returns. Standard output is flushed and checked at the
+// end (a write error fails the run); a run that fails removes the files and directories it has
+// committed (strider::committed_outputs, fileio.h).
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 // The directory of the documented defaults (configs/: prep.json, skeletons/ ...): the

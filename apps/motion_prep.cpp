@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     auto read = files;
     read.push_back(settings.config_path());
     strider::check_output_path(output, read, strider::FileKind::clip_set, force);
+    if (app.count("--export-bvh")) strider::check_output_directory(export_dir);
     const auto profile =
         skeleton.empty() ? strider::motion::detect_profile(strider::motion::read_bvh_file(files[0]),
                                                            files[0], configs + "/skeletons")
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
     if (bar) std::fputc('\n', stderr);
     strider::motion::save_clips(clips, output);
     spdlog::info("wrote {} windows to {}", clips.windows.size(), output);
-    if (!export_dir.empty())
+    if (app.count("--export-bvh"))
       spdlog::info("wrote {} BVH files to {}",
                    strider::motion::export_window_bvh(clips, export_dir), export_dir);
     if (stats) std::fputs(strider::motion::clip_statistics(clips).c_str(), stdout);

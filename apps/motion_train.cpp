@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/common/timing.h"
 #include "strider/synth/train.h"
 
@@ -70,13 +71,19 @@ int main(int argc, char** argv) {
         },
         [&](const strider::synth::EpochReport& r) {
           if (bar) std::fputc('\r', stderr);
-          epochs.push_back({{"epoch", r.epoch},
-                            {"train_loss", r.train_loss},
-                            {"validation_loss", r.validation_loss},
-                            {"seconds", r.seconds}});
+          // This epoch's checkpoint stays even if a later step fails: --resume continues from it.
+          strider::keep_committed_outputs();
+          epochs.push_back(
+              {{"epoch", r.epoch},
+               {"train_loss", r.train_loss},
+               {"validation_loss", r.validation_loss ? nlohmann::ordered_json(*r.validation_loss)
+                                                     : nlohmann::ordered_json()},
+               {"seconds", r.seconds}});
           const double elapsed = watch.elapsed_s();
-          spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)",
-                       r.epoch, r.epochs, r.train_loss, r.validation_loss, r.seconds, elapsed);
+          spdlog::info("epoch {}/{}: train {:.5f}  validation {}  {:.1f} s  (elapsed {:.0f} s)",
+                       r.epoch, r.epochs, r.train_loss,
+                       r.validation_loss ? fmt::format("{:.5f}", *r.validation_loss) : "n/a",
+                       r.seconds, elapsed);
         },
         allow_changes);
     if (config.stage == strider::synth::TrainStage::regressor && summary.complete &&

@@ -132,7 +132,60 @@ void remove_stale_temps(const fs::path& dir, const std::string& filename) {
   ::closedir(d);
 }
 
+// The committed outputs (committed_outputs()): path and whether it is a directory.
+std::mutex committed_mutex;
+std::vector<std::pair<std::string, bool>>& committed() {
+  static std::vector<std::pair<std::string, bool>> list;
+  return list;
+}
+void record_committed(const std::string& path, bool directory) {
+  std::lock_guard<std::mutex> lock(committed_mutex);
+  committed().emplace_back(path, directory);
+}
+
 }  // namespace
+
+std::vector<std::string> committed_outputs() {
+  std::lock_guard<std::mutex> lock(committed_mutex);
+  std::vector<std::string> out;
+  for (const auto& c : committed()) out.push_back(c.first);
+  return out;
+}
+
+int remove_committed_outputs() noexcept {
+  std::lock_guard<std::mutex> lock(committed_mutex);
+  int removed = 0;
+  auto& list = committed();
+  for (auto it = list.rbegin(); it != list.rend(); ++it)
+    removed += (it->second ? ::rmdir(it->first.c_str()) : ::unlink(it->first.c_str())) == 0;
+  list.clear();
+  return removed;
+}
+
+void keep_committed_outputs() {
+  std::lock_guard<std::mutex> lock(committed_mutex);
+  committed().clear();
+}
+
+void create_output_directory(const std::string& dir) {
+  if (dir.empty()) throw std::runtime_error("an output directory is required (it is empty)");
+  // The missing ancestors, outermost first, each created and recorded.
+  std::vector<fs::path> missing;
+  std::error_code ec;
+  for (fs::path p = fs::path(dir).lexically_normal(); !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (::mkdir(it->c_str(), 0777) != 0 && errno != EEXIST)
+      throw std::runtime_error(dir + ": cannot create the directory: " + std::strerror(errno));
+    record_committed(it->string(), true);
+  }
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw std::runtime_error(dir + ": is not a directory");
+}
 
 std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
                            const std::function<void(std::string_view head)>& check_head) {
@@ -296,6 +349,7 @@ void write_file_atomic(
     throw std::runtime_error(path + ": cannot write: " + why);
   }
   unregister_temp(slot);
+  record_committed(path, false);
 }
 
 nlohmann::json read_json_object(const std::string& path, const std::string& what) {
@@ -401,6 +455,25 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   if (found != FileKind::empty && found != expected)
     throw UsageError(output + ": exists and is " + describe(found) + ", not " + describe(expected) +
                      "; choose another output or pass --force");
+}
+
+void check_output_directory(const std::string& dir) {
+  if (dir.empty()) throw UsageError("an output directory is required (it is empty)");
+  // The directory itself, or its nearest existing ancestor, in which it would be created.
+  fs::path p = fs::path(dir).lexically_normal();
+  std::error_code ec;
+  while (!p.empty() && !fs::exists(fs::symlink_status(p, ec)) && p != p.parent_path())
+    p = p.parent_path();
+  if (p.empty()) p = ".";
+  struct stat st {};
+  if (::stat(p.c_str(), &st) != 0)
+    throw std::runtime_error(dir + ": cannot create the directory: '" + p.string() +
+                             "': " + std::strerror(errno));
+  if (!S_ISDIR(st.st_mode))
+    throw UsageError(dir + ": '" + p.string() + "' exists and is not a directory");
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(dir + ": cannot write in directory '" + p.string() +
+                             "': " + std::strerror(errno));
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "strider/motion/prep.h"
 
 #include <omp.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -14,6 +15,26 @@
 #include "strider/motion/edit.h"
 
 namespace strider::motion {
+
+namespace {
+// The label regex in libstdc++'s polynomial mode (a breadth-first matcher): matching time grows
+// with the name's length times the pattern's size, never exponentially, so nested repeats such
+// as "(a+)+$" cannot hang on a long file name. The price: no back-references.
+#ifndef __GLIBCXX__
+#error "label regexes need libstdc++'s std::regex_constants::__polynomial"
+#endif
+std::regex compile_label_regex(const std::string& pattern, const std::string& where) {
+  try {
+    return std::regex(pattern, std::regex::ECMAScript | std::regex_constants::__polynomial);
+  } catch (const std::regex_error& e) {
+    if (e.code() == std::regex_constants::error_complexity)
+      throw settings::SettingsError(where +
+                                    ": label_regex: back-references (\\1 ...) are not "
+                                    "supported: the matcher must stay linear in the name");
+    throw settings::SettingsError(where + ": label_regex: " + e.what());
+  }
+}
+}  // namespace
 
 const settings::Schema<PrepConfig>& prep_settings() {
   static const auto schema = [] {
@@ -48,12 +69,7 @@ const settings::Schema<PrepConfig>& prep_settings() {
           if (c.window % 2 != 0)
             throw settings::SettingsError(where + ": window must be even, got " +
                                           std::to_string(c.window));
-          std::size_t groups = 0;
-          try {
-            groups = std::regex(c.label_regex).mark_count();
-          } catch (const std::regex_error& e) {
-            throw settings::SettingsError(where + ": label_regex: " + e.what());
-          }
+          const std::size_t groups = compile_label_regex(c.label_regex, where).mark_count();
           if (std::size_t(c.content_group) > groups || std::size_t(c.style_group) > groups)
             throw settings::SettingsError(
                 where + ": content_group and style_group must be groups of label_regex (it has " +
@@ -163,7 +179,7 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonProfil
 ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
                       const PrepConfig& config, const std::function<void(int, int)>& progress) {
   if (files.empty()) throw std::runtime_error("no BVH files to prepare");
-  const std::regex labels(config.label_regex);
+  const std::regex labels = compile_label_regex(config.label_regex, "the prep config");
   const auto pairs = profile_mirror_pairs(profile);
   const int n = int(files.size());
   std::vector<TakeResult> results(files.size());
@@ -253,7 +269,27 @@ namespace strider::motion {
 
 int export_window_bvh(const ClipSet& clips, const std::string& dir) {
   namespace fs = std::filesystem;
-  fs::create_directories(dir);
+  auto name_of = [&](const ClipLabel& l) {
+    return (fs::path(dir) / (fs::path(l.file).stem().string() + "_" + std::to_string(l.start) +
+                             (l.mirrored ? "_mirrored" : "") + ".bvh"))
+        .string();
+  };
+  // No window may land on one of the takes it comes from (DIR holding the takes, a take named
+  // like a window): checked for all windows before the first is written.
+  std::set<std::pair<dev_t, ino_t>> takes;
+  for (const auto& l : clips.labels) {
+    struct stat st {};
+    if (::stat(l.file.c_str(), &st) == 0) takes.insert({st.st_dev, st.st_ino});
+  }
+  for (const auto& l : clips.labels) {
+    struct stat st {};
+    const std::string target = name_of(l);
+    if (::stat(target.c_str(), &st) == 0 && takes.count({st.st_dev, st.st_ino}))
+      throw UsageError(target +
+                       ": is also an input of this run; writing it would destroy the "
+                       "input: choose another --export-bvh directory");
+  }
+  create_output_directory(dir);
   std::map<std::string, BvhDocument> cache;  // resampled takes; windows of a take are adjacent
   int written = 0;
   for (std::size_t i = 0; i < clips.labels.size(); ++i) {
@@ -268,9 +304,7 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
     const int end = std::min(doc.frame_count, l.start + real);
     BvhDocument part = trim(doc, l.start, end);
     if (l.mirrored) part = mirror(part);
-    const std::string name = fs::path(l.file).stem().string() + "_" + std::to_string(l.start) +
-                             (l.mirrored ? "_mirrored" : "") + ".bvh";
-    write_bvh_file(part, (fs::path(dir) / name).string());
+    write_bvh_file(part, name_of(l));
     ++written;
   }
   return written;

@@ -4,6 +4,8 @@ add_executable(strider_reliability_tests ${CMAKE_SOURCE_DIR}/tests/motion/main.c
   test_reliability.cpp)
 target_link_libraries(strider_reliability_tests PRIVATE strider_synth Catch2::Catch2
   strider_warnings)
+target_compile_definitions(strider_reliability_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
+  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(strider_reliability_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_reliability_tests TEST_PREFIX "reliability."
   PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")

@@ -12,10 +12,12 @@
 #include <fstream>
 #include <thread>
 
+#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/features.h"
+#include "strider/motion/prep.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/hidden.h"
 
@@ -240,4 +242,78 @@ TEST_CASE("a diverging descent stops with a clear message", "[synth]") {
                     Catch::StartsWith("the style descent diverged at step 0: the loss is inf"));
   CHECK_THROWS_WITH(strider::synth::check_descent("d", 3, 10, 1e5),
                     Catch::Contains("grew from 10 to 1e+05"));
+}
+
+TEST_CASE("a failed run's committed outputs are removed; kept ones stay", "[reliability]") {
+  const fs::path dir = fresh_dir("committed");
+  strider::keep_committed_outputs();
+  strider::write_file_atomic((dir / "kept.txt").string(), "kept");
+  strider::keep_committed_outputs();
+  strider::create_output_directory((dir / "made/deeper").string());
+  strider::write_file_atomic((dir / "made/deeper/a.txt").string(), "a");
+  strider::write_file_atomic((dir / "b.txt").string(), "b");
+  strider::write_file_atomic("/dev/null", "a device is not committed");
+  CHECK(strider::committed_outputs() ==
+        std::vector<std::string>{(dir / "made").string(), (dir / "made/deeper").string(),
+                                 (dir / "made/deeper/a.txt").string(), (dir / "b.txt").string()});
+  CHECK(strider::remove_committed_outputs() == 4);
+  CHECK(entries(dir) == std::vector<std::string>{"kept.txt"});
+  CHECK(strider::committed_outputs().empty());
+  // A directory that already existed is not recorded, and one holding other files stays.
+  strider::create_output_directory(dir.string());
+  fs::create_directories(dir / "other");
+  strider::create_output_directory((dir / "other/new").string());
+  std::ofstream(dir / "other/new/foreign.txt") << "x";
+  CHECK(strider::remove_committed_outputs() == 0);
+  CHECK(fs::exists(dir / "other/new/foreign.txt"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an export directory is checked before any work", "[reliability]") {
+  const fs::path dir = fresh_dir("exportdir");
+  std::ofstream(dir / "file.bvh") << "HIERARCHY";
+  CHECK_NOTHROW(strider::check_output_directory(dir.string()));
+  CHECK_NOTHROW(strider::check_output_directory((dir / "new/deeper").string()));
+  CHECK_FALSE(fs::exists(dir / "new"));  // checked, not created
+  CHECK_THROWS_AS(strider::check_output_directory((dir / "file.bvh").string()),
+                  strider::UsageError);
+  CHECK_THROWS_WITH(strider::check_output_directory((dir / "file.bvh/sub").string()),
+                    Catch::Contains("file.bvh' exists and is not a directory"));
+  CHECK_THROWS_AS(strider::check_output_directory(""), strider::UsageError);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a label regex with nested repeats matches a long name in bounded time",
+          "[reliability][data]") {
+  const fs::path dir = fresh_dir("regex");
+  const std::string long_name = std::string(240, 'a') + ".bvh";
+  fs::copy_file(strider::test::golden("dataset-2_walk_normal_013.bvh"), dir / long_name);
+  const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
+  const auto profile = strider::motion::resolve_profile("bandai", configs + "/skeletons");
+  strider::motion::PrepConfig c;
+  c.mirror = false;
+  // Backtracking takes 2^240 steps to find that "(a+)+$" cannot match the name's ".bvh".
+  c.label_regex = "(a+)+$";
+  c.content_group = 1;
+  c.style_group = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto clips = strider::motion::prepare_clips({(dir / long_name).string()}, profile, c);
+  CHECK(clips.labels.at(0).content.empty());
+  // A nested pattern that matches gives its groups.
+  c.label_regex = "^((a+)+)\\.bvh$";
+  clips = strider::motion::prepare_clips({(dir / long_name).string()}, profile, c);
+  CHECK(clips.labels.at(0).content == std::string(240, 'a'));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
+  // The default regex still labels a Bandai take.
+  c = strider::motion::PrepConfig{};
+  c.mirror = false;
+  clips = strider::motion::prepare_clips(
+      {strider::test::golden("dataset-2_walk_elderly_001.bvh").string()}, profile, c);
+  CHECK(clips.labels.at(0).content == "walk");
+  CHECK(clips.labels.at(0).style == "elderly");
+  // Back-references need backtracking: refused when the config is read.
+  c.label_regex = "^(a)\\1";
+  CHECK_THROWS_WITH(strider::motion::prep_settings().validate(c, "prep.json"),
+                    Catch::Contains("prep.json: label_regex: back-references"));
+  fs::remove_all(dir);
 }

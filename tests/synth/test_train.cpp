@@ -134,3 +134,32 @@ TEST_CASE("resume refuses a changed config, naming each key, unless the change i
   synth::train(more, true, 0, {}, [&](const synth::EpochReport&) { ++epochs; }, {"learning_rate"});
   CHECK(epochs == 1);
 }
+
+TEST_CASE("without validation takes no validation loss is reported, not a loss of 0",
+          "[train][data]") {
+  const auto data = golden_clips();
+  auto c = small(data, (kWork / "novalid.ckpt").string());
+  c.validation_share = 0;
+  c.epochs = 1;
+  std::vector<synth::EpochReport> reports;
+  synth::train(c, false, 0, {}, [&](const synth::EpochReport& r) { reports.push_back(r); });
+  REQUIRE(reports.size() == 1);
+  CHECK(reports[0].train_loss > 0);
+  CHECK_FALSE(reports[0].validation_loss.has_value());
+  CHECK(nn::Checkpoint::load(c.output).meta["history"][0]["validation"].is_null());
+  const auto csv = read_text_file(c.output + ".csv");
+  // The third field of the epoch's line is empty.
+  const auto line = csv.substr(csv.find('\n') + 1);
+  CHECK(line.rfind("1,", 0) == 0);
+  CHECK(line.find(",,") != std::string::npos);
+
+  // With the default share the golden takes give a measured loss.
+  c.validation_share = 0.5;
+  c.output = (kWork / "valid.ckpt").string();
+  reports.clear();
+  synth::train(c, false, 0, {}, [&](const synth::EpochReport& r) { reports.push_back(r); });
+  REQUIRE(reports.size() == 1);
+  REQUIRE(reports[0].validation_loss.has_value());
+  CHECK(*reports[0].validation_loss > 0);
+  CHECK(nn::Checkpoint::load(c.output).meta["history"][0]["validation"].is_number());
+}

@@ -109,9 +109,12 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
   std::string csv = "epoch,train_loss,validation_loss,seconds\n";
   char line[160];
   for (const auto& h : history) {
-    std::snprintf(line, sizeof line, "%d,%.9g,%.9g,%.3f\n", h.at("epoch").get<int>(),
-                  h.at("train").get<double>(), h.at("validation").get<double>(),
-                  h.at("seconds").get<double>());
+    // No validation takes: an empty field, not a loss of 0.
+    char valid[32] = "";
+    if (h.contains("validation") && h.at("validation").is_number())
+      std::snprintf(valid, sizeof valid, "%.9g", h.at("validation").get<double>());
+    std::snprintf(line, sizeof line, "%d,%.9g,%s,%.3f\n", h.at("epoch").get<int>(),
+                  h.at("train").get<double>(), valid, h.at("seconds").get<double>());
     csv += line;
   }
   write_file_atomic(path, csv);
@@ -283,8 +286,8 @@ double train_epoch(Run& run, const std::function<void(int, int, int, double)>& o
   return sum / batches;
 }
 
-// The masked MSE over the validation windows' real frames (0 without validation windows).
-double validate(Run& run) {
+// The masked MSE over the validation windows' real frames; none without validation windows.
+std::optional<double> validate(Run& run) {
   const std::vector<int>& idx = run.split.validation;
   double valid = 0, weight = 0;
   for (std::size_t from = 0; from < idx.size(); from += std::size_t(run.config.batch)) {
@@ -297,7 +300,8 @@ double validate(Run& run) {
         masked_mse(run.ae.decode(h, false, run.rng), run.batch.x, run.batch.mask, nullptr) * frames;
     weight += frames;
   }
-  return weight > 0 ? valid / weight : 0.0;
+  if (weight <= 0) return std::nullopt;
+  return valid / weight;
 }
 
 // The model file with this run's training state, and its loss CSV.
@@ -371,14 +375,16 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
     ++summary.epochs_run;
     const auto start = std::chrono::steady_clock::now();
     const double train_loss = train_epoch(run, on_batch);
-    const double validation_loss = validate(run);
+    const std::optional<double> validation_loss = validate(run);
     const EpochReport report{
         run.epoch, config.epochs, train_loss, validation_loss,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-    run.history.push_back({{"epoch", report.epoch},
-                           {"train", report.train_loss},
-                           {"validation", report.validation_loss},
-                           {"seconds", report.seconds}});
+    run.history.push_back(
+        {{"epoch", report.epoch},
+         {"train", report.train_loss},
+         {"validation", report.validation_loss ? nlohmann::ordered_json(*report.validation_loss)
+                                               : nlohmann::ordered_json()},
+         {"seconds", report.seconds}});
     save_checkpoint(run);
     if (on_epoch) on_epoch(report);
   }

@@ -53,6 +53,21 @@ void write_file_atomic(
     const std::string& path,
     const std::function<void(const std::function<void(std::string_view)>& put)>& produce);
 
+// What this process has put in place, so that a run that fails after writing leaves nothing
+// behind: every regular file write_file_atomic renamed into place (not stdout, devices or FIFOs)
+// and every directory create_output_directory created, in order. Thread-safe.
+std::vector<std::string> committed_outputs();
+// Removes the committed outputs, newest first (a directory only when it is empty), and forgets
+// them. Returns how many it removed. Never throws.
+int remove_committed_outputs() noexcept;
+// Forgets the committed outputs, so that remove_committed_outputs keeps them (motion-train's
+// per-epoch checkpoints, which --resume continues from after a later failure).
+void keep_committed_outputs();
+
+// Creates the directory `dir` and its missing parents, recording each one created among the
+// committed outputs. Throws std::runtime_error naming `dir`.
+void create_output_directory(const std::string& dir);
+
 // Reads and parses a JSON object file of at most kMaxJsonBytes; `what` names it in errors ("the
 // prep config"). Throws std::runtime_error "PATH: cannot read WHAT: ..." or "PATH: WHAT must be
 // a JSON object".
@@ -76,6 +91,12 @@ const char* describe(FileKind kind);
 // (exit code 2), std::runtime_error naming it for a missing or unwritable directory (exit 1).
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs,
                        FileKind expected, bool force);
+
+// The same check for a directory a tool writes files into (`--export-bvh DIR`): `dir` must be an
+// existing writable directory, or not exist with its nearest existing ancestor a writable
+// directory. Throws UsageError naming it when it is an existing non-directory (exit code 2),
+// std::runtime_error naming it when it cannot be created or written (exit code 1).
+void check_output_directory(const std::string& dir);
 
 // CRC-32 (IEEE 802.3, the zlib polynomial), continuing from `crc` (0 to start).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);

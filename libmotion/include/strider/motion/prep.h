@@ -21,7 +21,9 @@ struct PrepConfig {
 };
 
 // The settings table of preparation (settings.h; configs/prep.json is its defaults). Its rules:
-// the window is even, the label regex compiles and has the groups named.
+// the window is even, the label regex compiles (ECMAScript without back-references: it is
+// matched in polynomial time, so nested repeats such as "(a+)+$" cannot hang) and has the groups
+// named.
 const settings::Schema<PrepConfig>& prep_settings();
 
 // Every .bvh file among `inputs` (files as given, directories searched recursively, sorted).
@@ -49,6 +51,8 @@ std::string clip_statistics(const ClipSet& clips);
 namespace strider::motion {
 // Writes each window of `clips` as a BVH under `dir` (created if missing): the source take
 // resampled to the clip set's rate (mirrored for mirrored windows), the window's real frames,
-// named <take>_<start>[_mirrored].bvh. Returns the number of files written.
+// named <take>_<start>[_mirrored].bvh. Returns the number of files written. Throws UsageError,
+// before writing any, when a window's file would be one of the takes; std::runtime_error naming
+// the path when a directory or file cannot be written.
 int export_window_bvh(const ClipSet& clips, const std::string& dir);
 }  // namespace strider::motion

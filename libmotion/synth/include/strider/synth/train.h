@@ -4,6 +4,7 @@
 // a checkpoint after every epoch and exact resumption.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,10 @@ nn::AutoencoderConfig autoencoder_config(const TrainConfig& config, int channels
 
 struct EpochReport {
   int epoch = 0, epochs = 0;
-  double train_loss = 0, validation_loss = 0, seconds = 0;
+  double train_loss = 0;
+  // None without validation windows (validation_share 0, or a single take): never a loss of 0.
+  std::optional<double> validation_loss;
+  double seconds = 0;
 };
 
 // The regressor stage writes the model file: the frozen autoencoder, the regressor, the
