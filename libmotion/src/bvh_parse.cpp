@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "strider/common/fileio.h"
@@ -46,6 +47,47 @@ std::string describe(std::string_view token) {
   }
   if (token.size() > limit) out += "...";
   return out + "'";
+}
+
+// Powers of ten that are exact doubles.
+constexpr double kExactPowersOf10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                       1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                       1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// A plain decimal at p ([-]digits[.digits], at least one digit, followed by white space or the
+// end) whose digits form an integer m <= 2^53 with at most 22 of them after the point: m and
+// 10^k are exact doubles, so m / 10^k is one correctly rounded division, the value
+// std::from_chars gives (Clinger's fast path). Sets `v` and returns the end of the number, or
+// nullptr for anything else (exponents, longer mantissas, malformed text), which the caller
+// hands to std::from_chars. Motion rows are almost all plain decimals: this halves their cost.
+inline const char* parse_plain_decimal(const char* p, const char* end, double& v) {
+  const char* q = p;
+  const bool negative = q < end && *q == '-';
+  q += negative;
+  std::uint64_t m = 0;
+  int digits = 0;
+  while (q < end && static_cast<unsigned>(*q - '0') < 10) {
+    m = m * 10 + static_cast<unsigned>(*q - '0');
+    ++q;
+    ++digits;
+  }
+  int fraction = 0;
+  if (q < end && *q == '.') {
+    const char* first = ++q;
+    while (q < end && static_cast<unsigned>(*q - '0') < 10) {
+      m = m * 10 + static_cast<unsigned>(*q - '0');
+      ++q;
+      ++digits;
+    }
+    fraction = static_cast<int>(q - first);
+  }
+  if (digits == 0 || digits > 19 || fraction > 22 || m > (std::uint64_t(1) << 53) ||
+      (q < end && !is_space(*q)))
+    return nullptr;
+  const double d = static_cast<double>(m);
+  const double value = fraction > 0 ? d / kExactPowersOf10[fraction] : d;
+  v = negative ? -value : value;
+  return q;
 }
 
 class Parser {
@@ -431,10 +473,16 @@ class Parser {
       if (count == expected)
         fail("frame " + std::to_string(f + 1) + " has more than " + std::to_string(expected) +
              " values, found " + describe(peek_token()));
+      double v;
+      if (const char* after = parse_plain_decimal(p_, end_, v)) {
+        doc_.motion.push_back(v);
+        p_ = after;
+        ++count;
+        continue;
+      }
       const char* start = p_;
       const char* q = p_;
       if (*q == '+') ++q;
-      double v;
       auto [ptr, ec] = std::from_chars(q, end_, v);
       if (ec != std::errc() || (ptr < end_ && !is_space(*ptr)) || (q != start && *q == '-') ||
           !std::isfinite(v))

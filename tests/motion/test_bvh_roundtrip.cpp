@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <charconv>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "strider/motion/bvh.h"
 #include "test_data.h"
@@ -92,4 +95,46 @@ TEST_CASE("write_bvh_file replaces the target atomically", "[bvh]") {
   CHECK_THROWS_WITH(write_bvh_file(doc, (dir / "missing-dir" / "x.bvh").string()),
                     Catch::Contains("missing-dir/x.bvh") && Catch::Contains("cannot"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("motion values parse to std::from_chars's double, bit for bit", "[bvh]") {
+  // Plain decimals take the parser's exact fast path; the others (exponents, more than 2^53 in
+  // the digits, more than 19 digits, a '+') go to std::from_chars. Both must agree with it.
+  const std::vector<std::string> values = {"0",
+                                           "-0",
+                                           "0.1",
+                                           "-0.1",
+                                           "5.",
+                                           ".5",
+                                           "-.5",
+                                           "1.25",
+                                           "0.3",
+                                           "2.675",
+                                           "-12.345678",
+                                           "1e5",
+                                           "-1.5E-3",
+                                           "+1.5",
+                                           "9007199254740992",
+                                           "9007199254740993",
+                                           "123456789.123456789",
+                                           "1.00000000000000000001",
+                                           "0.0000000000000000000000001",
+                                           "179.99999999999997",
+                                           "0.1000000000000000055511151231257827",
+                                           "000000000000000000012.5"};
+  std::string text =
+      "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 1 Xposition\n End Site\n"
+      " {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: " +
+      std::to_string(values.size()) + "\nFrame Time: 0.1\n";
+  for (const auto& v : values) text += v + "\n";
+  const BvhDocument doc = parse_bvh(text, "values.bvh");
+  REQUIRE(doc.motion.size() == values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::string& v = values[i];
+    double expected = 0;
+    const char* first = v.data() + (v[0] == '+');
+    REQUIRE(std::from_chars(first, v.data() + v.size(), expected).ec == std::errc());
+    INFO(v);
+    CHECK(same_bits(doc.motion[i], expected));
+  }
 }
