@@ -52,10 +52,12 @@ int main(int argc, char** argv) {
                  "Convert lengths to this unit (m, cm, mm, in, ft, cmu), from the unit the "
                  "humanoid mapping finds")
       ->check(CLI::IsMember({"m", "cm", "mm", "in", "ft", "cmu"}));
-  auto* seed = app.add_option(
-      "--corrupt", corruption.seed,
-      "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
-      "and spikes on random joints in a share of the frames (the repair benchmark)");
+  auto* seed =
+      app.add_option(
+             "--corrupt", corruption.seed,
+             "Corrupt the motion with this seed, last: Gaussian noise on every rotation channel "
+             "and spikes on random joints in a share of the frames (the repair benchmark)")
+          ->check(strider::cli::unsigned_integer());
   app.add_option("--noise", corruption.noise_degrees, "With --corrupt: noise sigma in degrees")
       ->check(strider::cli::number_in(0, 1e6))
       ->capture_default_str()

@@ -1,7 +1,9 @@
 #include "cli.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -114,6 +116,19 @@ CLI::Validator number_in(double lo, double hi) {
         return "";
       },
       "NUMBER in [" + settings::format_number(lo) + ", " + settings::format_number(hi) + "]");
+}
+
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end)
+          return "'" + text + "' is not an integer in [0, 18446744073709551615]";
+        return "";
+      },
+      "INTEGER in [0, 18446744073709551615]");
 }
 
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

@@ -43,6 +43,10 @@ void print_error(const std::string& message);
 // are refused, and the message is short).
 CLI::Validator number_in(double lo, double hi);
 
+// A check for a seed or count option: the whole text is a decimal integer in [0, 2^64 - 1] ("-1",
+// which CLI11 would wrap to 2^64 - 1, and "18446744073709551616" are refused).
+CLI::Validator unsigned_integer();
+
 // A CLI11 check that accepts what `parse` accepts and reports its message otherwise, so that a
 // bad value is a usage error (exit code 2) with the library's own words.
 template <class Parse>

@@ -219,6 +219,8 @@ TEST_CASE("option values: colours, output formats, views", "[render]") {
   CHECK(parse_view("top").elevation_deg == 90);
   CHECK(parse_view("-30.5").azimuth_deg == -30.5);
   CHECK_THROWS_AS(parse_view("sideways"), OptionError);
+  CHECK(parse_view("-360").azimuth_deg == -360);
+  CHECK_THROWS_WITH(parse_view("1e308"), "azimuth 1e308 is not in [-360, 360] degrees");
 }
 
 TEST_CASE("tracks: units, the path node, bones and planted feet of the golden takes",

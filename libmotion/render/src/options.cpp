@@ -75,6 +75,9 @@ View parse_view(const std::string& text) {
   if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(azimuth))
     throw OptionError("unknown view '" + text +
                       "' (use side, front, top or an azimuth in degrees)");
+  // Past a full turn either way an azimuth only loses precision (1e308 degrees is no angle).
+  if (std::fabs(azimuth) > 360)
+    throw OptionError("azimuth " + text + " is not in [-360, 360] degrees");
   return {azimuth, 15};
 }
 

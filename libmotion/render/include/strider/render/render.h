@@ -52,7 +52,7 @@ struct View {
   double elevation_deg = 15;  // a little from above, so the ground grid and the path show
 };
 // "side" (azimuth 90), "front" (180), "top" (azimuth 90, elevation 90) or an azimuth in
-// degrees (elevation 15). Throws OptionError otherwise.
+// degrees in [-360, 360] (elevation 15). Throws OptionError otherwise.
 View parse_view(const std::string& text);
 
 // One BVH document to draw and its label (the file name).
