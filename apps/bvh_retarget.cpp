@@ -17,10 +17,15 @@ int main(int argc, char** argv) {
   app.add_option("--source-map", source_map,
                  "Humanoid mapping of IN (the \"humanoid\" object of bvh-info --json)");
   app.add_option("--target-map", target_map, "Humanoid mapping of the target");
+  bool force = false;
+  app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "bvh-retarget walk.bvh --to character.bvh -o character-walk.bvh\n"
                            "  motion-view walk.bvh character-walk.bvh -o view.html   # watch both");
   return strider::cli::run(app, argc, argv, [&] {
+    // Checked before any work: the output is none of the inputs and no file of another kind.
+    strider::check_output_path(output, {input, target, source_map, target_map},
+                               strider::FileKind::bvh, force);
     const auto source = strider::motion::read_bvh_file(input);
     const auto skeleton = strider::motion::read_bvh_file(target);
     auto map = [](const std::string& path) -> std::optional<nlohmann::json> {
