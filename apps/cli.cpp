@@ -1,7 +1,9 @@
 #include "cli.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -116,6 +118,19 @@ CLI::Validator number_in(double lo, double hi) {
       "NUMBER in [" + settings::format_number(lo) + ", " + settings::format_number(hi) + "]");
 }
 
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end)
+          return "'" + text + "' is not an integer in [0, 18446744073709551615]";
+        return "";
+      },
+      "INTEGER in [0, 18446744073709551615]");
+}
+
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   try {
     app.parse(argc, argv);
@@ -145,7 +160,11 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     print_error(e.what());
     status = kFailed;
   }
-  return check_stdout(status);
+  status = check_stdout(status);
+  // A failed run leaves nothing behind: not the output written before a later step (a report,
+  // the stdout summary, an export) failed.
+  if (status != kOk) remove_committed_outputs();
+  return status;
 }
 
 }  // namespace strider::cli

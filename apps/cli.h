@@ -21,7 +21,9 @@ void add_common(CLI::App& app, const std::string& example);
 
 // Parses argv into `app` and runs `body`. Help and version print and return 0; a usage error
 // prints "error: ..." and returns 2; an exception from `body` prints "error: what()" and
-// returns 1. Otherwise returns what `body` returns.
+// returns 1. Otherwise returns what `body` returns. Standard output is flushed and checked at the
+// end (a write error fails the run); a run that fails removes the files and directories it has
+// committed (strider::committed_outputs, fileio.h).
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 // The directory of the documented defaults (configs/: prep.json, skeletons/ ...): the
@@ -40,6 +42,10 @@ void print_error(const std::string& message);
 // A check for a numeric option: the whole text is a finite number in [lo, hi] (NaN and "1e999"
 // are refused, and the message is short).
 CLI::Validator number_in(double lo, double hi);
+
+// A check for a seed or count option: the whole text is a decimal integer in [0, 2^64 - 1] ("-1",
+// which CLI11 would wrap to 2^64 - 1, and "18446744073709551616" are refused).
+CLI::Validator unsigned_integer();
 
 // A CLI11 check that accepts what `parse` accepts and reports its message otherwise, so that a
 // bad value is a usage error (exit code 2) with the library's own words.

@@ -4,12 +4,14 @@ add_executable(strider_reliability_tests ${CMAKE_SOURCE_DIR}/tests/motion/main.c
   test_reliability.cpp)
 target_link_libraries(strider_reliability_tests PRIVATE strider_synth Catch2::Catch2
   strider_warnings)
+target_compile_definitions(strider_reliability_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
+  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(strider_reliability_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_reliability_tests TEST_PREFIX "reliability."
   PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 set(hostile_work ${CMAKE_CURRENT_BINARY_DIR}/work)
-foreach(tool bvh-info bvh-edit motion-prep motion-train motion-eval motion-repair motion-synth
+foreach(tool bvh-info bvh-edit bvh-retarget motion-prep motion-train motion-eval motion-repair motion-synth
     motion-render motion-bench)
   add_test(NAME hostile_${tool}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${tool} $<TARGET_FILE_DIR:bvh-info>
