@@ -39,12 +39,7 @@ std::regex compile_label_regex(const std::string& pattern, const std::string& wh
 // Throws SettingsError naming `where` unless `regex` compiles and has the groups named.
 void check_label_rule(const std::string& regex, int content_group, int style_group,
                       const std::string& where) {
-  std::size_t groups = 0;
-  try {
-    groups = compile_label_regex(regex, where).mark_count();
-  } catch (const std::regex_error& e) {
-    throw settings::SettingsError(where + ": label_regex: " + e.what());
-  }
+  const std::size_t groups = compile_label_regex(regex, where).mark_count();
   if (std::size_t(content_group) > groups || std::size_t(style_group) > groups)
     throw settings::SettingsError(
         where + ": content_group and style_group must be groups of label_regex (it has " +
