@@ -39,6 +39,23 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 
+# Data-parallel training and preparation over MPI (common/include/strider/common/parallel.h):
+# on by default when OpenMPI is installed (Debian: libopenmpi-dev, openmpi-bin). FindMPI's C
+# component needs the C compiler.
+enable_language(C)
+find_package(MPI COMPONENTS C QUIET)
+set(strider_mpi_default OFF)
+if(MPI_C_FOUND AND EXISTS "${MPI_C_HEADER_DIR}/mpi.h")
+  file(STRINGS "${MPI_C_HEADER_DIR}/mpi.h" strider_ompi REGEX "define OMPI_MAJOR_VERSION")
+  if(strider_ompi)
+    set(strider_mpi_default ON)
+  endif()
+endif()
+option(STRIDER_MPI "Data-parallel training and preparation over MPI" ${strider_mpi_default})
+if(STRIDER_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
+
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/strider/version.h @ONLY)
 add_library(strider_version INTERFACE)
 target_include_directories(strider_version INTERFACE ${CMAKE_BINARY_DIR}/generated)

@@ -1,6 +1,7 @@
 add_library(strider_cli STATIC cli.cpp)
 target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_common strider_version PRIVATE strider_warnings)
+target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_common strider_version
+  PRIVATE strider_parallel strider_warnings)
 target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
   STRIDER_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt")
 
@@ -13,8 +14,8 @@ strider_tool(bvh-info bvh_info.cpp)
 strider_tool(bvh-edit bvh_edit.cpp)
 strider_tool(bvh-retarget bvh_retarget.cpp)
 strider_tool(motion-bench motion_bench.cpp strider_nn strider_synth)
-strider_tool(motion-prep motion_prep.cpp)
-strider_tool(motion-train motion_train.cpp strider_synth)
+strider_tool(motion-prep motion_prep.cpp strider_parallel)
+strider_tool(motion-train motion_train.cpp strider_synth strider_parallel)
 strider_tool(motion-eval motion_eval.cpp strider_synth)
 strider_tool(motion-repair motion_repair.cpp strider_synth)
 strider_tool(motion-synth motion_synth.cpp strider_synth)

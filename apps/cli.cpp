@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "strider/common/fileio.h"
+#include "strider/common/parallel.h"
 #include "strider/version.h"
 
 namespace strider::cli {
@@ -132,11 +133,13 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   auto logger = spdlog::stderr_logger_st("strider");
   logger->set_pattern("%n: %l: %v");
   spdlog::set_default_logger(logger);
-  spdlog::set_level(verbosity > 0   ? spdlog::level::debug
-                    : verbosity < 0 ? spdlog::level::err
-                                    : spdlog::level::info);
   int status = kFailed;
   try {
+    // Under an MPI launcher every rank runs this; rank 0 alone logs more than errors.
+    parallel::start(&argc, &argv);
+    spdlog::set_level(verbosity < 0 || parallel::rank() > 0 ? spdlog::level::err
+                      : verbosity > 0                       ? spdlog::level::debug
+                                                            : spdlog::level::info);
     status = body();
   } catch (const strider::UsageError& e) {
     print_error(e.what());
@@ -145,7 +148,11 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     print_error(e.what());
     status = kFailed;
   }
-  return check_stdout(status);
+  status = check_stdout(status);
+  // A failed rank ends the others, which may be waiting for it in a collective.
+  if (status != kOk) parallel::abort_all(status);
+  parallel::stop();
+  return status;
 }
 
 }  // namespace strider::cli

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/parallel.h"
 #include "strider/common/timing.h"
 #include "strider/synth/train.h"
 
@@ -52,6 +53,10 @@ int main(int argc, char** argv) {
       read.push_back(config.output);
       strider::check_output_path(report, read, strider::FileKind::json, force);
     }
+    // Under mpirun every rank trains; rank 0 alone shows progress and writes the files.
+    const int ranks = strider::parallel::size();
+    const std::string layout = strider::parallel::layout(ranks, config.threads);
+    spdlog::info("training the {} stage on {}", to_string(config.stage), layout);
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
     const strider::Stopwatch watch;
     long long batches_run = 0;
@@ -83,8 +88,12 @@ int main(int argc, char** argv) {
         !summary.has_gait)
       spdlog::warn("{}: no gait model ({}); synthesis from a path spec will refuse this model",
                    config.output, summary.gait_missing);
+    if (strider::parallel::rank() > 0) return strider::cli::kOk;
     strider::cli::write_report(report, {{"config", settings.to_json(config)},
                                         {"resumed", resume},
+                                        {"ranks", ranks},
+                                        {"threads_per_rank", config.threads},
+                                        {"layout", layout},
                                         {"output", config.output},
                                         {"epochs", epochs}});
     return strider::cli::kOk;

@@ -5,7 +5,7 @@
 # Idempotent: only missing packages are installed.
 set -euo pipefail
 
-packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev libgif-dev libwebp-dev python3)
+packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev libgif-dev libwebp-dev python3 libopenmpi-dev openmpi-bin)
 for arg in "$@"; do
   case "$arg" in
     --blender) packages+=(blender) ;;

@@ -65,3 +65,18 @@ add_subdirectory(hostile)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
   add_subdirectory(blender)
 endif()
+
+# Data-parallel training and preparation under mpirun (built with STRIDER_MPI only).
+if(STRIDER_MPI)
+  add_executable(strider_mpi_tests motion/main.cpp mpi/test_mpi.cpp)
+  target_link_libraries(strider_mpi_tests PRIVATE strider_nn strider_common Catch2::Catch2
+    strider_warnings)
+  target_compile_definitions(strider_mpi_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
+    STRIDER_MPIEXEC="${MPIEXEC_EXECUTABLE}" STRIDER_MOTION_TRAIN="$<TARGET_FILE:motion-train>"
+    STRIDER_MOTION_PREP="$<TARGET_FILE:motion-prep>")
+  # GCC 12 reports false -Wrestrict overlaps inside std::string concatenation (GCC bug 105329).
+  target_compile_options(strider_mpi_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  add_dependencies(strider_mpi_tests motion-train motion-prep)
+  catch_discover_tests(strider_mpi_tests TEST_PREFIX "mpi." PROPERTIES ENVIRONMENT
+    "${STRIDER_TEST_ENV}" RUN_SERIAL TRUE)
+endif()

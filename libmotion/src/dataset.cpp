@@ -36,32 +36,54 @@ std::vector<Window> make_windows(const Features& f, int source, int window, int 
   return out;
 }
 
-Normalisation compute_normalisation(const std::vector<Window>& windows) {
-  if (windows.empty()) throw std::invalid_argument("no windows to normalise");
-  const int C = windows[0].channels;
-  const FeatureLayout layout = FeatureLayout::of_channels(C);
-  const int positions = layout.root;  // the position channels come first
-  Normalisation n;
-  n.mean.assign(std::size_t(C), 0.0);
-  n.std.assign(std::size_t(C), 1.0);
-  std::vector<double> sum(std::size_t(C), 0.0), sq(std::size_t(C), 0.0);
-  double count = 0;
-  for (const auto& w : windows)
+Moments window_moments(const std::vector<Window>& windows, std::size_t from, std::size_t to) {
+  Moments m;
+  if (from >= to) return m;
+  const int C = windows[from].channels;
+  m.sum.assign(std::size_t(C), 0.0);
+  m.squares.assign(std::size_t(C), 0.0);
+  for (std::size_t i = from; i < to; ++i) {
+    const Window& w = windows[i];
+    if (w.channels != C) throw std::invalid_argument("windows of different channel counts");
     for (int t = 0; t < w.frames; ++t) {
       if (w.mask[std::size_t(t)] == 0) continue;
-      count += 1;
+      m.frames += 1;
       for (int c = 0; c < C; ++c) {
         const double v = w.values[std::size_t(c) * w.frames + t];
-        sum[std::size_t(c)] += v;
-        sq[std::size_t(c)] += v * v;
+        m.sum[std::size_t(c)] += v;
+        m.squares[std::size_t(c)] += v * v;
       }
     }
+  }
+  return m;
+}
+
+Normalisation normalisation_of(const std::vector<Moments>& moments) {
+  if (moments.empty()) throw std::invalid_argument("no windows to normalise");
+  const std::size_t C = moments[0].sum.size();
+  Moments all;
+  all.sum.assign(C, 0.0);
+  all.squares.assign(C, 0.0);
+  for (const Moments& m : moments) {
+    if (m.sum.size() != C || m.squares.size() != C)
+      throw std::invalid_argument("moments of different channel counts");
+    all.frames += m.frames;
+    for (std::size_t c = 0; c < C; ++c) {
+      all.sum[c] += m.sum[c];
+      all.squares[c] += m.squares[c];
+    }
+  }
+  const double count = all.frames;
   if (count == 0) throw std::invalid_argument("no real frames to normalise");
-  std::vector<double> var(static_cast<std::size_t>(C));
-  for (int c = 0; c < C; ++c) {
-    n.mean[std::size_t(c)] = sum[std::size_t(c)] / count;
-    var[std::size_t(c)] =
-        std::max(0.0, sq[std::size_t(c)] / count - n.mean[std::size_t(c)] * n.mean[std::size_t(c)]);
+  const FeatureLayout layout = FeatureLayout::of_channels(int(C));
+  const int positions = layout.root;  // the position channels come first
+  Normalisation n;
+  n.mean.assign(C, 0.0);
+  n.std.assign(C, 1.0);
+  std::vector<double> var(C);
+  for (std::size_t c = 0; c < C; ++c) {
+    n.mean[c] = all.sum[c] / count;
+    var[c] = std::max(0.0, all.squares[c] / count - n.mean[c] * n.mean[c]);
   }
   double shared = 0;
   for (int c = 0; c < positions; ++c) shared += var[std::size_t(c)];
@@ -69,11 +91,16 @@ Normalisation compute_normalisation(const std::vector<Window>& windows) {
   for (int c = 0; c < positions; ++c) n.std[std::size_t(c)] = shared > 0 ? shared : 1.0;
   for (int c = layout.root; c < layout.contacts; ++c)
     n.std[std::size_t(c)] = var[std::size_t(c)] > 0 ? std::sqrt(var[std::size_t(c)]) : 1.0;
-  for (int c = layout.contacts; c < C; ++c) {
-    n.mean[std::size_t(c)] = 0.5;
-    n.std[std::size_t(c)] = 0.5;
+  for (std::size_t c = std::size_t(layout.contacts); c < C; ++c) {
+    n.mean[c] = 0.5;
+    n.std[c] = 0.5;
   }
   return n;
+}
+
+Normalisation compute_normalisation(const std::vector<Window>& windows) {
+  if (windows.empty()) throw std::invalid_argument("no windows to normalise");
+  return normalisation_of({window_moments(windows, 0, windows.size())});
 }
 
 void normalise(Window& w, const Normalisation& n) {
@@ -99,13 +126,16 @@ void denormalise(Window& w, const Normalisation& n) {
 namespace strider::motion {
 
 namespace {
+// Format 2 added the per-take moments ("stats.takes") and the shard header; format 1 still loads.
 constexpr TensorFileKind kClipsKind{{'S', 'T', 'R', 'I', 'D', 'R', 'C', 'L'},
-                                    1,
+                                    2,
                                     "clip set",
                                     "pass a clips.bin written by motion-prep"};
-}
+}  // namespace
 
-void save_clips(const ClipSet& clips, const std::string& path) {
+namespace {
+
+TensorFile clips_file(const ClipSet& clips) {
   TensorFile file(kClipsKind);
   const auto n = std::int64_t(clips.windows.size()), c = std::int64_t(clips.channels),
              w = std::int64_t(clips.window);
@@ -141,8 +171,29 @@ void save_clips(const ClipSet& clips, const std::string& path) {
   file.put("mask", {n, w}, mask.data());
   file.put("stats.mean", {c}, clips.stats.mean.data());
   file.put("stats.std", {c}, clips.stats.std.data());
-  file.save(path);
+  if (!clips.take_moments.empty()) {
+    std::vector<double> takes;
+    for (const Moments& m : clips.take_moments) {
+      if (m.sum.size() != std::size_t(c) || m.squares.size() != std::size_t(c))
+        throw std::invalid_argument("save_clips: take moments of another channel count");
+      takes.push_back(m.frames);
+      takes.insert(takes.end(), m.sum.begin(), m.sum.end());
+      takes.insert(takes.end(), m.squares.begin(), m.squares.end());
+    }
+    file.put("stats.takes", {std::int64_t(clips.take_moments.size()), 1 + 2 * c}, takes.data());
+  }
+  if (clips.shard.count > 0)
+    file.meta["shard"] = {{"index", clips.shard.index},
+                          {"count", clips.shard.count},
+                          {"first_take", clips.shard.first_take},
+                          {"takes", clips.shard.takes}};
+  return file;
 }
+
+}  // namespace
+
+void save_clips(const ClipSet& clips, const std::string& path) { clips_file(clips).save(path); }
+std::string serialize_clips(const ClipSet& clips) { return clips_file(clips).serialize(); }
 
 namespace {
 
@@ -222,11 +273,47 @@ void check_clip_values(const std::vector<float>& values, const std::vector<float
                             " are not finite with a positive std");
 }
 
-}  // namespace
+// The per-take moments and the shard header (format 2): finite, of the set's channels, one row per
+// take its windows come from.
+void read_take_moments(const TensorFile& file, const std::string& path, ClipSet& clips) {
+  auto fail = [&](const std::string& what) { return TensorFileError(path + ": " + what); };
+  if (file.meta.contains("shard")) {
+    const auto& s = file.meta.at("shard");
+    clips.shard = {s.at("index").get<int>(), s.at("count").get<int>(),
+                   s.at("first_take").get<int>(), s.at("takes").get<int>()};
+    if (clips.shard.count < 1 || clips.shard.index < 0 || clips.shard.index >= clips.shard.count ||
+        clips.shard.first_take < 0 || clips.shard.first_take > clips.shard.takes)
+      throw fail("bad clip set header: 'shard' is not a shard K of N");
+  }
+  if (!file.has("stats.takes")) {
+    if (clips.shard.count > 0) throw fail("clip set shard has no tensor 'stats.takes'");
+    return;
+  }
+  const auto& shape = file.tensor("stats.takes").shape;
+  const std::int64_t c = clips.channels;
+  if (shape.size() != 2 || shape[1] != 1 + 2 * c)
+    throw fail("clip set tensor 'stats.takes' has shape " + shape_text(shape) + ", not [takes, " +
+               std::to_string(1 + 2 * c) + "]");
+  const auto rows = file.values<double>("stats.takes");
+  for (double v : rows)
+    if (!std::isfinite(v)) throw fail("clip set statistics 'stats.takes' hold NaN or Inf");
+  const int first = clips.shard.first_take, takes = int(shape[0]);
+  if (clips.shard.count > 0 && first + takes > clips.shard.takes)
+    throw fail("clip set shard holds more takes than its header's " +
+               std::to_string(clips.shard.takes));
+  for (const Window& w : clips.windows)
+    if (w.source < first || w.source >= first + takes)
+      throw fail("clip set window of take " + std::to_string(w.source) +
+                 " has no row in 'stats.takes' (takes " + std::to_string(first) + " to " +
+                 std::to_string(first + takes - 1) + ")");
+  for (int t = 0; t < takes; ++t) {
+    const double* row = rows.data() + std::size_t(t) * std::size_t(1 + 2 * c);
+    clips.take_moments.push_back({row[0], std::vector<double>(row + 1, row + 1 + c),
+                                  std::vector<double>(row + 1 + c, row + 1 + 2 * c)});
+  }
+}
 
-ClipSet load_clips(const std::string& path) {
-  TensorFile file(kClipsKind);
-  file.load(path);
+ClipSet clips_of(const TensorFile& file, const std::string& path) {
   check_clip_header(file, path);
   ClipSet clips;
   try {
@@ -263,10 +350,25 @@ ClipSet load_clips(const std::string& path) {
       win.mask.assign(mask.begin() + i * w, mask.begin() + (i + 1) * w);
       clips.windows.push_back(std::move(win));
     }
+    read_take_moments(file, path, clips);
   } catch (const nlohmann::json::exception& e) {
     throw TensorFileError(path + ": bad clip set header: " + e.what());
   }
   return clips;
+}
+
+}  // namespace
+
+ClipSet load_clips(const std::string& path) {
+  TensorFile file(kClipsKind);
+  file.load(path);
+  return clips_of(file, path);
+}
+
+ClipSet parse_clips(const std::string& bytes, const std::string& source) {
+  TensorFile file(kClipsKind);
+  file.parse(bytes, source);
+  return clips_of(file, source);
 }
 
 double padding_share(const ClipSet& clips) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <set>
@@ -160,18 +161,25 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonProfil
 
 }  // namespace
 
-ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
-                      const PrepConfig& config, const std::function<void(int, int)>& progress) {
+namespace {
+
+// Takes [first, last) of `files`, with their per-take moments; statistics from those moments.
+ClipSet prepare_range(const std::vector<std::string>& files, std::size_t first, std::size_t last,
+                      const SkeletonProfile& profile, const PrepConfig& config,
+                      const std::function<void(int, int)>& progress) {
   if (files.empty()) throw std::runtime_error("no BVH files to prepare");
   const std::regex labels(config.label_regex);
   const auto pairs = profile_mirror_pairs(profile);
-  const int n = int(files.size());
-  std::vector<TakeResult> results(files.size());
+  const int n = int(last - first);
+  std::vector<TakeResult> results(static_cast<std::size_t>(n));
+  std::vector<Moments> moments(static_cast<std::size_t>(n));
   int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i) {
-    results[std::size_t(i)] =
-        prepare_take(files[std::size_t(i)], i, profile, config, labels, pairs);
+    const std::size_t take = first + std::size_t(i);
+    auto& r = results[std::size_t(i)];
+    r = prepare_take(files[take], int(take), profile, config, labels, pairs);
+    if (r.error.empty()) moments[std::size_t(i)] = window_moments(r.windows, 0, r.windows.size());
 #pragma omp atomic
     ++done;
     if (progress && omp_get_thread_num() == 0) {
@@ -200,8 +208,117 @@ ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfi
       clips.labels.push_back(std::move(r.labels[k]));
     }
   }
-  clips.stats = compute_normalisation(clips.windows);
+  // Take by take, so that shards merge into exactly these statistics (merge_shards).
+  clips.take_moments = std::move(moments);
+  clips.stats = normalisation_of(clips.take_moments);
   return clips;
+}
+
+}  // namespace
+
+ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
+                      const PrepConfig& config, const std::function<void(int, int)>& progress) {
+  return prepare_range(files, 0, files.size(), profile, config, progress);
+}
+
+ShardSpec parse_shard(const std::string& text) {
+  ShardSpec s;
+  const auto slash = text.find('/');
+  auto whole = [](const std::string& t, int& out) {
+    if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    out = std::stoi(t);
+    return true;
+  };
+  if (slash == std::string::npos || !whole(text.substr(0, slash), s.index) ||
+      !whole(text.substr(slash + 1), s.count) || s.count < 1 || s.count > 100000 ||
+      s.index >= s.count)
+    throw std::invalid_argument("'" + text + "' is not a shard K/N with 0 <= K < N <= 100000");
+  return s;
+}
+
+ClipSet prepare_shard(const std::vector<std::string>& files, const SkeletonProfile& profile,
+                      const PrepConfig& config, ShardSpec shard,
+                      const std::function<void(int, int)>& progress) {
+  const std::size_t n = files.size(), k = std::size_t(shard.index), N = std::size_t(shard.count);
+  const std::size_t first = k * n / N, last = (k + 1) * n / N;
+  if (first == last)
+    throw std::runtime_error("shard " + std::to_string(shard.index) + "/" +
+                             std::to_string(shard.count) + " has no takes: there are only " +
+                             std::to_string(n) + " takes for " + std::to_string(shard.count) +
+                             " shards");
+  ClipSet clips = prepare_range(files, first, last, profile, config, progress);
+  clips.shard = {shard.index, shard.count, int(first), int(n)};
+  return clips;
+}
+
+ClipSet merge_shards(std::vector<ClipSet> shards, const std::vector<std::string>& names) {
+  if (shards.empty()) throw std::runtime_error("no shards to merge");
+  std::vector<std::size_t> order(shards.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (shards[i].shard.count == 0)
+      throw std::runtime_error(names.at(i) +
+                               ": is a whole clip set, not a shard (motion-prep --shard K/N)");
+    order[i] = i;
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return shards[a].shard.index < shards[b].shard.index;
+  });
+  const ClipSet& head = shards[order[0]];
+  const int count = head.shard.count, takes = head.shard.takes;
+  if (int(shards.size()) != count || head.shard.index != 0) {
+    std::string have;
+    for (std::size_t i : order) {
+      have += ' ';
+      have += std::to_string(shards[i].shard.index);
+    }
+    throw std::runtime_error("the shards given are" + have + " of " + std::to_string(count) +
+                             ": each of 0 to " + std::to_string(count - 1) +
+                             " is needed exactly once");
+  }
+  ClipSet all;
+  int next_take = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    ClipSet& s = shards[order[k]];
+    const std::string& name = names.at(order[k]);
+    if (s.shard.index != int(k))
+      throw std::runtime_error(name + ": shard " + std::to_string(s.shard.index) +
+                               " is given twice");
+    const auto differs = [&](const char* what) {
+      return std::runtime_error(name + ": shard " + std::to_string(s.shard.index) +
+                                " is not of the same preparation as " + names.at(order[0]) + " (" +
+                                what + " differs)");
+    };
+    if (s.shard.count != count || s.shard.takes != takes) throw differs("the shard count");
+    if (s.config != head.config) throw differs("the prep config");
+    if (s.profile != head.profile || s.profile_definition != head.profile_definition)
+      throw differs("the skeleton profile");
+    if (s.skeleton != head.skeleton) throw differs("the first take's skeleton");
+    if (s.fps != head.fps || s.window != head.window || s.stride != head.stride ||
+        s.channels != head.channels)
+      throw differs("the frame rate, window or channels");
+    if (s.shard.first_take != next_take) throw differs("the list of takes");
+    next_take += int(s.take_moments.size());
+    if (k == 0) {
+      all.profile = s.profile;
+      all.profile_definition = s.profile_definition;
+      all.skeleton = s.skeleton;
+      all.fps = s.fps;
+      all.window = s.window;
+      all.stride = s.stride;
+      all.channels = s.channels;
+      all.config = s.config;
+    }
+    std::move(s.windows.begin(), s.windows.end(), std::back_inserter(all.windows));
+    std::move(s.labels.begin(), s.labels.end(), std::back_inserter(all.labels));
+    std::move(s.take_moments.begin(), s.take_moments.end(), std::back_inserter(all.take_moments));
+  }
+  if (next_take != takes)
+    throw std::runtime_error(names.at(order.back()) + ": the shards hold " +
+                             std::to_string(next_take) + " takes, not the " +
+                             std::to_string(takes) + " their headers name");
+  all.stats = normalisation_of(all.take_moments);
+  return all;
 }
 
 std::string clip_statistics(const ClipSet& clips) {

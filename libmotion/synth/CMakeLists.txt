@@ -3,7 +3,7 @@
 # strider_nn.
 add_library(strider_synth src/train.cpp src/eval.cpp src/gait.cpp src/model.cpp src/model_check.cpp src/constraints.cpp src/hidden.cpp src/repair.cpp src/synth.cpp src/bench_synth.cpp src/path.cpp)
 target_include_directories(strider_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(strider_synth PUBLIC strider_motion strider_nn PRIVATE Eigen3::Eigen strider_warnings)
+target_link_libraries(strider_synth PUBLIC strider_motion strider_nn PRIVATE Eigen3::Eigen strider_parallel strider_warnings)
 target_compile_options(strider_synth PRIVATE -Wno-maybe-uninitialized)
 find_package(OpenMP REQUIRED)
 target_link_libraries(strider_synth PRIVATE OpenMP::OpenMP_CXX)

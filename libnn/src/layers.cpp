@@ -12,6 +12,7 @@ namespace strider::nn {
 namespace {
 
 int g_threads = 1;
+BatchShard g_shard;
 
 template <class T>
 using RowMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -86,7 +87,29 @@ void check_shape(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("tensor shape mismatch in ") + what);
 }
 
+// The values of the whole batch before and after a tensor of `batch` samples of `per` values each
+// under the current shard (none without a shard).
+struct Extent {
+  std::size_t before = 0, after = 0;
+};
+Extent shard_extent(int batch, std::size_t per) {
+  if (g_shard.total == 0) return {};
+  if (g_shard.first < 0 || batch < 0 || g_shard.first + batch > g_shard.total)
+    throw std::invalid_argument(
+        "a batch of " + std::to_string(batch) + " samples does not fit its shard (from sample " +
+        std::to_string(g_shard.first) + " of " + std::to_string(g_shard.total) + ")");
+  return {std::size_t(g_shard.first) * per,
+          std::size_t(g_shard.total - g_shard.first - batch) * per};
+}
+
+void skip_draws(Rng& rng, std::size_t draws) {
+  for (std::size_t i = 0; i < draws; ++i) rng.next_u64();
+}
+
 }  // namespace
+
+void set_batch_shard(BatchShard shard) { g_shard = shard; }
+BatchShard batch_shard() { return g_shard; }
 
 void set_threads(int n) {
   g_threads = std::max(1, n);
@@ -273,12 +296,15 @@ void Unpool2<T>::forward(const Tensor<T>& h, Tensor<T>& y, Rng& rng) {
     return;
   }
   slot_.resize(h.size());
+  const Extent shard = shard_extent(h.batch, std::size_t(h.channels) * h.frames);
+  skip_draws(rng, shard.before);
   for (std::size_t i = 0; i < h.size(); ++i) {
     const int s = int(rng.next_u64() >> 63);
     slot_[i] = std::uint8_t(s);
     out[2 * i + s] = h.data[i];
     out[2 * i + 1 - s] = T(0);
   }
+  skip_draws(rng, shard.after);
 }
 
 template <class T>
@@ -358,12 +384,20 @@ void Dropout<T>::forward(const Tensor<T>& x, Tensor<T>& y, bool train, Rng& rng)
   mask_.resize(x.size());
   const T keep = T(1.0 / (1.0 - p_));
   // Draw in 24-bit steps: two draws per 64-bit number, the same stream for float and double.
+  // Value g of the whole batch takes the high half of number g / 2 when g is even, the low half
+  // when odd.
   const auto threshold = std::uint64_t(p_ * double(1u << 24));
-  for (std::size_t i = 0; i < x.size(); i += 2) {
-    const std::uint64_t r = rng.next_u64();
-    mask_[i] = ((r >> 40) >= threshold) ? keep : T(0);
-    if (i + 1 < x.size()) mask_[i + 1] = (((r >> 16) & 0xffffff) >= threshold) ? keep : T(0);
+  const Extent shard = shard_extent(x.batch, std::size_t(x.channels) * x.frames);
+  const std::size_t start = shard.before, end = start + x.size(), all = end + shard.after;
+  skip_draws(rng, start / 2);
+  std::uint64_t r = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const std::size_t g = start + i;
+    if (g % 2 == 0 || i == 0) r = rng.next_u64();
+    const std::uint64_t bits = g % 2 == 0 ? r >> 40 : (r >> 16) & 0xffffff;
+    mask_[i] = bits >= threshold ? keep : T(0);
   }
+  skip_draws(rng, (all + 1) / 2 - (x.size() > 0 ? (end + 1) / 2 : start / 2));
   for (std::size_t i = 0; i < x.size(); ++i) y.data[i] = x.data[i] * mask_[i];
 }
 

@@ -13,15 +13,17 @@ using RowMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
 
 template <class T>
 double masked_mse(const Tensor<T>& y, const Tensor<T>& target, const std::vector<Same<T>>& mask,
-                  Tensor<Same<T>>* dy) {
+                  Tensor<Same<T>>* dy, double weight) {
   if (!y.same_shape(target)) throw std::invalid_argument("masked_mse: shapes differ");
   const bool masked = !mask.empty();
   if (masked && mask.size() != std::size_t(y.batch) * y.frames)
     throw std::invalid_argument("masked_mse: mask must have batch x frames entries");
-  double weight = 0;
-  for (int b = 0; b < y.batch; ++b)
-    for (int t = 0; t < y.frames; ++t)
-      weight += masked ? double(mask[std::size_t(b) * y.frames + t]) : 1.0;
+  if (weight < 0) {
+    weight = 0;
+    for (int b = 0; b < y.batch; ++b)
+      for (int t = 0; t < y.frames; ++t)
+        weight += masked ? double(mask[std::size_t(b) * y.frames + t]) : 1.0;
+  }
   const double denom = weight * y.channels;
   if (dy) dy->reshape(y.batch, y.channels, y.frames);
   double sum = 0;
@@ -111,7 +113,7 @@ double squared_distance(const Tensor<T>& h, const Tensor<T>& target, double beta
 
 #define STRIDER_LOSS_INSTANTIATE(T)                                                          \
   template double masked_mse<T>(const Tensor<T>&, const Tensor<T>&, const std::vector<T>&,   \
-                                Tensor<T>*);                                                 \
+                                Tensor<T>*, double);                                         \
   template double l1_penalty<T>(const std::vector<Parameter<T>*>&, double);                  \
   template void gram<T>(const Tensor<T>&, std::vector<T>&);                                  \
   template double gram_loss<T>(const Tensor<T>&, const std::vector<T>&, double, Tensor<T>*); \

@@ -99,3 +99,49 @@ TEST_CASE("write_file_atomic writes through to a device instead of replacing it"
   write_file_atomic("/dev/null", "discarded");
   CHECK(std::filesystem::is_character_file("/dev/null"));
 }
+
+TEST_CASE("shards merged give the file of one run over all the takes, byte for byte",
+          "[prep][data]") {
+  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const auto config = prep_settings().load(kConfigs + "/prep.json");
+  const auto files = golden_bandai();  // 4 takes
+  const auto whole = prepare_clips(files, profile, config);
+  REQUIRE(whole.take_moments.size() == 4);
+  // Shards 0..2 of 3: takes [0, 1), [1, 2), [2, 4); merged in any order.
+  std::vector<ClipSet> shards;
+  for (int k : {2, 0, 1}) shards.push_back(prepare_shard(files, profile, config, {k, 3}));
+  CHECK(shards[0].shard.first_take == 2);
+  CHECK(shards[0].take_moments.size() == 2);
+  CHECK(shards[0].windows.front().source == 2);     // sources count in the whole list
+  CHECK(shards[0].stats.mean != whole.stats.mean);  // a shard's own statistics
+  const std::vector<std::string> names = {"s2", "s0", "s1"};
+  const auto merged = merge_shards(shards, names);
+  CHECK(serialize_clips(merged) == serialize_clips(whole));
+  // Each take's moments are its windows' own: frames 2 x 134 for the first (mirrored too).
+  CHECK(whole.take_moments[0].frames == 268);
+  // The shard header and the moments survive a file.
+  const auto back = parse_clips(serialize_clips(shards[0]), "shard");
+  CHECK(back.shard.index == 2);
+  CHECK(back.shard.count == 3);
+  CHECK(back.shard.takes == 4);
+  CHECK(serialize_clips(back) == serialize_clips(shards[0]));
+
+  CHECK_THROWS_WITH(merge_shards({shards[0], shards[1]}, {"s2", "s0"}),
+                    "the shards given are 0 2 of 3: each of 0 to 2 is needed exactly once");
+  CHECK_THROWS_WITH(merge_shards({shards[1], shards[1], shards[2]}, {"a", "b", "c"}),
+                    "b: shard 0 is given twice");
+  CHECK_THROWS_WITH(merge_shards({whole}, {"all.bin"}),
+                    "all.bin: is a whole clip set, not a shard (motion-prep --shard K/N)");
+  auto other = config;
+  other.stride = 60;
+  auto foreign = shards;
+  foreign[2] = prepare_shard(files, profile, other, {1, 3});
+  CHECK_THROWS_WITH(merge_shards(foreign, names),
+                    "s1: shard 1 is not of the same preparation as s0 (the prep config differs)");
+  CHECK_THROWS_WITH(prepare_shard(files, profile, config, {4, 5}),
+                    "shard 4/5 has no takes: there are only 4 takes for 5 shards");
+  CHECK(parse_shard("3/8").index == 3);
+  CHECK(parse_shard("3/8").count == 8);
+  for (const char* bad : {"8/8", "1", "a/2", "-1/2", "1/0", "1/2/3", ""})
+    CHECK_THROWS_AS(parse_shard(bad), std::invalid_argument);
+}

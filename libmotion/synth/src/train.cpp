@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "strider/common/fileio.h"
+#include "strider/common/parallel.h"
 #include "strider/motion/dataset.h"
 #include "strider/nn/adam.h"
 #include "strider/nn/checkpoint.h"
@@ -38,7 +39,8 @@ const settings::Schema<TrainConfig>& train_settings() {
         .integer("width", &TrainConfig::width, 1, 255, "Convolution width (frames)")
         .integer("epochs", &TrainConfig::epochs, 1, 100000, "Epochs to train")
         .integer("batch", &TrainConfig::batch, 1, 65536, "Windows per mini-batch")
-        .integer("threads", &TrainConfig::threads, 1, 1024, "Threads")
+        .integer("threads", &TrainConfig::threads, 1, 1024,
+                 "Threads (of each rank, under mpirun: ranks x threads fill a node)")
         .number("learning_rate", &TrainConfig::learning_rate, 1e-9, 10, "Adam step size")
         .number("l1", &TrainConfig::l1, 0, 100, "Weight of the mean absolute weight")
         .number("dropout", &TrainConfig::dropout, 0, 0.95, "Dropout rate while training")
@@ -180,9 +182,16 @@ Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t se
 namespace {
 
 // One training run: the data, the networks being trained, the optimiser and the draws.
+//
+// Under mpirun every rank holds the whole run (data, weights, Adam state, generator) and they stay
+// equal: each rank takes its contiguous part of every mini-batch (the same mini-batches as one
+// process), the gradients of all parameters are summed over the ranks in one flat buffer, and
+// every rank takes the same Adam step. Rank 0 alone writes files.
 struct Run {
   const TrainConfig& config;
-  motion::ClipSet clips;  // normalised windows
+  int rank = parallel::rank(), ranks = parallel::size();
+  std::vector<float> flat;  // every parameter's gradient, then this rank's loss: one allreduce
+  motion::ClipSet clips;    // normalised windows
   Split split;
   bool regressor_stage;
   Rng rng;
@@ -249,6 +258,42 @@ void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_chan
   get_rng(ck, run.rng);
 }
 
+// The rank's contiguous part [first, first + count) of a mini-batch of `count` windows.
+std::pair<std::size_t, std::size_t> part_of(const Run& run, std::size_t count) {
+  const std::size_t first = count * std::size_t(run.rank) / std::size_t(run.ranks),
+                    next = count * std::size_t(run.rank + 1) / std::size_t(run.ranks);
+  return {first, next - first};
+}
+
+// While it lives, the layers see the rank's part of a batch of `count` from `first` (layers.h).
+struct ShardScope {
+  ShardScope(const Run& run, std::size_t first, std::size_t count) {
+    set_batch_shard({int(first), run.ranks > 1 ? int(count) : 0});
+  }
+  ~ShardScope() { set_batch_shard({}); }
+  ShardScope(const ShardScope&) = delete;
+  ShardScope& operator=(const ShardScope&) = delete;
+};
+
+// Sums every parameter's gradient and `loss` (this rank's part of the batch loss) over the
+// ranks: one MPI_Allreduce on one flat buffer. Nothing to do for one rank.
+void sum_over_ranks(Run& run, double& loss) {
+  if (run.ranks == 1) return;
+  std::size_t n = 1;
+  for (const auto* p : run.params) n += p->size();
+  run.flat.resize(n);
+  float* at = run.flat.data();
+  for (const auto* p : run.params) at = std::copy(p->grad.begin(), p->grad.end(), at);
+  *at = float(loss);
+  parallel::sum(run.flat.data(), n);
+  const float* from = run.flat.data();
+  for (auto* p : run.params) {
+    std::copy(from, from + p->size(), p->grad.begin());
+    from += p->size();
+  }
+  loss = *from;
+}
+
 // One pass over the shuffled training windows; returns the mean batch loss.
 double train_epoch(Run& run, const std::function<void(int, int, int, double)>& on_batch) {
   const TrainConfig& config = run.config;
@@ -256,48 +301,70 @@ double train_epoch(Run& run, const std::function<void(int, int, int, double)>& o
   shuffle(order, run.rng);
   const int batches =
       int((order.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
-  double sum = 0;
+  double sum = 0, exact = 0;  // exact: this rank's loss parts in double, summed once per epoch
   for (int b = 0; b < batches; ++b) {
     const std::size_t from = std::size_t(b) * std::size_t(config.batch);
     const std::size_t count = std::min(std::size_t(config.batch), order.size() - from);
-    fill_batch(run.clips, order, from, count, run.batch);
+    const auto [first, part] = part_of(run, count);
+    fill_batch(run.clips, order, from + first, part, run.batch);
+    // The whole batch's real frames, added in masked_mse's order, so that the ranks' parts of the
+    // loss add up to the loss of the batch.
+    double frames = 0;
+    for (std::size_t k = 0; k < count; ++k)
+      for (float m : run.clips.windows[std::size_t(order[from + k])].mask) frames += double(m);
     zero_grad(run.params);
-    const Tensor<float>& h = run.hidden_of(true);
-    const Tensor<float>& y = run.ae.decode(h, true, run.rng);
-    double loss = masked_mse(y, run.batch.x, run.batch.mask, &run.dy);
-    loss += l1_penalty(run.params, config.l1);
-    if (!std::isfinite(loss))
-      throw std::runtime_error("epoch " + std::to_string(run.epoch) + ": the loss is " +
-                               (std::isnan(loss) ? "NaN" : "infinite") +
-                               "; lower learning_rate in the config and start again");
-    run.dh.resize_zero(h.batch, h.channels, h.frames);
+    double loss = 0;
+    {
+      const ShardScope shard(run, first, count);
+      const Tensor<float>& h = run.hidden_of(true);
+      const Tensor<float>& y = run.ae.decode(h, true, run.rng);
+      loss = masked_mse(y, run.batch.x, run.batch.mask, &run.dy, frames);
+      run.dh.resize_zero(h.batch, h.channels, h.frames);
+    }
+    exact += loss;
+    const double l1 = l1_penalty(run.params, config.l1);
+    if (run.rank > 0) zero_grad(run.params);  // the penalty's gradient counts once, on rank 0
     run.ae.backward_decode(run.dy, &run.dh);
     if (run.regressor_stage)
       run.reg.backward(run.dh, nullptr);
     else
       run.ae.backward_encode(run.dh, nullptr);
+    sum_over_ranks(run, loss);
+    loss += l1;
+    exact += l1 / run.ranks;
+    if (!std::isfinite(loss))
+      throw std::runtime_error("epoch " + std::to_string(run.epoch) + ": the loss is " +
+                               (std::isnan(loss) ? "NaN" : "infinite") +
+                               "; lower learning_rate in the config and start again");
     run.adam.step(run.params, ++run.step);
     sum += loss;
     if (on_batch) on_batch(run.epoch, b + 1, batches, loss);
   }
-  return sum / batches;
+  if (run.ranks == 1) return sum / batches;
+  parallel::sum(&exact, 1);
+  return exact / batches;
 }
 
-// The masked MSE over the validation windows' real frames (0 without validation windows).
+// The masked MSE over the validation windows' real frames (0 without validation windows). Each
+// rank takes its part of every batch, as in training: the random slots of unpooling draw
+// (RandomSlot) even at inference, and the generator stays in step with one process's.
 double validate(Run& run) {
   const std::vector<int>& idx = run.split.validation;
-  double valid = 0, weight = 0;
+  double sums[2] = {0, 0};  // loss x frames, frames
   for (std::size_t from = 0; from < idx.size(); from += std::size_t(run.config.batch)) {
     const std::size_t count = std::min(std::size_t(run.config.batch), idx.size() - from);
-    fill_batch(run.clips, idx, from, count, run.batch);
+    const auto [first, part] = part_of(run, count);
+    fill_batch(run.clips, idx, from + first, part, run.batch);
+    const ShardScope shard(run, first, count);
     const Tensor<float>& h = run.hidden_of(false);
     double frames = 0;
     for (float m : run.batch.mask) frames += m;
-    valid +=
+    sums[0] +=
         masked_mse(run.ae.decode(h, false, run.rng), run.batch.x, run.batch.mask, nullptr) * frames;
-    weight += frames;
+    sums[1] += frames;
   }
-  return weight > 0 ? valid / weight : 0.0;
+  parallel::sum(sums, 2);
+  return sums[1] > 0 ? sums[0] / sums[1] : 0.0;
 }
 
 // The model file with this run's training state, and its loss CSV.
@@ -379,11 +446,11 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                            {"train", report.train_loss},
                            {"validation", report.validation_loss},
                            {"seconds", report.seconds}});
-    save_checkpoint(run);
+    if (run.rank == 0) save_checkpoint(run);
     if (on_epoch) on_epoch(report);
   }
   summary.complete = run.epoch == config.epochs;
-  if (run.regressor_stage && summary.complete) finish_model(run, summary);
+  if (run.regressor_stage && summary.complete && run.rank == 0) finish_model(run, summary);
   return summary;
 }
 

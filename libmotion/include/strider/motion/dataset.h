@@ -31,6 +31,19 @@ struct Normalisation {
   std::vector<double> mean, std;
 };
 Normalisation compute_normalisation(const std::vector<Window>& windows);
+
+// Per-channel sums over the real frames of some windows, in double: what a normalisation is
+// computed from, kept per take so that shards prepared apart merge into exactly the statistics
+// of one run (the same sums, added in the same order).
+struct Moments {
+  double frames = 0;
+  std::vector<double> sum, squares;  // per channel: sum of values, sum of squared values
+};
+// The moments of windows [from, to) of `windows` (all of one channel count).
+Moments window_moments(const std::vector<Window>& windows, std::size_t from, std::size_t to);
+// The normalisation of the moments added in order; throws std::invalid_argument for none, for
+// channel counts that differ or for no real frames.
+Normalisation normalisation_of(const std::vector<Moments>& moments);
 // (x - mean) / std in place, padding included.
 void normalise(Window& w, const Normalisation& n);
 void denormalise(Window& w, const Normalisation& n);
@@ -51,8 +64,9 @@ struct ClipLabel {
 // A prepared data set: windows in the network's layout with masks, labels and normalisation.
 // Stored as a tensor file (strider/common/tensor_file.h) with the magic "STRIDRCL": tensors
 // "windows" [N, channels, window] and "mask" [N, window] (not normalised), "stats.mean" and
-// "stats.std" [channels]; meta: profile, profile_definition, skeleton, fps, window, stride,
-// channels, config, labels.
+// "stats.std" [channels], and from format 2 "stats.takes" [takes, 1 + 2 channels] (each take's
+// Moments: frames, sums, sums of squares); meta: profile, profile_definition, skeleton, fps,
+// window, stride, channels, config, labels, and "shard" for one shard of a sharded preparation.
 struct ClipSet {
   std::string profile;
   // The profile itself (profile_to_json) and the first take's skeleton as BVH text (its first
@@ -66,6 +80,13 @@ struct ClipSet {
   std::vector<Window> windows;
   std::vector<ClipLabel> labels;  // one per window
   Normalisation stats;
+  // The moments of each take of the set, in take order (empty in a format 1 file).
+  std::vector<Moments> take_moments;
+  // Shard `index` of `count` (count 0: the set is whole) holds takes first_take ..
+  // first_take + take_moments.size() - 1 of the `takes` of the whole preparation.
+  struct Shard {
+    int index = 0, count = 0, first_take = 0, takes = 0;
+  } shard;
 };
 void save_clips(const ClipSet& clips, const std::string& path);
 // What a clip set's header may say: frame rate, window length (even: the networks pool pairs of
@@ -77,6 +98,10 @@ inline constexpr int kMinClipWindow = 2, kMaxClipWindow = 100000;
 // 3 * (J + 1) + 7 of its profile (J joints) or with the tensors' shapes, NaN or Inf values, a mask
 // outside [0, 1], statistics that are not finite with a positive std.
 ClipSet load_clips(const std::string& path);
+// The bytes of the clip set file, and a clip set from them (`source` names it in errors), as
+// save_clips and load_clips write and read them: how shards travel between MPI ranks.
+std::string serialize_clips(const ClipSet& clips);
+ClipSet parse_clips(const std::string& bytes, const std::string& source);
 
 // The share of the clip set's window frames that are padding (mask 0), 0 for no windows.
 double padding_share(const ClipSet& clips);

@@ -40,6 +40,30 @@ SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source
 ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonProfile& profile,
                       const PrepConfig& config, const std::function<void(int, int)>& progress = {});
 
+// Shard K of N of a preparation, written "K/N" (0 <= K < N).
+struct ShardSpec {
+  int index = 0, count = 1;
+};
+// Throws std::invalid_argument naming `text` unless it is "K/N" with 0 <= K < N <= 100000.
+ShardSpec parse_shard(const std::string& text);
+
+// Shard K of N of the preparation of `files`: takes K n / N .. (K + 1) n / N - 1 of the n files
+// in their order, prepared as prepare_clips prepares them all (window sources numbered in the
+// whole list, the rest skeleton of the list's first file), with the shard header and per-take
+// moments that merge_shards needs; its statistics are the shard's own. Throws
+// std::runtime_error for a shard with no takes (N > n).
+ClipSet prepare_shard(const std::vector<std::string>& files, const SkeletonProfile& profile,
+                      const PrepConfig& config, ShardSpec shard,
+                      const std::function<void(int, int)>& progress = {});
+
+// The clip set of the whole preparation from its N shards, given in any order: byte for byte
+// what prepare_clips writes for all the files (windows, labels and per-take moments in take
+// order, statistics from the per-take moments added in take order, no shard header).
+// `names[i]` names shards[i] in errors: a set that is no shard, a missing or repeated shard, a
+// shard of another preparation (count, takes, settings, profile or skeleton differ) throw
+// std::runtime_error.
+ClipSet merge_shards(std::vector<ClipSet> shards, const std::vector<std::string>& names);
+
 // A text table: per-channel mean and std of the real frames, and the contact share per foot
 // joint and content label.
 std::string clip_statistics(const ClipSet& clips);

@@ -18,6 +18,19 @@ namespace strider::nn {
 void set_threads(int n);
 int threads();
 
+// One process's part of a batch split over processes (data parallelism): the batch a layer is
+// given is samples first .. first + B - 1 of a batch of `total` samples. The layers that draw
+// random numbers (Dropout, Unpool2's random slots) then draw the numbers of the whole batch and
+// keep their own samples' ones, so each sample gets the draws it gets when one process runs the
+// whole batch, and every process's generator stays in step. total = 0 (the default): the batch
+// is whole. A forward pass with a batch that does not fit in the shard throws
+// std::invalid_argument.
+struct BatchShard {
+  int first = 0, total = 0;
+};
+void set_batch_shard(BatchShard shard);
+BatchShard batch_shard();
+
 template <class T>
 class Conv1d {
  public:

@@ -16,9 +16,12 @@ using Same = std::type_identity_t<T>;
 //   L = sum_{b,c,t} m[b,t] (y - target)^2 / (C * sum_{b,t} m[b,t]).
 // mask has batch x frames entries, or is empty for all frames. Writes dL/dy into *dy when not
 // null (resized to y's shape). An all-zero mask gives L = 0 and a zero gradient.
+// With `weight` >= 0, it replaces sum_{b,t} m[b,t] in the denominator: for one process's part of
+// a batch split over processes, pass the whole batch's mask sum, and the parts' losses and
+// gradients add up to the whole batch's.
 template <class T>
 double masked_mse(const Tensor<T>& y, const Tensor<T>& target, const std::vector<Same<T>>& mask,
-                  Tensor<Same<T>>* dy);
+                  Tensor<Same<T>>* dy, double weight = -1);
 
 // L1 weight penalty l1 * sum over the parameters of mean |p|. Accumulates its gradient
 // (l1 * sign(p) / size) into the non-frozen parameters' grad.
