@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "strider/common/parallel.h"
 #include "strider/motion/bench.h"
 #include "strider/nn/bench.h"
 #include "strider/synth/bench.h"
@@ -58,9 +59,29 @@ int main(int argc, char** argv) {
       ->check(strider::cli::number_in(1, 1e6))
       ->capture_default_str();
   synth_cmd->add_flag("--json", json, "JSON output");
-  strider::cli::add_common(
-      app, "motion-bench bvh --json; motion-bench nn --threads 2; motion-bench synth");
+  std::size_t floats = 1650000;
+  int allreduce_repeats = 50;
+  auto* allreduce_cmd = app.add_subcommand(
+      "allreduce",
+      "Under mpirun: the median time of one gradient sum over the ranks (MPI_Allreduce)");
+  allreduce_cmd
+      ->add_option("--floats", floats,
+                   "Floats summed (default 1650000: autoencoder + regressor, 6.6 MB)")
+      ->check(strider::cli::number_in(1, 1e9));
+  allreduce_cmd->add_option("--repeats", allreduce_repeats, "Timed sums; the median is reported")
+      ->check(strider::cli::number_in(1, 100000));
+  strider::cli::add_common(app,
+                           "motion-bench bvh --json; motion-bench nn --threads 2; motion-bench "
+                           "synth; mpirun -np 2 motion-bench allreduce");
   return strider::cli::run(app, argc, argv, [&] {
+    if (allreduce_cmd->parsed()) {
+      const double ms = strider::parallel::sum_ms(floats, allreduce_repeats);
+      if (strider::parallel::rank() == 0)
+        std::printf(
+            "{\"ranks\": %d, \"floats\": %zu, \"megabytes\": %.3f, \"allreduce_ms\": %.4f}\n",
+            strider::parallel::size(), floats, double(floats) * 4 / 1e6, ms);
+      return strider::cli::kOk;
+    }
     if (synth_cmd->parsed()) {
       const auto r = strider::synth::bench_synth(sb);
       if (json) {

@@ -78,7 +78,9 @@ int main(int argc, char** argv) {
           epochs.push_back({{"epoch", r.epoch},
                             {"train_loss", r.train_loss},
                             {"validation_loss", r.validation_loss},
-                            {"seconds", r.seconds}});
+                            {"seconds", r.seconds},
+                            {"steps", r.steps},
+                            {"allreduce_ms_per_step", 1e3 * r.allreduce_seconds / r.steps}});
           const double elapsed = watch.elapsed_s();
           spdlog::info("epoch {}/{}: train {:.5f}  validation {:.5f}  {:.1f} s  (elapsed {:.0f} s)",
                        r.epoch, r.epochs, r.train_loss, r.validation_loss, r.seconds, elapsed);

@@ -8,7 +8,7 @@ target_compile_options(strider_common PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-rest
 # strider_parallel: the ranks of an MPI run (parallel.h), or one process in a build without MPI.
 if(STRIDER_MPI)
   add_library(strider_parallel src/parallel_mpi.cpp src/parallel_layout.cpp)
-  target_link_libraries(strider_parallel PRIVATE MPI::MPI_C strider_warnings)
+  target_link_libraries(strider_parallel PRIVATE MPI::MPI_C strider_common strider_warnings)
   # The C API only: mpi.h would otherwise pull in the C++ bindings (libmpi_cxx) under C++.
   target_compile_definitions(strider_parallel PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 else()

@@ -8,6 +8,7 @@
 
 #include "launcher.h"
 #include "strider/common/parallel.h"
+#include "strider/common/timing.h"
 
 namespace strider::parallel {
 
@@ -72,6 +73,22 @@ int size() { return g_size; }
 
 void sum(float* data, std::size_t count) { sum_in_pieces(data, count, MPI_FLOAT); }
 void sum(double* data, std::size_t count) { sum_in_pieces(data, count, MPI_DOUBLE); }
+
+double sum_ms(std::size_t floats, int repeats) {
+  if (g_size == 1) return 0;
+  std::vector<float> buffer(floats, 1.0f);
+  std::vector<double> times;
+  for (int i = 0; i < repeats + 2; ++i) {
+    MPI_Barrier(MPI_COMM_WORLD);
+    const Stopwatch watch;
+    sum(buffer.data(), buffer.size());
+    if (i >= 2) times.push_back(watch.elapsed_ms());
+  }
+  // Every rank reports rank 0's median.
+  double ms = median(times);
+  MPI_Bcast(&ms, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return ms;
+}
 
 std::vector<std::string> gather(const std::string& bytes) {
   if (g_size == 1) return {bytes};

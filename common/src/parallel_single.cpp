@@ -22,5 +22,6 @@ int size() { return 1; }
 void sum(float*, std::size_t) {}
 void sum(double*, std::size_t) {}
 std::vector<std::string> gather(const std::string& bytes) { return {bytes}; }
+double sum_ms(std::size_t, int) { return 0; }
 
 }  // namespace strider::parallel

@@ -190,8 +190,9 @@ namespace {
 struct Run {
   const TrainConfig& config;
   int rank = parallel::rank(), ranks = parallel::size();
-  std::vector<float> flat;  // every parameter's gradient, then this rank's loss: one allreduce
-  motion::ClipSet clips;    // normalised windows
+  std::vector<float> flat;       // every parameter's gradient, then this rank's loss: one allreduce
+  double allreduce_seconds = 0;  // in this epoch
+  motion::ClipSet clips;         // normalised windows
   Split split;
   bool regressor_stage;
   Rng rng;
@@ -285,7 +286,10 @@ void sum_over_ranks(Run& run, double& loss) {
   float* at = run.flat.data();
   for (const auto* p : run.params) at = std::copy(p->grad.begin(), p->grad.end(), at);
   *at = float(loss);
+  const auto start = std::chrono::steady_clock::now();
   parallel::sum(run.flat.data(), n);
+  run.allreduce_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const float* from = run.flat.data();
   for (auto* p : run.params) {
     std::copy(from, from + p->size(), p->grad.begin());
@@ -437,11 +441,17 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
     ++run.epoch;
     ++summary.epochs_run;
     const auto start = std::chrono::steady_clock::now();
+    run.allreduce_seconds = 0;
     const double train_loss = train_epoch(run, on_batch);
     const double validation_loss = validate(run);
     const EpochReport report{
-        run.epoch, config.epochs, train_loss, validation_loss,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+        run.epoch,
+        config.epochs,
+        train_loss,
+        validation_loss,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+        int((run.split.train.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch)),
+        run.allreduce_seconds};
     run.history.push_back({{"epoch", report.epoch},
                            {"train", report.train_loss},
                            {"validation", report.validation_loss},

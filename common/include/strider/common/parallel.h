@@ -35,6 +35,11 @@ void sum(double* data, std::size_t count);
 // empty vector. Any size (sent in pieces below MPI's 2 GiB count limit).
 std::vector<std::string> gather(const std::string& bytes);
 
+// The median milliseconds of `repeats` sums (allreduce) of `floats` floats over all the ranks,
+// after two untimed ones, with the ranks lined up (a barrier) before each: the communication
+// cost of one training step's gradient sum. Collective; 0 for one rank.
+double sum_ms(std::size_t floats, int repeats);
+
 // "2 ranks × 1 thread", "1 rank × 2 threads": how the run is laid out, for logs and reports.
 std::string layout(int ranks, int threads);
 

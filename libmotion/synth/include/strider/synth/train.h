@@ -48,6 +48,9 @@ nn::AutoencoderConfig autoencoder_config(const TrainConfig& config, int channels
 struct EpochReport {
   int epoch = 0, epochs = 0;
   double train_loss = 0, validation_loss = 0, seconds = 0;
+  int steps = 0;                 // optimizer steps (mini-batches) of the epoch
+  double allreduce_seconds = 0;  // of them summing gradients over the ranks (0 for one rank),
+                                 // waiting for the slowest rank included
 };
 
 // The regressor stage writes the model file: the frozen autoencoder, the regressor, the
