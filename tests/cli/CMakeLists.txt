@@ -121,6 +121,18 @@ cli_test(motion-prep_bad_config "${prep} --config ${work}/bad_prep.json -o ${wor
 cli_test(motion-prep_misfit "${prep} --skeleton cmu -o ${work}/x.bin ${golden}/dataset-2_run_normal_001.bvh"
   "\nerror: [^\n]*dataset-2_run_normal_001[.]bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2, LeftCollar, [^\n]*RightToe\nexit code: 1\n")
 cli_test(motion-prep_missing_input "${prep} -o ${work}/x.bin ${work}/nowhere" "^error: .*nowhere: no such file or directory\nexit code: 1\n")
+# Sharded preparation: shards 0/3, 1/3, 2/3 of three golden takes, merged in another order, give
+# the file of one run over all three, byte for byte.
+set(three "${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk_elderly_001.bvh ${golden}/dataset-2_walk_normal_013.bvh")
+cli_test(motion-prep_shards_merge
+  "${prep} -q --force --skeleton bandai -o ${work}/whole.bin ${three} && for k in 0 1 2; do ${prep} -q --force --skeleton bandai --shard $k/3 -o ${work}/shard$k.bin ${three} || exit 1; done && ${prep} -q --force --merge -o ${work}/merged.bin ${work}/shard2.bin ${work}/shard0.bin ${work}/shard1.bin && cmp ${work}/whole.bin ${work}/merged.bin && ! cmp -s ${work}/whole.bin ${work}/shard0.bin && echo identical"
+  "^identical\nexit code: 0\n")
+cli_test(motion-prep_bad_shard "${prep} --shard 3/3 -o ${work}/x.bin ${golden}" "^error: --shard: '3/3' is not a shard K/N with 0 <= K < N <= 100000.*exit code: 2\n")
+cli_test(motion-prep_merge_missing_shard
+  "${prep} -q --force --skeleton bandai --shard 1/2 -o ${work}/half.bin ${three} && ${prep} -q --force --merge -o ${work}/x.bin ${work}/half.bin"
+  "^error: the shards given are 1 of 2: each of 0 to 1 is needed exactly once\nexit code: 1\n")
+cli_test(motion-prep_merge_whole "${prep} -q --force --skeleton bandai -o ${work}/whole1.bin ${golden}/dataset-2_run_normal_001.bvh && ${prep} -q --merge -o ${work}/x.bin ${work}/whole1.bin"
+  "^error: .*whole1\\.bin: is a whole clip set, not a shard \\(motion-prep --shard K/N\\)\nexit code: 1\n")
 cli_test(motion-prep_print_config "${prep} --print-config" "\"fps\": 60.*\"label_regex\".*exit code: 0\n")
 cli_test(motion-prep_golden "${prep} -q --skeleton bandai -o ${work}/golden.bin --export-bvh ${work}/windows --stats ${golden}/dataset-2_run_normal_001.bvh ${golden}/dataset-2_walk_normal_013.bvh && ls ${work}/windows | wc -l && ${info} ${work}/windows/dataset-2_walk_normal_013_120_mirrored.bvh"
   "^2 takes, 8 windows of 240 frames at 60 fps.*walk .*\n8\n.*frames 240 at 60 fps.*exit code: 0\n")
