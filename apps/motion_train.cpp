@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   strider::cli::LayeredSettings settings(
       app, strider::synth::train_settings(),
       "Training config (configs/autoencoder.json, configs/regressor.json)", true);
+  settings.option("--threads", "threads");
   std::vector<std::string> allow_changes;
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
   app.add_option("--allow-config-change", allow_changes,
@@ -35,7 +36,8 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-train --config configs/autoencoder.json && motion-train "
-                           "--config configs/regressor.json");
+                           "--config configs/regressor.json  (on N nodes: mpirun -np N "
+                           "motion-train --config ... --threads T)");
   return strider::cli::run(app, argc, argv, [&] {
     const auto config = settings.resolve();
     if (settings.print_config()) {
