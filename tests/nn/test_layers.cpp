@@ -201,3 +201,46 @@ TEST_CASE("Unpool2, ReLU, PReLU and Dropout gradient checks", "[nn][grad]") {
     CHECK(y.data == x.data);
   }
 }
+
+TEST_CASE("a batch in shards draws the whole batch's dropout and unpooling numbers", "[nn]") {
+  // 3 samples of 1 x 3 values (odd: sample 1 starts in the low half of a 64-bit draw), split
+  // 1 + 2 and 0 + 3: each part's masks are the whole batch's for its samples, and every part
+  // leaves the generator where the whole batch does.
+  Tensor<float> x(3, 1, 3);
+  for (std::size_t i = 0; i < x.size(); ++i) x.data[i] = float(i + 1);
+  Dropout<float> drop(0.5);
+  Unpool2<float> unpool(UnpoolMode::RandomSlot);
+  auto run = [&](int first, int count, BatchShard shard, Tensor<float>& dropped,
+                 Tensor<float>& unpooled) {
+    Tensor<float> part(count, 1, 3);
+    std::copy(x.sample(first), x.sample(first) + part.size(), part.data.begin());
+    Rng rng(11);
+    set_batch_shard(shard);
+    drop.forward(part, dropped, true, rng);
+    unpool.forward(part, unpooled, rng);
+    set_batch_shard({});
+    return rng.next_u64();
+  };
+  Tensor<float> whole_d, whole_u, a_d, a_u, b_d, b_u, none_d, none_u;
+  const auto after = run(0, 3, {}, whole_d, whole_u);
+  CHECK(run(0, 1, {0, 3}, a_d, a_u) == after);
+  CHECK(run(1, 2, {1, 3}, b_d, b_u) == after);
+  CHECK(run(0, 0, {0, 3}, none_d, none_u) == after);  // an empty part draws too
+  CHECK(none_d.size() == 0);
+  for (int k = 0; k < 3; ++k) {
+    const float* d = k == 0 ? a_d.sample(0) : b_d.sample(k - 1);
+    const float* u = k == 0 ? a_u.sample(0) : b_u.sample(k - 1);
+    for (int i = 0; i < 3; ++i) CHECK(d[i] == whole_d.sample(k)[i]);
+    for (int i = 0; i < 6; ++i) CHECK(u[i] == whole_u.sample(k)[i]);
+  }
+  // Some values were dropped and some kept (scaled by 2), or the check would prove little.
+  int dropped = 0, kept = 0;
+  for (float v : whole_d.data) (v == 0 ? dropped : kept) += 1;
+  CHECK(dropped > 0);
+  CHECK(kept > 0);
+  Tensor<float> too_many(3, 1, 3);
+  Rng rng(1);
+  set_batch_shard({1, 3});
+  CHECK_THROWS_AS(drop.forward(too_many, whole_d, true, rng), std::invalid_argument);
+  set_batch_shard({});
+}
