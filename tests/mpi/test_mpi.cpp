@@ -54,9 +54,9 @@ std::string clips() {
 // random draw of the layers is shared out.
 std::string config(const std::string& name, int epochs, int threads = 1) {
   const auto data = clips(), path = (kWork / (name + ".json")).string();
-  std::ofstream(path) << "{\"stage\": \"autoencoder\", \"data\": \"" << data
-                      << "\", \"output\": \"" << (kWork / (name + ".ckpt")).string()
-                      << "\", \"epochs\": " << epochs << ", \"batch\": 5, \"threads\": " << threads
+  std::ofstream(path) << "{\"stage\": \"autoencoder\", \"data\": \"" << data << "\", \"output\": \""
+                      << (kWork / (name + ".ckpt")).string() << "\", \"epochs\": " << epochs
+                      << ", \"batch\": 5, \"threads\": " << threads
                       << ", \"seed\": 7, \"unpool\": \"random\"}";
   return path;
 }
