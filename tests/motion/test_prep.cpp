@@ -138,8 +138,9 @@ TEST_CASE("shards merged give the file of one run over all the takes, byte for b
   foreign[2] = prepare_shard(files, profile, other, {1, 3});
   CHECK_THROWS_WITH(merge_shards(foreign, names),
                     "s1: shard 1 is not of the same preparation as s0 (the prep config differs)");
-  CHECK_THROWS_WITH(prepare_shard(files, profile, config, {4, 5}),
-                    "shard 4/5 has no takes: there are only 4 takes for 5 shards");
+  // Shard 0 of 5 of 4 takes is takes [0 * 4 / 5, 1 * 4 / 5) = [0, 0): none.
+  CHECK_THROWS_WITH(prepare_shard(files, profile, config, {0, 5}),
+                    "shard 0/5 has no takes: there are only 4 takes for 5 shards");
   CHECK(parse_shard("3/8").index == 3);
   CHECK(parse_shard("3/8").count == 8);
   for (const char* bad : {"8/8", "1", "a/2", "-1/2", "1/0", "1/2/3", ""})
