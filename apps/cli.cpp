@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "strider/common/fileio.h"
+#include "strider/common/parallel.h"
 #include "strider/version.h"
 
 namespace strider::cli {
@@ -147,11 +148,13 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   auto logger = spdlog::stderr_logger_st("strider");
   logger->set_pattern("%n: %l: %v");
   spdlog::set_default_logger(logger);
-  spdlog::set_level(verbosity > 0   ? spdlog::level::debug
-                    : verbosity < 0 ? spdlog::level::err
-                                    : spdlog::level::info);
   int status = kFailed;
   try {
+    // Under an MPI launcher every rank runs this; rank 0 alone logs more than errors.
+    parallel::start(&argc, &argv);
+    spdlog::set_level(verbosity < 0 || parallel::rank() > 0 ? spdlog::level::err
+                      : verbosity > 0                       ? spdlog::level::debug
+                                                            : spdlog::level::info);
     status = body();
   } catch (const strider::UsageError& e) {
     print_error(e.what());
@@ -164,6 +167,9 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   // A failed run leaves nothing behind: not the output written before a later step (a report,
   // the stdout summary, an export) failed.
   if (status != kOk) remove_committed_outputs();
+  // A failed rank ends the others, which may be waiting for it in a collective.
+  if (status != kOk) parallel::abort_all(status);
+  parallel::stop();
   return status;
 }
 

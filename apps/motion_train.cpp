@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "strider/common/fileio.h"
+#include "strider/common/parallel.h"
 #include "strider/common/timing.h"
 #include "strider/synth/train.h"
 
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
       "Training config (configs/autoencoder.json, configs/regressor.json, "
       "configs/classifier.json)",
       true);
+  settings.option("--threads", "threads");
   std::vector<std::string> allow_changes;
   app.add_flag("--resume", resume, "Continue the run whose checkpoint is the config's output");
   app.add_option("--allow-config-change", allow_changes,
@@ -38,7 +40,8 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "Write the output even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-train --config configs/autoencoder.json && motion-train "
-                           "--config configs/regressor.json");
+                           "--config configs/regressor.json  (on N nodes: mpirun -np N "
+                           "motion-train --config ... --threads T)");
   return strider::cli::run(app, argc, argv, [&] {
     const auto config = settings.resolve();
     if (settings.print_config()) {
@@ -59,6 +62,10 @@ int main(int argc, char** argv) {
       read.push_back(config.output);
       strider::check_output_path(report, read, strider::FileKind::json, force);
     }
+    // Under mpirun every rank trains; rank 0 alone shows progress and writes the files.
+    const int ranks = strider::parallel::size();
+    const std::string layout = strider::parallel::layout(ranks, config.threads);
+    spdlog::info("training the {} stage on {}", to_string(config.stage), layout);
     const bool bar = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
     const strider::Stopwatch watch;
     long long batches_run = 0;
@@ -84,7 +91,9 @@ int main(int argc, char** argv) {
                {"train_loss", r.train_loss},
                {"validation_loss", r.validation_loss ? nlohmann::ordered_json(*r.validation_loss)
                                                      : nlohmann::ordered_json()},
-               {"seconds", r.seconds}});
+               {"seconds", r.seconds},
+               {"steps", r.steps},
+               {"allreduce_ms_per_step", 1e3 * r.allreduce_seconds / r.steps}});
           const double elapsed = watch.elapsed_s();
           spdlog::info("epoch {}/{}: train {:.5f}  validation {}  {:.1f} s  (elapsed {:.0f} s)",
                        r.epoch, r.epochs, r.train_loss,
@@ -96,12 +105,16 @@ int main(int argc, char** argv) {
         !summary.has_gait)
       spdlog::warn("{}: no gait model ({}); synthesis from a path spec will refuse this model",
                    config.output, summary.gait_missing);
+    if (strider::parallel::rank() > 0) return strider::cli::kOk;
     if (!summary.classifier_missing.empty())
       spdlog::warn("{}: no classifier ({})", config.output, summary.classifier_missing);
     if (classifier && spdlog::get_level() <= spdlog::level::info)
       spdlog::info("{}: classifier added", config.output);
     strider::cli::write_report(report, {{"config", settings.to_json(config)},
                                         {"resumed", resume},
+                                        {"ranks", ranks},
+                                        {"threads_per_rank", config.threads},
+                                        {"layout", layout},
                                         {"output", config.output},
                                         {"epochs", epochs}});
     return strider::cli::kOk;

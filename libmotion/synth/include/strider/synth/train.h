@@ -56,6 +56,9 @@ struct EpochReport {
   // None without validation windows (validation_share 0, or a single take): never a loss of 0.
   std::optional<double> validation_loss;
   double seconds = 0;
+  int steps = 0;                 // optimizer steps (mini-batches) of the epoch
+  double allreduce_seconds = 0;  // of them summing gradients over the ranks (0 for one rank),
+                                 // waiting for the slowest rank included
 };
 
 // The classifier stage reads the finished model `autoencoder` and writes it to `output` (which
