@@ -52,12 +52,14 @@ int main(int argc, char** argv) {
                  "Convert lengths to this unit (m, cm, mm, in, ft, cmu), from the unit the "
                  "humanoid mapping finds")
       ->check(CLI::IsMember({"m", "cm", "mm", "in", "ft", "cmu"}));
-  auto* seed = app.add_option(
-      "--corrupt", corruption.seed,
-      "Corrupt the motion with this seed, last (the repair benchmark): Gaussian noise of "
-      "--noise degrees on every rotation channel of every non-root joint in every frame, then "
-      "in a --spikes share of the frames one random non-root joint gets +-spike degrees on "
-      "each of its rotation channels; position channels untouched")
+  auto* seed =
+      app.add_option(
+             "--corrupt", corruption.seed,
+             "Corrupt the motion with this seed, last (the repair benchmark): Gaussian noise of "
+             "--noise degrees on every rotation channel of every non-root joint in every frame, "
+             "then "
+             "in a --spikes share of the frames one random non-root joint gets +-spike degrees on "
+             "each of its rotation channels; position channels untouched")
           ->check(strider::cli::unsigned_integer());
   app.add_option("--noise", corruption.noise_degrees, "With --corrupt: noise sigma in degrees")
       ->check(strider::cli::number_in(0, 1e6))

@@ -321,8 +321,7 @@ ClipSet prepare_range(const std::vector<std::string>& files, std::size_t first, 
     if (results[i].profile.channels() != profile.channels())
       throw std::runtime_error(files[first + i] + ": profile '" + results[i].profile.name +
                                "' gives " + std::to_string(results[i].profile.channels()) +
-                               " channels, " + files[0] + " " +
-                               std::to_string(profile.channels()));
+                               " channels, " + files[0] + " " + std::to_string(profile.channels()));
   ClipSet clips;
   clips.profile = profile.name;
   clips.profile_definition = profile_to_json(profile);

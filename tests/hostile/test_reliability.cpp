@@ -289,7 +289,7 @@ TEST_CASE("a label regex with nested repeats matches a long name in bounded time
   const std::string long_name = std::string(240, 'a') + ".bvh";
   fs::copy_file(strider::test::golden("dataset-2_walk_normal_013.bvh"), dir / long_name);
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
-  const auto profile = strider::motion::resolve_profile("bandai", configs + "/skeletons");
+  const strider::motion::SkeletonChoice profile{"bandai", configs + "/skeletons"};
   strider::motion::PrepConfig c;
   c.mirror = false;
   // Backtracking takes 2^240 steps to find that "(a+)+$" cannot match the name's ".bvh".

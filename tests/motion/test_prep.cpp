@@ -102,9 +102,10 @@ TEST_CASE("write_file_atomic writes through to a device instead of replacing it"
 
 TEST_CASE("shards merged give the file of one run over all the takes, byte for byte",
           "[prep][data]") {
-  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const SkeletonChoice profile{"", kConfigs + "/skeletons"};  // each take's own
   const auto config = prep_settings().load(kConfigs + "/prep.json");
-  const auto files = golden_bandai();  // 4 takes
+  auto files = golden_bandai();  // 4 takes; the third of another skeleton, which starts shard 2
+  files[2] = (test::data_dir() / "other-skeletons/m21/content_walk.bvh").string();
   const auto whole = prepare_clips(files, profile, config);
   REQUIRE(whole.take_moments.size() == 4);
   // Shards 0..2 of 3: takes [0, 1), [1, 2), [2, 4); merged in any order.
