@@ -151,7 +151,7 @@ cli_test(motion-train_eval_chain
 # The classifier stage on the tiny model: one of its two takes is held out, so one style is left.
 file(WRITE ${work}/tiny_cls.json "{\"stage\": \"classifier\", \"data\": \"${work}/tiny.bin\", \"autoencoder\": \"${work}/tiny_model.ckpt\", \"output\": \"${work}/tiny_model.ckpt\", \"epochs\": 3}")
 cli_test(motion-train_classifier_one_style "${train} --config ${work}/tiny_cls.json"
-  "^error: the classifier needs training windows of two style labels at least\nexit code: 1\n")
+  "(^|\n)error: the classifier needs training windows of two style labels at least\nexit code: 1\n")
 set_tests_properties(cli_motion-train_classifier_one_style PROPERTIES DEPENDS cli_motion-train_eval_chain)
 cli_test(motion-train_classifier_print_config "${train} --config ${work}/tiny_cls.json --print-config"
   "\"stage\": \"classifier\".*exit code: 0\n")
@@ -375,8 +375,8 @@ cli_test(motion-render_filmstrip
 cli_test(motion-render_stdin_svg
   "${render} - --view front -o ${work}/stdin.svg < ${golden}/dataset-2_run_normal_001.bvh && grep -q 'profile bandai' ${work}/stdin.svg && grep -c '&lt;stdin&gt;' ${work}/stdin.svg"
   "^2\nexit code: 0\n")
-cli_test(motion-render_no_profile "STRIDER_CONFIGS=${work} ${render} ${golden}/cmu_131_01.bvh -o ${work}/guessed.png"
-  "^strider: warning: cmu_131_01\\.bvh: no skeleton profile fits; units guessed from the height.*feet not marked\nexit code: 0\n")
+cli_test(motion-render_no_profile "${render} ${work}/three_joints.bvh -o ${work}/guessed.png"
+  "^strider: warning: three_joints\\.bvh: not a humanoid; units guessed from the height.*feet not marked\nexit code: 0\n")
 cli_test(motion-render_curves "${render} ${golden}/dataset-2_walk_normal_013.bvh ${golden}/dataset-2_walk_elderly_001.bvh --curves Foot_L -o ${work}/curves.svg && grep -c 'Foot_L: world position' ${work}/curves.svg"
   "^1\nexit code: 0\n")
 cli_test(motion-render_loss "${render} --loss ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.autoencoder-loss.csv -o ${work}/loss.png && test -s ${work}/loss.png && echo written"

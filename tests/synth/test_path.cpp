@@ -288,9 +288,11 @@ TEST_CASE(
   CHECK(longest_stand(p).second == 120);
   CHECK(length(p.reference.back() - vec3{1, 0, 2}) < 1e-12);
   CHECK(p.yaw.back() == Approx(-kPi / 4));
-  const auto q = trajectory(R"({"segments": [{"line": 5e6, "speed": 2e3}], "acceleration": 1e3})");
-  CHECK(q.duration == Approx(2500 + 2).epsilon(1e-3));
-  CHECK(length(q.reference.back() - vec3{0, 0, 5e6}) < 1e-3);
+  // The longest line and the highest speed the limits allow (path.h): 2000 s at 50 m/s, with
+  // 0.05 s ramps at 1000 m/s^2 (half speed over each: +0.05 s).
+  const auto q = trajectory(R"({"segments": [{"line": 1e5, "speed": 50}], "acceleration": 1e3})");
+  CHECK(q.duration == Approx(2000 + 0.05).epsilon(1e-4));
+  CHECK(length(q.reference.back() - vec3{0, 0, 1e5}) < 1e-3);
 }
 
 TEST_CASE("a slower segment is entered slowed down, a faster one left at the slower speed",

@@ -192,8 +192,19 @@ TEST_CASE("the page is one file with three.js and the data embedded") {
   const auto warnings = view::write_view(takes, options, (dir / "view.html").string());
   CHECK(warnings.empty());
   CHECK(read_text_file((dir / "view.html").string()) == page);
+  // Any humanoid gets its feet from its mapping, with or without profiles; a skeleton that is
+  // not a humanoid gets a warning and no feet.
   view::ViewOptions no_profiles;
-  no_profiles.profiles_dir = dir.string();  // no profile there: a warning, no feet
-  CHECK(view::write_view({takes[1]}, no_profiles, (dir / "one.html").string()).size() == 1);
+  no_profiles.profiles_dir = dir.string();
+  CHECK(view::write_view({takes[1]}, no_profiles, (dir / "one.html").string()).empty());
+  const render::Take stick{
+      "stick.bvh",
+      motion::parse_bvh("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition "
+                        "Zposition\n End Site\n {\n  OFFSET 0 100 0\n }\n}\nMOTION\nFrames: "
+                        "2\nFrame Time: 0.5\n0 0 0\n1 0 0\n",
+                        "stick.bvh")};
+  const auto stick_warnings = view::write_view({stick}, options, (dir / "two.html").string());
+  REQUIRE(stick_warnings.size() == 1);
+  CHECK_THAT(stick_warnings[0], Catch::Contains("stick.bvh: not a humanoid"));
   CHECK_THROWS_AS(view::make_page({}, options), std::invalid_argument);
 }

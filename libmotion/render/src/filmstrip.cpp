@@ -246,7 +246,7 @@ std::vector<FigureTrack> make_tracks(const std::vector<Take>& takes,
       char unit[32];
       std::snprintf(unit, sizeof unit, "%g", tracks.back().metres_per_unit);
       warnings.push_back(take.label +
-                         ": no skeleton profile fits; units guessed from the height (" + unit +
+                         ": not a humanoid; units guessed from the height (" + unit +
                          " m per unit), feet not marked");
     }
   }

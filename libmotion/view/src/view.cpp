@@ -213,7 +213,7 @@ std::string page_for(const std::vector<render::Take>& takes, const ViewOptions& 
         render::make_track(takes[k], options.profiles_dir, options.contact);
     if (!options.profiles_dir.empty() && track.profile.empty())
       warnings.push_back(takes[k].label +
-                         ": no skeleton profile fits; units guessed from the height, no planted "
+                         ": not a humanoid; units guessed from the height, no planted "
                          "feet marked");
     const render::Rgb color =
         k < options.colors.size() ? options.colors[k] : render::default_color(k);

@@ -146,7 +146,7 @@ FilmstripLayout filmstrip_layout(const std::vector<FigureTrack>& tracks,
 // around the figure, the path node's trace on the ground, the stick figure (a line from every
 // node to its parent, End Sites included; bones on the far side drawn darker), a head circle,
 // and a marker on each planted foot joint. Returns warnings for the user, one per take that fits
-// no skeleton profile ("LABEL: no skeleton profile fits; ..."). Throws OptionError for bad
+// no profile or humanoid mapping ("LABEL: not a humanoid; ..."). Throws OptionError for bad
 // options and std::runtime_error naming `output` if it cannot be written.
 std::vector<std::string> render_filmstrip(const std::vector<Take>& takes,
                                           const FilmstripOptions& options,
