@@ -81,7 +81,7 @@ TEST_CASE("profiles: bodies are scaled to the canonical leg length", "[profile][
   const auto p = profile_for_doc(doc, "walk", {"", kProfiles, nullptr, 0.801});
   CHECK(p.name == "bandai");
   const double leg = leg_length_m(doc, p, map_profile(p, doc, "walk"));
-  CHECK(leg == Approx(0.8011).margin(0.0005));
+  CHECK(leg == Approx(kCanonicalLegLength).margin(1e-12));  // the default is this leg
   CHECK(p.body_scale == Approx(0.801 / leg).epsilon(1e-12));
   // Twice the size in the file: the same features.
   BvhDocument big = doc;

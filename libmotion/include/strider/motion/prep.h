@@ -10,8 +10,9 @@
 
 namespace strider::motion {
 
-// The canonical leg length of the default prep config (m): the Bandai skeleton's, to the mm.
-inline constexpr double kCanonicalLegLength = 0.801;
+// The canonical leg length of the default prep config (m): the Bandai skeleton's, to the last
+// bit, so that Bandai takes keep a body scale of 1 (and models trained on them their numbers).
+inline constexpr double kCanonicalLegLength = 0.8006651036744623;
 
 // File-name labels: a regex on the file name (without directories) and the numbers of its
 // groups that give the content and the style (0: none).
