@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Blender as the reference client: for every golden take, bvh-edit writes the identity rewrite,
+# Blender as the reference client: for every golden take and one take of each other shared
+# skeleton (Xia, m21), bvh-edit writes the identity rewrite,
 # a 60 fps resample and a mirror, motion-repair (with the default model) a repaired take and
-# motion-synth the take's style along samples/paths/s-curve.json on the take's skeleton (and,
+# motion-synth the take's style along samples/paths/s-curve.json on the take's skeleton,
+# bvh-retarget the take onto another golden skeleton (and,
 # once, the README's main command: --style elderly along samples/paths/circle.json);
 # fk_positions gives our joint positions at the first, middle
 # and last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with
@@ -9,15 +11,16 @@
 #
 # Usage: scripts/check-blender.sh [BUILD_DIR]      (default: build; nothing is built here)
 # Environment: STRIDER_DATA (default: ../shared/data from the repository root), BLENDER,
-#   BVH_EDIT, MOTION_REPAIR, MOTION_SYNTH, FK_POSITIONS (default: blender,
-#   BUILD_DIR/apps/{bvh-edit,motion-repair,motion-synth}, BUILD_DIR/tests/blender/fk_positions),
+#   BVH_EDIT, MOTION_REPAIR, MOTION_SYNTH, BVH_RETARGET, FK_POSITIONS (default: blender,
+#   BUILD_DIR/apps/{bvh-edit,motion-repair,motion-synth,bvh-retarget},
+#   BUILD_DIR/tests/blender/fk_positions),
 #   KEEP_TMP=1 keeps the work directory.
 # Exit: 0 all passed, 1 a failure, 77 Blender is not installed (skip), 2 usage.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [[ $# -gt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,11s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  sed -n '2,19s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
   exit 2
 fi
 build="${1:-build}"
@@ -26,6 +29,7 @@ blender="${BLENDER:-blender}"
 bvh_edit="${BVH_EDIT:-$build/apps/bvh-edit}"
 motion_repair="${MOTION_REPAIR:-$build/apps/motion-repair}"
 motion_synth="${MOTION_SYNTH:-$build/apps/motion-synth}"
+bvh_retarget="${BVH_RETARGET:-$build/apps/bvh-retarget}"
 fk_positions="${FK_POSITIONS:-$build/tests/blender/fk_positions}"
 script="$root/tests/blender/check_import.py"
 
@@ -33,14 +37,15 @@ if ! command -v "$blender" >/dev/null 2>&1; then
   echo "check-blender: SKIP: Blender not found ('$blender'); install it (apt-get install blender) or set BLENDER" >&2
   exit 77
 fi
-for tool in "$bvh_edit" "$motion_repair" "$motion_synth" "$fk_positions"; do
+for tool in "$bvh_edit" "$motion_repair" "$motion_synth" "$bvh_retarget" "$fk_positions"; do
   if [[ ! -x $tool ]]; then
     echo "check-blender: error: $tool not found or not executable; build first (cmake --build $build)" >&2
     exit 1
   fi
 done
 shopt -s nullglob
-takes=("$data"/golden/*.bvh)
+takes=("$data"/golden/*.bvh "$data"/other-skeletons/xia/neutral_01_000.bvh
+  "$data"/other-skeletons/m21/content_walk.bvh)
 shopt -u nullglob
 if [[ ${#takes[@]} -eq 0 ]]; then
   echo "check-blender: error: no golden takes in $data/golden (set STRIDER_DATA)" >&2
@@ -54,15 +59,19 @@ else
   trap 'rm -rf "$tmp"' EXIT
 fi
 
-variants=(identity fps60 mirror repaired synth)
+variants=(identity fps60 mirror repaired synth retargeted)
+# A retargeted take goes onto the CMU golden skeleton, the CMU take onto a Bandai one.
+cmu_target="$data/golden/cmu_131_01.bvh"
+bandai_target="$data/golden/dataset-2_walk_normal_013.bvh"
 rows=()          # "take variant file" for every case, in order
 declare -A early # file -> reason it failed before Blender
 blender_args=()
 for take in "${takes[@]}"; do
   name="$(basename "$take" .bvh)"
-  case "$name" in
-    cmu_*) unit=0.0254/0.45 ;;  # CMU: inches scaled by 0.45
-    *) unit=0.01 ;;             # Bandai: centimetres
+  [[ -f $take ]] || continue
+  case "$take" in
+    */cmu_* | */xia/*) unit=0.0254/0.45 ;;  # CMU and Xia: inches scaled by 0.45
+    *) unit=0.01 ;;                         # Bandai and m21: centimetres
   esac
   for variant in "${variants[@]}"; do
     case "$variant" in
@@ -72,7 +81,15 @@ for take in "${takes[@]}"; do
     esac
     out="$tmp/$name.$variant.bvh"
     rows+=("$name $variant $out")
-    if [[ $variant == synth ]]; then
+    out_unit="$unit"
+    if [[ $variant == retargeted ]]; then
+      target="$cmu_target" out_unit=0.0254/0.45
+      [[ $take == */cmu_* ]] && target="$bandai_target" out_unit=0.01
+      if ! "$bvh_retarget" -q "$take" --to "$target" -o "$out" 2>"$out.err"; then
+        early[$out]="bvh-retarget failed: $(head -n 1 "$out.err")"
+        continue
+      fi
+    elif [[ $variant == synth ]]; then
       if ! "$motion_synth" -q --content "$take" --path "$root/samples/paths/s-curve.json" -o "$out" 2>"$out.err"; then
         early[$out]="motion-synth failed: $(head -n 1 "$out.err")"
         continue
@@ -90,7 +107,7 @@ for take in "${takes[@]}"; do
       early[$out]="fk_positions failed: $(head -n 1 "$out.err")"
       continue
     fi
-    blender_args+=(--unit "$unit" "$out" "$out.json")
+    blender_args+=(--unit "$out_unit" "$out" "$out.json")
   done
 done
 

@@ -11,7 +11,7 @@ if(BLENDER)
   add_test(NAME blender_import_golden
     COMMAND bash "${strider_check_blender}" "${CMAKE_BINARY_DIR}")
   set_tests_properties(blender_import_golden PROPERTIES
-    ENVIRONMENT "${STRIDER_TEST_ENV};BLENDER=${BLENDER};BVH_EDIT=$<TARGET_FILE:bvh-edit>;MOTION_REPAIR=$<TARGET_FILE:motion-repair>;MOTION_SYNTH=$<TARGET_FILE:motion-synth>;FK_POSITIONS=$<TARGET_FILE:fk_positions>"
+    ENVIRONMENT "${STRIDER_TEST_ENV};BLENDER=${BLENDER};BVH_EDIT=$<TARGET_FILE:bvh-edit>;MOTION_REPAIR=$<TARGET_FILE:motion-repair>;MOTION_SYNTH=$<TARGET_FILE:motion-synth>;BVH_RETARGET=$<TARGET_FILE:bvh-retarget>;FK_POSITIONS=$<TARGET_FILE:fk_positions>"
     SKIP_RETURN_CODE 77
     TIMEOUT 900
     LABELS blender)
