@@ -131,10 +131,14 @@ std::vector<std::string> collect_bvh_files(const std::vector<std::string>& input
   return files;
 }
 
+namespace {
+bool is_json_path(const std::string& name) {
+  return name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
+}
+}  // namespace
+
 SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir) {
-  const bool is_path =
-      name_or_path.find('/') != std::string::npos ||
-      (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json");
+  const bool is_path = name_or_path.find('/') != std::string::npos || is_json_path(name_or_path);
   return load_profile(is_path ? name_or_path : profiles_dir + "/" + name_or_path + ".json");
 }
 
@@ -165,18 +169,12 @@ SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source
 namespace {
 
 bool has_joints(const SkeletonProfile& profile, const BvhDocument& doc) {
-  for (int j = 0; j < int(profile.joints.size()); ++j) {
-    const int n = doc.find_joint(profile.anchor(j));
-    if (n < 0 || doc.joints[std::size_t(n)].end_site) return false;
+  try {
+    map_profile(profile, doc, "");
+    return true;
+  } catch (const std::runtime_error&) {
+    return false;
   }
-  return true;
-}
-
-bool is_mapping_file(const std::string& name_or_file) {
-  const bool json =
-      name_or_file.size() > 5 && name_or_file.compare(name_or_file.size() - 5, 5, ".json") == 0;
-  if (!json) return false;
-  return read_json_object(name_or_file, "the skeleton").contains("bones");
 }
 
 }  // namespace
@@ -186,11 +184,14 @@ SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& sourc
   SkeletonProfile profile;
   bool measured = false;  // unit and up axis from the document, not from the profile
   if (!choice.name_or_file.empty()) {
-    if (is_mapping_file(choice.name_or_file)) {
-      const auto mapping = read_json_object(choice.name_or_file, "the skeleton mapping");
-      profile = humanoid_profile(apply_mapping(doc, mapping, choice.name_or_file), doc, source);
+    const std::string& given = choice.name_or_file;
+    const auto file =
+        is_json_path(given) ? read_json_object(given, "the skeleton profile") : nlohmann::json();
+    if (file.contains("bones")) {  // a humanoid mapping, else a profile
+      profile = humanoid_profile(apply_mapping(doc, file, given), doc, source);
     } else {
-      profile = resolve_profile(choice.name_or_file, choice.profiles_dir);
+      profile = file.is_object() ? profile_from_json(file, given)
+                                 : resolve_profile(given, choice.profiles_dir);
       map_profile(profile, doc, source);
     }
   } else {
