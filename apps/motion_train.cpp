@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       "(classifier stage), from a JSON config.",
       "motion-train"};
   std::string report;
-  bool resume = false, force = false;
+  bool resume = false, force = false, refit = false;
   int stop_after = 0;
   strider::cli::LayeredSettings settings(
       app, strider::synth::train_settings(),
@@ -31,6 +31,11 @@ int main(int argc, char** argv) {
   app.add_option("--allow-config-change", allow_changes,
                  "With --resume: accept a change of these config keys (e.g. learning_rate)")
       ->needs("--resume");
+  app.add_flag("--refit", refit,
+               "Regressor stage: refit the finished model's style bank, gait model and classifier "
+               "from the config's data (a clip set of the same takes with new labels, say); its "
+               "networks stay")
+      ->excludes("--resume");
   app.add_option("--stop-after", stop_after,
                  "Stop after this many epochs of this run (to split a long run)")
       ->check(strider::cli::number_in(1, 100000));
@@ -61,6 +66,14 @@ int main(int argc, char** argv) {
       auto read = inputs;
       read.push_back(config.output);
       strider::check_output_path(report, read, strider::FileKind::json, force);
+    }
+    if (refit) {
+      const auto summary = strider::synth::refit_model(config);
+      if (!summary.classifier_missing.empty())
+        spdlog::warn("{}: no classifier ({})", config.output, summary.classifier_missing);
+      spdlog::info("{}: refitted the style bank, gait model and classifier from {}", config.output,
+                   config.data);
+      return strider::cli::kOk;
     }
     // Under mpirun every rank trains; rank 0 alone shows progress and writes the files.
     const int ranks = strider::parallel::size();
@@ -93,12 +106,19 @@ int main(int argc, char** argv) {
                                                      : nlohmann::ordered_json()},
                {"seconds", r.seconds},
                {"steps", r.steps},
-               {"allreduce_ms_per_step", 1e3 * r.allreduce_seconds / r.steps}});
+               {"allreduce_ms_per_step", 1e3 * r.allreduce_seconds / r.steps},
+               {"gradient_norm_median", r.gradient_norm_median},
+               {"gradient_norm_max", r.gradient_norm_max},
+               {"clipped_steps", r.clipped_steps},
+               {"learning_rate", r.learning_rate}});
           const double elapsed = watch.elapsed_s();
-          spdlog::info("epoch {}/{}: train {:.5f}  validation {}  {:.1f} s  (elapsed {:.0f} s)",
-                       r.epoch, r.epochs, r.train_loss,
-                       r.validation_loss ? fmt::format("{:.5f}", *r.validation_loss) : "n/a",
-                       r.seconds, elapsed);
+          spdlog::info(
+              "epoch {}/{}: train {:.5f}  validation {}  {:.1f} s  (elapsed {:.0f} s)  gradient "
+              "norm {:.3g} median, {:.3g} max, {} clipped  lr {:.3g}",
+              r.epoch, r.epochs, r.train_loss,
+              r.validation_loss ? fmt::format("{:.5f}", *r.validation_loss) : "n/a", r.seconds,
+              elapsed, r.gradient_norm_median, r.gradient_norm_max, r.clipped_steps,
+              r.learning_rate);
         },
         allow_changes);
     if (config.stage == strider::synth::TrainStage::regressor && summary.complete &&

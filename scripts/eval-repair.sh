@@ -28,9 +28,9 @@ max="${1:-3}"
 families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
 out=runs/eval-repair
 mkdir -p "$out"
-[ -f runs/bandai-locomotion.clips.bin ] ||
-  "$bin/motion-prep" -q -o runs/bandai-locomotion.clips.bin "$data/bandai-locomotion"
-"$bin/motion-eval" --model "$model" --clips runs/bandai-locomotion.clips.bin > "$out/model.json"
+# The default model's own clip set, so that its validation takes are the ones it never saw.
+clips="$(scripts/default-clips.sh)"
+"$bin/motion-eval" --model "$model" --clips "$clips" > "$out/model.json"
 mapfile -t validation < <(python3 -c "import json; print('\n'.join(json.load(open('$out/model.json'))['files']))")
 
 # Runs a command; on failure writes its first error line to the file $1 and returns 1.

@@ -19,9 +19,9 @@ model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 max="${1:-12}"
 out=runs/eval-synth
 rm -rf "$out" && mkdir -p "$out"
-[ -f runs/bandai-locomotion.clips.bin ] ||
-  "$bin/motion-prep" -q -o runs/bandai-locomotion.clips.bin "$data/bandai-locomotion"
-"$bin/motion-eval" --model "$model" --clips runs/bandai-locomotion.clips.bin > "$out/model.json"
+# The default model's own clip set, so that its validation takes are the ones it never saw.
+clips="$(scripts/default-clips.sh)"
+"$bin/motion-eval" --model "$model" --clips "$clips" > "$out/model.json"
 python3 - "$out/model.json" > "$out/heldout.txt" <<'PY'
 import json, sys
 for f in json.load(open(sys.argv[1]))["files"]:
@@ -39,6 +39,9 @@ for i, a in enumerate(styled[: int(sys.argv[2])]):
     print(a, normal[i % len(normal)])
 PY
 )
+# The styles of the bank with a typical walking speed (a style without stepping takes cannot
+# walk a path spec that gives no speed).
+styles() { "$bin/motion-synth" --model "$model" --list-styles | awk '/ m\/s/ {print $1}'; }
 for pair in "${pairs[@]}"; do
   read -r a b <<< "$pair"
   name="$(basename "$a" .bvh)__$(basename "$b" .bvh)"
@@ -55,7 +58,7 @@ for pair in "${pairs[@]}"; do
   "$bin/motion-eval" --model "$model" --classify "$b" --posture "$style_a" > "$out/$name.posture.json"
 done
 for spec in samples/paths/*.json; do
-  for style in $("$bin/motion-synth" --model "$model" --list-styles | cut -d' ' -f1); do
+  for style in $(styles); do
     name="spec_$(basename "$spec" .json)_$style"
     "$bin/motion-synth" -q --model "$model" --style "$style" --path "$spec" -o "$out/$name.bvh" --report "$out/$name.report.json"
     "$bin/motion-eval" "$out/$name.bvh" > "$out/$name.self.json"
@@ -63,14 +66,14 @@ for spec in samples/paths/*.json; do
     "$bin/motion-eval" "$out/$name.30.bvh" > "$out/$name.m30.json"
     "$bin/motion-eval" --model "$model" --classify "$out/$name.bvh" > "$out/$name.classify.json"
   done
-  for style in $("$bin/motion-synth" --model "$model" --list-styles | cut -d' ' -f1); do
+  for style in $(styles); do
     [ "$style" = normal ] && continue
     name="spec_$(basename "$spec" .json)_$style"
     "$bin/motion-eval" --model "$model" --classify "$out/spec_$(basename "$spec" .json)_normal.bvh" --posture "$style" > "$out/$name.posture.json"
   done
 done
 # The sources of the path specs: each style's held-out walks (at most four).
-for style in $("$bin/motion-synth" --model "$model" --list-styles | cut -d' ' -f1); do
+for style in $(styles); do
   n=0
   for f in "${heldout[@]}"; do
     case "$(basename "$f")" in *_walk_"$style"_*) ;; *) continue ;; esac

@@ -1,5 +1,7 @@
 #include "strider/common/tensor_file.h"
 
+#include <algorithm>
+
 #include <cstring>
 
 #include "strider/common/fileio.h"
@@ -64,6 +66,14 @@ void TensorFile::put(const std::string& name, const std::vector<std::int64_t>& s
 void TensorFile::put(const std::string& name, const std::vector<std::int64_t>& shape,
                      const double* data) {
   fill(slot(name), "f64", shape, data);
+}
+
+std::size_t TensorFile::erase_prefix(const std::string& prefix) {
+  const auto before = tensors_.size();
+  tensors_.erase(std::remove_if(tensors_.begin(), tensors_.end(),
+                                [&](const NamedTensor& t) { return t.name.rfind(prefix, 0) == 0; }),
+                 tensors_.end());
+  return before - tensors_.size();
 }
 
 bool TensorFile::has(const std::string& name) const {

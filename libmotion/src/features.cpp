@@ -219,6 +219,10 @@ double leg_length_m(const BvhDocument& doc, const SkeletonProfile& profile,
   return sum / 2;
 }
 
+std::vector<double> smooth_in_time(const std::vector<double>& x, double sigma) {
+  return smooth(x, sigma);
+}
+
 Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile,
                           const std::vector<int>& joint_map, const FeatureOptions& options) {
   const int J = int(profile.joints.size()), T = doc.frame_count;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "strider/common/fileio.h"
+#include "strider/common/text.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/humanoid.h"
 
@@ -256,8 +257,9 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
     const std::string name = std::filesystem::path(file).filename().string();
     for (const auto& rule : rules) {
       if (!std::regex_match(name, m, rule.regex)) continue;
-      if (rule.content_group > 0) label.content = m[std::size_t(rule.content_group)].str();
-      if (rule.style_group > 0) label.style = m[std::size_t(rule.style_group)].str();
+      // Lowercased: one style named in two sets' cases (m21's OLD, Xia's old) is one style.
+      if (rule.content_group > 0) label.content = ascii_lowercase(m[std::size_t(rule.content_group)].str());
+      if (rule.style_group > 0) label.style = ascii_lowercase(m[std::size_t(rule.style_group)].str());
       break;
     }
     for (int pass = 0; pass < (config.mirror ? 2 : 1); ++pass) {

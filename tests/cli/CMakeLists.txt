@@ -181,8 +181,8 @@ cli_test(motion-eval_classify_posture "${eval} --model ${model} --classify ${gol
   "\"posture_style\": \"normal\".*\"style\": \"[a-z]+\".*exit code: 0\n")
 cli_test(motion-eval_classify_usage "${eval} --classify ${golden}/dataset-2_walk_elderly_001.bvh"
   "^error: --classify takes --model and BVH takes only\nexit code: 2\n")
-cli_test(motion-eval_classify_unknown_posture "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh --posture zombie"
-  "^error: .*the classifier knows no style 'zombie'\nexit code: 1\n")
+cli_test(motion-eval_classify_unknown_posture "${eval} --model ${model} --classify ${golden}/dataset-2_walk_elderly_001.bvh --posture pirate"
+  "^error: .*the classifier knows no style 'pirate'\nexit code: 1\n")
 cli_test(motion-eval_usage "${eval}" "^error: give either TAKE \\[--reference REF\\] or --model and --clips.*exit code: 2
 ")
 cli_test(motion-eval_both "${eval} ${golden}/cmu_131_01.bvh --model x.ckpt --clips y.bin" "^error: give either.*exit code: 2
@@ -279,10 +279,10 @@ set_tests_properties(cli_motion-repair_left_no_file PROPERTIES DEPENDS
 
 # motion-synth: the README's main command, a clip's path, the style list, and the error paths.
 set(paths ${CMAKE_SOURCE_DIR}/samples/paths)
-# The circle (15.7 m) at the elderly walks' typical 0.71 m/s with 1 m/s^2 ramps: 22.9 s, 1376 frames.
+# The circle (15.7 m) at the elderly walks' typical 0.71 m/s with 1 m/s^2 ramps: 22.75 s, 1365 frames.
 cli_test(motion-synth_main_command
   "${synth} -q --style elderly --path ${paths}/circle.json -o ${work}/out.bvh && ${info} ${work}/out.bvh"
-  "joints 22 \\(root joint_Root\\).*frames 1376 at 60 fps.*exit code: 0\n")
+  "joints 22 \\(root joint_Root\\).*frames 1365 at 60 fps.*exit code: 0\n")
 cli_test(motion-synth_clip_path
   "${synth} -q --content ${golden}/dataset-2_walk_elderly_001.bvh --path ${golden}/cmu_131_01.bvh -o - --style-iterations 10 --iterations 10 | ${info} -"
   "^<stdin>\n  joints 22.*frames 497 at 60 fps.*exit code: 0\n")
@@ -290,7 +290,7 @@ cli_test(motion-synth_fps
   "${synth} -q --style normal --path ${paths}/straight.json -o - --fps 30 --style-iterations 5 --iterations 5 | ${info} -"
   "^<stdin>\n  joints 22.* at 30 fps.*exit code: 0\n")
 cli_test(motion-synth_list_styles "${synth} --list-styles"
-  "^active  1\\.42 m/s  run 3\\.32 m/s 1\\.20 Hz, walk 1\\.42 m/s 1\\.12 Hz\nelderly  0\\.71 m/s  run [^\n]*\nexhausted  1\\.03 m/s [^\n]*\nmasculine [^\n]*\nnormal [^\n]*\nexit code: 0\n")
+  "^active  1\\.42 m/s  run 3\\.32 m/s 1\\.20 Hz, walk 1\\.42 m/s 1\\.12 Hz\nangry\ndepressed\nelderly  0\\.71 m/s  run [^\n]*\nexhausted  1\\.03 m/s [^\n]*\nhappy\nmasculine [^\n]*\nneutral\nnormal [^\n]*\nold\nsexy\nsneaky\nstrutting\nzombie\nexit code: 0\n")
 cli_test(motion-synth_content_kind_needs_style "${synth} --content ${golden}/dataset-2_walk_elderly_001.bvh --content-kind run --path ${paths}/circle.json -o ${work}/never_synth.bvh"
   "^error: a content kind goes with a named style.*exit code: 2\n")
 cli_test(motion-synth_unknown_kind "${synth} --style elderly --content-kind swim --path ${paths}/circle.json -o ${work}/never_synth.bvh"
@@ -299,8 +299,8 @@ cli_test(motion-synth_no_path "${synth} --style elderly -o ${work}/x.bvh" "^erro
 cli_test(motion-synth_both_styles "${synth} --style elderly --content ${golden}/cmu_131_01.bvh --path ${paths}/circle.json -o ${work}/x.bvh"
   "^error: give --content or --style.*exit code: 2\n")
 cli_test(motion-synth_bad_method "${synth} --style elderly --path ${paths}/circle.json -o ${work}/x.bvh --method fast" "^error: --method.*exit code: 2\n")
-cli_test(motion-synth_unknown_style "${synth} --style zombie --path ${paths}/circle.json -o ${work}/never_synth.bvh"
-  "^error: .*no style 'zombie' in the style bank \\(active, elderly, exhausted, masculine, normal\\)\nexit code: 1\n")
+cli_test(motion-synth_unknown_style "${synth} --style pirate --path ${paths}/circle.json -o ${work}/never_synth.bvh"
+  "^error: .*no style 'pirate' in the style bank \\(active, angry, depressed, elderly, exhausted, happy, masculine, neutral, normal, old, sexy, sneaky, strutting, zombie\\)\nexit code: 1\n")
 cli_test(motion-synth_holden_spec "${synth} --style elderly --path ${paths}/circle.json -o ${work}/never_synth.bvh --method holden"
   "^error: Holden's method takes its content from a path clip's motion.*exit code: 1\n")
 file(WRITE ${work}/path_unknown.json "{\"segments\": [{\"line\": 2, \"speed\": 1}, {\"spiral\": 3, \"speed\": 1}]}\n")

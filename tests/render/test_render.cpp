@@ -443,8 +443,8 @@ TEST_CASE("loss chart: the committed autoencoder loss, on a log axis", "[render]
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");
   REQUIRE(curve.epoch.size() == 40);
   CHECK(curve.epoch[0] == 1);
-  CHECK(curve.train[0] == Approx(0.305585069));
-  CHECK(curve.validation[39] == Approx(0.0140364269));
+  CHECK(curve.train[0] == Approx(0.30908032));
+  CHECK(curve.validation[39] == Approx(0.0242195154));
   CHECK(loss_uses_log_scale({curve}));
   CHECK_FALSE(loss_uses_log_scale({{"flat", {1, 2}, {0.5, 0.2}, {0.3, NAN}}}));
 

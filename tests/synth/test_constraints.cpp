@@ -96,8 +96,10 @@ TEST_CASE("constraint costs: analytic gradient matches central differences (doub
   for (auto& x : s.v) x += 0.05 * rng.normal();
   for (int t = 0; t < s.F; ++t)
     s.set(s.layout.turning(), t, 0.3 * rng.normal());  // turning matters in the foot cost
+  // Labels and weights in between (faded contacts), and one out of range (clamped to 1).
   for (std::size_t i = 0; i < s.targets.contacts.size(); ++i)
-    s.targets.contacts[i] = rng.uniform(0, 1) < 0.6 ? 1.f : 0.f;
+    s.targets.contacts[i] = rng.uniform(0, 1) < 0.6 ? float(rng.uniform(0, 1) < 0.5 ? 1 : 0.3) : 0.f;
+  s.targets.contacts[1] = 1.5f;
   for (auto& x : s.targets.trajectory) x = float(0.01 * rng.normal());
   s.targets.mask[std::size_t(s.F) - 1] = 0;  // a padded frame
   // Feet partly below the floor, so the floor term is active.
@@ -116,4 +118,42 @@ TEST_CASE("constraint costs: analytic gradient matches central differences (doub
   s.costs(&twice);
   for (std::size_t i = 0; i < grad.size(); ++i)
     CHECK(twice[i] == Approx(2 * grad[i]).margin(1e-12));
+}
+
+TEST_CASE("faded contacts by hand: sin^2 ramps at each contact change, none at a window end",
+          "[constraints]") {
+  // One joint, 12 frames, the last padded: planted over frames 0-3 (reaching the window's
+  // start: no change there) and 6-10 (ending at the last real frame).
+  const std::vector<float> labels = {1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 1, 1};
+  std::vector<float> mask(12, 1.f);
+  mask[11] = 0;
+  const auto w = synth::faded_contacts(labels, mask, 12, 2);
+  // d = frames to the nearer change: weights sin^2(30 deg) = 0.25, sin^2(60 deg) = 0.75, then 1.
+  const std::vector<float> want = {1, 1, 0.75f, 0.25f, 0, 0, 0.25f, 0.75f, 1, 1, 1, 0};
+  for (int t = 0; t < 12; ++t) CHECK(w[std::size_t(t)] == Approx(want[std::size_t(t)]).margin(1e-6));
+  // A one-frame contact between two changes: d = 0 at both ends.
+  const auto single = synth::faded_contacts({0, 1, 0}, {1, 1, 1}, 3, 2);
+  CHECK(single[1] == Approx(0.25).margin(1e-6));
+  // No fading: the labels themselves; two joints are faded independently.
+  const auto none = synth::faded_contacts({0, 1, 1, 0, 1, 0, 0, 1}, std::vector<float>(4, 1.f), 4, 0);
+  CHECK(none == std::vector<float>({0, 1, 1, 0, 1, 0, 0, 1}));
+}
+
+TEST_CASE("constraint costs by hand: the foot cost weighs each step by its contact weight",
+          "[constraints]") {
+  // The left ankle slides 1 cm per frame step in a still motion; only it has weights: 0.5 on
+  // its first 4 steps, 1 on the other 3. Each sliding step costs 1 cm^2, so the weighted mean is
+  // (4 * 0.5 + 3 * 1) / (4 * 0.5 + 3 * 1) = 1, and halving every weight changes nothing.
+  Still slide;
+  const int ankle = slide.layout.position(slide.profile.contacts[0]);
+  for (int t = 0; t < slide.F; ++t) slide.set(ankle, t, slide.get(ankle, t) + 0.01 * t);
+  std::fill(slide.targets.contacts.begin(), slide.targets.contacts.end(), 0.f);
+  for (int t = 0; t < 7; ++t) slide.targets.contacts[std::size_t(t)] = t < 4 ? 0.5f : 1.f;
+  CHECK(slide.costs().foot == Approx(1).epsilon(1e-9));
+  for (int t = 0; t < 7; ++t) slide.targets.contacts[std::size_t(t)] /= 2;
+  CHECK(slide.costs().foot == Approx(1).epsilon(1e-9));
+  // The right toe planted and still at weight 1 over the same 7 steps: the mean takes its
+  // weight, (0.25 * 4 + 0.5 * 3) / (0.25 * 4 + 0.5 * 3 + 7).
+  for (int t = 0; t < 7; ++t) slide.targets.contacts[std::size_t(3 * slide.F + t)] = 1.f;
+  CHECK(slide.costs().foot == Approx(2.5 / 9.5).epsilon(1e-9));
 }

@@ -124,7 +124,7 @@ struct UnseenTake {
 };
 const UnseenTake kUnseen[] = {
     {"bandai-locomotion/dataset-2_walk-turn-left_active_022.bvh", 3},  // validation walk
-    {"bandai-locomotion/dataset-2_run_elderly_022.bvh", 2},            // validation run
+    {"bandai-locomotion/dataset-2_run_elderly_002.bvh", 2},            // validation run
 };
 
 }  // namespace

@@ -56,6 +56,39 @@ TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the sty
   }
 }
 
+TEST_CASE("synthesis: feet lift off and land with mocap's ramps, not a snap",
+          "[synth][data]") {
+  // Measured at the sources' 30 fps (DESIGN §13): the foot's largest frame-to-frame change of
+  // speed, joint jerk and the height-weighted skate of the output against its two sources.
+  auto& ws = default_workspace();
+  const auto content = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
+  const auto path_clip = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const auto path = synth::path_from_clip(ws.model, path_clip, bandai(), "path");
+  const auto style = synth::style_of_clip(ws, content, bandai());
+  const auto a = motion_measures(content, bandai()), b = motion_measures(path_clip, bandai());
+  auto measured = [&](const synth::SynthOptions& options) {
+    const auto r = synth::synthesize(ws, path, style, content, bandai(), options);
+    return motion_measures(at_frame_rate(r.motion, 30), bandai());
+  };
+  const auto m = measured({});
+  const double jump = std::max(a["foot_speed_jump_max_cm_s"].get<double>(),
+                               b["foot_speed_jump_max_cm_s"].get<double>());
+  const double jerk = 0.5 * (a["jerk_m_s3"].get<double>() + b["jerk_m_s3"].get<double>());
+  INFO(m.dump(1) << "\nsources " << a.dump(1) << b.dump(1));
+  CHECK(m["foot_speed_jump_max_cm_s"].get<double>() <= jump);
+  CHECK(m["jerk_m_s3"].get<double>() <= 1.3 * jerk);
+  CHECK(m["foot_skate_weighted_cm_s"].get<double>() <=
+        std::min(a["foot_skate_weighted_cm_s"].get<double>(),
+                 b["foot_skate_weighted_cm_s"].get<double>()) + 2);
+  // Without the fade and the smoothing the same synthesis snaps: a larger jump, more jerk.
+  synth::SynthOptions snap;
+  snap.smoothing = 0;
+  snap.constraints.contact_fade_frames = 0;
+  const auto s = measured(snap);
+  CHECK(s["foot_speed_jump_max_cm_s"].get<double>() > 1.2 * m["foot_speed_jump_max_cm_s"].get<double>());
+  CHECK(s["jerk_m_s3"].get<double>() > 1.5 * m["jerk_m_s3"].get<double>());
+}
+
 TEST_CASE("synthesis along a path spec in a named style follows its geometry and speed",
           "[synth][data]") {
   auto& ws = default_workspace();
@@ -106,8 +139,8 @@ TEST_CASE(
   CHECK_THROWS_WITH(synth::synthesize(ws, path, synth::style_of_name(model, "normal"), skeleton,
                                       bandai(), holden),
                     Catch::Contains("use --method seed"));
-  CHECK_THROWS_WITH(synth::style_of_name(model, "zombie"),
-                    Catch::Contains("no style 'zombie' in the style bank (active, elderly"));
+  CHECK_THROWS_WITH(synth::style_of_name(model, "pirate"),
+                    Catch::Contains("no style 'pirate' in the style bank (active, angry"));
   CHECK_THROWS_WITH(synth::style_of_name(model, "elderly", "swim"),
                     Catch::Contains("style 'elderly' has no content kind 'swim' (run, walk)"));
 }

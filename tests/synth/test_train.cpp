@@ -192,3 +192,52 @@ TEST_CASE("without validation takes no validation loss is reported, not a loss o
   CHECK(*reports[0].validation_loss > 0);
   CHECK(nn::Checkpoint::load(c.output).meta["history"][0]["validation"].is_number());
 }
+
+TEST_CASE("the cosine schedule by hand; clipping scales down every larger gradient",
+          "[train][data]") {
+  synth::TrainConfig c;
+  c.learning_rate = 1e-3;
+  CHECK(synth::learning_rate_at(c, 1, 5) == 1e-3);
+  CHECK(synth::learning_rate_at(c, 5, 5) == 1e-3);
+  c.schedule = synth::LearningRateSchedule::cosine;
+  c.final_learning_rate = 1e-5;
+  CHECK(synth::learning_rate_at(c, 1, 5) == Approx(1e-3).epsilon(1e-12));
+  CHECK(synth::learning_rate_at(c, 2, 5) == Approx(1e-5 + 0.99e-3 * (1 + std::sqrt(0.5)) / 2));
+  CHECK(synth::learning_rate_at(c, 3, 5) == Approx(5.05e-4).epsilon(1e-12));
+  CHECK(synth::learning_rate_at(c, 5, 5) == Approx(1e-5).epsilon(1e-12));
+  CHECK(synth::learning_rate_at(c, 1, 1) == 1e-3);  // a run of one step keeps its rate
+
+  const auto data = golden_clips();
+  auto run = [&](double clip_norm, const char* name) {
+    auto t = small(data, (kWork / name).string());
+    t.epochs = 2;
+    t.schedule = synth::LearningRateSchedule::cosine;
+    t.final_learning_rate = 1e-5;
+    t.clip_norm = clip_norm;
+    std::vector<synth::EpochReport> reports;
+    synth::train(t, false, 0, {}, [&](const synth::EpochReport& r) { reports.push_back(r); });
+    return reports;
+  };
+  const auto free = run(0, "unclipped.ckpt"), tight = run(1e-6, "clipped.ckpt");
+  REQUIRE(free.size() == 2);
+  for (const auto& r : free) {
+    CHECK(r.clipped_steps == 0);
+    CHECK(r.gradient_norm_median > 0);
+    CHECK(r.gradient_norm_max >= r.gradient_norm_median);
+  }
+  for (const auto& r : tight) CHECK(r.clipped_steps == r.steps);
+  // The last step of the run takes the final step size; the first epoch ends above it.
+  CHECK(free[1].learning_rate == Approx(1e-5).epsilon(1e-9));
+  CHECK(free[0].learning_rate > 1e-4);
+  const auto history = nn::Checkpoint::load((kWork / "clipped.ckpt").string()).meta["history"];
+  CHECK(history[1]["clipped_steps"] == tight[1].steps);
+
+  // A checkpoint written before these keys existed resumes under their defaults, not otherwise.
+  nlohmann::json saved = synth::train_settings().to_json(small(data, "x"));
+  for (const char* key : {"schedule", "final_learning_rate", "clip_norm"}) saved.erase(key);
+  CHECK(synth::changed_settings(small(data, "x"), saved, {}).empty());
+  auto clipped = small(data, "x");
+  clipped.clip_norm = 1;
+  CHECK(synth::changed_settings(clipped, saved, {}) ==
+        std::vector<std::string>{"clip_norm 0.0 -> 1.0"});
+}

@@ -4,17 +4,12 @@
 #include <charconv>
 #include <cmath>
 
+#include "strider/common/text.h"
 #include "strider/render/render.h"
 
 namespace strider::render {
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
@@ -36,7 +31,7 @@ const NamedColour kNamed[] = {{"green", {0.36, 0.85, 0.42}}, {"yellow", {0.98, 0
 }  // namespace
 
 Rgb parse_color(const std::string& text) {
-  const std::string s = lower(text);
+  const std::string s = ascii_lowercase(text);
   for (const auto& c : kNamed)
     if (s == c.name) return c.rgb;
   const std::string hex = !s.empty() && s[0] == '#' ? s.substr(1) : s;
@@ -57,7 +52,7 @@ Rgb default_color(std::size_t k) {
 
 ImageFormat format_for_path(const std::string& path) {
   if (path.empty()) throw OptionError("an output path is required: -o PATH.png or PATH.svg");
-  const std::string s = lower(path);
+  const std::string s = ascii_lowercase(path);
   if (ends_with(s, ".png") && s.size() > 4) return ImageFormat::png;
   if (ends_with(s, ".svg") && s.size() > 4) return ImageFormat::svg;
   if (ends_with(s, ".gif") && s.size() > 4) return ImageFormat::gif;
@@ -66,7 +61,7 @@ ImageFormat format_for_path(const std::string& path) {
 }
 
 View parse_view(const std::string& text) {
-  const std::string s = lower(text);
+  const std::string s = ascii_lowercase(text);
   if (s == "side") return {90, 15};
   if (s == "front") return {180, 15};
   if (s == "top") return {90, 90};

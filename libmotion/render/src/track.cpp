@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "strider/common/text.h"
 #include "strider/motion/info.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/prep.h"
@@ -64,10 +65,7 @@ int first_moving_node(const FigureTrack& t) {
 
 int find_head(const motion::BvhDocument& doc) {
   for (std::size_t j = 0; j < doc.joints.size(); ++j) {
-    std::string name = doc.joints[j].name;
-    std::transform(name.begin(), name.end(), name.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    if (!doc.joints[j].end_site && name == "head") return int(j);
+    if (!doc.joints[j].end_site && ascii_lowercase(doc.joints[j].name) == "head") return int(j);
   }
   return -1;
 }

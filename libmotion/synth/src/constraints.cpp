@@ -1,5 +1,6 @@
 #include "strider/synth/constraints.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "strider/motion/edit.h"
@@ -8,7 +9,7 @@
 namespace strider::synth {
 
 namespace {
-constexpr double kCm = 100, kDegrees = 180 / motion::kPi;
+constexpr double kCm = 100, kDegrees = 180 / motion::kPi, kPi_2 = motion::kPi / 2;
 }
 
 template <class T>
@@ -27,23 +28,28 @@ ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfil
 
   // Foot contacts.
   {
-    double sum = 0;
-    int n = 0;
+    // Each step's term is weighted by its contact weight in [0, 1]; the mean is over the weights.
+    auto weight = [&](int k, int t) {
+      return real(t) && real(t + 1)
+                 ? std::clamp(double(targets.contacts[std::size_t(k) * F + t]), 0.0, 1.0)
+                 : 0.0;
+    };
+    double sum = 0, n = 0;
     for (int k = 0; k < 4; ++k)
-      for (int t = 0; t + 1 < F; ++t)
-        if (targets.contacts[std::size_t(k) * F + t] > 0.5f && real(t) && real(t + 1)) ++n;
-    const double scale = n ? weights.foot / n : 0;
-    for (int k = 0; k < 4 && n; ++k) {
+      for (int t = 0; t + 1 < F; ++t) n += weight(k, t);
+    const double scale = n > 0 ? weights.foot / n : 0;
+    for (int k = 0; k < 4 && n > 0; ++k) {
       const int c = layout.position(profile.contacts[std::size_t(k)]);
       for (int t = 0; t + 1 < F; ++t) {
-        if (!(targets.contacts[std::size_t(k) * F + t] > 0.5f && real(t) && real(t + 1))) continue;
+        const double u = weight(k, t);
+        if (u <= 0) continue;
         const double w = at(layout.turning(), t), cw = std::cos(w), sw = std::sin(w);
         const double x0 = at(c, t), z0 = at(c + 2, t);
         const motion::vec3 e = foot_step(v, F, c, root, t) * kCm;
         const double ex = e.x, ey = e.y, ez = e.z;
-        sum += ex * ex + ey * ey + ez * ez;
-        const double gx = 2 * scale * kCm * ex, gz = 2 * scale * kCm * ez,
-                     gy = 2 * scale * kCm * ey;
+        sum += u * (ex * ex + ey * ey + ez * ez);
+        const double gx = 2 * u * scale * kCm * ex, gz = 2 * u * scale * kCm * ez,
+                     gy = 2 * u * scale * kCm * ey;
         add(c, t + 1, gx);
         add(c + 2, t + 1, gz);
         add(layout.root_vx(), t, gx);
@@ -128,6 +134,37 @@ ConstraintCosts constraint_costs(const T* v, int F, const motion::SkeletonProfil
     costs.trajectory = scale * sum;
   }
   return costs;
+}
+
+std::vector<float> faded_contacts(const std::vector<float>& labels, const std::vector<float>& mask,
+                                  int frames, int fade_frames) {
+  std::vector<float> out(labels.size(), 0.f);
+  const int F = frames;
+  auto real = [&](int t) { return mask[std::size_t(t)] > 0; };
+  for (std::size_t k = 0; k * std::size_t(F) < labels.size(); ++k) {
+    const float* in = labels.data() + k * std::size_t(F);
+    float* w = out.data() + k * std::size_t(F);
+    for (int t = 0; t < F;) {
+      if (!(in[t] > 0.5f && real(t))) {
+        ++t;
+        continue;
+      }
+      int end = t;  // the run of planted real frames [t, end)
+      while (end < F && in[end] > 0.5f && real(end)) ++end;
+      // A run that reaches the window's first or last real frame may go on beyond it: that end
+      // is no contact change and is not faded.
+      const bool open_start = t == 0 || !real(t - 1), open_end = end == F || !real(end);
+      for (int f = t; f < end; ++f) {
+        int d = fade_frames;  // frames to the nearer contact change, counted from 0
+        if (!open_start) d = std::min(d, f - t);
+        if (!open_end) d = std::min(d, end - 1 - f);
+        const double x = kPi_2 * double(d + 1) / double(fade_frames + 1);
+        w[f] = d >= fade_frames ? 1.f : float(std::sin(x) * std::sin(x));
+      }
+      t = end;
+    }
+  }
+  return out;
 }
 
 ConstraintCosts mean_costs(const std::vector<ConstraintCosts>& each) {

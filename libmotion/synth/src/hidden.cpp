@@ -59,6 +59,9 @@ const settings::Schema<OptimiseOptions>& optimise_settings() {
         .number("learning_rate", &OptimiseOptions::learning_rate, 1e-9, 10, "Adam step size")
         .number("tolerance", &OptimiseOptions::tolerance, 0, 1,
                 "Stop once ten steps improve the cost by less than this share")
+        .integer("contact_fade_frames", &OptimiseOptions::contact_fade_frames, 0, 60,
+                 "Frames over which a planted foot's weight eases in and out at a contact change "
+                 "(0: full weight up to the change, which snaps the foot's speed)")
         .group("weights", &OptimiseOptions::weights, weights, "Weights of the costs");
     return s;
   }();
@@ -139,6 +142,9 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
                                     Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
                                     const OptimiseOptions& options, const HiddenTerm& extra) {
+  std::vector<ConstraintTargets> faded = targets;
+  for (auto& t : faded)
+    t.contacts = faded_contacts(t.contacts, t.mask, int(t.mask.size()), options.contact_fade_frames);
   OptimiseResult result;
   Parameter<float> hidden("hidden", {h.batch, h.channels, h.frames});
   hidden.value = h.data;
@@ -150,7 +156,7 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
     h.data = hidden.value;
     decode_motion(ws, h, v);
     const ConstraintCosts costs =
-        window_costs(ws.model, profile, v, h.batch, targets, bone_lengths, options.weights, &dy);
+        window_costs(ws.model, profile, v, h.batch, faded, bone_lengths, options.weights, &dy);
     if (it == 0) result.before = costs;
     result.after = costs;
     result.iterations = it;

@@ -81,6 +81,9 @@ const settings::Schema<SynthOptions>& synth_settings() {
                 "Weight of the style loss in the constraint pass, as a share of alpha")
         .integer("seed", &SynthOptions::seed, 0, 18446744073709551615.0,
                  "Seed of Holden's starting noise")
+        .number("smoothing", &SynthOptions::smoothing, 0, motion::kMaxSigmaFrames,
+                "Gaussian sigma (frames at the model's rate) of the joint positions along time "
+                "before IK: removes the decoder's frame-to-frame jitter (0: none)")
         .group("constraints", &SynthOptions::constraints, optimise_settings(),
                "The constraint pass");
     return s;
@@ -319,6 +322,21 @@ double mean_root_distance(const std::vector<motion::vec3>& a, const std::vector<
   return sum;
 }
 
+// Every joint's track of `positions` (frames x joints) smoothed along time (smooth_in_time).
+std::vector<motion::vec3> smoothed_in_time(std::vector<motion::vec3> positions, int frames,
+                                           int joints, double sigma) {
+  if (sigma <= 0) return positions;
+  std::vector<double> track(static_cast<std::size_t>(frames));
+  for (int j = 0; j < joints; ++j)
+    for (double motion::vec3::*axis : {&motion::vec3::x, &motion::vec3::y, &motion::vec3::z}) {
+      auto at = [&](int t) -> double& { return positions[std::size_t(t) * joints + j].*axis; };
+      for (int t = 0; t < frames; ++t) track[std::size_t(t)] = at(t);
+      track = motion::smooth_in_time(track, sigma);
+      for (int t = 0; t < frames; ++t) at(t) = track[std::size_t(t)];
+    }
+  return positions;
+}
+
 // Place: the decoded motion's root channels replaced by the path's own (the constraint pass
 // brings them within a hair of the path's, but a hair per frame adds up over a long take).
 // Returns the largest change of a root channel.
@@ -414,8 +432,9 @@ SynthResult synthesize(Workspace& ws, const PathInput& given_path, const std::ve
   report.scores.style_distance =
       relative_distance(mean_gram(ws.autoencoder.encode(cut_windows(out, model).x)), style);
   report.ms.add("decode", watch.lap_ms());
-  const auto positions =
-      profile_world_positions(out, skeleton_profile, path.start_yaw, path.start_reference);
+  const auto positions = smoothed_in_time(
+      profile_world_positions(out, skeleton_profile, path.start_yaw, path.start_reference),
+      out.frames + 1, J, options.smoothing);
   motion::IkResult ik =
       fit_positions(source, skeleton_profile, positions, out.frames + 1, 1 / model.fps);
   report.ms.add("ik", watch.lap_ms());

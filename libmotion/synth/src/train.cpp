@@ -12,6 +12,7 @@
 
 #include "strider/common/fileio.h"
 #include "strider/common/parallel.h"
+#include "strider/common/timing.h"
 #include "strider/motion/dataset.h"
 #include "strider/nn/adam.h"
 #include "strider/nn/checkpoint.h"
@@ -47,6 +48,16 @@ const settings::Schema<TrainConfig>& train_settings() {
         .integer("threads", &TrainConfig::threads, 1, 1024,
                  "Threads (of each rank, under mpirun: ranks x threads fill a node)")
         .number("learning_rate", &TrainConfig::learning_rate, 1e-9, 10, "Adam step size")
+        .choice("schedule", &TrainConfig::schedule,
+                {{"constant", LearningRateSchedule::constant},
+                 {"cosine", LearningRateSchedule::cosine}},
+                "Step size over the run: held at learning_rate, or a half cosine from "
+                "learning_rate down to final_learning_rate at the last step")
+        .number("final_learning_rate", &TrainConfig::final_learning_rate, 0, 10,
+                "The cosine schedule's step size at the last step")
+        .number("clip_norm", &TrainConfig::clip_norm, 0, 1e9,
+                "Largest global L2 norm of the gradient; a larger one is scaled down to it "
+                "(0: no clipping). Keeps a rare extreme window from throwing the weights off")
         .number("l1", &TrainConfig::l1, 0, 100, "Weight of the mean absolute weight")
         .number("dropout", &TrainConfig::dropout, 0, 0.95, "Dropout rate while training")
         .number("validation_share", &TrainConfig::validation_share, 0, 0.9,
@@ -222,6 +233,8 @@ struct Run {
   int rank = parallel::rank(), ranks = parallel::size();
   std::vector<float> flat;       // every parameter's gradient, then this rank's loss: one allreduce
   double allreduce_seconds = 0;  // in this epoch
+  std::vector<double> gradient_norms;  // of this epoch's steps, before clipping
+  int clipped_steps = 0;               // in this epoch
   motion::ClipSet clips;         // normalised windows
   Split split;
   bool regressor_stage;
@@ -330,6 +343,30 @@ void sum_over_ranks(Run& run, double& loss) {
   loss = *from;
 }
 
+// The global L2 norm of the gradients of `params`, summed in double in parameter order (so every
+// rank, holding the same summed gradients, gets the same norm).
+double gradient_norm(const std::vector<Parameter<float>*>& params) {
+  double sum = 0;
+  for (const auto* p : params)
+    for (float g : p->grad) sum += double(g) * double(g);
+  return std::sqrt(sum);
+}
+
+// Scales the gradients down to config.clip_norm where their norm exceeds it; records the norm.
+void clip_gradients(Run& run) {
+  const double norm = gradient_norm(run.params);
+  if (!std::isfinite(norm))
+    throw std::runtime_error("epoch " + std::to_string(run.epoch) +
+                             ": the gradient is not finite; lower learning_rate or set clip_norm "
+                             "in the config and start again");
+  run.gradient_norms.push_back(norm);
+  if (run.config.clip_norm <= 0 || norm <= run.config.clip_norm) return;
+  const float scale = float(run.config.clip_norm / norm);
+  for (auto* p : run.params)
+    for (float& g : p->grad) g *= scale;
+  ++run.clipped_steps;
+}
+
 // One pass over the shuffled training windows; returns the mean batch loss.
 double train_epoch(Run& run, const std::function<void(int, int, int, double)>& on_batch) {
   const TrainConfig& config = run.config;
@@ -372,6 +409,8 @@ double train_epoch(Run& run, const std::function<void(int, int, int, double)>& o
       throw std::runtime_error("epoch " + std::to_string(run.epoch) + ": the loss is " +
                                (std::isnan(loss) ? "NaN" : "infinite") +
                                "; lower learning_rate in the config and start again");
+    clip_gradients(run);
+    run.adam.options().lr = learning_rate_at(config, run.step + 1, (long long)config.epochs * batches);
     run.adam.step(run.params, ++run.step);
     sum += loss;
     if (on_batch) on_batch(run.epoch, b + 1, batches, loss);
@@ -489,18 +528,50 @@ TrainSummary train_classifier_stage(const TrainConfig& config) {
 
 }  // namespace
 
+double learning_rate_at(const TrainConfig& config, long long step, long long total) {
+  if (config.schedule == LearningRateSchedule::constant || total <= 1) return config.learning_rate;
+  const double t = std::clamp(double(step - 1) / double(total - 1), 0.0, 1.0);
+  return config.final_learning_rate +
+         0.5 * (config.learning_rate - config.final_learning_rate) * (1 + std::cos(M_PI * t));
+}
+
 std::vector<std::string> changed_settings(const TrainConfig& config, const nlohmann::json& saved,
                                           const std::vector<std::string>& allow_changes) {
   std::vector<std::string> out;
   const auto now = train_settings().to_json(config);
+  // A key the saved config lacks was written by a build before the key existed, which behaved
+  // as its default does.
+  const auto defaults = train_settings().to_json(TrainConfig{});
   for (const auto& [key, value] : now.items()) {
     if (key == "epochs" || key == "threads" || key == "output") continue;
     if (std::find(allow_changes.begin(), allow_changes.end(), key) != allow_changes.end()) continue;
-    const nlohmann::json was = saved.contains(key) ? nlohmann::json(saved[key]) : nlohmann::json();
+    const nlohmann::json was = saved.contains(key)       ? nlohmann::json(saved[key])
+                               : defaults.contains(key) ? nlohmann::json(defaults[key])
+                                                        : nlohmann::json();
     if (nlohmann::json::parse(value.dump()) != was)
       out.push_back(key + " " + was.dump() + " -> " + value.dump());
   }
   return out;
+}
+
+TrainSummary refit_model(const TrainConfig& config) {
+  if (config.stage != TrainStage::regressor)
+    throw std::runtime_error(config.output + ": only a finished model (the regressor stage's) is refitted");
+  set_threads(config.threads);
+  Run run(config);
+  resume_from_checkpoint(run, {"data", "autoencoder"});
+  if (run.epoch != config.epochs)
+    throw std::runtime_error(config.output + ": is not finished (epoch " +
+                             std::to_string(run.epoch) + " of " + std::to_string(config.epochs) +
+                             "); train it to the end first");
+  Checkpoint ck = Checkpoint::load(config.output);
+  for (const char* key : {"styles", "style_kinds", "gait", "classifier"}) ck.meta.erase(key);
+  for (const char* prefix : {"style.", "style_kind.", "gait", "classifier."}) ck.erase_prefix(prefix);
+  if (run.rank == 0) ck.save(config.output);
+  TrainSummary summary;
+  summary.complete = true;
+  if (run.rank == 0) finish_model(run, summary);
+  return summary;
 }
 
 TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
@@ -517,6 +588,8 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
     ++summary.epochs_run;
     const auto start = std::chrono::steady_clock::now();
     run.allreduce_seconds = 0;
+    run.gradient_norms.clear();
+    run.clipped_steps = 0;
     const double train_loss = train_epoch(run, on_batch);
     const std::optional<double> validation_loss = validate(run);
     const EpochReport report{
@@ -526,13 +599,21 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
         validation_loss,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
         int((run.split.train.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch)),
-        run.allreduce_seconds};
+        run.allreduce_seconds,
+        median(run.gradient_norms),
+        *std::max_element(run.gradient_norms.begin(), run.gradient_norms.end()),
+        run.clipped_steps,
+        run.adam.options().lr};
     run.history.push_back(
         {{"epoch", report.epoch},
          {"train", report.train_loss},
          {"validation", report.validation_loss ? nlohmann::ordered_json(*report.validation_loss)
                                                : nlohmann::ordered_json()},
-         {"seconds", report.seconds}});
+         {"seconds", report.seconds},
+         {"gradient_norm_median", report.gradient_norm_median},
+         {"gradient_norm_max", report.gradient_norm_max},
+         {"clipped_steps", report.clipped_steps},
+         {"learning_rate", report.learning_rate}});
     if (run.rank == 0) save_checkpoint(run);
     if (on_epoch) on_epoch(report);
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "strider/common/text.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
 #include "strider/motion/edit.h"
@@ -19,12 +20,6 @@ extern const std::string_view three_core, three_module, orbit_controls, player_h
 }
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
 
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -95,7 +90,7 @@ bool player_available() { return !embedded::three_module.empty(); }
 std::string three_version() { return STRIDER_THREE_VERSION; }
 
 void check_output_path(const std::string& path) {
-  const std::string s = lower(path);
+  const std::string s = ascii_lowercase(path);
   const std::string name = s.substr(s.find_last_of('/') + 1);
   if (!ends_with(name, ".html") && !ends_with(name, ".htm"))
     throw OptionError("the output '" + path + "' must end in .html or .htm");

@@ -51,6 +51,8 @@ class TensorFile {
   void put(const std::string& name, const std::vector<std::int64_t>& shape, const float* data);
   void put(const std::string& name, const std::vector<std::int64_t>& shape, const double* data);
   bool has(const std::string& name) const;
+  // Removes every tensor whose name starts with `prefix`; returns how many.
+  std::size_t erase_prefix(const std::string& prefix);
   const NamedTensor& tensor(const std::string& name) const;
   const std::vector<NamedTensor>& tensors() const { return tensors_; }
   // The tensor's values converted to T. Throws TensorFileError if missing or, when `shape` is

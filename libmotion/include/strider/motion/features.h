@@ -168,6 +168,11 @@ struct Features {
 Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile,
                           const std::vector<int>& joint_map, const FeatureOptions& options = {});
 
+// `x` smoothed along time by a Gaussian of `sigma` samples (none for sigma <= 0), its ends
+// clamped to the first and last value; the work is bounded by x.size() times min(x.size(),
+// 8 sigma + 1).
+std::vector<double> smooth_in_time(const std::vector<double>& x, double sigma);
+
 // The widest Gaussian smoothing, in frames: 1000 (17 s at 60 fps; wider is flat over a take).
 inline constexpr double kMaxSigmaFrames = 1000;
 // Throws std::invalid_argument naming the option for a sigma that is not finite or outside

@@ -37,9 +37,14 @@ struct OptimiseOptions {
   // Stop early once ten iterations improve the total cost by less than this share.
   double tolerance = 1e-4;
   ConstraintWeights weights{4, 1, 1, 4};
+  // Frames over which a contact's weight eases in and out at each contact change
+  // (faded_contacts of constraints.h); 0 switches at full weight. Synthesis fades (its contact
+  // changes come from a path, not from the motion being decoded); repair keeps the input's own
+  // changes at full weight.
+  int contact_fade_frames = 0;
 };
 // The settings table of the constraint pass (settings.h): iterations, learning_rate, tolerance
-// and weights {foot, floor, bone, trajectory}, with their ranges.
+// contact_fade_frames and weights {foot, floor, bone, trajectory}, with their ranges.
 const settings::Schema<OptimiseOptions>& optimise_settings();
 
 // A descent is diverging when its loss is not finite, or when it is above 1 and has grown past
@@ -63,7 +68,8 @@ ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
 // A further term of the objective: its value at h, its gradient accumulated into dh.
 using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<float>& dh)>;
 
-// Minimises the constraint costs of decode(h) (plus `extra` when given, e.g. synthesis's style
+// Minimises the constraint costs of decode(h), the contact labels of `targets` faded over
+// options.contact_fade_frames, (plus `extra` when given, e.g. synthesis's style
 // loss, which is not part of the reported costs) over h with Adam (fresh moments), in place.
 // Throws std::runtime_error (check_descent) when the costs diverge.
 OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,

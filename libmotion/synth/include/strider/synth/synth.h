@@ -41,13 +41,21 @@ struct SynthOptions {
   bool style_through_decoder = true;  // Gram of encode(decode(H)) instead of Gram(H)
   // The style loss stays in the constraint pass with weight alpha * this share (0: left out).
   double constraint_style_share = 1e-4;
-  OptimiseOptions constraints;  // the constraint pass
+  OptimiseOptions constraints = [] {  // the constraint pass, contacts faded over 4 frames
+    OptimiseOptions o;
+    o.contact_fade_frames = 4;
+    return o;
+  }();
   std::uint64_t seed = 1;       // Holden's starting noise
+  // Gaussian sigma (frames at the model's rate) of the decoded joint positions along time,
+  // before IK. The decoder's output jitters from frame to frame (most of all in a swinging
+  // foot, and where the constraint pass releases a planted one); mocap has no such jitter.
+  double smoothing = 1.5;
 };
 
 // The settings table of synthesis (settings.h; configs/synth.json is its defaults): method,
 // style_iterations, style_learning_rate, alpha, beta, style_through_decoder,
-// constraint_style_share, seed and constraints {optimise_settings}.
+// constraint_style_share, seed, smoothing and constraints {optimise_settings}.
 const settings::Schema<SynthOptions>& synth_settings();
 
 // The path to follow, in feature terms at the model's rate: per row the 7 trajectory channels

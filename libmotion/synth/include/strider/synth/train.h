@@ -27,6 +27,10 @@ inline const char* to_string(TrainStage s) {
                                        : "autoencoder";
 }
 
+// How the Adam step size moves over a run: held, or a half cosine from learning_rate at the first
+// step to final_learning_rate at the last (epochs x mini-batches per epoch).
+enum class LearningRateSchedule { constant, cosine };
+
 struct TrainConfig {
   TrainStage stage = TrainStage::autoencoder;
   std::string data;         // clips.bin from motion-prep
@@ -36,6 +40,11 @@ struct TrainConfig {
   int hidden = 256, width = 25;
   int epochs = 40, batch = 32, threads = 2;
   double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, validation_share = 0.1;
+  LearningRateSchedule schedule = LearningRateSchedule::constant;
+  double final_learning_rate = 0;  // the cosine schedule's last step size
+  // Largest global L2 norm of the gradient (all trained parameters, L1 penalty included); a
+  // larger gradient is scaled down to it before the Adam step. 0: no clipping.
+  double clip_norm = 0;
   nn::Activation activation = nn::Activation::PReLU;
   nn::UnpoolMode unpool = nn::UnpoolMode::Repeat;
   std::uint64_t seed = 1;
@@ -50,6 +59,12 @@ const settings::Schema<TrainConfig>& train_settings();
 // `inference`, dropout off (inference never drops).
 nn::AutoencoderConfig autoencoder_config(const TrainConfig& config, int channels, bool inference);
 
+// The Adam step size of step `step` (1-based) of a run of `total` steps under the config's
+// schedule: learning_rate throughout (constant), or final + (learning_rate - final)
+// (1 + cos(pi (step - 1) / (total - 1))) / 2 (cosine: learning_rate at the first step,
+// final_learning_rate at the last).
+double learning_rate_at(const TrainConfig& config, long long step, long long total);
+
 struct EpochReport {
   int epoch = 0, epochs = 0;
   double train_loss = 0;
@@ -59,6 +74,9 @@ struct EpochReport {
   int steps = 0;                 // optimizer steps (mini-batches) of the epoch
   double allreduce_seconds = 0;  // of them summing gradients over the ranks (0 for one rank),
                                  // waiting for the slowest rank included
+  double gradient_norm_median = 0, gradient_norm_max = 0;  // global L2 norms before clipping
+  int clipped_steps = 0;                                   // steps whose gradient was scaled down
+  double learning_rate = 0;                                // the step size of the epoch's last step
 };
 
 // The classifier stage reads the finished model `autoencoder` and writes it to `output` (which
@@ -93,6 +111,13 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                    const std::function<void(int, int, int, double)>& on_batch,
                    const std::function<void(const EpochReport&)>& on_epoch,
                    const std::vector<std::string>& allow_changes = {});
+
+// Refits what the finished model at config.output holds besides its networks (the style bank,
+// the gait model, the classifier) from config.data with the model's own split, as the regressor
+// stage's finish step does, and writes it back; the networks, their training state and the
+// profile stay. For a changed clip set of the same takes (new labels, say) without retraining.
+// Throws std::runtime_error when the output is not a finished model of the regressor stage.
+TrainSummary refit_model(const TrainConfig& config);
 
 // The keys of `config` whose values differ from `saved` (a checkpoint's meta.config), as
 // "key: saved -> now" texts, leaving out epochs, threads, output and `allow_changes`.
