@@ -55,11 +55,7 @@ int main(int argc, char** argv) {
     }
     const std::vector<std::string> inputs = {input, model_path, settings.config_path(), skeleton};
     strider::check_output_path(output, inputs, strider::FileKind::bvh, force);
-    if (!report.empty() && report != "-") {
-      auto read = inputs;
-      read.push_back(output);
-      strider::check_output_path(report, read, strider::FileKind::json, force);
-    }
+    strider::check_report_path(report, inputs, {output}, force);
     strider::nn::set_threads(threads);
     const auto model = synth::load_model(model_path, strider::cli::config_dir() + "/skeletons");
     synth::Workspace ws(*model);

@@ -89,11 +89,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> inputs = {model_path, files.content, files.path, files.skeleton,
                                              settings.config_path()};
     strider::check_output_path(files.output, inputs, strider::FileKind::bvh, force);
-    if (!report.empty() && report != "-") {
-      auto read = inputs;
-      read.push_back(files.output);
-      strider::check_output_path(report, read, strider::FileKind::json, force);
-    }
+    strider::check_report_path(report, inputs, {files.output}, force);
     synth::Workspace ws(*model);
     const auto result =
         synth::synthesize_files(ws, files, options, strider::cli::config_dir() + "/skeletons");

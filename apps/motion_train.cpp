@@ -62,11 +62,7 @@ int main(int argc, char** argv) {
     strider::check_output_path(config.output, inputs, strider::FileKind::checkpoint, force);
     if (!classifier)
       strider::check_output_path(config.output + ".csv", inputs, strider::FileKind::csv, force);
-    if (report != "-" && !report.empty()) {
-      auto read = inputs;
-      read.push_back(config.output);
-      strider::check_output_path(report, read, strider::FileKind::json, force);
-    }
+    strider::check_report_path(report, inputs, {config.output, config.output + ".csv"}, force);
     if (refit) {
       const auto summary = strider::synth::refit_model(config);
       if (!summary.classifier_missing.empty())

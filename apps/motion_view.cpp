@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "strider/common/fileio.h"
 #include "strider/view/view.h"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
       "motion-view"};
   std::vector<std::string> files, colours;
   std::string output, title;
+  bool force = false;
   app.add_option("FILE", files, "BVH files ('-' reads stdin)")->required();
   app.add_option("-o,--output", output, "Page to write, PATH.html")
       ->required()
@@ -29,6 +31,7 @@ int main(int argc, char** argv) {
       ->type_name("COLOUR")
       ->check(strider::cli::accepted_by(render::parse_color));
   app.add_option("--title", title, "The page title (default: the file names)");
+  app.add_flag("--force", force, "Write the page even over an existing file of another kind");
   strider::cli::add_common(app,
                            "motion-view ../shared/data/golden/dataset-2_walk_elderly_001.bvh "
                            "../shared/data/golden/cmu_131_01.bvh -o view.html");
@@ -37,6 +40,8 @@ int main(int argc, char** argv) {
       strider::cli::print_error("'-' (stdin) can be given only once");
       return strider::cli::kUsage;
     }
+    // Before any work: not one of the takes, a writable directory, no file of another kind.
+    strider::check_output_path(output, files, strider::FileKind::other, force);
     view::ViewOptions options;
     options.profiles_dir = strider::cli::config_dir() + "/skeletons";
     options.title = title;

@@ -32,7 +32,9 @@ mapfile -t heldout < "$out/heldout.txt"
 mapfile -t pairs < <(python3 - "$out/model.json" "$max" <<'PY'
 import json, re, sys
 files = json.load(open(sys.argv[1]))["files"]
-walks = [f for f in files if re.search(r"_walk_", f)]
+# Straight walks first, then turning ones (the held-out takes may hold no straight normal walk).
+walks = sorted((f for f in files if re.search(r"_walk(-turn-(left|right))?_", f)),
+               key=lambda f: ("-turn-" in f, f))
 normal = [f for f in walks if "_normal_" in f]
 styled = [f for f in walks if "_normal_" not in f]
 for i, a in enumerate(styled[: int(sys.argv[2])]):
@@ -76,7 +78,7 @@ done
 for style in $(styles); do
   n=0
   for f in "${heldout[@]}"; do
-    case "$(basename "$f")" in *_walk_"$style"_*) ;; *) continue ;; esac
+    case "$(basename "$f")" in *_walk_"$style"_* | *_walk-turn-*_"$style"_*) ;; *) continue ;; esac
     "$bin/motion-eval" "$f" > "$out/source_${style}_$n.json"
     n=$((n + 1))
     [ "$n" -ge 4 ] && break

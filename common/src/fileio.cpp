@@ -422,6 +422,19 @@ const char* describe(FileKind kind) {
   return "a file of another kind";
 }
 
+namespace {
+
+// Whether two paths name one file: the same path, or (both existing) the same device and inode.
+bool same_file(const std::string& a, const std::string& b) {
+  if (a.empty() || a == "-" || b.empty() || b == "-") return false;
+  if (fs::path(a).lexically_normal() == fs::path(b).lexically_normal()) return true;
+  struct stat sa {}, sb {};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
+}  // namespace
+
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs,
                        FileKind expected, bool force) {
   if (output == "-") return;
@@ -429,17 +442,10 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   struct stat out {};
   const bool exists = ::stat(output.c_str(), &out) == 0;
   if (exists && S_ISDIR(out.st_mode)) throw UsageError(output + ": is a directory, not a file");
-  for (const auto& input : inputs) {
-    if (input.empty() || input == "-") continue;
-    struct stat in {};
-    const bool same_path =
-        fs::path(input).lexically_normal() == fs::path(output).lexically_normal();
-    const bool same_file = exists && ::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev &&
-                           in.st_ino == out.st_ino;
-    if (same_path || same_file)
+  for (const auto& input : inputs)
+    if (same_file(input, output))
       throw UsageError(output + ": is also an input of this run (" + input +
                        "); writing it would destroy the input: choose another output");
-  }
   if (exists && !S_ISREG(out.st_mode)) return;  // a device or FIFO: written in place
   const fs::path dir =
       fs::path(output).has_parent_path() ? fs::path(output).parent_path() : fs::path(".");
@@ -455,6 +461,16 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   if (found != FileKind::empty && found != expected)
     throw UsageError(output + ": exists and is " + describe(found) + ", not " + describe(expected) +
                      "; choose another output or pass --force");
+}
+
+void check_report_path(const std::string& report, const std::vector<std::string>& inputs,
+                       const std::vector<std::string>& outputs, bool force) {
+  if (report.empty() || report == "-") return;
+  for (const auto& output : outputs)
+    if (same_file(report, output))
+      throw UsageError(report + ": is both the report and an output of this run (" + output +
+                       "); give --report another path");
+  check_output_path(report, inputs, FileKind::json, force);
 }
 
 void check_output_directory(const std::string& dir) {

@@ -2,6 +2,8 @@
 
 #include <cairo-svg.h>
 
+#include <string>
+
 #include <stdexcept>
 
 namespace strider::render {
@@ -68,6 +70,12 @@ std::string with_svg_text(const std::string& svg, const std::string& title,
 
 Canvas::Canvas(ImageFormat format, int width, int height)
     : format_(format), width_(width), height_(height) {
+  // Every picture is drawn whole in memory (4 bytes a pixel): 1e8 pixels is 400 MB.
+  constexpr double kMaxPixels = 1e8;
+  if (!(width > 0 && height > 0) || double(width) * double(height) > kMaxPixels)
+    throw OptionError("a " + std::to_string(width) + " x " + std::to_string(height) +
+                      " picture is too large (at most 1e8 pixels): lower --width or --height, "
+                      "or draw fewer --times");
   if (format != ImageFormat::svg) {
     surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   } else {

@@ -92,6 +92,13 @@ const char* describe(FileKind kind);
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs,
                        FileKind expected, bool force);
 
+// Checks a --report path before any work: nothing for "" (no report) or "-" (stdout); a report
+// that is one of the run's `outputs` (same path or file) is refused with UsageError "REPORT: is
+// both the report and an output of this run (OUTPUT)"; otherwise check_output_path(report,
+// inputs, FileKind::json, force).
+void check_report_path(const std::string& report, const std::vector<std::string>& inputs,
+                       const std::vector<std::string>& outputs, bool force);
+
 // The same check for a directory a tool writes files into (`--export-bvh DIR`): `dir` must be an
 // existing writable directory, or not exist with its nearest existing ancestor a writable
 // directory. Throws UsageError naming it when it is an existing non-directory (exit code 2),

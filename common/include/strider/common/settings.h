@@ -34,6 +34,8 @@ enum class Kind { number, integer, flag, text, choice, group, list };
 
 // "1e+06"-style text of a bound, short enough for a message.
 inline std::string format_number(double v) {
+  // The bound of a 64-bit seed: 2^64 - 1, which a double holds as 2^64.
+  if (v == std::ldexp(1.0, 64)) return "18446744073709551615";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
@@ -106,7 +108,12 @@ class Schema {
               v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
                                         std::floor(v.get<double>()) == v.get<double>());
           const double d = v.is_number() ? v.get<double>() : 0;
-          if (!integral || d < lo || d > hi)
+          // A JSON number past the 64-bit integers is read as a double; 2^64 passes a bound of
+          // 2^64 - 1 (which rounds to 2^64 as a double) but does not fit the field.
+          bool fits = true;
+          if constexpr (std::is_integral_v<T>)
+            fits = !v.is_number_float() || d < std::ldexp(1.0, std::numeric_limits<T>::digits);
+          if (!integral || !fits || d < lo || d > hi)
             throw SettingsError(where + ": " + key + " must be " + info.expected() + ", got " +
                                 v.dump());
           if (v.is_number_unsigned())
