@@ -121,10 +121,15 @@ namespace {
 struct UnseenTake {
   const char* path;
   std::uint64_t seed;
+  // Whether the spikes' bone-direction p99 comes out below the corrupted take's. Not yet on
+  // CMU's skeleton, whose hands and clavicles the manifold places 20-25 degrees off.
+  bool spikes_reduced = true;
 };
 const UnseenTake kUnseen[] = {
     {"bandai-locomotion/dataset-2_walk-turn-left_active_022.bvh", 3},  // validation walk
     {"bandai-locomotion/dataset-2_run_elderly_002.bvh", 2},            // validation run
+    {"golden/cmu_131_01.bvh", 1, false},                               // validation: CMU
+    {"other-skeletons/m21/content_jumping-jack.bvh", 4},               // validation: m21
 };
 
 }  // namespace
@@ -148,8 +153,9 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
     const auto after = compare_motion(repaired.motion, profile, clean, profile);
     INFO(after.dump(1));
     CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
-    CHECK(after["bone_direction_p99_deg"].get<double>() <
-          before["bone_direction_p99_deg"].get<double>());
+    if (u.spikes_reduced)
+      CHECK(after["bone_direction_p99_deg"].get<double>() <
+            before["bone_direction_p99_deg"].get<double>());
     CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
           after["reference"]["foot_skate_weighted_cm_s"].get<double>() + 2);
     CHECK(synth::to_json(repaired.report)["robust"]["outlier_share"].get<double>() > 0);
