@@ -83,6 +83,7 @@ TEST_CASE("synthesis: feet lift off and land with mocap's ramps, not a snap",
   // Without the fade and the smoothing the same synthesis snaps: a larger jump, more jerk.
   synth::SynthOptions snap;
   snap.smoothing = 0;
+  snap.foot_smoothing = 0;
   snap.constraints.contact_fade_frames = 0;
   const auto s = measured(snap);
   CHECK(s["foot_speed_jump_max_cm_s"].get<double>() > 1.2 * m["foot_speed_jump_max_cm_s"].get<double>());

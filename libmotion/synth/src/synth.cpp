@@ -84,6 +84,9 @@ const settings::Schema<SynthOptions>& synth_settings() {
         .number("smoothing", &SynthOptions::smoothing, 0, motion::kMaxSigmaFrames,
                 "Gaussian sigma (frames at the model's rate) of the joint positions along time "
                 "before IK: removes the decoder's frame-to-frame jitter (0: none)")
+        .number("foot_smoothing", &SynthOptions::foot_smoothing, 0, motion::kMaxSigmaFrames,
+                "The same for the four foot joints (ankles and toes), whose landings the decoder "
+                "brakes harder than mocap does")
         .group("constraints", &SynthOptions::constraints, optimise_settings(),
                "The constraint pass");
     return s;
@@ -322,13 +325,16 @@ double mean_root_distance(const std::vector<motion::vec3>& a, const std::vector<
   return sum;
 }
 
-// Every joint's track of `positions` (frames x joints) smoothed along time (smooth_in_time).
+// Every joint's track of `positions` (frames x joints) smoothed along time (smooth_in_time) by
+// its own sigma (frames).
 std::vector<motion::vec3> smoothed_in_time(std::vector<motion::vec3> positions, int frames,
-                                           int joints, double sigma) {
-  if (sigma <= 0) return positions;
+                                           const std::vector<double>& sigmas) {
+  const int joints = int(sigmas.size());
   std::vector<double> track(static_cast<std::size_t>(frames));
   for (int j = 0; j < joints; ++j)
     for (double motion::vec3::*axis : {&motion::vec3::x, &motion::vec3::y, &motion::vec3::z}) {
+      const double sigma = sigmas[std::size_t(j)];
+      if (sigma <= 0) continue;
       auto at = [&](int t) -> double& { return positions[std::size_t(t) * joints + j].*axis; };
       for (int t = 0; t < frames; ++t) track[std::size_t(t)] = at(t);
       track = motion::smooth_in_time(track, sigma);
@@ -432,9 +438,11 @@ SynthResult synthesize(Workspace& ws, const PathInput& given_path, const std::ve
   report.scores.style_distance =
       relative_distance(mean_gram(ws.autoencoder.encode(cut_windows(out, model).x)), style);
   report.ms.add("decode", watch.lap_ms());
+  std::vector<double> sigmas(std::size_t(J), options.smoothing);
+  for (int k : skeleton_profile.contacts) sigmas[std::size_t(k)] = options.foot_smoothing;
   const auto positions = smoothed_in_time(
       profile_world_positions(out, skeleton_profile, path.start_yaw, path.start_reference),
-      out.frames + 1, J, options.smoothing);
+      out.frames + 1, sigmas);
   motion::IkResult ik =
       fit_positions(source, skeleton_profile, positions, out.frames + 1, 1 / model.fps);
   report.ms.add("ik", watch.lap_ms());

@@ -51,11 +51,12 @@ struct SynthOptions {
   // before IK. The decoder's output jitters from frame to frame (most of all in a swinging
   // foot, and where the constraint pass releases a planted one); mocap has no such jitter.
   double smoothing = 1.5;
+  double foot_smoothing = 2.5;  // the same for the four contact joints
 };
 
 // The settings table of synthesis (settings.h; configs/synth.json is its defaults): method,
 // style_iterations, style_learning_rate, alpha, beta, style_through_decoder,
-// constraint_style_share, seed, smoothing and constraints {optimise_settings}.
+// constraint_style_share, seed, smoothing, foot_smoothing and constraints {optimise_settings}.
 const settings::Schema<SynthOptions>& synth_settings();
 
 // The path to follow, in feature terms at the model's rate: per row the 7 trajectory channels
