@@ -12,7 +12,7 @@ catch_discover_tests(strider_reliability_tests TEST_PREFIX "reliability."
 
 set(hostile_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 foreach(tool bvh-info bvh-edit bvh-retarget motion-prep motion-train motion-eval motion-repair motion-synth
-    motion-render motion-bench)
+    motion-render motion-view motion-bench)
   add_test(NAME hostile_${tool}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${tool} $<TARGET_FILE_DIR:bvh-info>
       ${CMAKE_SOURCE_DIR} ${STRIDER_DATA} ${hostile_work})
