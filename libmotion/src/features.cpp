@@ -22,41 +22,6 @@ int index_of(const std::vector<std::string>& names, const std::string& name) {
   return -1;
 }
 
-// Gaussian smoothing along time, edges clamped to the first and last value. The kernel reaches
-// 4 sigma (sigma at most kMaxSigmaFrames); where that is past both ends of the take, the taps
-// beyond an end all read the end's value and are summed into one weight, so the work is bounded
-// by the take's length squared.
-std::vector<double> smooth(const std::vector<double>& x, double sigma) {
-  if (sigma <= 0 || x.size() < 2) return x;
-  const int radius = int(std::ceil(4 * sigma));
-  std::vector<double> kernel(std::size_t(2 * radius + 1));
-  double sum = 0;
-  for (int i = -radius; i <= radius; ++i)
-    sum += kernel[std::size_t(i + radius)] = std::exp(-0.5 * i * i / (sigma * sigma));
-  for (auto& k : kernel) k /= sum;
-  const int n = int(x.size());
-  std::vector<double> y(x.size());
-  if (radius >= n) {
-    // tail[m] = sum of the kernel's taps m..radius (the kernel is symmetric).
-    std::vector<double> tail(std::size_t(radius + 2), 0.0);
-    for (int m = radius; m >= 0; --m)
-      tail[std::size_t(m)] = tail[std::size_t(m + 1)] + kernel[std::size_t(m + radius)];
-    for (int t = 0; t < n; ++t) {
-      // Taps t+1.. before the start read x[0]; taps n-t.. after the end read x[n-1].
-      double acc = tail[std::size_t(t + 1)] * x.front() + tail[std::size_t(n - t)] * x.back();
-      for (int j = 0; j < n; ++j) acc += kernel[std::size_t(j - t + radius)] * x[std::size_t(j)];
-      y[std::size_t(t)] = acc;
-    }
-    return y;
-  }
-  for (int t = 0; t < n; ++t) {
-    double acc = 0;
-    for (int i = -radius; i <= radius; ++i)
-      acc += kernel[std::size_t(i + radius)] * x[std::size_t(std::clamp(t + i, 0, n - 1))];
-    y[std::size_t(t)] = acc;
-  }
-  return y;
-}
 
 // The rotation by `yaw` about +Y applied to v.
 
@@ -219,8 +184,40 @@ double leg_length_m(const BvhDocument& doc, const SkeletonProfile& profile,
   return sum / 2;
 }
 
+// Gaussian smoothing along time, edges clamped to the first and last value. The kernel reaches
+// 4 sigma (sigma at most kMaxSigmaFrames); where that is past both ends of the take, the taps
+// beyond an end all read the end's value and are summed into one weight, so the work is bounded
+// by the take's length squared.
 std::vector<double> smooth_in_time(const std::vector<double>& x, double sigma) {
-  return smooth(x, sigma);
+  if (sigma <= 0 || x.size() < 2) return x;
+  const int radius = int(std::ceil(4 * sigma));
+  std::vector<double> kernel(std::size_t(2 * radius + 1));
+  double sum = 0;
+  for (int i = -radius; i <= radius; ++i)
+    sum += kernel[std::size_t(i + radius)] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (auto& k : kernel) k /= sum;
+  const int n = int(x.size());
+  std::vector<double> y(x.size());
+  if (radius >= n) {
+    // tail[m] = sum of the kernel's taps m..radius (the kernel is symmetric).
+    std::vector<double> tail(std::size_t(radius + 2), 0.0);
+    for (int m = radius; m >= 0; --m)
+      tail[std::size_t(m)] = tail[std::size_t(m + 1)] + kernel[std::size_t(m + radius)];
+    for (int t = 0; t < n; ++t) {
+      // Taps t+1.. before the start read x[0]; taps n-t.. after the end read x[n-1].
+      double acc = tail[std::size_t(t + 1)] * x.front() + tail[std::size_t(n - t)] * x.back();
+      for (int j = 0; j < n; ++j) acc += kernel[std::size_t(j - t + radius)] * x[std::size_t(j)];
+      y[std::size_t(t)] = acc;
+    }
+    return y;
+  }
+  for (int t = 0; t < n; ++t) {
+    double acc = 0;
+    for (int i = -radius; i <= radius; ++i)
+      acc += kernel[std::size_t(i + radius)] * x[std::size_t(std::clamp(t + i, 0, n - 1))];
+    y[std::size_t(t)] = acc;
+  }
+  return y;
 }
 
 Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile,
@@ -235,7 +232,7 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
     for (int j = 0; j < J; ++j)
       for (int axis = 0; axis < 3; ++axis) {
         for (int t = 0; t < T; ++t) track[std::size_t(t)] = at(p[std::size_t(t) * J + j], axis);
-        track = smooth(track, options.position_sigma);
+        track = smooth_in_time(track, options.position_sigma);
         for (int t = 0; t < T; ++t) at(p[std::size_t(t) * J + j], axis) = track[std::size_t(t)];
       }
   }
@@ -256,10 +253,10 @@ Features compute_features(const BvhDocument& doc, const SkeletonProfile& profile
     fx[std::size_t(t)] = forward.x;
     fz[std::size_t(t)] = forward.z;
   }
-  rx = smooth(rx, options.reference_sigma);
-  rz = smooth(rz, options.reference_sigma);
-  fx = smooth(fx, options.facing_sigma);
-  fz = smooth(fz, options.facing_sigma);
+  rx = smooth_in_time(rx, options.reference_sigma);
+  rz = smooth_in_time(rz, options.reference_sigma);
+  fx = smooth_in_time(fx, options.facing_sigma);
+  fz = smooth_in_time(fz, options.facing_sigma);
 
   Features f;
   f.frames = T - 1;

@@ -459,9 +459,9 @@ void save_checkpoint(Run& run) {
 // What synthesis needs besides the networks, added once to a finished model: the style bank,
 // the gait model, the profile and rest skeleton. Resuming a finished run adds whatever a model
 // written by an older build lacks (an older style bank or gait model is fitted again whole:
-// the same windows give the same entries), leaving the networks as they are.
-void finish_model(Run& run, TrainSummary& summary) {
-  Checkpoint ck = Checkpoint::load(run.config.output);
+// the same windows give the same entries), leaving the networks as they are. Adds them to `ck`
+// and returns whether it added anything; the caller saves.
+bool finish_model(Run& run, Checkpoint& ck, TrainSummary& summary) {
   bool changed = false;
   if (!ck.meta.contains("styles") || !ck.meta.contains("style_kinds")) {
     add_style_bank(ck, run.ae, run.clips, run.split.train, run.config.batch, run.rng);
@@ -492,7 +492,7 @@ void finish_model(Run& run, TrainSummary& summary) {
       summary.classifier_missing = e.what();
     }
   }
-  if (changed) ck.save(run.config.output);
+  return changed;
 }
 
 // The classifier stage: the heads trained on the finished model's frozen encoder, added to it.
@@ -567,10 +567,12 @@ TrainSummary refit_model(const TrainConfig& config) {
   Checkpoint ck = Checkpoint::load(config.output);
   for (const char* key : {"styles", "style_kinds", "gait", "classifier"}) ck.meta.erase(key);
   for (const char* prefix : {"style.", "style_kind.", "gait", "classifier."}) ck.erase_prefix(prefix);
-  if (run.rank == 0) ck.save(config.output);
   TrainSummary summary;
   summary.complete = true;
-  if (run.rank == 0) finish_model(run, summary);
+  if (run.rank == 0) {
+    finish_model(run, ck, summary);
+    ck.save(config.output);
+  }
   return summary;
 }
 
@@ -618,7 +620,10 @@ TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
     if (on_epoch) on_epoch(report);
   }
   summary.complete = run.epoch == config.epochs;
-  if (run.regressor_stage && summary.complete && run.rank == 0) finish_model(run, summary);
+  if (run.regressor_stage && summary.complete && run.rank == 0) {
+    Checkpoint ck = Checkpoint::load(config.output);
+    if (finish_model(run, ck, summary)) ck.save(config.output);
+  }
   return summary;
 }
 
