@@ -36,8 +36,15 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   const auto after = compare_motion(r.motion, bandai(), clean, bandai());
   INFO(after.dump(1));
   CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
+  // Feet: the height-weighted skate (docs/design.md §13) within the clean take's + 2 cm/s, and
+  // over the clean take's contact frames a tenth of the corrupted take's sliding. (Those frames
+  // include landings up to 1 m/s that the hold leaves to the input, so this is 2.2 times the
+  // clean take's own 13.3 cm/s, not within + 2 of it as with the hold of the manifold's
+  // contacts, which bent the feet at landings.)
+  CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
+        after["reference"]["foot_skate_weighted_cm_s"].get<double>() + 2);
   CHECK(after["take"]["foot_skate_cm_s"].get<double>() <=
-        after["reference"]["foot_skate_cm_s"].get<double>() + 2);
+        0.1 * before["take"]["foot_skate_cm_s"].get<double>());
   CHECK(after["root_path_error_m"].get<double>() < 0.15);
   const auto costs = synth::to_json(r.report)["costs"];
   CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <=
@@ -121,14 +128,11 @@ namespace {
 struct UnseenTake {
   const char* path;
   std::uint64_t seed;
-  // Whether the spikes' bone-direction p99 comes out below the corrupted take's. Not yet on
-  // CMU's skeleton, whose hands and clavicles the manifold places 20-25 degrees off.
-  bool spikes_reduced = true;
 };
 const UnseenTake kUnseen[] = {
     {"bandai-locomotion/dataset-2_walk-turn-left_active_022.bvh", 3},  // validation walk
     {"bandai-locomotion/dataset-2_run_elderly_002.bvh", 2},            // validation run
-    {"golden/cmu_131_01.bvh", 1, false},                               // validation: CMU
+    {"golden/cmu_131_01.bvh", 1},                                      // validation: CMU
     {"other-skeletons/m21/content_jumping-jack.bvh", 4},               // validation: m21
 };
 
@@ -153,9 +157,9 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
     const auto after = compare_motion(repaired.motion, profile, clean, profile);
     INFO(after.dump(1));
     CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
-    if (u.spikes_reduced)
-      CHECK(after["bone_direction_p99_deg"].get<double>() <
-            before["bone_direction_p99_deg"].get<double>());
+    // The spikes' bone-direction tail shrinks (the goal of 10 degrees is not reached: 9-15).
+    CHECK(after["bone_direction_p99_deg"].get<double>() <
+          before["bone_direction_p99_deg"].get<double>());
     CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
           after["reference"]["foot_skate_weighted_cm_s"].get<double>() + 2);
     CHECK(synth::to_json(repaired.report)["robust"]["outlier_share"].get<double>() > 0);
@@ -171,7 +175,8 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
   }
 }
 
-TEST_CASE("keep_input by hand: a constant residual is kept, a spike is dropped", "[repair]") {
+TEST_CASE("keep_input by hand: a constant residual is kept, a spike is dropped, the fit is symmetric",
+          "[repair]") {
   using motion::vec3;
   const int N = 61, J = 1;
   synth::RepairOptions o;  // keep_sigma 0.1 s: 6 frames at 60 fps
@@ -189,15 +194,58 @@ TEST_CASE("keep_input by hand: a constant residual is kept, a spike is dropped",
   CHECK(kept.outlier_share == Approx(1.0 / N));
   CHECK(length(kept.positions[30] - (manifold[30] + vec3{0.02, 0, 0})) < 0.002);
   CHECK(length(kept.positions[10] - input[10]) < 1e-12);  // beyond 3 sigma of the spike
-  // A planted run holds a wide average of its residual: a residual ramping 0 -> 6 cm over
-  // frames 0-60, planted throughout, is held at 3 cm in the middle of the run (the average of
-  // a ramp over a window symmetric about it), and nearer the mean than the ramp elsewhere.
+  // Each frame's fit reads the residual, not what was kept before it: a residual symmetric
+  // about frame 30 (a 4 cm bump over +-1 mm alternating noise, so that the detail is shrunk)
+  // is kept symmetric about it.
   for (int t = 0; t < N; ++t)
-    input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.001 * t, 0, 0};
-  const std::vector<std::vector<bool>> planted = {std::vector<bool>(N, true)};
-  kept = synth::keep_input(input, manifold, J, 60, 1, o, planted);
-  CHECK(kept.positions[30].x - manifold[30].x == Approx(0.03).epsilon(1e-9));
-  CHECK(kept.positions[20].x - manifold[20].x > 0.0201);
-  CHECK(kept.positions[20].x - manifold[20].x < 0.03);
+    input[std::size_t(t)] =
+        manifold[std::size_t(t)] +
+        vec3{0.04 * std::exp(-0.5 * (t - 30) * (t - 30) / 9.0) + (t % 2 ? 0.001 : -0.001), 0, 0};
+  kept = synth::keep_input(input, manifold, J, 60, 1, o);
+  for (int k = 1; k <= 30; ++k)
+    CHECK(kept.positions[std::size_t(30 - k)].x ==
+          Approx(kept.positions[std::size_t(30 + k)].x).margin(1e-12));
   CHECK_THROWS_AS(synth::keep_input(input, {}, J, 60, 1, o), std::invalid_argument);
+}
+
+TEST_CASE("hold_planted by hand: a slow planted foot is held at its mean, a fast one is not",
+          "[repair]") {
+  using motion::vec3;
+  const int N = 61, J = 2;  // joint 0 the hips (never held), joint 1 a foot
+  synth::RepairOptions o;   // keep_sigma 0.1 s, plant_speed 0.3 m/s
+  // The foot jitters +-2 mm about (0.1, 0.05, 0) (60 fps: 0.24 m/s frame to frame, still once
+  // smoothed) and is flagged planted in frames 10-50.
+  std::vector<vec3> still(std::size_t(N) * J);
+  for (int t = 0; t < N; ++t) {
+    still[std::size_t(t) * J] = {0, 1, 0.01 * t};
+    still[std::size_t(t) * J + 1] = {0.1 + (t % 2 ? 0.002 : -0.002), 0.05, 0};
+  }
+  std::vector<std::vector<bool>> planted = {{}, std::vector<bool>(N, false)};
+  for (int t = 10; t <= 50; ++t) planted[1][std::size_t(t)] = true;
+  auto held = still;
+  synth::hold_planted(held, J, 60, planted, o);
+  for (int t = 0; t < N; ++t) CHECK(length(held[std::size_t(t) * J] - still[std::size_t(t) * J]) == 0);
+  // Inside the run, beyond the 3-frame fades: within 0.2 mm of the mean, 0.1 m.
+  for (int t = 14; t <= 46; ++t) CHECK(std::abs(held[std::size_t(t) * J + 1].x - 0.1) < 2e-4);
+  for (int t : {0, 9, 51, 60}) CHECK(held[std::size_t(t) * J + 1].x == still[std::size_t(t) * J + 1].x);
+  // The fade: frame 10 moves a third of the way (1 / (0.5 * 6 frames)) towards the held value.
+  CHECK(held[10 * J + 1].x - 0.1 == Approx((still[10 * J + 1].x - 0.1) * (1 - 1.0 / 3)).margin(5e-5));
+  // A foot flagged planted but sliding at 0.6 m/s is not held.
+  auto sliding = still;
+  for (int t = 0; t < N; ++t) sliding[std::size_t(t) * J + 1] = {0.01 * t, 0.05, 0};
+  auto moved = sliding;
+  synth::hold_planted(moved, J, 60, planted, o);
+  for (int t = 0; t < N; ++t) CHECK(moved[std::size_t(t) * J + 1].x == sliding[std::size_t(t) * J + 1].x);
+  // plant_speed 0 holds nothing; a run touching the take's first frame is not faded there.
+  o.plant_speed = 0;
+  held = still;
+  synth::hold_planted(held, J, 60, planted, o);
+  for (std::size_t i = 0; i < held.size(); ++i) CHECK(length(held[i] - still[i]) == 0);
+  o.plant_speed = 0.3;
+  planted[1].assign(std::size_t(N), true);
+  held = still;
+  synth::hold_planted(held, J, 60, planted, o);
+  CHECK(std::abs(held[1].x - 0.1) < 2e-4);
+  CHECK(std::abs(held[std::size_t(N - 1) * J + 1].x - 0.1) < 2e-4);
+  CHECK_THROWS_AS(synth::hold_planted(held, 3, 60, planted, o), std::invalid_argument);
 }

@@ -52,7 +52,10 @@ const settings::Schema<RepairOptions>& repair_settings() {
                 "Method robust: robust z beyond which a joint's frame is an outlier")
         .number("detail_threshold", &RepairOptions::detail_threshold, 0, 1000,
                 "Method robust: multiple of the input's noise level below which the residual's "
-                "detail is dropped");
+                "detail is dropped")
+        .number("plant_speed", &RepairOptions::plant_speed, 0, 100,
+                "Method robust: speed limit (m/s) of a foot's smoothed position for the frames "
+                "that hold it planted (0: no hold)");
     return s;
   }();
   return schema;
@@ -60,8 +63,7 @@ const settings::Schema<RepairOptions>& repair_settings() {
 
 KeptInput keep_input(const std::vector<motion::vec3>& input,
                      const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
-                     const RepairOptions& options, const std::vector<std::vector<bool>>& planted) {
-  constexpr double kLockSigma = 0.25;  // seconds
+                     const RepairOptions& options) {
   if (joints < 1 || input.size() != manifold.size() || input.size() % std::size_t(joints) != 0)
     throw std::invalid_argument("keep_input: position counts do not match");
   if (!(fps > 0) || step < 1 || !(options.keep_sigma > 0))
@@ -76,10 +78,10 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
   out.positions = manifold;
   long long outliers = 0;
   double kept = 0;
-  std::vector<vec3> r(static_cast<std::size_t>(N)), med(static_cast<std::size_t>(N));
+  std::vector<vec3> r(static_cast<std::size_t>(N)), med(static_cast<std::size_t>(N)),
+      kept_r(static_cast<std::size_t>(N));
   std::vector<double> dist(static_cast<std::size_t>(N)), w(static_cast<std::size_t>(N));
   std::vector<double> window, second;
-  std::vector<vec3> held;
   for (int j = 0; j < joints; ++j) {
     auto at = [&](const std::vector<vec3>& v, int t) { return v[std::size_t(t) * joints + j]; };
     for (int t = 0; t < N; ++t) r[std::size_t(t)] = at(input, t) - at(manifold, t);
@@ -142,47 +144,84 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       const vec3 detail = r[std::size_t(t)] - smooth;
       const double size = length(detail);
       const double shrink = size > tau ? (size - tau) / size : 0.0;
-      r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);  // what is kept
-    }
-    if (std::size_t(j) < planted.size() && !planted[std::size_t(j)].empty()) {
-      // A planted foot holds its residual over its contact, faded in and out over half of
-      // keep_sigma.
-      const auto& p = planted[std::size_t(j)];
-      const double fade = std::max(1.0, 0.5 * sigma);
-      for (int a = 0; a < N;) {
-        if (!p[std::size_t(a)]) {
-          ++a;
-          continue;
-        }
-        int b = a;
-        while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
-        // Held: a wide Gaussian (kLockSigma seconds) average of the kept residual over the
-        // run alone: the mean over a step's contact, a slow drift over a long one.
-        held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
-        for (int t = a; t <= b; ++t) {
-          double weight = 0;
-          for (int u = a; u <= b; ++u) {
-            const double x = (u - t) / (kLockSigma * fps), g = std::exp(-0.5 * x * x);
-            held[std::size_t(t - a)] = held[std::size_t(t - a)] + r[std::size_t(u)] * g;
-            weight += g;
-          }
-          held[std::size_t(t - a)] = held[std::size_t(t - a)] * (1 / weight);
-        }
-        for (int t = a; t <= b; ++t) {
-          const double k = std::min({1.0, (t - a + 1.0) / fade, (b - t + 1.0) / fade});
-          r[std::size_t(t)] = held[std::size_t(t - a)] * k + r[std::size_t(t)] * (1 - k);
-        }
-        a = b + 1;
-      }
+      // What is kept, apart from r: later frames' fits read r as it was.
+      kept_r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);
     }
     for (int t = 0; t < N; ++t) {
-      out.positions[std::size_t(t) * joints + j] = at(manifold, t) + r[std::size_t(t)];
-      kept += length(r[std::size_t(t)]);
+      out.positions[std::size_t(t) * joints + j] = at(manifold, t) + kept_r[std::size_t(t)];
+      kept += length(kept_r[std::size_t(t)]);
     }
   }
   out.outlier_share = double(outliers) / (double(N) * joints);
   out.kept_residual_cm = 100 * kept / (double(N) * joints);
   return out;
+}
+
+void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
+                  const std::vector<std::vector<bool>>& planted, const RepairOptions& options) {
+  using motion::vec3;
+  constexpr double kLockSigma = 0.25;  // seconds
+  if (joints < 1 || positions.size() % std::size_t(joints) != 0 || planted.size() > std::size_t(joints))
+    throw std::invalid_argument("hold_planted: position or flag counts do not match");
+  if (!(fps > 0) || !(options.keep_sigma > 0))
+    throw std::invalid_argument("hold_planted: fps and keep_sigma must be positive");
+  const int N = int(positions.size() / std::size_t(joints));
+  const double sigma = options.keep_sigma * fps;  // frames
+  const int reach = int(std::ceil(3 * sigma));
+  const double fade = std::max(1.0, 0.5 * sigma);
+  std::vector<vec3> smooth(static_cast<std::size_t>(N)), held;
+  for (int j = 0; j < int(planted.size()); ++j) {
+    if (planted[std::size_t(j)].empty()) continue;
+    if (planted[std::size_t(j)].size() != std::size_t(N))
+      throw std::invalid_argument("hold_planted: one flag per frame");
+    auto at = [&](int t) -> vec3& { return positions[std::size_t(t) * joints + j]; };
+    // The speed test reads the position smoothed, so that noise does not break a contact up.
+    for (int t = 0; t < N; ++t) {
+      vec3 sum{0, 0, 0};
+      double weight = 0;
+      for (int u = std::max(0, t - reach); u <= std::min(N - 1, t + reach); ++u) {
+        const double g = std::exp(-0.5 * (u - t) * (u - t) / (sigma * sigma));
+        sum = sum + at(u) * g;
+        weight += g;
+      }
+      smooth[std::size_t(t)] = sum * (1 / weight);
+    }
+    std::vector<bool> p = planted[std::size_t(j)];
+    for (int t = 0; t < N; ++t) {
+      const int u = std::max(0, std::min(t, N - 2));
+      if (N < 2 || length(smooth[std::size_t(u) + 1] - smooth[std::size_t(u)]) * fps >=
+                       options.plant_speed)
+        p[std::size_t(t)] = false;
+    }
+    for (int a = 0; a < N;) {
+      if (!p[std::size_t(a)]) {
+        ++a;
+        continue;
+      }
+      int b = a;
+      while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
+      // Held: a wide Gaussian (kLockSigma seconds) average of the position over the run alone:
+      // the mean over a step's contact, a slow drift over a long one.
+      held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
+      for (int t = a; t <= b; ++t) {
+        double weight = 0;
+        for (int u = a; u <= b; ++u) {
+          const double x = (u - t) / (kLockSigma * fps), g = std::exp(-0.5 * x * x);
+          held[std::size_t(t - a)] = held[std::size_t(t - a)] + at(u) * g;
+          weight += g;
+        }
+        held[std::size_t(t - a)] = held[std::size_t(t - a)] * (1 / weight);
+      }
+      // Faded in and out where the contact begins and ends, not at the ends of the take.
+      for (int t = a; t <= b; ++t) {
+        const double in = a == 0 ? 1.0 : (t - a + 1.0) / fade;
+        const double out = b == N - 1 ? 1.0 : (b - t + 1.0) / fade;
+        const double k = std::min({1.0, in, out});
+        at(t) = held[std::size_t(t - a)] * k + at(t) * (1 - k);
+      }
+      a = b + 1;
+    }
+  }
 }
 
 RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
@@ -236,8 +275,9 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
     const auto given = profile_world_positions(raw, profile, raw.yaw[0], raw.reference[0]);
     const int step = std::max(1, int(std::lround(ws.model.fps * source_frame_time(input))));
     const int J = int(profile.joints.size()), N = take.frame_count;
-    // Planted feet: planted in the manifold's motion (the rule of the features, on its decoded
-    // motion, with the relabelling's speed limit).
+    // Feet to hold: planted in the manifold's motion (the rule of the features, on its decoded
+    // motion, with the relabelling's speed limit); hold_planted keeps the frames where the kept
+    // foot itself is slow.
     std::vector<std::vector<bool>> planted(std::size_t(J), std::vector<bool>{});
     motion::FeatureOptions rule;
     rule.contact_speed = options.relabel_speed;
@@ -255,8 +295,24 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
             motion::is_planted(k, speed, repaired.row(row)[layout.position(j) + 1], rule);
       }
     }
-    const KeptInput kept = keep_input(given, positions, J, ws.model.fps, step, options, planted);
+    // Kept on bone vectors (each point less its parent; the hips as they are), so that the
+    // outlier and noise tests of a short bone (a toe, a clavicle) measure that bone's own
+    // error, not the larger, shared error of the chain above it.
+    auto to_bones = [&](std::vector<motion::vec3> v) {
+      for (int t = 0; t < N; ++t)
+        for (int j = J - 1; j > 0; --j)  // parents before children: children first
+          v[std::size_t(t) * J + j] =
+              v[std::size_t(t) * J + j] - v[std::size_t(t) * J + profile.parents[std::size_t(j)]];
+      return v;
+    };
+    const KeptInput kept =
+        keep_input(to_bones(given), to_bones(positions), J, ws.model.fps, step, options);
     positions = kept.positions;
+    for (int t = 0; t < N; ++t)
+      for (int j = 1; j < J; ++j)
+        positions[std::size_t(t) * J + j] = positions[std::size_t(t) * J + j] +
+                                            positions[std::size_t(t) * J + profile.parents[std::size_t(j)]];
+    hold_planted(positions, J, ws.model.fps, planted, options);
     report.outlier_share = kept.outlier_share;
     report.kept_residual_cm = kept.kept_residual_cm;
     report.ms.add("keep", watch.lap_ms());

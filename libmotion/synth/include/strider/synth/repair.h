@@ -34,11 +34,14 @@ struct RepairOptions {
   // the multiple of the input's per-joint noise level (from fourth differences) below which
   // the residual's detail (what its smooth part leaves) is dropped as noise.
   double detail_threshold = 3;
+  // m/s: a foot the manifold plants is held (hold_planted) where its kept position, smoothed
+  // over keep_sigma, moves slower than this; 0 holds nothing.
+  double plant_speed = 0.3;
 };
 
 // The settings table of repair (settings.h; configs/repair.json is its defaults): method, the
 // constraint pass's keys (optimise_settings) at the top level, smoothing, relabel_speed and the
-// robust method's keep_sigma, outlier_threshold and detail_threshold.
+// robust method's keep_sigma, outlier_threshold, detail_threshold and plant_speed.
 const settings::Schema<RepairOptions>& repair_settings();
 
 struct RepairReport {
@@ -74,30 +77,38 @@ struct KeptInput {
   std::vector<motion::vec3> positions;  // frames x joints, metres
   double outlier_share = 0, kept_residual_cm = 0;
 };
-// The robust method's blend (docs/design.md §5), per joint j of `joints`, on world positions
-// (metres, frames x joints, frame-major) of the input and of the manifold's motion at `fps`:
+// The robust method's blend (docs/design.md §5), per point j of `joints` (repair passes bone
+// vectors: each point less its parent, the hips as they are), on points (metres, frames x
+// joints, frame-major) of the input and of the manifold's motion at `fps`:
 // the residual r = input - manifold; its running median m over +-keep_sigma seconds; a frame is
-// an outlier to the degree that |r - m| exceeds outlier_threshold times the joint's median
+// an outlier to the degree that |r - m| exceeds outlier_threshold times the point's median
 // |r - m| (at least 5 mm), with weight w = min(1, (outlier_threshold * scale / |r - m|)^2);
 // the smooth part s = at each frame, the value there of a quadratic in time fitted to r by least
 // squares with weights w times a Gaussian of sigma keep_sigma seconds (which follows the
 // residual's peaks where an average would flatten them); the detail
-// d = r - s, shrunk towards zero by detail_threshold times the joint's noise level (the median
+// d = r - s, shrunk towards zero by detail_threshold times the point's noise level (the median
 // norm of the input's fourth difference over `step` frames, / sqrt(70)) and weighted by w.
-// The kept residual k = s + w * shrunk(d); where planted[j] is given (a foot joint, one flag
-// per frame), each run of planted frames holds instead a Gaussian average (sigma 0.25 s) of k
-// over the run alone (the mean over a step's contact, a slow drift over a long one), faded in
-// and out linearly over half of keep_sigma seconds, so that a planted foot stays planted
-// (repair plants a foot where the manifold's motion plants it, by the features' rule with
-// relabel_speed as the speed limit).
-// Returns manifold + k: the input itself where the manifold differs from it only smoothly and
-// the input is not noisy (a constant residual is kept exactly), the manifold plus the input's
-// smooth difference where a frame is a spike. Throws std::invalid_argument for sizes that do
-// not match or fps, step or keep_sigma not positive.
+// Every frame's fit reads the residual itself, never what is kept at other frames.
+// Returns manifold + s + w * shrunk(d): the input itself where the manifold differs from it only
+// smoothly and the input is not noisy (a constant residual is kept exactly), the manifold plus
+// the input's smooth difference where a frame is a spike. Throws std::invalid_argument for sizes
+// that do not match or fps, step or keep_sigma not positive.
 KeptInput keep_input(const std::vector<motion::vec3>& input,
                      const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
-                     const RepairOptions& options,
-                     const std::vector<std::vector<bool>>& planted = {});
+                     const RepairOptions& options);
+
+// Planted feet stay planted (docs/design.md §5). For each joint j with flags in planted[j]
+// (one per frame; empty: not a foot), the frames held are those flagged whose position,
+// smoothed by a Gaussian of keep_sigma seconds, moves slower than plant_speed. Each run of held
+// frames takes a Gaussian average (sigma 0.25 s) of the positions over the run alone (the mean
+// over a step's contact, a slow drift over a long one), faded in and out linearly over half of
+// keep_sigma where the contact begins and ends (not at the first and last frame of the take).
+// Repair flags the frames where the manifold's motion plants a foot (the features' rule, with
+// relabel_speed as its speed limit), so a foot is held where both the manifold and the input
+// say it stands. Throws std::invalid_argument for counts that do not match or fps or
+// keep_sigma not positive.
+void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
+                  const std::vector<std::vector<bool>>& planted, const RepairOptions& options);
 
 // Reads `input_path` ("-" for stdin, named <stdin>), repairs it and writes `output_path` ("-"
 // for stdout) atomically. `skeleton` names the input's profile (empty: detected).
