@@ -249,3 +249,68 @@ TEST_CASE("hold_planted by hand: a slow planted foot is held at its mean, a fast
   CHECK(std::abs(held[std::size_t(N - 1) * J + 1].x - 0.1) < 2e-4);
   CHECK_THROWS_AS(synth::hold_planted(held, 3, 60, planted, o), std::invalid_argument);
 }
+
+TEST_CASE("keep_input by hand: a bone that swings out and back is an outlier, a manifold that "
+          "lags behind fast smooth motion is not",
+          "[repair]") {
+  using motion::vec3;
+  const int N = 61, J = 2;  // point 0 the hips, point 1 a 10 cm bone vector
+  synth::RepairOptions o;   // outlier_turn 0.35: a swing of 3.5 cm
+  std::vector<vec3> input(std::size_t(N) * J), manifold;
+  for (int t = 0; t < N; ++t) {
+    const double a = 0.05 * t;  // turning at 3 rad/s, smoothly
+    input[std::size_t(t) * J] = {0, 1, 0};
+    input[std::size_t(t) * J + 1] = {0.1 * std::cos(a), 0.1 * std::sin(a), 0};
+  }
+  // The manifold is 3 cm off the bone in frames 28-32 alone: its residual is far from its
+  // running median there (robust z 6 against the 5 mm floor), but the input is smooth.
+  manifold = input;
+  for (int t = 28; t <= 32; ++t) manifold[std::size_t(t) * J + 1].z += 0.03;
+  auto kept = synth::keep_input(input, manifold, J, 60, 1, o, true);
+  CHECK(kept.outlier_share == 0);
+  for (std::size_t i = 0; i < input.size(); ++i)
+    CHECK(length(kept.positions[i] - input[i]) < 1e-6);
+  // Read as plain positions (no swing test), the same frames are outliers and lose the input.
+  kept = synth::keep_input(input, manifold, J, 60, 1, o, false);
+  CHECK(kept.outlier_share > 0);
+  CHECK(length(kept.positions[30 * J + 1] - input[30 * J + 1]) > 0.01);
+  // A spike: the input's bone swings 50 degrees out in frame 30 and back. An outlier either way.
+  manifold = input;
+  const vec3 v = input[30 * J + 1];
+  const double c = std::cos(0.87), s = std::sin(0.87);
+  input[30 * J + 1] = {v.x, v.y * c, v.y * s + v.z * c};
+  kept = synth::keep_input(input, manifold, J, 60, 1, o, true);
+  CHECK(kept.outlier_share == Approx(1.0 / (N * J)));
+  // Of the 8.4 cm spike, its weight (4 * 5 mm / 8.4 cm)^2 keeps about 5 mm.
+  CHECK(length(kept.positions[30 * J + 1] - manifold[30 * J + 1]) < 0.006);
+}
+
+TEST_CASE("keep_input by hand: a residual that is only noise is kept near its mean (Wiener gain)",
+          "[repair]") {
+  using motion::vec3;
+  const int N = 601;
+  synth::RepairOptions o;
+  std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
+  std::uint64_t state = 7;
+  auto uniform = [&] {  // splitmix64 in [-0.5, 0.5)
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) / double(1ull << 53) - 0.5;
+  };
+  double noise = 0;
+  for (int t = 0; t < N; ++t) {
+    const vec3 n{0.01 * uniform(), 0.01 * uniform(), 0.01 * uniform()};  // 2.9 mm per axis
+    input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0} + n;
+    noise += (n.x * n.x + n.y * n.y + n.z * n.z) / N;
+  }
+  const auto kept = synth::keep_input(input, manifold, 1, 60, 1, o);
+  double left = 0;
+  for (int t = 0; t < N; ++t) {
+    const vec3 d = kept.positions[std::size_t(t)] - manifold[std::size_t(t)] - vec3{0.02, 0, 0};
+    left += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
+  }
+  INFO("noise rms " << std::sqrt(noise) << " m, left " << std::sqrt(left) << " m");
+  // A local quadratic of sigma 6 frames alone passes about 0.3 of white noise's rms.
+  CHECK(std::sqrt(left) < 0.15 * std::sqrt(noise));
+}

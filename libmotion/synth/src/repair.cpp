@@ -53,6 +53,9 @@ const settings::Schema<RepairOptions>& repair_settings() {
         .number("detail_threshold", &RepairOptions::detail_threshold, 0, 1000,
                 "Method robust: multiple of the input's noise level below which the residual's "
                 "detail is dropped")
+        .number("outlier_turn", &RepairOptions::outlier_turn, 0, 10,
+                "Method robust: how far (times its length) a bone must swing out and back within "
+                "a source frame for its frame to be an outlier (0: the residual test alone)")
         .number("plant_speed", &RepairOptions::plant_speed, 0, 100,
                 "Method robust: speed limit (m/s) of a foot's smoothed position for the frames "
                 "that hold it planted (0: no hold)");
@@ -63,7 +66,7 @@ const settings::Schema<RepairOptions>& repair_settings() {
 
 KeptInput keep_input(const std::vector<motion::vec3>& input,
                      const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
-                     const RepairOptions& options) {
+                     const RepairOptions& options, bool bone_vectors) {
   if (joints < 1 || input.size() != manifold.size() || input.size() % std::size_t(joints) != 0)
     throw std::invalid_argument("keep_input: position counts do not match");
   if (!(fps > 0) || step < 1 || !(options.keep_sigma > 0))
@@ -82,6 +85,9 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       kept_r(static_cast<std::size_t>(N));
   std::vector<double> dist(static_cast<std::size_t>(N)), w(static_cast<std::size_t>(N));
   std::vector<double> window, second;
+  std::vector<vec3> smooth_part(static_cast<std::size_t>(N));
+  std::vector<double> spread(static_cast<std::size_t>(N));
+  std::vector<char> own(static_cast<std::size_t>(N)), swing(static_cast<std::size_t>(N));
   for (int j = 0; j < joints; ++j) {
     auto at = [&](const std::vector<vec3>& v, int t) { return v[std::size_t(t) * joints + j]; };
     for (int t = 0; t < N; ++t) r[std::size_t(t)] = at(input, t) - at(manifold, t);
@@ -104,10 +110,31 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
     }
     const double scale = std::max(0.005, median(dist));
     const double limit = options.outlier_threshold * scale;
+    // A bone vector's frame is an outlier only if the input itself swings the bone out and back
+    // within a source frame (second difference over `step` above outlier_turn times its mean
+    // length, at the frame or a source frame from it): a spike does, the manifold failing to
+    // follow fast but smooth motion does not. At the ends, where there is no second
+    // difference, the residual test alone decides.
+    std::fill(own.begin(), own.end(), true);
+    if (bone_vectors && j > 0 && options.outlier_turn > 0 && N > 2 * step) {
+      double mean_length = 0;
+      for (int t = 0; t < N; ++t) mean_length += length(at(input, t)) / N;
+      for (int t = step; t + step < N; ++t)
+        swing[std::size_t(t)] =
+            length(at(input, t - step) - at(input, t) * 2 + at(input, t + step)) >
+            options.outlier_turn * mean_length;
+      for (int t = step; t + step < N; ++t) {
+        bool any = false;
+        for (int u = std::max(step, t - step); u <= std::min(N - 1 - step, t + step); ++u)
+          any = any || swing[std::size_t(u)];
+        own[std::size_t(t)] = any;
+      }
+    }
     for (int t = 0; t < N; ++t) {
       const double d = dist[std::size_t(t)];
-      w[std::size_t(t)] = d <= limit ? 1.0 : (limit / d) * (limit / d);
-      if (d > limit) ++outliers;
+      const bool is_out = d > limit && own[std::size_t(t)];
+      w[std::size_t(t)] = !is_out ? 1.0 : (limit / d) * (limit / d);
+      if (is_out) ++outliers;
     }
     // The input's noise level: white noise of norm n per frame gives fourth differences
     // (1, -4, 6, -4, 1) of norm about sqrt(70) n; smooth motion gives far less.
@@ -146,6 +173,38 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       const double shrink = size > tau ? (size - tau) / size : 0.0;
       // What is kept, apart from r: later frames' fits read r as it was.
       kept_r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);
+      // The fit's noise gain: the sum of its squared weights l_v (value = sum l_v r_v).
+      smooth_part[std::size_t(t)] = smooth;
+      const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
+      const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
+                   C = m[1] * m[3] - m[2] * m[2];
+      double gain = 0;
+      for (int v = std::max(0, t - reach); v <= std::min(N - 1, t + reach); ++v) {
+        const double k = gauss[std::size_t(std::abs(v - t))] * w[std::size_t(v)];
+        const double u = double(v - t) / sigma;
+        const double l = quadratic ? k * (A - B * u + C * u * u) / det : k / m[0];
+        gain += l * l;
+      }
+      spread[std::size_t(t)] = gain;
+    }
+    // The smooth part still carries the input's noise, through the fit's gain (times `step`:
+    // noise interpolated up to the model's rate is correlated over a source frame). Its
+    // variation about its mean is scaled by the Wiener gain 1 - noise power / power, so that a
+    // point whose residual is mostly noise keeps less of it; noise-free input keeps all.
+    {
+      vec3 mean{0, 0, 0};
+      for (int t = 0; t < N; ++t) mean = mean + smooth_part[std::size_t(t)] * (1.0 / N);
+      const double noise = median(second) / std::sqrt(70.0) / 1.538;  // per coordinate
+      double power = 0, noise_power = 0;
+      for (int t = 0; t < N; ++t) {
+        const vec3 d = smooth_part[std::size_t(t)] - mean;
+        power += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
+        noise_power += 3 * noise * noise * step * spread[std::size_t(t)] / N;
+      }
+      const double wiener = power > 0 ? std::max(0.0, 1 - noise_power / power) : 1.0;
+      for (int t = 0; t < N; ++t)
+        kept_r[std::size_t(t)] =
+            kept_r[std::size_t(t)] - (smooth_part[std::size_t(t)] - mean) * (1 - wiener);
     }
     for (int t = 0; t < N; ++t) {
       out.positions[std::size_t(t) * joints + j] = at(manifold, t) + kept_r[std::size_t(t)];
@@ -310,7 +369,7 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
       return v;
     };
     const KeptInput kept =
-        keep_input(to_bones(given), to_bones(positions), J, ws.model.fps, step, options);
+        keep_input(to_bones(given), to_bones(positions), J, ws.model.fps, step, options, true);
     positions = kept.positions;
     for (int t = 0; t < N; ++t)
       for (int j = 1; j < J; ++j)

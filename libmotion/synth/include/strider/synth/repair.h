@@ -34,6 +34,9 @@ struct RepairOptions {
   // the multiple of the input's per-joint noise level (from fourth differences) below which
   // the residual's detail (what its smooth part leaves) is dropped as noise.
   double detail_threshold = 3;
+  // the swing (second difference over a source frame, times the bone's length) without which a
+  // bone vector's frame is no outlier, whatever its residual: about 20 degrees out and back;
+  double outlier_turn = 0.35;
   // m/s: a foot the manifold plants is held (hold_planted) where its kept position, smoothed
   // over keep_sigma, moves slower than this; 0 holds nothing.
   double plant_speed = 0.3;
@@ -41,7 +44,8 @@ struct RepairOptions {
 
 // The settings table of repair (settings.h; configs/repair.json is its defaults): method, the
 // constraint pass's keys (optimise_settings) at the top level, smoothing, relabel_speed and the
-// robust method's keep_sigma, outlier_threshold, detail_threshold and plant_speed.
+// robust method's keep_sigma, outlier_threshold, detail_threshold, outlier_turn and
+// plant_speed.
 const settings::Schema<RepairOptions>& repair_settings();
 
 struct RepairReport {
@@ -77,25 +81,30 @@ struct KeptInput {
   std::vector<motion::vec3> positions;  // frames x joints, metres
   double outlier_share = 0, kept_residual_cm = 0;
 };
-// The robust method's blend (docs/design.md §5), per point j of `joints` (repair passes bone
-// vectors: each point less its parent, the hips as they are), on points (metres, frames x
-// joints, frame-major) of the input and of the manifold's motion at `fps`:
+// The robust method's blend (docs/design.md §5), per point j of `joints` on points (metres,
+// frames x joints, frame-major) of the input and of the manifold's motion at `fps`; with
+// `bone_vectors`, points 1.. are bone vectors (each point less its parent) and point 0 the hips:
 // the residual r = input - manifold; its running median m over +-keep_sigma seconds; a frame is
 // an outlier to the degree that |r - m| exceeds outlier_threshold times the point's median
-// |r - m| (at least 5 mm), with weight w = min(1, (outlier_threshold * scale / |r - m|)^2);
+// |r - m| (at least 5 mm), with weight w = min(1, (outlier_threshold * scale / |r - m|)^2) --
+// for a bone vector only where the input's own second difference over `step` frames, at the
+// frame or within `step` of it, exceeds outlier_turn times its mean length (a spike swings a
+// bone out and back; a manifold that cannot follow fast smooth motion does not make one);
 // the smooth part s = at each frame, the value there of a quadratic in time fitted to r by least
 // squares with weights w times a Gaussian of sigma keep_sigma seconds (which follows the
-// residual's peaks where an average would flatten them); the detail
-// d = r - s, shrunk towards zero by detail_threshold times the point's noise level (the median
-// norm of the input's fourth difference over `step` frames, / sqrt(70)) and weighted by w.
-// Every frame's fit reads the residual itself, never what is kept at other frames.
+// residual's peaks where an average would flatten them), every fit reading r itself; its
+// variation about its mean over the take scaled by the Wiener gain max(0, 1 - N / P), P its
+// power and N the input noise's power through the fits (noise level squared times `step` times
+// the fits' sums of squared weights); the detail d = r - s, shrunk towards zero by
+// detail_threshold times the point's noise level (the median norm of the input's fourth
+// difference over `step` frames, / sqrt(70)) and weighted by w.
 // Returns manifold + s + w * shrunk(d): the input itself where the manifold differs from it only
 // smoothly and the input is not noisy (a constant residual is kept exactly), the manifold plus
 // the input's smooth difference where a frame is a spike. Throws std::invalid_argument for sizes
 // that do not match or fps, step or keep_sigma not positive.
 KeptInput keep_input(const std::vector<motion::vec3>& input,
                      const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
-                     const RepairOptions& options);
+                     const RepairOptions& options, bool bone_vectors = false);
 
 // Planted feet stay planted (docs/design.md §5). For each joint j with flags in planted[j]
 // (one per frame; empty: not a foot), the frames held are those flagged whose position,
