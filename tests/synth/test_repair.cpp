@@ -38,7 +38,7 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
   // Feet: the height-weighted skate (docs/design.md §13) within the clean take's + 2 cm/s, and
   // over the clean take's contact frames a tenth of the corrupted take's sliding. (Those frames
-  // include landings up to 1 m/s that the hold leaves to the input, so this is 2.2 times the
+  // include landings up to 1 m/s that the hold leaves to the input, so this is about twice the
   // clean take's own 13.3 cm/s, not within + 2 of it as with the hold of the manifold's
   // contacts, which bent the feet at landings.)
   CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
