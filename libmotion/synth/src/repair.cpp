@@ -219,7 +219,6 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
 void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
                   const std::vector<std::vector<bool>>& planted, const RepairOptions& options) {
   using motion::vec3;
-  constexpr double kLockSigma = 0.25;  // seconds
   if (joints < 1 || positions.size() % std::size_t(joints) != 0 ||
       planted.size() > std::size_t(joints))
     throw std::invalid_argument("hold_planted: position or flag counts do not match");
@@ -229,7 +228,7 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
   const double sigma = options.keep_sigma * fps;  // frames
   const int reach = int(std::ceil(3 * sigma));
   const double fade = std::max(1.0, 0.5 * sigma);
-  const int lock_reach = int(std::ceil(4 * kLockSigma * fps));
+  const int lock_reach = int(std::ceil(4 * sigma));
   std::vector<vec3> smooth(static_cast<std::size_t>(N)), held;
   for (int j = 0; j < int(planted.size()); ++j) {
     if (planted[std::size_t(j)].empty()) continue;
@@ -261,15 +260,16 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
       }
       int b = a;
       while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
-      // Held: a wide Gaussian (kLockSigma seconds) average of the position over the run alone:
-      // the mean over a step's contact, a slow drift over a long one.
+      // Held: a Gaussian (keep_sigma) average of the position over the run alone, which
+      // removes what noise the blend left and follows a slow drift of a long contact (a pivot);
+      // wider (0.25 s) it pulled the foot towards the landing's last centimetres of descent.
       // Over +-4 sigma only (weights beyond are under 4e-4), so that a long contact costs
       // its length times 2 * lock_reach, not its length squared.
       held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
       for (int t = a; t <= b; ++t) {
         double weight = 0;
         for (int u = std::max(a, t - lock_reach); u <= std::min(b, t + lock_reach); ++u) {
-          const double x = (u - t) / (kLockSigma * fps), g = std::exp(-0.5 * x * x);
+          const double x = (u - t) / sigma, g = std::exp(-0.5 * x * x);
           held[std::size_t(t - a)] = held[std::size_t(t - a)] + at(u) * g;
           weight += g;
         }

@@ -109,8 +109,8 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
 // Planted feet stay planted (docs/design.md §5). For each joint j with flags in planted[j]
 // (one per frame; empty: not a foot), the frames held are those flagged whose position,
 // smoothed by a Gaussian of keep_sigma seconds, moves slower than plant_speed. Each run of held
-// frames takes a Gaussian average (sigma 0.25 s) of the positions over the run alone (the mean
-// over a step's contact, a slow drift over a long one), faded in and out linearly over half of
+// frames takes a Gaussian average (sigma keep_sigma, over +-4 sigma) of the positions over the
+// run alone (the noise gone, a slow drift kept), faded in and out linearly over half of
 // keep_sigma where the contact begins and ends (not at the first and last frame of the take).
 // Repair flags the frames where the manifold's motion plants a foot (the features' rule, with
 // relabel_speed as its speed limit), so a foot is held where both the manifold and the input
