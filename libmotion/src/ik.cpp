@@ -42,6 +42,27 @@ Transform reach(const BvhDocument& doc, const std::vector<int>& path, const doub
   return out;
 }
 
+// The knee for a two-bone leg from the hip h (thigh la, shin lb) whose shin ends on the ankle
+// a: in the plane of h, a and the wanted knee k, on k's side of the hip-ankle line (as near as
+// the leg reaches when a is too far or too near). Near full extension a tiny length mismatch
+// swings such a knee far, so it moves from where aiming at k puts it by at most twice what the
+// ankle would otherwise miss. k itself when the plane is undefined.
+vec3 knee_for(vec3 h, vec3 k, vec3 a, double la, double lb) {
+  const vec3 d = a - h;
+  const double reach = length(d), lk = length(k - h);
+  if (la <= 0 || lb <= 0 || lk <= 0 || reach < 1e-12 * (la + lb)) return k;
+  const vec3 u = d * (1 / reach);
+  vec3 pole = (k - h) - u * dot(k - h, u);
+  if (length(pole) < 1e-9 * la) return k;
+  pole = pole * (1 / length(pole));
+  const double l = std::clamp(reach, std::fabs(la - lb) + 1e-9 * (la + lb), (la + lb) * (1 - 1e-9));
+  const double x = (la * la - lb * lb + l * l) / (2 * l);
+  const vec3 exact = h + u * x + pole * std::sqrt(std::max(la * la - x * x, 0.0));
+  const vec3 plain = h + (k - h) * (la / lk);  // where aiming at k puts the knee
+  const double miss = std::fabs(length(a - plain) - lb), move = length(exact - plain);
+  return move <= 2 * miss ? exact : plain + (exact - plain) * (2 * miss / move);
+}
+
 }  // namespace
 
 IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile,
@@ -98,6 +119,23 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
     solved.push_back(std::move(s));
   }
 
+  // Legs: the hip point whose one child is the knee whose one child is the ankle. The hip's
+  // turn aims the thigh not at the knee's target but at the knee that lets the shin, at its
+  // own length, end on the ankle's target (knee_for), so that a foot the targets plant is not
+  // moved by the length mismatch of the targets above it.
+  std::vector<int> leg_knee(static_cast<std::size_t>(J), -1);  // by hip point: its knee
+  for (int ankle : {profile.contacts[0], profile.contacts[2]}) {
+    const int knee = parent_of[std::size_t(ankle)];
+    const int hip = knee >= 0 ? parent_of[std::size_t(knee)] : -1;
+    if (hip < 0 || profile.is_virtual(ankle)) continue;
+    const int sh = solved_at[std::size_t(map[std::size_t(hip)])],
+              sk = solved_at[std::size_t(map[std::size_t(knee)])];
+    if (sh >= 0 && sk >= 0 && solved[std::size_t(sh)].children.size() == 1 &&
+        solved[std::size_t(sk)].children.size() == 1 &&
+        solved[std::size_t(sk)].children[0] == ankle)
+      leg_knee[std::size_t(hip)] = knee;
+  }
+
   IkResult result;
   BvhDocument& out = result.motion;
   out = skeleton;
@@ -135,9 +173,17 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
         const Solved& sv = solved[std::size_t(s)];
         from.clear();
         to.clear();
+        const int hip = sv.children.size() == 1 ? parent_of[std::size_t(sv.children[0])] : -1;
+        const int knee = hip >= 0 ? leg_knee[std::size_t(hip)] : -1;
         for (std::size_t k = 0; k < sv.children.size(); ++k) {
           const vec3 v = rotate(world, reach(skeleton, sv.paths[k], row).translation);
-          const vec3 d = goal(sv.children[k]) - world_position[std::size_t(n)];
+          vec3 aim = goal(sv.children[k]);
+          if (knee >= 0) {
+            const Solved& lower = solved[std::size_t(solved_at[std::size_t(map[std::size_t(knee)])])];
+            aim = knee_for(world_position[std::size_t(n)], aim, goal(lower.children[0]), length(v),
+                           length(reach(skeleton, lower.paths[0], row).translation));
+          }
+          const vec3 d = aim - world_position[std::size_t(n)];
           const double nd = length(d);
           from.push_back(v);
           to.push_back(nd > 1e-12 ? d * (length(v) / nd) : v);

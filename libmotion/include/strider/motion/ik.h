@@ -9,7 +9,13 @@
 // rotation that turns the directions to those children (through any joints in between, at
 // their source rotation) onto the target directions: the smallest such turn of the source
 // rotation when there is one child (so the source's twist is kept), the best-fit rotation
-// (Kabsch) when there are several. Every other channel keeps the source's value. Angles are
+// (Kabsch) when there are several. A leg (the hip point whose one child is the knee whose one
+// child is an ankle of profile.contacts) aims its thigh instead at the knee that lets the shin,
+// at its own length, end on the ankle's target, in the plane the targets bend the knee in, so
+// that targets whose lengths do not match the skeleton's (a repaired or synthesised motion)
+// still put the feet where they plant them; near full extension, where a tiny mismatch would
+// swing such a knee far, it moves at most twice what the ankle would otherwise miss. Every
+// other channel keeps the source's value. Angles are
 // written continuous with the previous frame's. Positions say nothing about the twist of a
 // bone with one child: it is the source frame's (a rest frame gives the smallest turn from
 // rest, which unlike turning from the previous frame does not drift over a long take).
