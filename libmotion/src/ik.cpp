@@ -123,7 +123,8 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   // turn aims the thigh not at the knee's target but at the knee that lets the shin, at its
   // own length, end on the ankle's target (knee_for), so that a foot the targets plant is not
   // moved by the length mismatch of the targets above it.
-  std::vector<int> leg_knee(static_cast<std::size_t>(J), -1);  // by hip point: its knee
+  // By hip node: the index in `solved` of its knee (-1: not a leg).
+  std::vector<int> shin_of(static_cast<std::size_t>(nodes), -1);
   for (int ankle : {profile.contacts[0], profile.contacts[2]}) {
     const int knee = parent_of[std::size_t(ankle)];
     const int hip = knee >= 0 ? parent_of[std::size_t(knee)] : -1;
@@ -133,7 +134,7 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
     if (sh >= 0 && sk >= 0 && solved[std::size_t(sh)].children.size() == 1 &&
         solved[std::size_t(sk)].children.size() == 1 &&
         solved[std::size_t(sk)].children[0] == ankle)
-      leg_knee[std::size_t(hip)] = knee;
+      shin_of[std::size_t(map[std::size_t(hip)])] = sk;
   }
 
   IkResult result;
@@ -173,13 +174,11 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
         const Solved& sv = solved[std::size_t(s)];
         from.clear();
         to.clear();
-        const int hip = sv.children.size() == 1 ? parent_of[std::size_t(sv.children[0])] : -1;
-        const int knee = hip >= 0 ? leg_knee[std::size_t(hip)] : -1;
         for (std::size_t k = 0; k < sv.children.size(); ++k) {
           const vec3 v = rotate(world, reach(skeleton, sv.paths[k], row).translation);
           vec3 aim = goal(sv.children[k]);
-          if (knee >= 0) {
-            const Solved& lower = solved[std::size_t(solved_at[std::size_t(map[std::size_t(knee)])])];
+          if (const int shin = shin_of[std::size_t(n)]; shin >= 0) {
+            const Solved& lower = solved[std::size_t(shin)];
             aim = knee_for(world_position[std::size_t(n)], aim, goal(lower.children[0]), length(v),
                            length(reach(skeleton, lower.paths[0], row).translation));
           }

@@ -148,44 +148,40 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       // Gaussian times w), which follows the residual's peaks where a plain average would
       // flatten them; its value at t.
       double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
+      double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
       vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
       for (int v = std::max(0, t - reach); v <= std::min(N - 1, t + reach); ++v) {
         const double k = gauss[std::size_t(std::abs(v - t))] * w[std::size_t(v)];
         const double u = double(v - t) / sigma;
-        double p = k;
-        for (int i = 0; i < 5; ++i, p *= u) {
+        double p = k, pk = k * k;
+        for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
           m[i] += p;
+          q[i] += pk;
           if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
         }
       }
-      // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule);
-      // a window too one-sided for a quadratic falls back to the weighted mean.
-      const double det = m[0] * (m[2] * m[4] - m[3] * m[3]) - m[1] * (m[1] * m[4] - m[3] * m[2]) +
-                         m[2] * (m[1] * m[3] - m[2] * m[2]);
-      const vec3 smooth =
-          std::abs(det) > 1e-9 * m[0] * m[0] * m[0]
-              ? (b[0] * (m[2] * m[4] - m[3] * m[3]) - b[1] * (m[1] * m[4] - m[3] * m[2]) +
-                 b[2] * (m[1] * m[3] - m[2] * m[2])) *
-                    (1 / det)
-              : b[0] * (1 / m[0]);
+      // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
+      // the cofactors A, -B, C of the first row); a window too one-sided for a quadratic falls
+      // back to the weighted mean.
+      const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
+                   C = m[1] * m[3] - m[2] * m[2];
+      const double det = m[0] * A - m[1] * B + m[2] * C;
+      const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
+      const vec3 smooth = quadratic ? (b[0] * A - b[1] * B + b[2] * C) * (1 / det)
+                                    : b[0] * (1 / m[0]);
       const vec3 detail = r[std::size_t(t)] - smooth;
       const double size = length(detail);
       const double shrink = size > tau ? (size - tau) / size : 0.0;
       // What is kept, apart from r: later frames' fits read r as it was.
       kept_r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);
-      // The fit's noise gain: the sum of its squared weights l_v (value = sum l_v r_v).
+      // The fit's noise gain: the sum of its squared weights l_v = k_v (A - B u + C u^2) / det
+      // (value = sum l_v r_v), from the sums of k^2 u^i.
       smooth_part[std::size_t(t)] = smooth;
-      const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
-      const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
-                   C = m[1] * m[3] - m[2] * m[2];
-      double gain = 0;
-      for (int v = std::max(0, t - reach); v <= std::min(N - 1, t + reach); ++v) {
-        const double k = gauss[std::size_t(std::abs(v - t))] * w[std::size_t(v)];
-        const double u = double(v - t) / sigma;
-        const double l = quadratic ? k * (A - B * u + C * u * u) / det : k / m[0];
-        gain += l * l;
-      }
-      spread[std::size_t(t)] = gain;
+      spread[std::size_t(t)] =
+          quadratic ? (A * A * q[0] - 2 * A * B * q[1] + (B * B + 2 * A * C) * q[2] -
+                       2 * B * C * q[3] + C * C * q[4]) /
+                          (det * det)
+                    : q[0] / (m[0] * m[0]);
     }
     // The smooth part still carries the input's noise, through the fit's gain (times `step`:
     // noise interpolated up to the model's rate is correlated over a source frame). Its
