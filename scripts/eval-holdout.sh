@@ -5,9 +5,13 @@
 # positions, the same measure as motion-eval --model) on every window of the held-out sets, and
 # the committed default model's on the same windows (it trained on them) for comparison.
 # Resumes a run that was stopped. Results: runs/holdout-NAME/result.json and one line on stdout.
-# Usage: scripts/eval-holdout.sh [SETS]
-#   SETS  comma-separated, of xia, m21, cmu (default xia,m21: m21's style clips are partly
-#         derived from Xia's performers, so holding out one alone would leak the other)
+# Usage: [PREP_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval-holdout.sh [SETS]
+#   SETS         comma-separated, of xia, m21, cmu (default xia,m21: m21's style clips are partly
+#                derived from Xia's performers, so holding out one alone would leak the other)
+#   PREP_CONFIG  prep settings of the training takes (default configs/prep.json; the held-out
+#                takes are always prepared with configs/prep.json)
+#   EPOCHS       autoencoder epochs (default autoencoder.json's)
+#   TAG          suffix of the run's directory, runs/holdout-SETS-TAG
 # Run it in the background: nohup scripts/eval-holdout.sh > runs/holdout.log 2>&1 &
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +19,8 @@ bin="${BUILD_DIR:-build}/apps"
 data="${STRIDER_DATA:-../shared/data}"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 sets="${1:-xia,m21}"
-dir="runs/holdout-${sets//,/-}"
+prep="${PREP_CONFIG:-configs/prep.json}"
+dir="runs/holdout-${sets//,/-}${TAG:+-$TAG}"
 mkdir -p "$dir"
 takes_of() {
   case "$1" in
@@ -36,13 +41,15 @@ for s in bandai cmu xia m21; do
   if printf '%s\n' "${held[@]}" | grep -qx "$s"; then test+=("${t[@]}"); else train+=("${t[@]}"); fi
 done
 [ ${#test[@]} -gt 0 ] || { echo "eval-holdout: nothing held out" >&2; exit 2; }
-[ -f "$dir/train.clips.bin" ] || "$bin/motion-prep" -q -o "$dir/train.clips.bin" "${train[@]}"
+[ -f "$dir/train.clips.bin" ] || "$bin/motion-prep" -q --config "$prep" -o "$dir/train.clips.bin" "${train[@]}"
 [ -f "$dir/test.clips.bin" ] || "$bin/motion-prep" -q -o "$dir/test.clips.bin" "${test[@]}"
-python3 - "$dir" << 'PY'
+python3 - "$dir" "${EPOCHS:-}" << 'PY'
 import json, sys
-d = sys.argv[1]
+d, epochs = sys.argv[1:]
 c = json.load(open("configs/autoencoder.json"))
 c.update(data=f"{d}/train.clips.bin", output=f"{d}/autoencoder.ckpt")
+if epochs:
+    c["epochs"] = int(epochs)
 c["comment"] = "configs/autoencoder.json with the held-out data sets left out (scripts/eval-holdout.sh)"
 json.dump(c, open(f"{d}/autoencoder.json", "w"), indent=2)
 PY

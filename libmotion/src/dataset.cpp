@@ -156,6 +156,7 @@ TensorFile clips_file(const ClipSet& clips) {
                       {"start", l.start},
                       {"mirrored", l.mirrored},
                       {"source", win.source}});
+    if (l.proportions != 0) labels.back()["proportions"] = l.proportions;
   }
   file.meta = {{"kind", "clips"},
                {"profile", clips.profile},
@@ -335,12 +336,13 @@ ClipSet clips_of(const TensorFile& file, const std::string& path) {
     check_clip_values(values, mask, clips.stats, path);
     for (std::int64_t i = 0; i < n; ++i) {
       const auto& l = labels.at(std::size_t(i));
-      if (l.at("start").get<int>() < 0 || l.at("source").get<int>() < 0)
+      if (l.at("start").get<int>() < 0 || l.at("source").get<int>() < 0 ||
+          l.value("proportions", 0) < 0)
         throw TensorFileError(path + ": clip set label " + std::to_string(i) +
-                              " has a negative start or source");
+                              " has a negative start, source or proportions");
       clips.labels.push_back({l.at("file").get<std::string>(), l.at("content").get<std::string>(),
                               l.at("style").get<std::string>(), l.at("start").get<int>(),
-                              l.at("mirrored").get<bool>()});
+                              l.at("mirrored").get<bool>(), l.value("proportions", 0)});
       Window win;
       win.source = l.at("source").get<int>();
       win.start = clips.labels.back().start;

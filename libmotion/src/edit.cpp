@@ -226,30 +226,57 @@ FrameRange parse_frame_range(const std::string& text, int frame_count) {
   return r;
 }
 
+namespace {
+// scale_joint_lengths, with `what` ("scaling by 2") opening the message of a length too large.
+void scale_nodes(BvhDocument& doc, const std::vector<double>& factors, const std::string& what) {
+  if (factors.size() != doc.joints.size())
+    throw std::invalid_argument("scale_joint_lengths: " + std::to_string(factors.size()) +
+                                " factors for " + std::to_string(doc.joints.size()) + " nodes");
+  for (double f : factors)
+    if (!std::isfinite(f) || f <= 0)
+      throw std::invalid_argument("the scale factor must be finite and positive");
+  double largest = 0;
+  for (std::size_t k = 0; k < doc.joints.size(); ++k) {
+    const vec3& o = doc.joints[k].offset;
+    largest =
+        std::max({largest, factors[k] * std::abs(o.x), factors[k] * std::abs(o.y),
+                  factors[k] * std::abs(o.z)});
+  }
+  for (int f = 0; f < doc.frame_count; ++f) {
+    const double* row = doc.frame(f);
+    for (std::size_t k = 0; k < doc.joints.size(); ++k) {
+      const BvhJoint& j = doc.joints[k];
+      for (std::size_t c = 0; c < j.channels.size(); ++c)
+        if (is_position(j.channels[c]))
+          largest = std::max(largest, factors[k] * std::abs(row[j.first_channel + c]));
+    }
+  }
+  if (!(largest <= kMaxCoordinate))
+    throw std::invalid_argument(what + " makes a length of " + short_number(largest) +
+                                ", more than the " + short_number(kMaxCoordinate) +
+                                " file units a take may hold");
+  for (std::size_t k = 0; k < doc.joints.size(); ++k)
+    doc.joints[k].offset = doc.joints[k].offset * factors[k];
+  for (int f = 0; f < doc.frame_count; ++f) {
+    double* row = doc.frame(f);
+    for (std::size_t k = 0; k < doc.joints.size(); ++k) {
+      const BvhJoint& j = doc.joints[k];
+      for (std::size_t c = 0; c < j.channels.size(); ++c)
+        if (is_position(j.channels[c])) row[j.first_channel + c] *= factors[k];
+    }
+  }
+}
+}  // namespace
+
 void scale_lengths(BvhDocument& doc, double factor) {
   if (!std::isfinite(factor) || factor <= 0)
     throw std::invalid_argument("the scale factor must be finite and positive");
-  double largest = 0;
-  for (const auto& j : doc.joints)
-    largest = std::max({largest, std::abs(j.offset.x), std::abs(j.offset.y), std::abs(j.offset.z)});
-  for (int f = 0; f < doc.frame_count; ++f) {
-    const double* row = doc.frame(f);
-    for (const auto& j : doc.joints)
-      for (std::size_t c = 0; c < j.channels.size(); ++c)
-        if (is_position(j.channels[c]))
-          largest = std::max(largest, std::abs(row[j.first_channel + c]));
-  }
-  if (!(largest * factor <= kMaxCoordinate))
-    throw std::invalid_argument("scaling by " + short_number(factor) + " makes a length of " +
-                                short_number(largest * factor) + ", more than the " +
-                                short_number(kMaxCoordinate) + " file units a take may hold");
-  for (auto& j : doc.joints) j.offset = j.offset * factor;
-  for (int f = 0; f < doc.frame_count; ++f) {
-    double* row = doc.frame(f);
-    for (const auto& j : doc.joints)
-      for (std::size_t c = 0; c < j.channels.size(); ++c)
-        if (is_position(j.channels[c])) row[j.first_channel + c] *= factor;
-  }
+  scale_nodes(doc, std::vector<double>(doc.joints.size(), factor),
+              "scaling by " + short_number(factor));
+}
+
+void scale_joint_lengths(BvhDocument& doc, const std::vector<double>& factors) {
+  scale_nodes(doc, factors, "scaling the bones");
 }
 
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {

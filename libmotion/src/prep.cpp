@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iterator>
@@ -13,6 +14,7 @@
 #include <stdexcept>
 
 #include "strider/common/fileio.h"
+#include "strider/common/random.h"
 #include "strider/common/text.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/humanoid.h"
@@ -72,6 +74,10 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .integer("window", &PrepConfig::window, 2, 100000, "Frames per window (even)")
         .integer("stride", &PrepConfig::stride, 1, 100000, "Frames between window starts")
         .flag("mirror", &PrepConfig::mirror, "Also add every window mirrored left to right")
+        .integer("proportion_copies", &PrepConfig::proportion_copies, 0, 16,
+                 "Also add this many copies of every take with its bone lengths varied")
+        .number("proportion_jitter", &PrepConfig::proportion_jitter, 0, 1,
+                "Spread of the varied bone lengths (0.12: each bone x 1/1.12 to 1.12)")
         .number("canonical_leg_length_m", &PrepConfig::canonical_leg_length_m, 0, 10,
                 "Every body is scaled so its legs (hip to ankle) have this length (m; 0: as "
                 "they are)")
@@ -227,6 +233,62 @@ SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& sourc
   return profile;
 }
 
+std::vector<double> bone_length_factors(const SkeletonProfile& profile, double spread, int take,
+                                        int copy) {
+  if (!(spread >= 0 && spread <= 1))
+    throw std::invalid_argument("the bone-length spread must be in [0, 1]");
+  const std::size_t n = profile.joints.size();
+  std::uint64_t seed = 0x70726f706f727469ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                       std::uint64_t(std::uint32_t(copy));
+  SplitMix64 rng(seed);
+  std::vector<double> factors(n, 1.0);
+  std::vector<int> partner(n, -1);
+  for (const auto& [a, b] : profile_mirror_pairs(profile)) {
+    partner[std::size_t(a)] = b;
+    partner[std::size_t(b)] = a;
+  }
+  const double span = std::log1p(spread);
+  std::vector<bool> drawn(n, false);
+  for (std::size_t j = 1; j < n; ++j) {
+    const double f = std::exp(rng.uniform(-span, span));  // drawn for every point: a fixed stream
+    if (drawn[j]) continue;
+    factors[j] = f;
+    drawn[j] = true;
+    if (partner[j] >= 0) {
+      factors[std::size_t(partner[j])] = f;
+      drawn[std::size_t(partner[j])] = true;
+    }
+  }
+  return factors;
+}
+
+BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& profile,
+                              const std::vector<int>& joint_map, const std::vector<double>& factors) {
+  const std::size_t n = profile.joints.size();
+  if (factors.size() != n || joint_map.size() != n)
+    throw std::invalid_argument("with_bone_lengths: " + std::to_string(factors.size()) +
+                                " factors and " + std::to_string(joint_map.size()) +
+                                " mapped joints for " + std::to_string(n) + " points");
+  for (double f : factors)
+    if (!std::isfinite(f) || f <= 0)
+      throw std::invalid_argument("with_bone_lengths: a factor is not finite and positive");
+  std::vector<double> node(doc.joints.size(), 1.0);
+  for (std::size_t j = 1; j < n; ++j) {
+    const int stop = joint_map[std::size_t(profile.parents[j])];
+    for (int a = joint_map[j]; a >= 0 && a != stop; a = doc.joints[std::size_t(a)].parent)
+      node[std::size_t(a)] = factors[j];
+  }
+  BvhDocument out = doc;
+  scale_joint_lengths(out, node);
+  // The hips' own translation (its chain from the root) follows the legs.
+  const double legs = leg_length_m(out, profile, joint_map) / leg_length_m(doc, profile, joint_map);
+  std::vector<double> root(doc.joints.size(), 1.0);
+  for (int a = joint_map[0]; a >= 0; a = doc.joints[std::size_t(a)].parent)
+    root[std::size_t(a)] = legs;
+  scale_joint_lengths(out, root);
+  return out;
+}
+
 namespace {
 
 struct TakeResult {
@@ -241,6 +303,19 @@ struct CompiledRule {
   int content_group = 0, style_group = 0;
 };
 
+// The label of a take's file name: the first rule that matches.
+void label_take(const std::string& file, const std::vector<CompiledRule>& rules, ClipLabel& label) {
+  std::smatch m;
+  const std::string name = std::filesystem::path(file).filename().string();
+  for (const auto& rule : rules) {
+    if (!std::regex_match(name, m, rule.regex)) continue;
+    // Lowercased: one style named in two sets' cases (m21's OLD, Xia's old) is one style.
+    if (rule.content_group > 0) label.content = ascii_lowercase(m[std::size_t(rule.content_group)].str());
+    if (rule.style_group > 0) label.style = ascii_lowercase(m[std::size_t(rule.style_group)].str());
+    break;
+  }
+}
+
 TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice& choice,
                         const PrepConfig& config, const std::vector<CompiledRule>& rules) {
   TakeResult r;
@@ -249,26 +324,31 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
     if (doc.frame_count < 2) throw std::runtime_error(file + ": needs at least two frames");
     r.profile = profile_for_doc(doc, file, choice);
     const auto pairs = profile_mirror_pairs(r.profile);
-    Features f =
-        compute_features(doc, r.profile, map_profile(r.profile, doc, file), config.features);
+    const auto joint_map = map_profile(r.profile, doc, file);
     ClipLabel label;
     label.file = file;
-    std::smatch m;
-    const std::string name = std::filesystem::path(file).filename().string();
-    for (const auto& rule : rules) {
-      if (!std::regex_match(name, m, rule.regex)) continue;
-      // Lowercased: one style named in two sets' cases (m21's OLD, Xia's old) is one style.
-      if (rule.content_group > 0) label.content = ascii_lowercase(m[std::size_t(rule.content_group)].str());
-      if (rule.style_group > 0) label.style = ascii_lowercase(m[std::size_t(rule.style_group)].str());
-      break;
-    }
-    for (int pass = 0; pass < (config.mirror ? 2 : 1); ++pass) {
-      if (pass == 1) mirror_features(f, pairs);
-      for (auto& w : make_windows(f, index, config.window, config.stride)) {
-        label.start = w.start;
-        label.mirrored = pass == 1;
-        r.labels.push_back(label);
-        r.windows.push_back(std::move(w));
+    label_take(file, rules, label);
+    // Copy 0 is the take itself; copies 1.. have their bone lengths varied, and their own body
+    // scale (the varied legs are scaled back to the canonical length).
+    for (int copy = 0; copy <= config.proportion_copies; ++copy) {
+      SkeletonProfile profile = r.profile;
+      BvhDocument varied;
+      if (copy > 0) {
+        varied = with_bone_lengths(
+            doc, r.profile, joint_map,
+            bone_length_factors(r.profile, config.proportion_jitter, index, copy));
+        profile = profile_for_doc(varied, file, choice);
+      }
+      Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
+      label.proportions = copy;
+      for (int pass = 0; pass < (config.mirror ? 2 : 1); ++pass) {
+        if (pass == 1) mirror_features(f, pairs);
+        for (auto& w : make_windows(f, index, config.window, config.stride)) {
+          label.start = w.start;
+          label.mirrored = pass == 1;
+          r.labels.push_back(label);
+          r.windows.push_back(std::move(w));
+        }
       }
     }
   } catch (const std::exception& e) {
@@ -506,6 +586,7 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
   namespace fs = std::filesystem;
   auto name_of = [&](const ClipLabel& l) {
     return (fs::path(dir) / (fs::path(l.file).stem().string() + "_" + std::to_string(l.start) +
+                             (l.proportions > 0 ? "_p" + std::to_string(l.proportions) : "") +
                              (l.mirrored ? "_mirrored" : "") + ".bvh"))
         .string();
   };
@@ -526,6 +607,7 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
   }
   create_output_directory(dir);
   std::map<std::string, BvhDocument> cache;  // resampled takes; windows of a take are adjacent
+  const SkeletonProfile own = profile_from_json(clips.profile_definition, "the clip set's profile");
   int written = 0;
   for (std::size_t i = 0; i < clips.labels.size(); ++i) {
     const ClipLabel& l = clips.labels[i];
@@ -533,7 +615,20 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
       cache.clear();
       cache.emplace(l.file, resample(read_bvh_file(l.file), clips.fps));
     }
-    const BvhDocument& doc = cache.at(l.file);
+    const BvhDocument& source = cache.at(l.file);
+    BvhDocument varied;
+    if (l.proportions > 0) {  // the varied copy the window was made from
+      PrepConfig config;
+      prep_settings().read(config, nlohmann::json::parse(clips.config.dump()),
+                           "the clip set's prep config");
+      SkeletonChoice choice;
+      choice.preferred = &own;
+      const SkeletonProfile profile = profile_for_doc(source, l.file, choice);
+      varied = with_bone_lengths(source, profile, map_profile(profile, source, l.file),
+                                 bone_length_factors(profile, config.proportion_jitter,
+                                                     clips.windows[i].source, l.proportions));
+    }
+    const BvhDocument& doc = l.proportions > 0 ? varied : source;
     int real = 0;
     for (float m : clips.windows[i].mask) real += m > 0;
     const int end = std::min(doc.frame_count, l.start + real);

@@ -4,6 +4,7 @@
 
 #include "strider/common/fileio.h"
 #include "strider/common/tensor_file.h"
+#include "strider/motion/edit.h"
 #include "strider/motion/prep.h"
 #include "test_data.h"
 
@@ -146,4 +147,100 @@ TEST_CASE("shards merged give the file of one run over all the takes, byte for b
   CHECK(parse_shard("3/8").count == 8);
   for (const char* bad : {"8/8", "1", "a/2", "-1/2", "1/0", "1/2/3", ""})
     CHECK_THROWS_AS(parse_shard(bad), std::invalid_argument);
+}
+
+TEST_CASE("bone-length factors: seeded, symmetric, within the spread", "[prep]") {
+  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const auto f = bone_length_factors(profile, 0.12, 7, 1);
+  REQUIRE(f.size() == 21);
+  CHECK(f[0] == 1);
+  for (double x : f) {
+    CHECK(x >= 1 / 1.12 - 1e-12);
+    CHECK(x <= 1.12 + 1e-12);
+  }
+  for (const auto& [a, b] : profile_mirror_pairs(profile)) CHECK(f[std::size_t(a)] == f[std::size_t(b)]);
+  CHECK(bone_length_factors(profile, 0.12, 7, 1) == f);  // the same stream on every call
+  CHECK(bone_length_factors(profile, 0.12, 7, 2) != f);  // another copy, other lengths
+  CHECK(bone_length_factors(profile, 0.12, 8, 1) != f);  // another take, other lengths
+  for (double x : bone_length_factors(profile, 0, 7, 1)) CHECK(x == 1);
+  CHECK_THROWS_WITH(bone_length_factors(profile, 1.5, 7, 1), Catch::Contains("spread"));
+}
+
+TEST_CASE("with_bone_lengths scales each bone by its factor and keeps the feet on the floor",
+          "[prep][data]") {
+  const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const auto map = map_profile(profile, doc, "walk");
+  std::vector<double> factors(21, 1.0);
+  factors[14] = factors[18] = 1.1;  // thighs (hip socket to knee)
+  factors[15] = factors[19] = 0.9;  // shins (knee to ankle)
+  factors[7] = 1.2;                 // the left upper arm only
+  const auto varied = with_bone_lengths(doc, profile, map, factors);
+  const auto before = profile_positions(doc, profile, map, 1);
+  const auto after = profile_positions(varied, profile, map, 1);
+  const std::size_t J = 21;
+  const auto bone = [&](const std::vector<vec3>& p, int frame, int j) {
+    return length(p[std::size_t(frame) * J + std::size_t(j)] -
+                p[std::size_t(frame) * J + std::size_t(profile.parents[std::size_t(j)])]);
+  };
+  for (int frame : {0, doc.frame_count / 2, doc.frame_count - 1}) {
+    CHECK(bone(after, frame, 14) == Approx(1.1 * bone(before, frame, 14)).epsilon(1e-9));
+    CHECK(bone(after, frame, 19) == Approx(0.9 * bone(before, frame, 19)).epsilon(1e-9));
+    CHECK(bone(after, frame, 7) == Approx(1.2 * bone(before, frame, 7)).epsilon(1e-9));
+    CHECK(bone(after, frame, 11) == Approx(bone(before, frame, 11)).epsilon(1e-9));
+    CHECK(bone(after, frame, 2) == Approx(bone(before, frame, 2)).epsilon(1e-9));
+  }
+  // The legs changed from thigh + shin to 1.1 thigh + 0.9 shin; the hips' translation follows, so
+  // a foot's height above the floor changes by about as much as the legs do, not by the change.
+  const double legs = leg_length_m(varied, profile, map) / leg_length_m(doc, profile, map);
+  const double thigh = bone(before, 0, 14), shin = bone(before, 0, 15);
+  CHECK(legs == Approx((1.1 * thigh + 0.9 * shin) / (thigh + shin)).epsilon(1e-6));
+  double lowest_before = 1e9, lowest_after = 1e9;
+  for (int frame = 0; frame < doc.frame_count; ++frame) {
+    lowest_before = std::min(lowest_before, before[std::size_t(frame) * J + 16].y);
+    lowest_after = std::min(lowest_after, after[std::size_t(frame) * J + 16].y);
+  }
+  CHECK(std::abs(lowest_after - lowest_before) < 0.01);  // m: the toes still reach the floor
+  CHECK(varied.frame_count == doc.frame_count);
+  CHECK(varied.joints.size() == doc.joints.size());
+  CHECK_THROWS_WITH(with_bone_lengths(doc, profile, map, std::vector<double>(20, 1.0)),
+                    Catch::Contains("20 factors"));
+}
+
+TEST_CASE("prep with varied bone lengths: one more window per window, labelled, round trip",
+          "[prep][data]") {
+  auto config = prep_settings().load(kConfigs + "/prep.json");
+  const std::vector<std::string> files = {golden_bandai()[0]};
+  const auto plain = prepare_clips(files, {"bandai", kConfigs + "/skeletons"}, config);
+  config.proportion_copies = 1;
+  const auto clips = prepare_clips(files, {"bandai", kConfigs + "/skeletons"}, config);
+  REQUIRE(plain.windows.size() == 2);  // one window and its mirror image
+  REQUIRE(clips.windows.size() == 4);
+  CHECK(clips.labels[0].proportions == 0);
+  CHECK(clips.labels[2].proportions == 1);
+  CHECK(clips.labels[2].content == "run");
+  CHECK(clips.windows[2].source == clips.windows[0].source);  // one take: split together
+  CHECK(clips.windows[0].values == plain.windows[0].values);
+  CHECK(clips.windows[2].values != plain.windows[0].values);
+  const auto dir = std::filesystem::temp_directory_path() / "strider-prep-test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "varied.clips.bin").string();
+  save_clips(clips, path);
+  const auto back = load_clips(path);
+  REQUIRE(back.labels.size() == 4);
+  CHECK(back.labels[2].proportions == 1);
+  CHECK(back.labels[0].proportions == 0);
+  // The exported varied window is the take with its bone lengths varied.
+  const auto out = dir / "varied-export";
+  std::filesystem::remove_all(out);
+  CHECK(export_window_bvh(back, out.string()) == 4);
+  const auto exported = read_bvh_file((out / "dataset-2_run_normal_001_0_p1.bvh").string());
+  const auto take = resample(read_bvh_file(files[0]), 60);
+  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const auto map = map_profile(profile, take, "run");
+  const auto expected = with_bone_lengths(take, profile, map,
+                                          bone_length_factors(profile, 0.12, 0, 1));
+  const auto head = [](const BvhDocument& d) { return length(d.joints[5].offset); };
+  CHECK(head(exported) == Approx(head(expected)));
+  CHECK(std::abs(head(exported) - head(take)) > 1e-3);
 }

@@ -63,6 +63,11 @@ FrameRange parse_frame_range(const std::string& text, int frame_count);
 // std::invalid_argument, changing nothing, for a factor that is not finite and positive or that
 // would make a length beyond kMaxCoordinate (bvh.h).
 void scale_lengths(BvhDocument& doc, double factor);
+// Multiplies each node's lengths (its OFFSET and its position channels) by factors[node], one
+// factor per node of doc.joints (End Sites included). Throws std::invalid_argument, changing
+// nothing, for a factor count other than doc.joints.size(), a factor that is not finite and
+// positive, or a length that would go beyond kMaxCoordinate.
+void scale_joint_lengths(BvhDocument& doc, const std::vector<double>& factors);
 
 // The documented, seeded corruption the repair is measured against (docs/design.md §5): Gaussian
 // noise of noise_degrees (sigma) on every rotation channel of every non-root joint (the root's

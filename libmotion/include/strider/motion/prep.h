@@ -28,6 +28,11 @@ struct PrepConfig {
   double canonical_leg_length_m = kCanonicalLegLength;
   int window = 240, stride = 120;
   bool mirror = true;
+  // Bone-length augmentation: each take also gives proportion_copies copies of itself with its
+  // bones lengthened or shortened (bone_length_factors with spread proportion_jitter), so that
+  // the manifold learns proportions beyond those of the skeletons in the data. 0: none.
+  int proportion_copies = 0;
+  double proportion_jitter = 0.12;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -76,6 +81,24 @@ SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& sourc
 // per profile, the joints the document lacks.
 SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source,
                                const std::string& profiles_dir);
+
+// Seeded bone-length factors for the bone-length augmentation: one per profile point, for the
+// bone from its parent to it (factors[0], the hips', is 1), log-uniform in
+// [1 / (1 + spread), 1 + spread], the same for a left bone and its right counterpart. Drawn from
+// a SplitMix64 stream seeded from (take, copy), so a take's copy is the same on every machine.
+// Throws std::invalid_argument for a spread outside [0, 1].
+std::vector<double> bone_length_factors(const SkeletonProfile& profile, double spread, int take,
+                                        int copy);
+
+// The take with the profile's bones scaled: factors[j] scales every node on the chain from
+// point j's parent (exclusive) down to point j (their OFFSETs and position channels,
+// scale_joint_lengths), and the nodes from the root down to the hips point scale by the change
+// of leg length (leg_length_m), so that the hips stay at the height the new legs give and the
+// feet stay on the floor. Nodes off the profile's chains (fingers, End Sites below the points)
+// keep their lengths. `joint_map` is map_profile's. Throws std::invalid_argument for a factor
+// count other than the profile's points or a factor that is not finite and positive.
+BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& profile,
+                              const std::vector<int>& joint_map, const std::vector<double>& factors);
 
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
 // Each take is seen through profile_for_doc(take, choice) with config.canonical_leg_length_m,
