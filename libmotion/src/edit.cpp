@@ -279,6 +279,61 @@ void scale_joint_lengths(BvhDocument& doc, const std::vector<double>& factors) {
   scale_nodes(doc, factors, "scaling the bones");
 }
 
+BvhDocument smooth_rotations(const BvhDocument& doc, double sigma_frames, double outlier_factor) {
+  if (!std::isfinite(sigma_frames) || sigma_frames < 0 || sigma_frames > 1000 ||
+      !std::isfinite(outlier_factor) || outlier_factor <= 0)
+    throw std::invalid_argument(
+        "smooth_rotations needs a sigma in [0, 1000] frames and a positive outlier factor");
+  BvhDocument out = doc;
+  const int N = doc.frame_count;
+  if (sigma_frames == 0 || N < 2) return out;
+  const int reach = int(std::ceil(4 * sigma_frames));
+  std::vector<double> kernel(std::size_t(reach) + 1);
+  for (int d = 0; d <= reach; ++d)
+    kernel[std::size_t(d)] = std::exp(-0.5 * d * d / (sigma_frames * sigma_frames));
+  const auto frames = static_cast<std::size_t>(N);
+  std::vector<quat> q(frames), smooth(frames);
+  std::vector<double> deviation(frames), sorted;
+  std::vector<bool> inlier(frames);
+  // The normalised, kernel-weighted quaternion mean around each frame over the inliers (the
+  // frame itself when no inlier is in reach).
+  auto average = [&](std::vector<quat>& into) {
+    for (int t = 0; t < N; ++t) {
+      quat sum{0, 0, 0, 0};
+      for (int u = std::max(0, t - reach); u <= std::min(N - 1, t + reach); ++u) {
+        if (!inlier[std::size_t(u)]) continue;
+        const double g = kernel[std::size_t(std::abs(u - t))];
+        const quat& x = q[std::size_t(u)];
+        sum = {sum.w + g * x.w, sum.x + g * x.x, sum.y + g * x.y, sum.z + g * x.z};
+      }
+      into[std::size_t(t)] = dot(sum, sum) > 1e-24 ? normalize(sum) : q[std::size_t(t)];
+    }
+  };
+  for (std::size_t j = 0; j < doc.joints.size(); ++j) {
+    const BvhJoint& joint = doc.joints[j];
+    if (rotation_channels(joint).size() != 3) continue;
+    for (int t = 0; t < N; ++t) {
+      q[std::size_t(t)] = rotation_from_row(joint, doc.frame(t));
+      if (t > 0 && dot(q[std::size_t(t)], q[std::size_t(t) - 1]) < 0)
+        q[std::size_t(t)] = {-q[std::size_t(t)].w, -q[std::size_t(t)].x, -q[std::size_t(t)].y,
+                             -q[std::size_t(t)].z};
+    }
+    std::fill(inlier.begin(), inlier.end(), true);
+    average(smooth);
+    for (int t = 0; t < N; ++t)
+      deviation[std::size_t(t)] =
+          angle_of(conjugate(smooth[std::size_t(t)]) * q[std::size_t(t)]);
+    sorted = deviation;
+    std::nth_element(sorted.begin(), sorted.begin() + N / 2, sorted.end());
+    const double limit = std::max(outlier_factor * sorted[std::size_t(N / 2)], deg_to_rad(1));
+    for (int t = 0; t < N; ++t) inlier[std::size_t(t)] = deviation[std::size_t(t)] <= limit;
+    average(smooth);
+    for (int t = 0; t < N; ++t)
+      set_local_rotation(joint, out.frame(t), smooth[std::size_t(t)], doc.frame(t));
+  }
+  return out;
+}
+
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
   if (!std::isfinite(c.noise_degrees) || c.noise_degrees < 0 || c.noise_degrees > 1e6 ||
       !std::isfinite(c.spike_degrees) || c.spike_degrees < 0 || c.spike_degrees > 1e6 ||

@@ -224,3 +224,53 @@ TEST_CASE("corruption: noise and spikes on non-root rotation channels only, unle
   for (int c : rotation_channels(root)) root_moved = root_moved || differs(rooted, 0, root, c);
   CHECK(root_moved);
 }
+
+TEST_CASE("smooth_rotations drops a spike, shrinks noise and keeps positions", "[edit][data]") {
+  const auto take = golden("dataset-2_walk_normal_013.bvh");
+  // The angle (degrees) between a joint's local rotations in two documents at a frame.
+  auto apart = [](const BvhDocument& a, const BvhDocument& b, int frame, std::size_t j) {
+    const quat qa = local_transform(a.joints[j], a.frame(frame)).rotation;
+    const quat qb = local_transform(b.joints[j], b.frame(frame)).rotation;
+    return rad_to_deg(angle_of(conjugate(qa) * qb));
+  };
+  // A held pose (every frame the middle frame) with one frame of one joint turned 30 degrees
+  // on each axis: the spike is dropped, not spread, and every other frame stays the pose.
+  BvhDocument held = take;
+  const int middle = take.frame_count / 2;
+  for (int f = 0; f < held.frame_count; ++f)
+    std::copy(take.frame(middle), take.frame(middle) + take.channel_count, held.frame(f));
+  BvhDocument spiked = held;
+  const std::size_t knee = std::size_t(take.find_joint("LowerLeg_L"));
+  for (int c : rotation_channels(take.joints[knee])) spiked.frame(40)[take.joints[knee].first_channel + c] += 30;
+  const auto smoothed = smooth_rotations(spiked, 6);
+  for (int f = 0; f < take.frame_count; ++f)
+    for (std::size_t j = 0; j < take.joints.size(); ++j) REQUIRE(apart(smoothed, held, f, j) < 1e-6);
+  // Noise of 3 degrees per channel on the real walk (30 fps): smoothing over 2 frames brings the
+  // rotations closer to the clean take than the noise left them (4.7 -> 2.6 degrees on average;
+  // wider, the walk's own motion is blurred: 3.1 over 3 frames).
+  Corruption noise_only;
+  noise_only.spike_share = 0;
+  const auto noisy = corrupt(take, noise_only);
+  const auto cleaned = smooth_rotations(noisy, 2);
+  double before = 0, after = 0;
+  int count = 0;
+  for (int f = 10; f < take.frame_count - 10; ++f)
+    for (std::size_t j = 1; j < take.joints.size(); ++j) {
+      if (rotation_channels(take.joints[j]).size() != 3) continue;
+      before += apart(noisy, take, f, j);
+      after += apart(cleaned, take, f, j);
+      ++count;
+    }
+  CHECK(before / count > 4);  // degrees: three channels of sigma 3
+  INFO("mean angle to the clean take " << before / count << " -> " << after / count);
+  CHECK(after / count < 0.65 * before / count);
+  // Position channels are the input's; sigma 0 changes nothing.
+  for (int f = 0; f < take.frame_count; ++f)
+    for (const auto& joint : take.joints)
+      for (std::size_t c = 0; c < joint.channels.size(); ++c)
+        if (is_position(joint.channels[c]))
+          REQUIRE(cleaned.frame(f)[joint.first_channel + c] == noisy.frame(f)[joint.first_channel + c]);
+  CHECK(smooth_rotations(noisy, 0).motion == noisy.motion);
+  CHECK_THROWS_AS(smooth_rotations(noisy, -1), std::invalid_argument);
+  CHECK_THROWS_AS(smooth_rotations(noisy, 6, 0), std::invalid_argument);
+}

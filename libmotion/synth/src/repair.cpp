@@ -376,7 +376,15 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
     report.kept_residual_cm = kept.kept_residual_cm;
     report.ms.add("keep", watch.lap_ms());
   }
-  motion::IkResult ik = fit_positions(take, profile, positions, take.frame_count, take.frame_time);
+  // IK takes what positions do not fix (the twist of a bone, the joints between two of the
+  // profile's points: a CMU LHipJoint or LowerBack) from its source frames. For a robust repair
+  // those are the input's rotations robustly smoothed (keep_sigma, spikes dropped), so that the
+  // input's noise does not come back through them: a noisy LHipJoint moved a planted foot.
+  motion::IkResult ik = fit_positions(
+      options.method == RepairMethod::robust
+          ? motion::smooth_rotations(take, options.keep_sigma * ws.model.fps)
+          : take,
+      profile, positions, take.frame_count, take.frame_time);
   result.motion = at_frame_rate(ik.motion, 1 / source_frame_time(input));
   // resample() keeps the duration, which at the model's rate may end up to one source frame
   // short (e.g. 994 frames at 120 fps): the last frame is held to give the input's count.

@@ -69,6 +69,17 @@ void scale_lengths(BvhDocument& doc, double factor);
 // positive, or a length that would go beyond kMaxCoordinate.
 void scale_joint_lengths(BvhDocument& doc, const std::vector<double>& factors);
 
+// The rotations of every joint with three rotation channels smoothed along time, robustly: a
+// Gaussian of `sigma_frames` over the frame's quaternions (each on the hemisphere of the one
+// before), then again without the frames that lie more than `outlier_factor` times the median
+// deviation (and at least 1 degree) off that first smoothing, so that an isolated spike is
+// dropped instead of spread over its neighbours. Written back in each joint's own order,
+// continuous with its source angles; position channels and joints with fewer rotation channels
+// are kept. Work: frames x joints x (8 sigma + 1). Throws std::invalid_argument for a sigma
+// that is not finite or outside [0, 1000] or a factor that is not finite and positive.
+BvhDocument smooth_rotations(const BvhDocument& doc, double sigma_frames,
+                             double outlier_factor = 3);
+
 // The documented, seeded corruption the repair is measured against (docs/design.md §5): Gaussian
 // noise of noise_degrees (sigma) on every rotation channel of every non-root joint (the root's
 // too when `root`) in every frame; then, in round(spike_share * frames) distinct frames, one of
