@@ -8,8 +8,9 @@
 # Usage: [PREP_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval-holdout.sh [SETS]
 #   SETS         comma-separated, of xia, m21, cmu (default xia,m21: m21's style clips are partly
 #                derived from Xia's performers, so holding out one alone would leak the other)
-#   PREP_CONFIG  prep settings of the training takes (default configs/prep.json; the held-out
-#                takes are always prepared with configs/prep.json)
+#   PREP_CONFIG  prep settings of the training takes (default configs/default-model-prep.json,
+#                the default model's; the held-out takes are always prepared with
+#                configs/prep.json, without varied copies)
 #   EPOCHS       autoencoder epochs (default autoencoder.json's)
 #   TAG          suffix of the run's directory, runs/holdout-SETS-TAG
 # Run it in the background: nohup scripts/eval-holdout.sh > runs/holdout.log 2>&1 &
@@ -19,7 +20,7 @@ bin="${BUILD_DIR:-build}/apps"
 data="${STRIDER_DATA:-../shared/data}"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 sets="${1:-xia,m21}"
-prep="${PREP_CONFIG:-configs/prep.json}"
+prep="${PREP_CONFIG:-configs/default-model-prep.json}"
 dir="runs/holdout-${sets//,/-}${TAG:+-$TAG}"
 mkdir -p "$dir"
 takes_of() {

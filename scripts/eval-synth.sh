@@ -178,7 +178,9 @@ for kind, label in (("spec", "named style x path spec"), ("pair", "content clip 
             print(f"  {h}: n/a")
         else:
             print(f"  {h}: goal met in {sum(met)}/{len(met)}")
-held = load(f"{out}/heldout.classify.json")["takes"]
+# Named like the Bandai takes (the labels style_of and kind_of read); the held-out CMU and m21
+# takes are labelled otherwise.
+held = [t for t in load(f"{out}/heldout.classify.json")["takes"] if os.path.basename(t["file"]).startswith("dataset-2_")]
 print(f"\nclassifier on the {len(held)} held-out real takes: style accuracy {acc(held, lambda t: t['style'] == style_of(t['file'])):.0f} %, "
       f"content accuracy {acc(held, lambda t: t['content'] == kind_of(t['file'])):.0f} %")
 print(f"model's own validation record: {json.dumps(load(f'{out}/model.json').get('classifier', {}))}")

@@ -437,15 +437,17 @@ TEST_CASE("curves of an unknown joint fails naming it, and leaves the old pictur
       Catch::Contains("x.png: cannot create a temporary file"));
 }
 
-TEST_CASE("loss chart: the committed autoencoder loss, on a log axis", "[render][data]") {
+TEST_CASE("loss chart: the committed autoencoder loss; a log axis for a wide span", "[render][data]") {
   const auto curve = read_loss_csv(std::string(STRIDER_SOURCE_DIR) +
                                    "/samples/models/bandai-locomotion.autoencoder-loss.csv");
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");
-  REQUIRE(curve.epoch.size() == 40);
+  REQUIRE(curve.epoch.size() == 14);
   CHECK(curve.epoch[0] == 1);
-  CHECK(curve.train[0] == Approx(0.30908032));
-  CHECK(curve.validation[39] == Approx(0.0242195154));
-  CHECK(loss_uses_log_scale({curve}));
+  CHECK(curve.train[0] == Approx(0.162444306));
+  CHECK(curve.validation[13] == Approx(0.0220715269));
+  // 0.162 down to 0.0195: a factor of 8.3, under the 10 a log axis needs.
+  CHECK_FALSE(loss_uses_log_scale({curve}));
+  CHECK(loss_uses_log_scale({{"wide", {1, 2, 3}, {0.5, 0.05, 0.004}, {0.3, NAN, 0.01}}}));
   CHECK_FALSE(loss_uses_log_scale({{"flat", {1, 2}, {0.5, 0.2}, {0.3, NAN}}}));
 
   const auto path = scratch("loss.png");
