@@ -142,7 +142,12 @@ TEST_CASE("a 2-rank run killed after a checkpoint resumes, on 2 ranks or 1, to a
   };
   while (lines() < 3 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  sh("kill -TERM " + pid + "; while kill -0 " + pid + " 2>/dev/null; do sleep 0.05; done");
+  // mpiexec can exit before its ranks: a rank still alive could write the checkpoint while the
+  // resumed run reads it. Wait (10 s at most) until no rank of the killed run is left; the
+  // bracket keeps the pattern from matching this shell's own command line.
+  sh("kill -TERM " + pid + "; while kill -0 " + pid + " 2>/dev/null; do sleep 0.05; done; " +
+     "for i in $(seq 200); do pgrep -f '[m]otion-train.*[k]illed[.]json' > /dev/null || break; " +
+     "sleep 0.05; done");
   const int done = nn::Checkpoint::load(ckpt("killed")).meta["epoch"].get<int>();
   INFO("killed after epoch " << done);
   REQUIRE(done >= 2);

@@ -302,6 +302,18 @@ void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_chan
   run.epoch = ck.meta.at("epoch").get<int>();
   run.history = ck.meta.at("history");
   get_rng(ck, run.rng);
+  // Every rank reads the file itself. Had it changed between their reads (a run of the same
+  // output still writing it), they would resume at different epochs and wait on each other's
+  // allreduce forever: all ranks equal iff the sums of e and e^2 are ranks times their own.
+  if (run.ranks > 1) {
+    const double e = run.epoch;
+    double sums[2] = {e, e * e};
+    parallel::sum(sums, 2);
+    if (sums[0] != run.ranks * e || sums[1] != run.ranks * e * e)
+      throw std::runtime_error(run.config.output +
+                               ": the ranks read it at different epochs; is another run still "
+                               "writing it? Stop that run and resume again");
+  }
 }
 
 // The rank's contiguous part [first, first + count) of a mini-batch of `count` windows.
