@@ -248,16 +248,10 @@ std::vector<double> bone_length_factors(const SkeletonProfile& profile, double s
     partner[std::size_t(b)] = a;
   }
   const double span = std::log1p(spread);
-  std::vector<bool> drawn(n, false);
   for (std::size_t j = 1; j < n; ++j) {
     const double f = std::exp(rng.uniform(-span, span));  // drawn for every point: a fixed stream
-    if (drawn[j]) continue;
-    factors[j] = f;
-    drawn[j] = true;
-    if (partner[j] >= 0) {
-      factors[std::size_t(partner[j])] = f;
-      drawn[std::size_t(partner[j])] = true;
-    }
+    // The second of a left/right pair takes the first's factor.
+    factors[j] = partner[j] >= 0 && std::size_t(partner[j]) < j ? factors[std::size_t(partner[j])] : f;
   }
   return factors;
 }
@@ -606,29 +600,33 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
                        "input: choose another --export-bvh directory");
   }
   create_output_directory(dir);
-  std::map<std::string, BvhDocument> cache;  // resampled takes; windows of a take are adjacent
   const SkeletonProfile own = profile_from_json(clips.profile_definition, "the clip set's profile");
+  PrepConfig config;
+  prep_settings().read(config, nlohmann::json::parse(clips.config.dump()),
+                       "the clip set's prep config");
+  // The resampled take and its varied copies (by copy number); windows of a take are adjacent.
+  std::string cached;
+  std::map<int, BvhDocument> copies;
   int written = 0;
   for (std::size_t i = 0; i < clips.labels.size(); ++i) {
     const ClipLabel& l = clips.labels[i];
-    if (cache.count(l.file) == 0) {
-      cache.clear();
-      cache.emplace(l.file, resample(read_bvh_file(l.file), clips.fps));
+    if (cached != l.file || copies.empty()) {
+      copies.clear();
+      copies.emplace(0, resample(read_bvh_file(l.file), clips.fps));
+      cached = l.file;
     }
-    const BvhDocument& source = cache.at(l.file);
-    BvhDocument varied;
-    if (l.proportions > 0) {  // the varied copy the window was made from
-      PrepConfig config;
-      prep_settings().read(config, nlohmann::json::parse(clips.config.dump()),
-                           "the clip set's prep config");
+    if (copies.count(l.proportions) == 0) {  // the varied copy the window was made from
+      const BvhDocument& source = copies.at(0);
       SkeletonChoice choice;
       choice.preferred = &own;
       const SkeletonProfile profile = profile_for_doc(source, l.file, choice);
-      varied = with_bone_lengths(source, profile, map_profile(profile, source, l.file),
-                                 bone_length_factors(profile, config.proportion_jitter,
-                                                     clips.windows[i].source, l.proportions));
+      copies.emplace(l.proportions,
+                     with_bone_lengths(source, profile, map_profile(profile, source, l.file),
+                                       bone_length_factors(profile, config.proportion_jitter,
+                                                           clips.windows[i].source,
+                                                           l.proportions)));
     }
-    const BvhDocument& doc = l.proportions > 0 ? varied : source;
+    const BvhDocument& doc = copies.at(l.proportions);
     int real = 0;
     for (float m : clips.windows[i].mask) real += m > 0;
     const int end = std::min(doc.frame_count, l.start + real);
