@@ -24,7 +24,7 @@ add_executable(strider_motion_tests
 target_link_libraries(strider_motion_tests PRIVATE strider_motion Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_motion_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-catch_discover_tests(strider_motion_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+catch_discover_tests(strider_motion_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_executable(strider_nn_tests
   motion/main.cpp
@@ -38,7 +38,7 @@ target_link_libraries(strider_nn_tests PRIVATE strider_nn strider_common Catch2:
 target_compile_definitions(strider_nn_tests PRIVATE
   STRIDER_GOLDEN_CHECKPOINT="${CMAKE_CURRENT_SOURCE_DIR}/nn/golden/format1.ckpt")
 target_compile_options(strider_nn_tests PRIVATE -Wno-maybe-uninitialized)
-catch_discover_tests(strider_nn_tests)
+catch_discover_tests(strider_nn_tests EXTRA_ARGS --warn NoTests)
 
 add_executable(strider_synth_tests motion/main.cpp synth/test_skeletons.cpp synth/test_train.cpp synth/test_gait.cpp synth/test_constraints.cpp
   synth/test_repair.cpp synth/test_path.cpp synth/test_synth.cpp synth/test_settings.cpp)
@@ -46,7 +46,7 @@ target_link_libraries(strider_synth_tests PRIVATE strider_synth Catch2::Catch2 s
 target_compile_definitions(strider_synth_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(strider_synth_tests PRIVATE -Wno-maybe-uninitialized)
-catch_discover_tests(strider_synth_tests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+catch_discover_tests(strider_synth_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_executable(strider_render_tests motion/main.cpp render/test_render.cpp render/test_animation.cpp)
 # cairo, giflib and libwebp's demuxer directly too: the tests decode the written pictures.
@@ -58,7 +58,7 @@ target_link_libraries(strider_render_tests PRIVATE strider_render PkgConfig::cai
 target_compile_definitions(strider_render_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The prefix lets `ctest -R render` pick these with the motion-render CLI tests.
-catch_discover_tests(strider_render_tests TEST_PREFIX "render." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+catch_discover_tests(strider_render_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "render." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_subdirectory(cli)
 add_subdirectory(view)
@@ -78,6 +78,6 @@ if(STRIDER_MPI)
   # GCC 12 reports false -Wrestrict overlaps inside std::string concatenation (GCC bug 105329).
   target_compile_options(strider_mpi_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
   add_dependencies(strider_mpi_tests motion-train motion-prep)
-  catch_discover_tests(strider_mpi_tests TEST_PREFIX "mpi." PROPERTIES ENVIRONMENT
+  catch_discover_tests(strider_mpi_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "mpi." PROPERTIES ENVIRONMENT
     "${STRIDER_TEST_ENV}" RUN_SERIAL TRUE)
 endif()

@@ -7,7 +7,7 @@ target_link_libraries(strider_reliability_tests PRIVATE strider_synth Catch2::Ca
 target_compile_definitions(strider_reliability_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(strider_reliability_tests PRIVATE -Wno-maybe-uninitialized)
-catch_discover_tests(strider_reliability_tests TEST_PREFIX "reliability."
+catch_discover_tests(strider_reliability_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "reliability."
   PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 set(hostile_work ${CMAKE_CURRENT_BINARY_DIR}/work)

@@ -244,7 +244,7 @@ TEST_CASE("a diverging descent stops with a clear message", "[synth]") {
                     Catch::Contains("grew from 10 to 1e+05"));
 }
 
-TEST_CASE("a failed run's committed outputs are removed; kept ones stay", "[reliability]") {
+TEST_CASE("a failed run's committed outputs are removed, kept ones stay", "[reliability]") {
   const fs::path dir = fresh_dir("committed");
   strider::keep_committed_outputs();
   strider::write_file_atomic((dir / "kept.txt").string(), "kept");

@@ -15,7 +15,7 @@ Features walk_features(const char* name) {
 }
 }  // namespace
 
-TEST_CASE("windows of 240 every 120 cover the take; padding repeats the edge without motion",
+TEST_CASE("windows of 240 every 120 cover the take, padding repeats the edge without motion",
           "[dataset][data]") {
   const auto f =
       walk_features("dataset-2_walk_elderly_001.bvh");  // 414 frames at 30 -> 827 at 60 -> 826 rows

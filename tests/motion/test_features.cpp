@@ -83,7 +83,7 @@ TEST_CASE("features do not change when the take is moved or turned about the ver
   }
 }
 
-TEST_CASE("mirroring features matches the features of the mirrored take; twice is the identity",
+TEST_CASE("mirroring features matches the features of the mirrored take, twice is the identity",
           "[features][data]") {
   const auto p = profile("bandai");
   const auto doc = golden60("dataset-2_walk-turn-left_normal_001.bvh");

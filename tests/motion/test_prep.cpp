@@ -39,7 +39,7 @@ TEST_CASE("prep config: defaults, the committed file, and clear errors", "[prep]
                     Catch::Contains("must be groups of label_regex (it has 2)"));
 }
 
-TEST_CASE("profiles are detected from joint names; a misfit lists what it lacks", "[prep][data]") {
+TEST_CASE("profiles are detected from joint names, a misfit lists what it lacks", "[prep][data]") {
   const auto cmu = read_bvh_file(test::golden("cmu_131_01.bvh").string());
   CHECK(detect_profile(cmu, "cmu", kConfigs + "/skeletons").name == "cmu");
   const auto bandai = read_bvh_file(test::golden("dataset-2_run_normal_001.bvh").string());

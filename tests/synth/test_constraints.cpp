@@ -51,7 +51,7 @@ struct Still {
 
 }  // namespace
 
-TEST_CASE("constraint costs by hand: still motion costs nothing; each violation its square",
+TEST_CASE("constraint costs by hand: still motion costs nothing, each violation its square",
           "[constraints]") {
   Still s;
   const auto zero = s.costs();

@@ -103,7 +103,7 @@ TEST_CASE("contacts from the gait model step at its cadence and duty, feet half 
   for (double v : still) CHECK(v == 1.0);
 }
 
-TEST_CASE("the gait model goes through a checkpoint; a model without one says so", "[gait]") {
+TEST_CASE("the gait model goes through a checkpoint, a model without one says so", "[gait]") {
   synth::GaitModel gait;
   gait.bins = {{1.0, 1.0, 0.6, 0.65, 0.1, 10}, {2.0, 1.5, 0.3, 0.35, 0.05, 12}};
   gait.styles["elderly"]["walk"] = {0.7, 0.95, 40};

@@ -280,7 +280,7 @@ TEST_CASE("a stop holds position and heading for its seconds, with ramps down an
 }
 
 TEST_CASE(
-    "a path of stops only stands still; a very fast long line is sampled coarsely but ends right",
+    "a path of stops only stands still, the longest fast line the frame limit allows ends right",
     "[path]") {
   const auto p =
       trajectory(R"({"segments": [{"stop": 2}], "start": {"x": 1, "z": 2, "heading": 45}})");
@@ -288,11 +288,16 @@ TEST_CASE(
   CHECK(longest_stand(p).second == 120);
   CHECK(length(p.reference.back() - vec3{1, 0, 2}) < 1e-12);
   CHECK(p.yaw.back() == Approx(-kPi / 4));
-  // The longest line and the highest speed the limits allow (path.h): 2000 s at 50 m/s, with
-  // 0.05 s ramps at 1000 m/s^2 (half speed over each: +0.05 s).
-  const auto q = trajectory(R"({"segments": [{"line": 1e5, "speed": 50}], "acceleration": 1e3})");
-  CHECK(q.duration == Approx(2000 + 0.05).epsilon(1e-4));
-  CHECK(length(q.reference.back() - vec3{0, 0, 1e5}) < 1e-3);
+  // The highest speed the limits allow (path.h) over nearly the most frames: 14 km at 50 m/s
+  // with 0.05 s ramps at 1000 m/s^2 (half speed over each: +0.05 s), 280.05 s of the 300.
+  const auto q = trajectory(R"({"segments": [{"line": 14000, "speed": 50}], "acceleration": 1e3})");
+  CHECK(q.duration == Approx(280 + 0.05).epsilon(1e-6));
+  CHECK(std::abs(q.frames - 16803) <= 1);  // 280.05 s at 60 fps, to the ramps' rounding
+  CHECK(length(q.reference.back() - vec3{0, 0, 14000}) < 1e-3);
+  // The longest line (100 km) at that speed lasts 2000 s, more frames than a path may produce.
+  CHECK_THROWS_WITH(
+      trajectory(R"({"segments": [{"line": 1e5, "speed": 50}], "acceleration": 1e3})"),
+      Catch::Contains("120003 frames at 60 fps, more than the 18000 frames a path may produce"));
 }
 
 TEST_CASE("a slower segment is entered slowed down, a faster one left at the slower speed",

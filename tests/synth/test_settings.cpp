@@ -72,7 +72,7 @@ TEST_CASE("settings: merging, paths into groups, choices and ranges", "[settings
                     "f.json: the synthesis config must be a JSON object");
 }
 
-TEST_CASE("model files carry a format version; a newer one is refused", "[settings][data]") {
+TEST_CASE("model files carry a format version, a newer one is refused", "[settings][data]") {
   const auto& model = test::default_model();
   CHECK(model.meta.value("model_format", 1) <= synth::kModelFormat);
   auto ck = nn::Checkpoint::load(model.source);

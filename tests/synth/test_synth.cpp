@@ -183,7 +183,7 @@ TEST_CASE("a named style on a path spec without speeds reads as that style and a
   std::filesystem::remove(out);
 }
 
-TEST_CASE("synthesis options: the committed config loads; bad values name the file", "[synth]") {
+TEST_CASE("synthesis options: the committed config loads, bad values name the file", "[synth]") {
   const auto& schema = synth::synth_settings();
   const auto o = schema.load(kSource + "/configs/synth.json");
   CHECK(o.method == synth::SynthMethod::seed);

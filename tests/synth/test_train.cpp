@@ -121,7 +121,7 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
                     Catch::Contains("is not a finished model"));
 }
 
-TEST_CASE("training configs: errors name the file; NaN losses stop with the epoch", "[train]") {
+TEST_CASE("training configs: errors name the file, NaN losses stop with the epoch", "[train]") {
   std::filesystem::create_directories(kWork);
   const auto bad = (kWork / "bad.json").string();
   write_file_atomic(bad, R"({"stage": "autoencoder", "data": "x", "output": "y", "epoch": 3})");
@@ -193,7 +193,7 @@ TEST_CASE("without validation takes no validation loss is reported, not a loss o
   CHECK(nn::Checkpoint::load(c.output).meta["history"][0]["validation"].is_number());
 }
 
-TEST_CASE("the cosine schedule by hand; clipping scales down every larger gradient",
+TEST_CASE("the cosine schedule by hand, clipping scales down every larger gradient",
           "[train][data]") {
   synth::TrainConfig c;
   c.learning_rate = 1e-3;

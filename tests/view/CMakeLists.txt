@@ -4,7 +4,7 @@ add_executable(strider_view_tests ../motion/main.cpp test_view.cpp)
 target_link_libraries(strider_view_tests PRIVATE strider_view strider_common ZLIB::ZLIB Catch2::Catch2 strider_warnings)
 target_compile_definitions(strider_view_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
   STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-catch_discover_tests(strider_view_tests TEST_PREFIX "view." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
+catch_discover_tests(strider_view_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "view." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_executable(view_browser_check browser_check.cpp)
 target_link_libraries(view_browser_check PRIVATE strider_view strider_common PkgConfig::cairo strider_warnings)
