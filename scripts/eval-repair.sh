@@ -16,9 +16,12 @@
 # against the clean take (degrees, goal <= 10) and the height-weighted foot skate repaired minus
 # clean (cm/s, goal <= +2), each as mean and worst take. Per-take files lie under
 # runs/eval-repair/FAMILY/.
-# Usage: scripts/eval-repair.sh [MAX_TAKES_PER_FAMILY [FAMILIES]]
+# Usage: [REPAIR_CONFIG=F] [OUT=DIR] [METHODS=M] scripts/eval-repair.sh [MAX_TAKES_PER_FAMILY [FAMILIES]]
 #   MAX_TAKES_PER_FAMILY  default 3 (spread evenly over the family); 0 takes every take
 #   FAMILIES              comma-separated, default bandai,xia,m21,cmu,mm,zup,renamed
+#   REPAIR_CONFIG         repair settings (default configs/repair.json), to try others
+#   OUT                   where the per-take files go (default runs/eval-repair)
+#   METHODS               the methods to run (default "robust projection")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${BUILD_DIR:-build}/apps"
@@ -26,7 +29,8 @@ data="${STRIDER_DATA:-../shared/data}"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 max="${1:-3}"
 families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
-out=runs/eval-repair
+out="${OUT:-runs/eval-repair}"
+config="${REPAIR_CONFIG:-configs/repair.json}"
 mkdir -p "$out"
 # The default model's own clip set, so that its validation takes are the ones it never saw.
 clips="$(scripts/default-clips.sh)"
@@ -89,12 +93,12 @@ print('\n'.join(t[i * len(t) // m] for i in range(m)))")
     "$bin/bvh-edit" "$take" --corrupt "$n" -o "$w.corrupted.bvh" --force
     "$bin/motion-eval" "$w.corrupted.bvh" --reference "$take" > "$w.corrupted.eval.json" 2> /dev/null ||
       rm -f "$w.corrupted.eval.json"
-    for method in robust projection; do
+    for method in ${METHODS:-robust projection}; do
       for input in repaired clean; do
         src="$w.corrupted.bvh"
         [ "$input" = clean ] && src="$take"
         r="$w.$method.$input"
-        if attempt "$dir/refused" "$bin/motion-repair" -q --model "$model" --method "$method" \
+        if attempt "$dir/refused" "$bin/motion-repair" -q --model "$model" --config "$config" --method "$method" \
           "$src" -o "$r.bvh" --report "$r.report.json" --force; then
           "$bin/motion-eval" "$r.bvh" --reference "$take" > "$r.eval.json"
         fi
@@ -147,6 +151,8 @@ for family, refused, per in summary:
         print(f"| {family} | refused | 0 | {refused or 'no takes'} | | | | |")
         continue
     for method, xs in per.items():
+        if not xs:
+            continue
         mean = lambda k: statistics.mean(v[k] for v in xs)
         worst = lambda k: max(v[k] for v in xs)
         skate = [v["skate"] - v["clean_skate"] for v in xs]

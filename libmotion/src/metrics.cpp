@@ -180,8 +180,10 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
     }
   }
 
-  // Bone directions, root-local, of every profile bone on every common row.
+  // Bone directions, root-local, of every profile bone on every common row; also by bone, to
+  // show where the tail lies.
   std::vector<double> directions;
+  std::vector<std::vector<double>> by_bone(static_cast<std::size_t>(J));
   for (int t = 0; t < rows; ++t)
     for (int j = 0; j < J; ++j) {
       const int parent = take_profile.parents[std::size_t(j)];
@@ -196,6 +198,7 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
       if (lu <= 0 || lv <= 0) continue;
       const double cosine = std::clamp((u.x * v.x + u.y * v.y + u.z * v.z) / (lu * lv), -1.0, 1.0);
       directions.push_back(std::acos(cosine) * 180 / kPi);
+      by_bone[std::size_t(j)].push_back(directions.back());
     }
 
   double path = 0, path_max = 0;
@@ -228,6 +231,11 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
   for (std::size_t i = 0; i < sa.size(); ++i) stats += (sa[i] - sb[i]) * (sa[i] - sb[i]);
   r["pose_statistics_distance"] = std::sqrt(stats);
   r["bone_direction_p99_deg"] = directions.empty() ? 0.0 : percentile(directions, 0.99);
+  nlohmann::ordered_json per_bone = nlohmann::ordered_json::object();
+  for (int j = 0; j < J; ++j)
+    if (!by_bone[std::size_t(j)].empty())
+      per_bone[take_profile.joints[std::size_t(j)]] = percentile(by_bone[std::size_t(j)], 0.99);
+  r["bone_direction_p99_by_bone_deg"] = per_bone;
   // The take's feet are judged on the reference's contact frames: a foot that slides fast
   // would not label itself as planted.
   r["take"] = measures(a, b.features, take_profile, options, frames);

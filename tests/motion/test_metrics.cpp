@@ -105,7 +105,7 @@ TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cu
   CHECK(cubic["jerk_m_s3"].get<double>() == Approx(3).epsilon(1e-6));
 }
 
-TEST_CASE("takes of different skeleton families and rates compare; short takes are refused",
+TEST_CASE("takes of different skeleton families and rates compare, short takes are refused",
           "[metrics][data]") {
   const auto r = compare_motion(golden("cmu_131_01.bvh"), profile("cmu"),
                                 golden("dataset-2_walk_normal_013.bvh"), profile("bandai"));
@@ -169,5 +169,10 @@ TEST_CASE("bone direction p99 by hand: one forearm turned by 30 degrees", "[metr
   }
   const auto r = compare_motion(turned, p, take, p);
   CHECK(r["bone_direction_p99_deg"].get<double>() == Approx(30).epsilon(1e-6));
+  // By bone: the forearm's bone, keyed by its end point, alone at 30 degrees.
+  const auto& by_bone = r["bone_direction_p99_by_bone_deg"];
+  CHECK(by_bone.size() == p.joints.size() - 1);
+  for (const auto& [name, p99] : by_bone.items())
+    CHECK(p99.get<double>() == Approx(name == "Hand_L" ? 30.0 : 0.0).margin(1e-4));
   CHECK(r["reference"]["foot_skate_weighted_cm_s"] == r["take"]["foot_skate_weighted_cm_s"]);
 }

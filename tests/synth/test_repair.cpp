@@ -56,7 +56,7 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
     CHECK(synth::to_json(r.report)["ms"][stage].get<double>() >= 0);
 }
 
-TEST_CASE("zero iterations is the plain projection; a clean take stays close to itself",
+TEST_CASE("zero iterations is the plain projection, a clean take stays close to itself",
           "[repair][data]") {
   auto& ws = default_workspace();
   const auto clean = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
@@ -95,7 +95,7 @@ TEST_CASE("a long take cut into overlapping segments repairs like one piece, wit
   CHECK(largest_step(b.motion) < 1.25 * largest_step(a.motion));
 }
 
-TEST_CASE("repair options: the committed config loads; bad values name the file", "[repair]") {
+TEST_CASE("repair options: the committed config loads, bad values name the file", "[repair]") {
   const auto& schema = synth::repair_settings();
   const auto o = schema.load(kConfigs + "/repair.json");
   CHECK(o.optimise.iterations == 100);
@@ -179,7 +179,8 @@ TEST_CASE("keep_input by hand: a constant residual is kept, a spike is dropped, 
           "[repair]") {
   using motion::vec3;
   const int N = 61, J = 1;
-  synth::RepairOptions o;  // keep_sigma 0.1 s: 6 frames at 60 fps
+  synth::RepairOptions o;
+  o.keep_sigma = 0.1;  // 6 frames at 60 fps
   std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
   for (int t = 0; t < N; ++t) input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0};
   auto kept = synth::keep_input(input, manifold, J, 60, 1, o);
@@ -212,7 +213,8 @@ TEST_CASE("hold_planted by hand: a slow planted foot is held at its mean, a fast
           "[repair]") {
   using motion::vec3;
   const int N = 61, J = 2;  // joint 0 the hips (never held), joint 1 a foot
-  synth::RepairOptions o;   // keep_sigma 0.1 s, plant_speed 0.3 m/s
+  synth::RepairOptions o;   // hold_sigma 0.1 s
+  o.plant_speed = 0.3;      // m/s
   // The foot jitters +-2 mm about (0.1, 0.05, 0) (60 fps: 0.24 m/s frame to frame, still once
   // smoothed) and is flagged planted in frames 10-50.
   std::vector<vec3> still(std::size_t(N) * J);
@@ -250,12 +252,57 @@ TEST_CASE("hold_planted by hand: a slow planted foot is held at its mean, a fast
   CHECK_THROWS_AS(synth::hold_planted(held, 3, 60, planted, o), std::invalid_argument);
 }
 
+TEST_CASE("hold_planted by hand: a foot with a partner is held as one piece", "[repair]") {
+  using motion::vec3;
+  const int N = 61, J = 3;  // joint 0 the hips, 1 an ankle, 2 its toe
+  synth::RepairOptions o;   // hold_sigma 0.1 s
+  o.plant_speed = 0.3;      // m/s
+  // The chain above the foot jitters +-2 mm (the ankle and the toe together); the foot itself
+  // turns slowly, so the toe's vector from the ankle changes from frame to frame.
+  std::vector<vec3> still(std::size_t(N) * J);
+  for (int t = 0; t < N; ++t) {
+    const vec3 wander{t % 2 ? 0.002 : -0.002, 0, t % 3 ? 0.001 : -0.002};
+    still[std::size_t(t) * J] = {0, 1, 0};
+    still[std::size_t(t) * J + 1] = vec3{0.1, 0.08, 0} + wander;
+    still[std::size_t(t) * J + 2] = still[std::size_t(t) * J + 1] + vec3{0.15, -0.07, 0.001 * t};
+  }
+  // The ankle is planted in frames 10-50, the toe in frames 30-60.
+  std::vector<std::vector<bool>> planted = {{}, std::vector<bool>(N, false), std::vector<bool>(N, false)};
+  for (int t = 10; t <= 50; ++t) planted[1][std::size_t(t)] = true;
+  for (int t = 30; t <= 60; ++t) planted[2][std::size_t(t)] = true;
+  auto held = still, alone = still;
+  synth::hold_planted(held, J, 60, planted, o, {-1, 2, 1});
+  synth::hold_planted(alone, J, 60, planted, o);
+  for (int t = 0; t < N; ++t) {
+    const auto i = std::size_t(t) * J;
+    // The foot's own vector is what it was in every frame, held or not.
+    CHECK(length((held[i + 2] - held[i + 1]) - (still[i + 2] - still[i + 1])) < 1e-12);
+    // Frames 0-9: neither is held, nothing moves; frames 14-26: the ankle alone is held (past
+    // its fade-in), at its mean (0.1, 0.08, ~0), and the toe moves with it.
+    if (t < 10) CHECK(length(held[i + 1] - still[i + 1]) == 0);
+    if (t >= 14 && t <= 26) {
+      CHECK(length(held[i + 1] - alone[i + 1]) < 1e-12);
+      CHECK(std::abs(held[i + 1].x - 0.1) < 2e-4);
+    }
+    // Frames 34-46, both held: each moves by the mean of the two translations.
+    if (t >= 34 && t <= 46) {
+      const vec3 mean = ((alone[i + 1] - still[i + 1]) + (alone[i + 2] - still[i + 2])) * 0.5;
+      CHECK(length(held[i + 1] - still[i + 1] - mean) < 1e-12);
+    }
+  }
+  // Held alone, the ankle and the toe are averaged apart and the foot turns.
+  CHECK(length((alone[20 * J + 2] - alone[20 * J + 1]) - (still[20 * J + 2] - still[20 * J + 1])) > 1e-3);
+  CHECK_THROWS_AS(synth::hold_planted(held, J, 60, planted, o, {-1, 2, 0}), std::invalid_argument);
+  CHECK_THROWS_AS(synth::hold_planted(held, J, 60, planted, o, {-1, 2}), std::invalid_argument);
+}
+
 TEST_CASE("keep_input by hand: a bone that swings out and back is an outlier, a manifold that "
           "lags behind fast smooth motion is not",
           "[repair]") {
   using motion::vec3;
   const int N = 61, J = 2;  // point 0 the hips, point 1 a 10 cm bone vector
   synth::RepairOptions o;   // outlier_turn 0.35: a swing of 3.5 cm
+  o.keep_sigma = 0.1;       // a running median over +-6 frames, wider than the 5-frame bump
   std::vector<vec3> input(std::size_t(N) * J), manifold;
   for (int t = 0; t < N; ++t) {
     const double a = 0.05 * t;  // turning at 3 rad/s, smoothly

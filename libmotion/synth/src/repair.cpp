@@ -58,7 +58,10 @@ const settings::Schema<RepairOptions>& repair_settings() {
                 "a source frame for its frame to be an outlier (0: the residual test alone)")
         .number("plant_speed", &RepairOptions::plant_speed, 0, 100,
                 "Method robust: speed limit (m/s) of a foot's smoothed position for the frames "
-                "that hold it planted (0: no hold)");
+                "that hold it planted (0: no hold)")
+        .number("hold_sigma", &RepairOptions::hold_sigma, 0.001, 10,
+                "Method robust: Gaussian sigma (seconds) of a planted foot's smoothed speed test "
+                "and of its held position's average");
     return s;
   }();
   return schema;
@@ -213,31 +216,42 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
 }
 
 void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
-                  const std::vector<std::vector<bool>>& planted, const RepairOptions& options) {
+                  const std::vector<std::vector<bool>>& planted, const RepairOptions& options,
+                  const std::vector<int>& partner) {
   using motion::vec3;
   if (joints < 1 || positions.size() % std::size_t(joints) != 0 ||
-      planted.size() > std::size_t(joints))
-    throw std::invalid_argument("hold_planted: position or flag counts do not match");
-  if (!(fps > 0) || !(options.keep_sigma > 0))
-    throw std::invalid_argument("hold_planted: fps and keep_sigma must be positive");
+      planted.size() > std::size_t(joints) ||
+      (!partner.empty() && partner.size() != planted.size()))
+    throw std::invalid_argument("hold_planted: position, flag or partner counts do not match");
+  for (std::size_t j = 0; j < partner.size(); ++j)
+    if (partner[j] >= int(planted.size()) || partner[j] == int(j) ||
+        (partner[j] >= 0 && partner[std::size_t(partner[j])] != int(j)))
+      throw std::invalid_argument("hold_planted: partners must pair two points both ways");
+  if (!(fps > 0) || !(options.hold_sigma > 0))
+    throw std::invalid_argument("hold_planted: fps and hold_sigma must be positive");
   const int N = int(positions.size() / std::size_t(joints));
-  const double sigma = options.keep_sigma * fps;  // frames
+  const double sigma = options.hold_sigma * fps;  // frames
   const int reach = int(std::ceil(3 * sigma));
   const double fade = std::max(1.0, 0.5 * sigma);
   const int lock_reach = int(std::ceil(4 * sigma));
+  auto at = [&](int t, int j) -> vec3& { return positions[std::size_t(t) * joints + j]; };
+  // Each held point's translation, held minus as it is (faded), and whether it is held at all.
+  std::vector<std::vector<vec3>> shift(planted.size());
+  std::vector<std::vector<char>> holds(planted.size());
   std::vector<vec3> smooth(static_cast<std::size_t>(N)), held;
   for (int j = 0; j < int(planted.size()); ++j) {
     if (planted[std::size_t(j)].empty()) continue;
     if (planted[std::size_t(j)].size() != std::size_t(N))
       throw std::invalid_argument("hold_planted: one flag per frame");
-    auto at = [&](int t) -> vec3& { return positions[std::size_t(t) * joints + j]; };
+    shift[std::size_t(j)].assign(std::size_t(N), vec3{0, 0, 0});
+    holds[std::size_t(j)].assign(std::size_t(N), 0);
     // The speed test reads the position smoothed, so that noise does not break a contact up.
     for (int t = 0; t < N; ++t) {
       vec3 sum{0, 0, 0};
       double weight = 0;
       for (int u = std::max(0, t - reach); u <= std::min(N - 1, t + reach); ++u) {
         const double g = std::exp(-0.5 * (u - t) * (u - t) / (sigma * sigma));
-        sum = sum + at(u) * g;
+        sum = sum + at(u, j) * g;
         weight += g;
       }
       smooth[std::size_t(t)] = sum * (1 / weight);
@@ -256,9 +270,8 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
       }
       int b = a;
       while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
-      // Held: a Gaussian (keep_sigma) average of the position over the run alone, which
-      // removes what noise the blend left and follows a slow drift of a long contact (a pivot);
-      // wider (0.25 s) it pulled the foot towards the landing's last centimetres of descent.
+      // Held: a Gaussian (hold_sigma) average of the position over the run alone, which
+      // removes what noise the blend left and follows a slow drift of a long contact (a pivot).
       // Over +-4 sigma only (weights beyond are under 4e-4), so that a long contact costs
       // its length times 2 * lock_reach, not its length squared.
       held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
@@ -266,7 +279,7 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
         double weight = 0;
         for (int u = std::max(a, t - lock_reach); u <= std::min(b, t + lock_reach); ++u) {
           const double x = (u - t) / sigma, g = std::exp(-0.5 * x * x);
-          held[std::size_t(t - a)] = held[std::size_t(t - a)] + at(u) * g;
+          held[std::size_t(t - a)] = held[std::size_t(t - a)] + at(u, j) * g;
           weight += g;
         }
         held[std::size_t(t - a)] = held[std::size_t(t - a)] * (1 / weight);
@@ -276,11 +289,26 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
         const double in = a == 0 ? 1.0 : (t - a + 1.0) / fade;
         const double out = b == N - 1 ? 1.0 : (b - t + 1.0) / fade;
         const double k = std::min({1.0, in, out});
-        at(t) = held[std::size_t(t - a)] * k + at(t) * (1 - k);
+        shift[std::size_t(j)][std::size_t(t)] = (held[std::size_t(t - a)] - at(t, j)) * k;
+        holds[std::size_t(j)][std::size_t(t)] = 1;
       }
       a = b + 1;
     }
   }
+  // A point with a partner moves with it as one piece: both take the mean translation of those
+  // of the two that are held, so a hold removes the wander of the chain above a foot without
+  // turning the foot (its ankle-to-toe vector stays as it was).
+  for (int t = 0; t < N; ++t)
+    for (int j = 0; j < int(planted.size()); ++j) {
+      const int q = partner.empty() ? -1 : partner[std::size_t(j)];
+      const bool own = !holds[std::size_t(j)].empty() && holds[std::size_t(j)][std::size_t(t)];
+      const bool other = q >= 0 && !holds[std::size_t(q)].empty() && holds[std::size_t(q)][std::size_t(t)];
+      if (!own && !other) continue;
+      vec3 move{0, 0, 0};
+      if (own) move = move + shift[std::size_t(j)][std::size_t(t)];
+      if (other) move = move + shift[std::size_t(q)][std::size_t(t)];
+      at(t, j) = at(t, j) + move * (1.0 / (int(own) + int(other)));
+    }
 }
 
 RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
@@ -371,7 +399,15 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
       for (int j = 1; j < J; ++j)
         positions[std::size_t(t) * J + j] = positions[std::size_t(t) * J + j] +
                                             positions[std::size_t(t) * J + profile.parents[std::size_t(j)]];
-    hold_planted(positions, J, ws.model.fps, planted, options);
+    // Each foot is held as one piece (its ankle and toe), see hold_planted.
+    std::vector<int> partner(std::size_t(J), -1);
+    for (int side = 0; side < 2; ++side) {
+      const int ankle = profile.contacts[std::size_t(2 * side)],
+                toe = profile.contacts[std::size_t(2 * side + 1)];
+      partner[std::size_t(ankle)] = toe;
+      partner[std::size_t(toe)] = ankle;
+    }
+    hold_planted(positions, J, ws.model.fps, planted, options, partner);
     report.outlier_share = kept.outlier_share;
     report.kept_residual_cm = kept.kept_residual_cm;
     report.ms.add("keep", watch.lap_ms());

@@ -56,7 +56,8 @@ nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonPr
 // `take` against `reference` over their common frames (the shorter of the two at options.fps):
 // {"frames", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
 // "root_path_error_m", "root_path_error_max_m", "heading_error_deg", "heading_error_median_deg",
-// "pose_statistics_distance", "bone_direction_p99_deg",
+// "pose_statistics_distance", "bone_direction_p99_deg" (degrees, over frames and profile bones),
+// "bone_direction_p99_by_bone_deg" (the same per bone, keyed by the bone's end point),
 // "take" and "reference": the measures of motion_measures over the common frames, both on the
 // reference's contact frames}.
 // Throws std::runtime_error if either take does not fit its profile or has fewer than 4 frames.

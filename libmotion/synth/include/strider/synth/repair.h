@@ -27,7 +27,7 @@ struct RepairOptions {
   double relabel_speed = 1.5;
   int segment_frames = kMaxSegmentFrames;  // longest piece the network sees at once (hidden.h)
   // Method robust (keep_input): seconds, the Gaussian sigma of the kept residual's smooth part;
-  double keep_sigma = 0.1;
+  double keep_sigma = 0.07;
   // the robust z (distance from the residual's running median over its per-joint median
   // distance) beyond which a joint's frame is an outlier and its input is dropped;
   double outlier_threshold = 4;
@@ -38,14 +38,17 @@ struct RepairOptions {
   // bone vector's frame is no outlier, whatever its residual: about 20 degrees out and back;
   double outlier_turn = 0.35;
   // m/s: a foot the manifold plants is held (hold_planted) where its kept position, smoothed
-  // over keep_sigma, moves slower than this; 0 holds nothing.
-  double plant_speed = 0.3;
+  // over hold_sigma, moves slower than this; 0 holds nothing;
+  double plant_speed = 0.8;
+  // seconds: the Gaussian sigma of that smoothing and of the held position's average. Apart
+  // from keep_sigma: a held foot wants the noise averaged away, a swinging hand its detail kept.
+  double hold_sigma = 0.1;
 };
 
 // The settings table of repair (settings.h; configs/repair.json is its defaults): method, the
 // constraint pass's keys (optimise_settings) at the top level, smoothing, relabel_speed and the
-// robust method's keep_sigma, outlier_threshold, detail_threshold, outlier_turn and
-// plant_speed.
+// robust method's keep_sigma, outlier_threshold, detail_threshold, outlier_turn, plant_speed
+// and hold_sigma.
 const settings::Schema<RepairOptions>& repair_settings();
 
 struct RepairReport {
@@ -108,16 +111,17 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
 
 // Planted feet stay planted (docs/design.md §5). For each joint j with flags in planted[j]
 // (one per frame; empty: not a foot), the frames held are those flagged whose position,
-// smoothed by a Gaussian of keep_sigma seconds, moves slower than plant_speed. Each run of held
-// frames takes a Gaussian average (sigma keep_sigma, over +-4 sigma) of the positions over the
+// smoothed by a Gaussian of hold_sigma seconds, moves slower than plant_speed. Each run of held
+// frames takes a Gaussian average (sigma hold_sigma, over +-4 sigma) of the positions over the
 // run alone (the noise gone, a slow drift kept), faded in and out linearly over half of
-// keep_sigma where the contact begins and ends (not at the first and last frame of the take).
+// hold_sigma where the contact begins and ends (not at the first and last frame of the take).
 // Repair flags the frames where the manifold's motion plants a foot (the features' rule, with
 // relabel_speed as its speed limit), so a foot is held where both the manifold and the input
 // say it stands. Throws std::invalid_argument for counts that do not match or fps or
-// keep_sigma not positive.
+// hold_sigma not positive.
 void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
-                  const std::vector<std::vector<bool>>& planted, const RepairOptions& options);
+                  const std::vector<std::vector<bool>>& planted, const RepairOptions& options,
+                  const std::vector<int>& partner = {});
 
 // Reads `input_path` ("-" for stdin, named <stdin>), repairs it and writes `output_path` ("-"
 // for stdout) atomically. `skeleton` names the input's profile (empty: detected).
