@@ -249,7 +249,7 @@ cli_test(motion-repair_not_a_model "${repair} --model ${golden}/cmu_131_01.bvh $
 file(WRITE ${work}/bad_repair.json "{\"iterations\": 10, \"speed\": 2}
 ")
 cli_test(motion-repair_bad_config "${repair} --config ${work}/bad_repair.json ${golden}/cmu_131_01.bvh -o ${work}/never.bvh"
-  "^error: .*bad_repair[.]json: unknown key 'speed' in the repair config \\(method, iterations, [^\n]*, detail_threshold, outlier_turn, plant_speed, hold_sigma\\)
+  "^error: .*bad_repair[.]json: unknown key 'speed' in the repair config \\(method, iterations, [^\n]*, detail_threshold, outlier_turn, plant_speed, hold_sigma, still_sigma, still_reach\\)
 exit code: 1
 ")
 file(WRITE ${work}/three_joints.bvh "HIERARCHY

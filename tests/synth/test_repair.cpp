@@ -296,6 +296,48 @@ TEST_CASE("hold_planted by hand: a foot with a partner is held as one piece", "[
   CHECK_THROWS_AS(synth::hold_planted(held, J, 60, planted, o, {-1, 2}), std::invalid_argument);
 }
 
+TEST_CASE("hold_planted by hand: a foot standing still loses its slow wander, a moving one keeps "
+          "the narrow hold",
+          "[repair]") {
+  using motion::vec3;
+  const int N = 181, J = 2;  // 3 s at 60 fps; joint 0 the hips, joint 1 a foot planted throughout
+  synth::RepairOptions o;    // hold_sigma 0.1 s, still_sigma 0.5 s, still_reach 1.5 cm
+  const std::vector<std::vector<bool>> planted = {{}, std::vector<bool>(N, true)};
+  // Standing: a wander of 4 mm at 1 Hz, which the 0.1 s average follows (its gain there is
+  // exp(-2 pi^2 0.1^2) = 0.82) and the 0.5 s one removes (gain 0.007).
+  std::vector<vec3> still(std::size_t(N) * J);
+  for (int t = 0; t < N; ++t) {
+    still[std::size_t(t) * J] = {0, 1, 0};
+    still[std::size_t(t) * J + 1] = {0.1 + 0.004 * std::sin(2 * kPi * t / 60.0), 0.05, 0};
+  }
+  auto held = still, narrow = still;
+  synth::hold_planted(held, J, 60, planted, o);
+  auto only_narrow = o;
+  only_narrow.still_reach = 0;
+  synth::hold_planted(narrow, J, 60, planted, only_narrow);
+  double wander = 0, narrow_wander = 0;
+  for (int t = 60; t <= 120; ++t) {  // a second from either end of the contact
+    wander = std::max(wander, std::abs(held[std::size_t(t) * J + 1].x - 0.1));
+    narrow_wander = std::max(narrow_wander, std::abs(narrow[std::size_t(t) * J + 1].x - 0.1));
+  }
+  CHECK(wander < 2e-4);
+  CHECK(narrow_wander > 3e-3);
+  // Sliding at 0.3 m/s (under plant_speed), then stopped at frame 90: in frames 77-103 the wide
+  // average lies 3.1-4.7 cm from the narrow one, beyond twice still_reach, so the narrow hold
+  // alone is taken.
+  std::vector<vec3> sliding = still;
+  for (int t = 0; t < N; ++t)
+    sliding[std::size_t(t) * J + 1] = {0.3 * std::min(t, 90) / 60.0, 0.05, 0};
+  held = sliding;
+  narrow = sliding;
+  synth::hold_planted(held, J, 60, planted, o);
+  synth::hold_planted(narrow, J, 60, planted, only_narrow);
+  for (int t = 77; t <= 103; ++t)
+    CHECK(length(held[std::size_t(t) * J + 1] - narrow[std::size_t(t) * J + 1]) < 1e-12);
+  o.still_sigma = 0;
+  CHECK_THROWS_AS(synth::hold_planted(held, J, 60, planted, o), std::invalid_argument);
+}
+
 TEST_CASE("keep_input by hand: a bone that swings out and back is an outlier, a manifold that "
           "lags behind fast smooth motion is not",
           "[repair]") {

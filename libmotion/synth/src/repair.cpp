@@ -61,7 +61,13 @@ const settings::Schema<RepairOptions>& repair_settings() {
                 "that hold it planted (0: no hold)")
         .number("hold_sigma", &RepairOptions::hold_sigma, 0.001, 10,
                 "Method robust: Gaussian sigma (seconds) of a planted foot's smoothed speed test "
-                "and of its held position's average");
+                "and of its held position's average")
+        .number("still_sigma", &RepairOptions::still_sigma, 0.001, 10,
+                "Method robust: Gaussian sigma (seconds) of the wider average a held foot takes "
+                "where that stays within still_reach of the hold_sigma one")
+        .number("still_reach", &RepairOptions::still_reach, 0, 1,
+                "Method robust: metres; how far the wider average may move a held foot from "
+                "the narrower (fading out by twice that; 0: hold_sigma alone)");
     return s;
   }();
   return schema;
@@ -227,13 +233,13 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
     if (partner[j] >= int(planted.size()) || partner[j] == int(j) ||
         (partner[j] >= 0 && partner[std::size_t(partner[j])] != int(j)))
       throw std::invalid_argument("hold_planted: partners must pair two points both ways");
-  if (!(fps > 0) || !(options.hold_sigma > 0))
-    throw std::invalid_argument("hold_planted: fps and hold_sigma must be positive");
+  if (!(fps > 0) || !(options.hold_sigma > 0) || !(options.still_sigma > 0))
+    throw std::invalid_argument("hold_planted: fps, hold_sigma and still_sigma must be positive");
   const int N = int(positions.size() / std::size_t(joints));
   const double sigma = options.hold_sigma * fps;  // frames
   const int reach = int(std::ceil(3 * sigma));
   const double fade = std::max(1.0, 0.5 * sigma);
-  const int lock_reach = int(std::ceil(4 * sigma));
+  const double still_sigma = options.still_sigma * fps;  // frames
   auto at = [&](int t, int j) -> vec3& { return positions[std::size_t(t) * joints + j]; };
   // Each held point's translation, held minus as it is (faded), and whether it is held at all.
   std::vector<std::vector<vec3>> shift(planted.size());
@@ -270,19 +276,35 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
       }
       int b = a;
       while (b + 1 < N && p[std::size_t(b) + 1]) ++b;
-      // Held: a Gaussian (hold_sigma) average of the position over the run alone, which
-      // removes what noise the blend left and follows a slow drift of a long contact (a pivot).
-      // Over +-4 sigma only (weights beyond are under 4e-4), so that a long contact costs
-      // its length times 2 * lock_reach, not its length squared.
-      held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
-      for (int t = a; t <= b; ++t) {
+      // Held: a Gaussian average of the position over the run alone, which removes what
+      // noise the blend left. Two widths: hold_sigma follows a slow drift of a contact (a
+      // pivot); still_sigma also averages away the slow wander that the smoothed noise of the
+      // chain above leaves in a foot that stands still, and is taken where it stays within
+      // still_reach of the first (fully up to still_reach, fading out by twice that), which a
+      // pivoting or sliding foot does not.
+      const auto average = [&](int t, double width) {
+        // Over +-4 sigma only (weights beyond are under 4e-4), so that a long contact costs its
+        // length times 8 sigma, not its length squared.
+        const int lock_reach = int(std::ceil(4 * width));
+        vec3 sum{0, 0, 0};
         double weight = 0;
         for (int u = std::max(a, t - lock_reach); u <= std::min(b, t + lock_reach); ++u) {
-          const double x = (u - t) / sigma, g = std::exp(-0.5 * x * x);
-          held[std::size_t(t - a)] = held[std::size_t(t - a)] + at(u, j) * g;
+          const double x = (u - t) / width, g = std::exp(-0.5 * x * x);
+          sum = sum + at(u, j) * g;
           weight += g;
         }
-        held[std::size_t(t - a)] = held[std::size_t(t - a)] * (1 / weight);
+        return sum * (1 / weight);
+      };
+      held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
+      for (int t = a; t <= b; ++t) {
+        const vec3 near = average(t, sigma);
+        if (!(options.still_reach > 0)) {
+          held[std::size_t(t - a)] = near;
+          continue;
+        }
+        const vec3 still = average(t, still_sigma), apart = still - near;
+        const double share = std::clamp(2 - length(apart) / options.still_reach, 0.0, 1.0);
+        held[std::size_t(t - a)] = near + apart * share;
       }
       // Faded in and out where the contact begins and ends, not at the ends of the take.
       for (int t = a; t <= b; ++t) {

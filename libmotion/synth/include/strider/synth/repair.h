@@ -43,12 +43,17 @@ struct RepairOptions {
   // seconds: the Gaussian sigma of that smoothing and of the held position's average. Apart
   // from keep_sigma: a held foot wants the noise averaged away, a swinging hand its detail kept.
   double hold_sigma = 0.1;
+  // seconds: a wider average of a held foot, taken where it lies within still_reach (metres) of
+  // the hold_sigma one, fading out by twice that: it removes the slow wander that the chain's
+  // smoothed noise leaves in a foot standing still, and leaves a pivoting foot to hold_sigma.
+  double still_sigma = 0.5;
+  double still_reach = 0.015;
 };
 
 // The settings table of repair (settings.h; configs/repair.json is its defaults): method, the
 // constraint pass's keys (optimise_settings) at the top level, smoothing, relabel_speed and the
-// robust method's keep_sigma, outlier_threshold, detail_threshold, outlier_turn, plant_speed
-// and hold_sigma.
+// robust method's keep_sigma, outlier_threshold, detail_threshold, outlier_turn, plant_speed,
+// hold_sigma, still_sigma and still_reach.
 const settings::Schema<RepairOptions>& repair_settings();
 
 struct RepairReport {
@@ -113,12 +118,14 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
 // (one per frame; empty: not a foot), the frames held are those flagged whose position,
 // smoothed by a Gaussian of hold_sigma seconds, moves slower than plant_speed. Each run of held
 // frames takes a Gaussian average (sigma hold_sigma, over +-4 sigma) of the positions over the
-// run alone (the noise gone, a slow drift kept), faded in and out linearly over half of
-// hold_sigma where the contact begins and ends (not at the first and last frame of the take).
+// run alone (the noise gone, a slow drift kept), moved towards the wider one of still_sigma by
+// min(1, max(0, 2 - distance / still_reach)) of their distance (a foot that stands still loses
+// its slow wander too; still_reach 0: the narrow one alone), faded in and out linearly over
+// half of hold_sigma where the contact begins and ends (not at the first and last frame of the take).
 // Repair flags the frames where the manifold's motion plants a foot (the features' rule, with
 // relabel_speed as its speed limit), so a foot is held where both the manifold and the input
 // say it stands. Throws std::invalid_argument for counts that do not match or fps or
-// hold_sigma not positive.
+// hold_sigma or still_sigma not positive.
 void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
                   const std::vector<std::vector<bool>>& planted, const RepairOptions& options,
                   const std::vector<int>& partner = {});
