@@ -359,10 +359,11 @@ TEST_CASE("keep_input by hand: a bone that swings out and back is an outlier, a 
   CHECK(kept.outlier_share == 0);
   for (std::size_t i = 0; i < input.size(); ++i)
     CHECK(length(kept.positions[i] - input[i]) < 1e-6);
-  // Read as plain positions (no swing test), the same frames are outliers and lose the input.
+  // Read as plain positions (no swing test), the same frames are outliers and lose much of the
+  // input (the narrowest fit, which a noise-free residual gets, still follows a quarter of it).
   kept = synth::keep_input(input, manifold, J, 60, 1, o, false);
   CHECK(kept.outlier_share > 0);
-  CHECK(length(kept.positions[30 * J + 1] - input[30 * J + 1]) > 0.01);
+  CHECK(length(kept.positions[30 * J + 1] - input[30 * J + 1]) > 0.005);
   // A spike: the input's bone swings 50 degrees out in frame 30 and back. An outlier either way.
   manifold = input;
   const vec3 v = input[30 * J + 1];
@@ -402,4 +403,74 @@ TEST_CASE("keep_input by hand: a residual that is only noise is kept near its me
   INFO("noise rms " << std::sqrt(noise) << " m, left " << std::sqrt(left) << " m");
   // A local quadratic of sigma 6 frames alone passes about 0.3 of white noise's rms.
   CHECK(std::sqrt(left) < 0.15 * std::sqrt(noise));
+}
+
+namespace {
+
+// splitmix64 in [-0.5, 0.5), seeded.
+struct Uniform {
+  std::uint64_t state;
+  double operator()() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) / double(1ull << 53) - 0.5;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("keep_input by hand: noise of a 30 fps take is measured at its own frames, not the "
+          "interpolated ones between",
+          "[repair]") {
+  using motion::vec3;
+  const int N = 601;  // at 60 fps, from a source at 30 (step 2)
+  synth::RepairOptions o;
+  Uniform uniform{11};
+  std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
+  std::vector<vec3> source((N + 1) / 2);
+  for (auto& n : source) n = {0.01 * uniform(), 0.01 * uniform(), 0.01 * uniform()};
+  double noise = 0;
+  for (int t = 0; t < N; ++t) {
+    const vec3 n = t % 2 ? (source[std::size_t(t / 2)] + source[std::size_t(t / 2 + 1)]) * 0.5
+                         : source[std::size_t(t / 2)];
+    input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0} + n;
+    noise += (n.x * n.x + n.y * n.y + n.z * n.z) / N;
+  }
+  const auto kept = synth::keep_input(input, manifold, 1, 60, 2, o);
+  double left = 0;
+  for (int t = 0; t < N; ++t) {
+    const vec3 d = kept.positions[std::size_t(t)] - manifold[std::size_t(t)] - vec3{0.02, 0, 0};
+    left += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
+  }
+  INFO("noise rms " << std::sqrt(noise) << " m, left " << std::sqrt(left) << " m");
+  // Read at every frame, the interpolated frames' fourth differences (norm sqrt(7) n, not
+  // sqrt(70) n) halve the measured level, and 0.31 of the noise's rms is left.
+  CHECK(std::sqrt(left) < 0.15 * std::sqrt(noise));
+  // Pure noise: the widest of the five fits.
+  REQUIRE(kept.widths.size() == 1);
+  CHECK(kept.widths[0] == Approx(1.7 * o.keep_sigma));
+}
+
+TEST_CASE("keep_input by hand: a spike in a take's first frames is an outlier, a fast noise-free "
+          "residual gets the narrowest fit",
+          "[repair]") {
+  using motion::vec3;
+  const int N = 61;
+  synth::RepairOptions o;  // keep_sigma 0.07 s: a running median over 9 frames at 60 fps
+  std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
+  for (int t = 0; t < N; ++t) input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0};
+  // 30 cm off in frames 0-2: medians cut short at the take's start (frames 0-4 for frame 0,
+  // 0-5 for frame 1) would be the spike itself, and only frame 2 would be an outlier. (What is
+  // kept there is less sure: the smooth part extrapolates from one side.)
+  for (int t = 0; t <= 2; ++t) input[std::size_t(t)].y += 0.3;
+  auto kept = synth::keep_input(input, manifold, 1, 60, 1, o);
+  CHECK(kept.outlier_share == Approx(3.0 / N));
+  for (int t = 0; t <= 2; ++t) CHECK(kept.positions[std::size_t(t)].y - 1 < 0.25);
+  // A residual swinging at 3 Hz without noise: the narrowest fit follows it best.
+  for (int t = 0; t < N; ++t)
+    input[std::size_t(t)] =
+        manifold[std::size_t(t)] + vec3{0.03 * std::sin(2 * kPi * 3 * t / 60.0), 0, 0};
+  kept = synth::keep_input(input, manifold, 1, 60, 1, o);
+  CHECK(kept.widths[0] == Approx(0.6 * o.keep_sigma));
 }

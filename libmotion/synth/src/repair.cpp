@@ -83,9 +83,7 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
   using motion::vec3;
   const int N = int(input.size() / std::size_t(joints));
   const double sigma = options.keep_sigma * fps;  // frames
-  const int half = std::max(1, int(std::lround(sigma))), reach = int(std::ceil(3 * sigma));
-  std::vector<double> gauss(std::size_t(reach) + 1);
-  for (int k = 0; k <= reach; ++k) gauss[std::size_t(k)] = std::exp(-0.5 * k * k / (sigma * sigma));
+  const int half = std::max(1, int(std::lround(sigma)));
   KeptInput out;
   out.positions = manifold;
   long long outliers = 0;
@@ -94,15 +92,18 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       kept_r(static_cast<std::size_t>(N));
   std::vector<double> dist(static_cast<std::size_t>(N)), w(static_cast<std::size_t>(N));
   std::vector<double> window, second;
-  std::vector<vec3> smooth_part(static_cast<std::size_t>(N));
-  std::vector<double> spread(static_cast<std::size_t>(N));
+  std::vector<vec3> smooth_part(static_cast<std::size_t>(N)), trial_part(smooth_part);
+  std::vector<double> spread(static_cast<std::size_t>(N)), trial_gain(spread);
   std::vector<char> own(static_cast<std::size_t>(N)), swing(static_cast<std::size_t>(N));
   for (int j = 0; j < joints; ++j) {
     auto at = [&](const std::vector<vec3>& v, int t) { return v[std::size_t(t) * joints + j]; };
     for (int t = 0; t < N; ++t) r[std::size_t(t)] = at(input, t) - at(manifold, t);
-    // Running median, coordinate by coordinate, over the frames within `half` (fewer at ends).
+    // Running median, coordinate by coordinate, over 2 half + 1 frames: those within `half`,
+    // the window shifted inwards near the ends (cut short there, a spike in the take's first
+    // frames would fill half of it and be its own median).
     for (int t = 0; t < N; ++t) {
-      const int a = std::max(0, t - half), b = std::min(N - 1, t + half);
+      const int a = std::max(0, std::min(t - half, N - 1 - 2 * half)),
+                b = std::min(N - 1, a + 2 * half);
       double m[3];
       for (int c = 0; c < 3; ++c) {
         window.clear();
@@ -146,51 +147,79 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
       if (is_out) ++outliers;
     }
     // The input's noise level: white noise of norm n per frame gives fourth differences
-    // (1, -4, 6, -4, 1) of norm about sqrt(70) n; smooth motion gives far less.
+    // (1, -4, 6, -4, 1) of norm about sqrt(70) n; smooth motion gives far less. At every step-th
+    // frame from the first, the source's own frames: those between are interpolated and read as
+    // less noisy.
     second.clear();
-    for (int t = 2 * step; t + 2 * step < N; ++t)
+    for (int t = 2 * step; t + 2 * step < N; t += step)
       second.push_back(length(at(input, t - 2 * step) - at(input, t - step) * 4 + at(input, t) * 6 -
                               at(input, t + step) * 4 + at(input, t + 2 * step)));
     const double tau = options.detail_threshold * median(second) / std::sqrt(70.0);
-    for (int t = 0; t < N; ++t) {
-      // The smooth part: a local quadratic in time fitted by weighted least squares (weights
-      // Gaussian times w), which follows the residual's peaks where a plain average would
-      // flatten them; its value at t.
-      double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
-      double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
-      vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
-      for (int v = std::max(0, t - reach); v <= std::min(N - 1, t + reach); ++v) {
-        const double k = gauss[std::size_t(std::abs(v - t))] * w[std::size_t(v)];
-        const double u = double(v - t) / sigma;
-        double p = k, pk = k * k;
-        for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
-          m[i] += p;
-          q[i] += pk;
-          if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
+    const double noise = median(second) / std::sqrt(70.0) / 1.538;  // per coordinate
+    // The smooth part: a local quadratic in time fitted by weighted least squares (weights a
+    // Gaussian of `width` frames times w), which follows the residual's peaks where a plain
+    // average would flatten them; its value at each frame and its noise gain. Returns Stein's
+    // unbiased estimate of its squared error against the noise-free residual, over frames that
+    // are not outliers (up to a constant): sum |r - s|^2 + 2 * 3 noise^2 step * (the fit's own
+    // weight on r_t).
+    auto fit = [&](double width, std::vector<vec3>& part, std::vector<double>& gain) {
+      const int span = int(std::ceil(3 * width));
+      double risk = 0;
+      for (int t = 0; t < N; ++t) {
+        double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
+        double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
+        vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
+        for (int v = std::max(0, t - span); v <= std::min(N - 1, t + span); ++v) {
+          const double u = double(v - t) / width;
+          const double k = std::exp(-0.5 * u * u) * w[std::size_t(v)];
+          double p = k, pk = k * k;
+          for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
+            m[i] += p;
+            q[i] += pk;
+            if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
+          }
         }
+        // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
+        // the cofactors A, -B, C of the first row); a window too one-sided for a quadratic falls
+        // back to the weighted mean.
+        const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
+                     C = m[1] * m[3] - m[2] * m[2];
+        const double det = m[0] * A - m[1] * B + m[2] * C;
+        const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
+        part[std::size_t(t)] = quadratic ? (b[0] * A - b[1] * B + b[2] * C) * (1 / det)
+                                         : b[0] * (1 / m[0]);
+        // The fit's noise gain: the sum of its squared weights l_v = k_v (A - B u + C u^2) / det
+        // (value = sum l_v r_v), from the sums of k^2 u^i; its own weight l_t = w_t A / det.
+        gain[std::size_t(t)] =
+            quadratic ? (A * A * q[0] - 2 * A * B * q[1] + (B * B + 2 * A * C) * q[2] -
+                         2 * B * C * q[3] + C * C * q[4]) /
+                            (det * det)
+                      : q[0] / (m[0] * m[0]);
+        const double own_weight = w[std::size_t(t)] * (quadratic ? A / det : 1 / m[0]);
+        const vec3 e = r[std::size_t(t)] - part[std::size_t(t)];
+        risk += w[std::size_t(t)] * (dot(e, e) + 6 * noise * noise * step * own_weight);
       }
-      // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
-      // the cofactors A, -B, C of the first row); a window too one-sided for a quadratic falls
-      // back to the weighted mean.
-      const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
-                   C = m[1] * m[3] - m[2] * m[2];
-      const double det = m[0] * A - m[1] * B + m[2] * C;
-      const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
-      const vec3 smooth = quadratic ? (b[0] * A - b[1] * B + b[2] * C) * (1 / det)
-                                    : b[0] * (1 / m[0]);
-      const vec3 detail = r[std::size_t(t)] - smooth;
+      return risk;
+    };
+    // The width: of keep_sigma times 0.6 .. 1.7, the one of least estimated error for this point
+    // (a noisy hand's residual wants a wider fit than a quiet hip's, a fast one a narrower).
+    double best = HUGE_VAL, width = options.keep_sigma;
+    for (double f : {0.6, 0.8, 1.0, 1.3, 1.7}) {
+      const double risk = fit(f * sigma, trial_part, trial_gain);
+      if (risk < best) {
+        best = risk;
+        width = f * options.keep_sigma;
+        smooth_part.swap(trial_part);
+        spread.swap(trial_gain);
+      }
+    }
+    out.widths.push_back(width);
+    for (int t = 0; t < N; ++t) {
+      const vec3 detail = r[std::size_t(t)] - smooth_part[std::size_t(t)];
       const double size = length(detail);
       const double shrink = size > tau ? (size - tau) / size : 0.0;
       // What is kept, apart from r: later frames' fits read r as it was.
-      kept_r[std::size_t(t)] = smooth + detail * (shrink * w[std::size_t(t)]);
-      // The fit's noise gain: the sum of its squared weights l_v = k_v (A - B u + C u^2) / det
-      // (value = sum l_v r_v), from the sums of k^2 u^i.
-      smooth_part[std::size_t(t)] = smooth;
-      spread[std::size_t(t)] =
-          quadratic ? (A * A * q[0] - 2 * A * B * q[1] + (B * B + 2 * A * C) * q[2] -
-                       2 * B * C * q[3] + C * C * q[4]) /
-                          (det * det)
-                    : q[0] / (m[0] * m[0]);
+      kept_r[std::size_t(t)] = smooth_part[std::size_t(t)] + detail * (shrink * w[std::size_t(t)]);
     }
     // The smooth part still carries the input's noise, through the fit's gain (times `step`:
     // noise interpolated up to the model's rate is correlated over a source frame). Its
@@ -199,7 +228,6 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
     {
       vec3 mean{0, 0, 0};
       for (int t = 0; t < N; ++t) mean = mean + smooth_part[std::size_t(t)] * (1.0 / N);
-      const double noise = median(second) / std::sqrt(70.0) / 1.538;  // per coordinate
       double power = 0, noise_power = 0;
       for (int t = 0; t < N; ++t) {
         const vec3 d = smooth_part[std::size_t(t)] - mean;

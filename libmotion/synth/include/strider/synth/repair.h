@@ -88,24 +88,30 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
 struct KeptInput {
   std::vector<motion::vec3> positions;  // frames x joints, metres
   double outlier_share = 0, kept_residual_cm = 0;
+  std::vector<double> widths;  // seconds: each point's smooth-part sigma, as chosen
 };
 // The robust method's blend (docs/design.md §5), per point j of `joints` on points (metres,
 // frames x joints, frame-major) of the input and of the manifold's motion at `fps`; with
 // `bone_vectors`, points 1.. are bone vectors (each point less its parent) and point 0 the hips:
-// the residual r = input - manifold; its running median m over +-keep_sigma seconds; a frame is
+// the residual r = input - manifold; its running median m over the 2 round(keep_sigma * fps) + 1
+// frames about it (the window shifted inwards near the take's ends, not cut short); a frame is
 // an outlier to the degree that |r - m| exceeds outlier_threshold times the point's median
 // |r - m| (at least 5 mm), with weight w = min(1, (outlier_threshold * scale / |r - m|)^2) --
 // for a bone vector only where the input's own second difference over `step` frames, at the
 // frame or within `step` of it, exceeds outlier_turn times its mean length (a spike swings a
 // bone out and back; a manifold that cannot follow fast smooth motion does not make one);
 // the smooth part s = at each frame, the value there of a quadratic in time fitted to r by least
-// squares with weights w times a Gaussian of sigma keep_sigma seconds (which follows the
-// residual's peaks where an average would flatten them), every fit reading r itself; its
+// squares with weights w times a Gaussian (which follows the residual's peaks where an average
+// would flatten them), every fit reading r itself, its sigma for the point the one of 0.6, 0.8,
+// 1, 1.3 or 1.7 times keep_sigma of least Stein's unbiased risk estimate over frames that are
+// not outliers (sum w |r - s|^2 + 6 noise^2 step l_t, l_t the fit's own weight on r_t: a noisy
+// point gets a wider fit, a fast one a narrower); its
 // variation about its mean over the take scaled by the Wiener gain max(0, 1 - N / P), P its
 // power and N the input noise's power through the fits (noise level squared times `step` times
 // the fits' sums of squared weights); the detail d = r - s, shrunk towards zero by
 // detail_threshold times the point's noise level (the median norm of the input's fourth
-// difference over `step` frames, / sqrt(70)) and weighted by w.
+// difference over `step` frames at every step-th frame, / sqrt(70): frames at the model's rate
+// between two source frames are interpolated and would read as less noisy) and weighted by w.
 // Returns manifold + s + w * shrunk(d): the input itself where the manifold differs from it only
 // smoothly and the input is not noisy (a constant residual is kept exactly), the manifold plus
 // the input's smooth difference where a frame is a spike. Throws std::invalid_argument for sizes
