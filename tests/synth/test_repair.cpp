@@ -37,14 +37,13 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   INFO(after.dump(1));
   CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
   // Feet: the height-weighted skate (docs/design.md §13) within the clean take's + 2 cm/s, and
-  // over the clean take's contact frames a tenth of the corrupted take's sliding. (Those frames
-  // include landings up to 1 m/s that the hold leaves to the input, so this is about twice the
-  // clean take's own 13.3 cm/s, not within + 2 of it as with the hold of the manifold's
-  // contacts, which bent the feet at landings.)
+  // over the clean take's contact frames a twentieth of the corrupted take's sliding (15.3
+  // against 346 cm/s, the clean take's own 13.3; 29.4 before the feet were held as one piece
+  // up to 0.8 m/s).
   CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
         after["reference"]["foot_skate_weighted_cm_s"].get<double>() + 2);
   CHECK(after["take"]["foot_skate_cm_s"].get<double>() <=
-        0.1 * before["take"]["foot_skate_cm_s"].get<double>());
+        0.05 * before["take"]["foot_skate_cm_s"].get<double>());
   CHECK(after["root_path_error_m"].get<double>() < 0.15);
   const auto costs = synth::to_json(r.report)["costs"];
   CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <=
@@ -128,12 +127,13 @@ namespace {
 struct UnseenTake {
   const char* path;
   std::uint64_t seed;
+  bool spike_goal;  // the bone-direction p99 is within the 10 degrees of the goal
 };
 const UnseenTake kUnseen[] = {
-    {"bandai-locomotion/dataset-2_walk-turn-left_active_022.bvh", 3},  // validation walk
-    {"bandai-locomotion/dataset-2_run_elderly_002.bvh", 2},            // validation run
-    {"golden/cmu_131_01.bvh", 1},                                      // validation: CMU
-    {"other-skeletons/m21/content_jumping-jack.bvh", 4},               // validation: m21
+    {"bandai-locomotion/dataset-2_walk-turn-left_active_022.bvh", 3, false},  // validation walk
+    {"bandai-locomotion/dataset-2_run_elderly_002.bvh", 2, false},            // validation run
+    {"golden/cmu_131_01.bvh", 1, true},                                       // validation: CMU
+    {"other-skeletons/m21/content_jumping-jack.bvh", 4, true},                // validation: m21
 };
 
 }  // namespace
@@ -157,9 +157,11 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
     const auto after = compare_motion(repaired.motion, profile, clean, profile);
     INFO(after.dump(1));
     CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
-    // The spikes' bone-direction tail shrinks (the goal of 10 degrees is not reached: 9-15).
+    // The spikes' bone-direction tail shrinks to half or less (17-20 degrees corrupted), and to
+    // the goal of 10 degrees on the CMU and m21 takes (8.5 and 6.4; the Bandai walk is at 10.4).
     CHECK(after["bone_direction_p99_deg"].get<double>() <
-          before["bone_direction_p99_deg"].get<double>());
+          0.55 * before["bone_direction_p99_deg"].get<double>());
+    if (u.spike_goal) CHECK(after["bone_direction_p99_deg"].get<double>() <= 10);
     CHECK(after["take"]["foot_skate_weighted_cm_s"].get<double>() <=
           after["reference"]["foot_skate_weighted_cm_s"].get<double>() + 2);
     CHECK(synth::to_json(repaired.report)["robust"]["outlier_share"].get<double>() > 0);
