@@ -377,36 +377,6 @@ TEST_CASE("keep_input by hand: a bone that swings out and back is an outlier, a 
   CHECK(length(kept.positions[30 * J + 1] - manifold[30 * J + 1]) < 0.006);
 }
 
-TEST_CASE("keep_input by hand: a residual that is only noise is kept near its mean (Wiener gain)",
-          "[repair]") {
-  using motion::vec3;
-  const int N = 601;
-  synth::RepairOptions o;
-  std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
-  std::uint64_t state = 7;
-  auto uniform = [&] {  // splitmix64 in [-0.5, 0.5)
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return double((z ^ (z >> 31)) >> 11) / double(1ull << 53) - 0.5;
-  };
-  double noise = 0;
-  for (int t = 0; t < N; ++t) {
-    const vec3 n{0.01 * uniform(), 0.01 * uniform(), 0.01 * uniform()};  // 2.9 mm per axis
-    input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0} + n;
-    noise += (n.x * n.x + n.y * n.y + n.z * n.z) / N;
-  }
-  const auto kept = synth::keep_input(input, manifold, 1, 60, 1, o);
-  double left = 0;
-  for (int t = 0; t < N; ++t) {
-    const vec3 d = kept.positions[std::size_t(t)] - manifold[std::size_t(t)] - vec3{0.02, 0, 0};
-    left += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
-  }
-  INFO("noise rms " << std::sqrt(noise) << " m, left " << std::sqrt(left) << " m");
-  // A local quadratic of sigma 6 frames alone passes about 0.3 of white noise's rms.
-  CHECK(std::sqrt(left) < 0.15 * std::sqrt(noise));
-}
-
 namespace {
 
 // splitmix64 in [-0.5, 0.5), seeded.
@@ -420,38 +390,54 @@ struct Uniform {
   }
 };
 
-}  // namespace
-
-TEST_CASE("keep_input by hand: noise of a 30 fps take is measured at its own frames, not the "
-          "interpolated ones between",
-          "[repair]") {
+// A constant 2 cm residual plus uniform noise (2.9 mm rms per axis) at each source frame of a
+// take at 60 / step fps, interpolated up to 60 fps, kept by keep_input: the noise's rms and
+// what is left of it (m), and the point's chosen width.
+struct NoiseKept {
+  double noise = 0, left = 0, width = 0;
+};
+NoiseKept keep_noise(int step, std::uint64_t seed) {
   using motion::vec3;
-  const int N = 601;  // at 60 fps, from a source at 30 (step 2)
-  synth::RepairOptions o;
-  Uniform uniform{11};
+  const int N = 601;
+  Uniform uniform{seed};
   std::vector<vec3> manifold(N, vec3{0, 1, 0}), input(N);
-  std::vector<vec3> source((N + 1) / 2);
+  std::vector<vec3> source(std::size_t(N / step + 2));
   for (auto& n : source) n = {0.01 * uniform(), 0.01 * uniform(), 0.01 * uniform()};
-  double noise = 0;
+  NoiseKept r;
   for (int t = 0; t < N; ++t) {
-    const vec3 n = t % 2 ? (source[std::size_t(t / 2)] + source[std::size_t(t / 2 + 1)]) * 0.5
-                         : source[std::size_t(t / 2)];
+    const double at = double(t) / step, share = at - std::floor(at);
+    const auto k = std::size_t(at);
+    const vec3 n = source[k] * (1 - share) + source[k + 1] * share;
     input[std::size_t(t)] = manifold[std::size_t(t)] + vec3{0.02, 0, 0} + n;
-    noise += (n.x * n.x + n.y * n.y + n.z * n.z) / N;
+    r.noise += dot(n, n) / N;
   }
-  const auto kept = synth::keep_input(input, manifold, 1, 60, 2, o);
-  double left = 0;
+  const auto kept = synth::keep_input(input, manifold, 1, 60, step, synth::RepairOptions{});
   for (int t = 0; t < N; ++t) {
     const vec3 d = kept.positions[std::size_t(t)] - manifold[std::size_t(t)] - vec3{0.02, 0, 0};
-    left += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
+    r.left += dot(d, d) / N;
   }
-  INFO("noise rms " << std::sqrt(noise) << " m, left " << std::sqrt(left) << " m");
-  // Read at every frame, the interpolated frames' fourth differences (norm sqrt(7) n, not
-  // sqrt(70) n) halve the measured level, and 0.31 of the noise's rms is left.
-  CHECK(std::sqrt(left) < 0.15 * std::sqrt(noise));
-  // Pure noise: the widest of the five fits.
-  REQUIRE(kept.widths.size() == 1);
-  CHECK(kept.widths[0] == Approx(1.7 * o.keep_sigma));
+  r.noise = std::sqrt(r.noise);
+  r.left = std::sqrt(r.left);
+  r.width = kept.widths.at(0);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("keep_input by hand: a residual that is only noise is kept near its mean (Wiener "
+          "gain), at 60 fps and from 30 fps",
+          "[repair]") {
+  const double keep_sigma = synth::RepairOptions{}.keep_sigma;
+  // A local quadratic alone passes about 0.3 of white noise's rms; with the Wiener gain 0.03 is
+  // left. From 30 fps (step 2) the noise is measured at the source's own frames: read at every
+  // frame, the interpolated frames' fourth differences (norm sqrt(7) n, not sqrt(70) n) halved
+  // the level, and 0.48 of the noise's rms was left (0.04 now).
+  for (int step : {1, 2}) {
+    const NoiseKept k = keep_noise(step, 7 + step);
+    INFO("step " << step << ": noise rms " << k.noise << " m, left " << k.left << " m");
+    CHECK(k.left < 0.15 * k.noise);
+    CHECK(k.width == Approx(1.7 * keep_sigma));  // pure noise: the widest of the five fits
+  }
 }
 
 TEST_CASE("keep_input by hand: a spike in a take's first frames is an outlier, a fast noise-free "
