@@ -462,3 +462,42 @@ TEST_CASE("keep_input by hand: a spike in a take's first frames is an outlier, a
   kept = synth::keep_input(input, manifold, 1, 60, 1, o);
   CHECK(kept.widths[0] == Approx(0.6 * o.keep_sigma));
 }
+
+TEST_CASE("bone vectors relative to their parent bone: a parent's turn is taken out of its "
+          "children, and the round trip is exact",
+          "[repair]") {
+  using motion::vec3;
+  // Hips, spine, chest, neck in a chain; a shoulder off the chest.
+  const std::vector<int> parents = {-1, 0, 1, 2, 2};
+  const std::vector<vec3> reference = {
+      {0, 1, 0}, {0, 0.1, 0}, {0, 0.15, 0.02}, {0, 0.1, 0.01}, {0.15, 0.02, 0}};
+  // The chest bone turned by 30 degrees about x, at right angles to it (so the smallest turn
+  // taking the reference's chest onto it is that turn), the neck and shoulder carried along.
+  const motion::quat turn = motion::rotation_between(
+      reference[2], vec3{0, 0.15 * std::cos(0.5) - 0.02 * std::sin(0.5),
+                         0.15 * std::sin(0.5) + 0.02 * std::cos(0.5)});
+  std::vector<vec3> bones = reference;
+  for (int j : {2, 3, 4}) bones[std::size_t(j)] = motion::rotate(turn, reference[std::size_t(j)]);
+  const auto relative = synth::relative_to_parents(bones, reference, parents);
+  CHECK(length(relative[2] - bones[2]) == 0);  // the chest's own turn stays in the chest
+  for (int j : {3, 4}) CHECK(length(relative[std::size_t(j)] - reference[std::size_t(j)]) < 1e-12);
+  // Left as it is: the shoulder.
+  const std::vector<char> as_is = {0, 0, 0, 0, 1};
+  CHECK(length(synth::relative_to_parents(bones, reference, parents, as_is)[4] - bones[4]) == 0);
+  // The round trip over noisy frames, with and without points left as they are.
+  Uniform uniform{3};
+  std::vector<vec3> b, m;
+  for (int t = 0; t < 20; ++t)
+    for (std::size_t j = 0; j < parents.size(); ++j) {
+      const vec3 n{uniform(), uniform(), uniform()};
+      m.push_back(reference[j] + n * 0.02);
+      b.push_back(reference[j] + n * 0.05 + vec3{uniform(), uniform(), uniform()} * 0.03);
+    }
+  for (const auto& keep : {std::vector<char>{}, as_is}) {
+    const auto back = synth::absolute_from_parents(
+        synth::relative_to_parents(b, m, parents, keep), m, parents, keep);
+    for (std::size_t i = 0; i < b.size(); ++i) CHECK(length(back[i] - b[i]) < 1e-12);
+  }
+  CHECK_THROWS_AS(synth::relative_to_parents(b, reference, parents), std::invalid_argument);
+  CHECK_THROWS_AS(synth::relative_to_parents(b, m, {-1, 2, 0, 2, 2}), std::invalid_argument);
+}

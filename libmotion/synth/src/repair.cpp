@@ -249,6 +249,61 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
   return out;
 }
 
+namespace {
+
+// Checks the sizes of relative_to_parents and absolute_from_parents; the frame count.
+int checked_frames(const std::vector<motion::vec3>& a, const std::vector<motion::vec3>& b,
+                   const std::vector<int>& parents, const std::vector<char>& as_is,
+                   const char* what) {
+  const std::size_t J = parents.size();
+  if (J == 0 || a.size() != b.size() || a.size() % J != 0 ||
+      (!as_is.empty() && as_is.size() != J))
+    throw std::invalid_argument(std::string(what) + ": vector counts do not match");
+  for (std::size_t j = 0; j < J; ++j)
+    if (parents[j] >= int(j) || (j > 0 && parents[j] < 0))
+      throw std::invalid_argument(std::string(what) + ": parents must come before children");
+  return int(a.size() / J);
+}
+
+}  // namespace
+
+std::vector<motion::vec3> relative_to_parents(const std::vector<motion::vec3>& bones,
+                                              const std::vector<motion::vec3>& reference,
+                                              const std::vector<int>& parents,
+                                              const std::vector<char>& as_is) {
+  const int N = checked_frames(bones, reference, parents, as_is, "relative_to_parents");
+  const std::size_t J = parents.size();
+  std::vector<motion::vec3> out = bones;
+  for (int t = 0; t < N; ++t)
+    for (std::size_t j = 1; j < J; ++j) {
+      const auto p = std::size_t(parents[j]);
+      if (parents[p] < 0 || (!as_is.empty() && as_is[j])) continue;  // a child of the hips
+      const std::size_t row = std::size_t(t) * J;
+      out[row + j] = motion::rotate(
+          motion::conjugate(motion::rotation_between(reference[row + p], bones[row + p])),
+          bones[row + j]);
+    }
+  return out;
+}
+
+std::vector<motion::vec3> absolute_from_parents(const std::vector<motion::vec3>& relative,
+                                                const std::vector<motion::vec3>& reference,
+                                                const std::vector<int>& parents,
+                                                const std::vector<char>& as_is) {
+  const int N = checked_frames(relative, reference, parents, as_is, "absolute_from_parents");
+  const std::size_t J = parents.size();
+  std::vector<motion::vec3> out = relative;
+  for (int t = 0; t < N; ++t)
+    for (std::size_t j = 1; j < J; ++j) {  // parents first: out[parent] is final
+      const auto p = std::size_t(parents[j]);
+      if (parents[p] < 0 || (!as_is.empty() && as_is[j])) continue;
+      const std::size_t row = std::size_t(t) * J;
+      out[row + j] =
+          motion::rotate(motion::rotation_between(reference[row + p], out[row + p]), relative[row + j]);
+    }
+  return out;
+}
+
 void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
                   const std::vector<std::vector<bool>>& planted, const RepairOptions& options,
                   const std::vector<int>& partner) {
@@ -442,9 +497,22 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
               v[std::size_t(t) * J + j] - v[std::size_t(t) * J + profile.parents[std::size_t(j)]];
       return v;
     };
+    // Each bone as its parent bone carries it (relative_to_parents), so that the input's turn at
+    // one joint, noise or a spike, is that bone's residual alone, not every bone's below it:
+    // a hand's own residual is far less noisy, and less of its detail falls under the noise
+    // threshold. Legs (every point below a hip) stay world vectors: carried down the chain,
+    // each bone's kept error turns the bones below it, and a foot wanders (Xia's skate rose
+    // to +3.9 cm/s over the clean take with the legs relative too).
+    std::vector<char> as_is(std::size_t(J), 0);
+    for (int j = 1; j < J; ++j) {
+      const int p = profile.parents[std::size_t(j)];
+      as_is[std::size_t(j)] = p == profile.left_hip || p == profile.right_hip || as_is[std::size_t(p)];
+    }
+    const auto manifold_bones = to_bones(positions);
     const KeptInput kept =
-        keep_input(to_bones(given), to_bones(positions), J, ws.model.fps, step, options, true);
-    positions = kept.positions;
+        keep_input(relative_to_parents(to_bones(given), manifold_bones, profile.parents, as_is),
+                   manifold_bones, J, ws.model.fps, step, options, true);
+    positions = absolute_from_parents(kept.positions, manifold_bones, profile.parents, as_is);
     for (int t = 0; t < N; ++t)
       for (int j = 1; j < J; ++j)
         positions[std::size_t(t) * J + j] = positions[std::size_t(t) * J + j] +

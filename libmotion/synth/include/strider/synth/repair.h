@@ -120,6 +120,27 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
                      const std::vector<motion::vec3>& manifold, int joints, double fps, int step,
                      const RepairOptions& options, bool bone_vectors = false);
 
+// Bone vectors as their parent bone carries them (docs/design.md §5): `bones` and `reference`
+// hold frames x joints vectors (point 0 the hips, each other point j its bone from
+// parents[j]). A bone whose parent joint has a bone of its own (parents[parents[j]] >= 0) is
+// turned back by the smallest rotation taking the reference's parent bone onto bones' parent
+// bone, so that what a parent's turn does to its children is taken out of them: a rotation
+// noise or a spike at one joint is then seen in that joint's bone alone, not in every bone
+// below it. Other points, and those flagged in `as_is` (empty: none), are as they are. Throws
+// std::invalid_argument for sizes that do not match (parents.size() is the joint count, as_is
+// empty or as long; parents before children).
+std::vector<motion::vec3> relative_to_parents(const std::vector<motion::vec3>& bones,
+                                              const std::vector<motion::vec3>& reference,
+                                              const std::vector<int>& parents,
+                                              const std::vector<char>& as_is = {});
+// The inverse, parents first: each such bone turned by the smallest rotation from the
+// reference's parent bone to the result's own parent bone. absolute_from_parents(
+// relative_to_parents(b, m, p), m, p) is b (to rounding).
+std::vector<motion::vec3> absolute_from_parents(const std::vector<motion::vec3>& relative,
+                                                const std::vector<motion::vec3>& reference,
+                                                const std::vector<int>& parents,
+                                              const std::vector<char>& as_is = {});
+
 // Planted feet stay planted (docs/design.md §5). For each joint j with flags in planted[j]
 // (one per frame; empty: not a foot), the frames held are those flagged whose position,
 // smoothed by a Gaussian of hold_sigma seconds, moves slower than plant_speed. Each run of held
