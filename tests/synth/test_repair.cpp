@@ -158,7 +158,7 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
     INFO(after.dump(1));
     CHECK(after["mpjpe_cm"].get<double>() <= 0.5 * before["mpjpe_cm"].get<double>());
     // The spikes' bone-direction tail shrinks to half or less (17-20 degrees corrupted), and to
-    // the goal of 10 degrees on the CMU and m21 takes (8.5 and 6.4; the Bandai walk is at 10.4).
+    // the goal of 10 degrees on the CMU and m21 takes (8.4 and 6.3; the Bandai walk is at 10.1).
     CHECK(after["bone_direction_p99_deg"].get<double>() <
           0.55 * before["bone_direction_p99_deg"].get<double>());
     if (u.spike_goal) CHECK(after["bone_direction_p99_deg"].get<double>() <= 10);
