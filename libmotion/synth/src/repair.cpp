@@ -154,8 +154,9 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
     for (int t = 2 * step; t + 2 * step < N; t += step)
       second.push_back(length(at(input, t - 2 * step) - at(input, t - step) * 4 + at(input, t) * 6 -
                               at(input, t + step) * 4 + at(input, t + 2 * step)));
-    const double tau = options.detail_threshold * median(second) / std::sqrt(70.0);
-    const double noise = median(second) / std::sqrt(70.0) / 1.538;  // per coordinate
+    const double level = median(second) / std::sqrt(70.0);  // norm per frame
+    const double tau = options.detail_threshold * level;
+    const double noise = level / 1.538;  // per coordinate
     // The smooth part: a local quadratic in time fitted by weighted least squares (weights a
     // Gaussian of `width` frames times w), which follows the residual's peaks where a plain
     // average would flatten them; its value at each frame and its noise gain. Returns Stein's
@@ -277,7 +278,7 @@ std::vector<motion::vec3> relative_to_parents(const std::vector<motion::vec3>& b
   for (int t = 0; t < N; ++t)
     for (std::size_t j = 1; j < J; ++j) {
       const auto p = std::size_t(parents[j]);
-      if (parents[p] < 0 || (!as_is.empty() && as_is[j])) continue;  // a child of the hips
+      if (parents[p] < 0 || (!as_is.empty() && as_is[j])) continue;  // the hips' child, or kept
       const std::size_t row = std::size_t(t) * J;
       out[row + j] = motion::rotate(
           motion::conjugate(motion::rotation_between(reference[row + p], bones[row + p])),
@@ -327,7 +328,7 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
   // Each held point's translation, held minus as it is (faded), and whether it is held at all.
   std::vector<std::vector<vec3>> shift(planted.size());
   std::vector<std::vector<char>> holds(planted.size());
-  std::vector<vec3> smooth(static_cast<std::size_t>(N)), held;
+  std::vector<vec3> smooth(static_cast<std::size_t>(N));
   for (int j = 0; j < int(planted.size()); ++j) {
     if (planted[std::size_t(j)].empty()) continue;
     if (planted[std::size_t(j)].size() != std::size_t(N))
@@ -378,23 +379,19 @@ void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
         }
         return sum * (1 / weight);
       };
-      held.assign(std::size_t(b - a + 1), vec3{0, 0, 0});
+      // (Positions change only after every point's shifts are known, so each average reads
+      // them as they were.)
       for (int t = a; t <= b; ++t) {
-        const vec3 near = average(t, sigma);
-        if (!(options.still_reach > 0)) {
-          held[std::size_t(t - a)] = near;
-          continue;
+        vec3 held = average(t, sigma);
+        if (options.still_reach > 0) {
+          const vec3 apart = average(t, still_sigma) - held;
+          held = held + apart * std::clamp(2 - length(apart) / options.still_reach, 0.0, 1.0);
         }
-        const vec3 still = average(t, still_sigma), apart = still - near;
-        const double share = std::clamp(2 - length(apart) / options.still_reach, 0.0, 1.0);
-        held[std::size_t(t - a)] = near + apart * share;
-      }
-      // Faded in and out where the contact begins and ends, not at the ends of the take.
-      for (int t = a; t <= b; ++t) {
+        // Faded in and out where the contact begins and ends, not at the ends of the take.
         const double in = a == 0 ? 1.0 : (t - a + 1.0) / fade;
         const double out = b == N - 1 ? 1.0 : (b - t + 1.0) / fade;
         const double k = std::min({1.0, in, out});
-        shift[std::size_t(j)][std::size_t(t)] = (held[std::size_t(t - a)] - at(t, j)) * k;
+        shift[std::size_t(j)][std::size_t(t)] = (held - at(t, j)) * k;
         holds[std::size_t(j)][std::size_t(t)] = 1;
       }
       a = b + 1;

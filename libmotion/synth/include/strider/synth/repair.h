@@ -149,10 +149,13 @@ std::vector<motion::vec3> absolute_from_parents(const std::vector<motion::vec3>&
 // min(1, max(0, 2 - distance / still_reach)) of their distance (a foot that stands still loses
 // its slow wander too; still_reach 0: the narrow one alone), faded in and out linearly over
 // half of hold_sigma where the contact begins and ends (not at the first and last frame of the take).
+// With `partner` (empty, or one entry per flag list: the other point of j's foot, or -1), two
+// partners move as one piece: in a frame where either is held, both move by the mean of the
+// held ones' translations, so the vector between them (ankle to toe) stays as it was.
 // Repair flags the frames where the manifold's motion plants a foot (the features' rule, with
 // relabel_speed as its speed limit), so a foot is held where both the manifold and the input
-// say it stands. Throws std::invalid_argument for counts that do not match or fps or
-// hold_sigma or still_sigma not positive.
+// say it stands. Throws std::invalid_argument for counts that do not match, partners that do
+// not pair two points both ways, or fps, hold_sigma or still_sigma not positive.
 void hold_planted(std::vector<motion::vec3>& positions, int joints, double fps,
                   const std::vector<std::vector<bool>>& planted, const RepairOptions& options,
                   const std::vector<int>& partner = {});
