@@ -6,6 +6,7 @@
 #include "strider/common/fileio.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
+#include "strider/synth/eval.h"
 #include "strider/synth/train.h"
 
 using namespace strider;
@@ -240,4 +241,26 @@ TEST_CASE("the cosine schedule by hand, clipping scales down every larger gradie
   clipped.clip_norm = 1;
   CHECK(synth::changed_settings(clipped, saved, {}) ==
         std::vector<std::string>{"clip_norm 0.0 -> 1.0"});
+}
+
+TEST_CASE("motion-eval reads a clip set with the model's normalisation, not the set's own",
+          "[train][eval]") {
+  // The four golden takes prepared apart have their own statistics; a copy with those changed
+  // (every mean moved, every std tripled) must measure the same, since the model reads every
+  // window through the statistics of its own training clips, as repair and synthesis do.
+  const auto data = golden_clips();
+  ClipSet changed = load_clips(data);
+  for (auto& m : changed.stats.mean) m += 0.5;
+  for (auto& s : changed.stats.std) s *= 3;
+  const auto other = (kWork / "golden-restat.bin").string();
+  save_clips(changed, other);
+  const std::string model = std::string(STRIDER_SOURCE_DIR) + "/samples/models/bandai-locomotion.ckpt",
+                    profiles = std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons";
+  const auto a = synth::evaluate_model(model, data, profiles, true);
+  const auto b = synth::evaluate_model(model, other, profiles, true);
+  CHECK(a["windows"].get<int>() == 22);
+  CHECK(b["autoencoder_mpjpe_cm"].get<double>() == Approx(a["autoencoder_mpjpe_cm"].get<double>()).epsilon(1e-12));
+  CHECK(b["mean_pose_mpjpe_cm"].get<double>() == Approx(a["mean_pose_mpjpe_cm"].get<double>()).epsilon(1e-12));
+  // Golden takes the default model trained on: within its held-out-by-take 1.5 cm.
+  CHECK(a["autoencoder_mpjpe_cm"].get<double>() < 1.5);
 }

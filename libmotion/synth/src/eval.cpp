@@ -16,10 +16,11 @@ using namespace strider::nn;
 namespace {
 
 // Sum over real frames and the J profile joints of the distance between root-local positions
-// (un-normalised, metres); adds the frame-joint count to `n`.
+// (un-normalised, metres); adds the frame-joint count to `n` and, given `by_point` (J sums),
+// each point's distances to its own sum.
 double position_error(const float* predicted, const motion::Window& truth,
                       const motion::Normalisation& stats, const motion::FeatureLayout& layout,
-                      double& n) {
+                      double& n, std::vector<double>* by_point = nullptr) {
   const int W = truth.frames;
   double sum = 0;
   for (int t = 0; t < W; ++t) {
@@ -34,6 +35,7 @@ double position_error(const float* predicted, const motion::Window& truth,
         d2 += (p - q) * (p - q);
       }
       sum += std::sqrt(d2);
+      if (by_point) (*by_point)[std::size_t(j)] += std::sqrt(d2);
       n += 1;
     }
   }
@@ -50,7 +52,9 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
     throw std::runtime_error(clips_path + ": has " + std::to_string(clips.channels) +
                              " channels; the model " + model_path + " has " +
                              std::to_string(model->channels));
-  const motion::Normalisation& stats = clips.stats;
+  // The model's own normalisation (of its training clips), as repair and synthesis use it: a clip
+  // set prepared apart has its own, and read with that one the network would see other inputs.
+  const motion::Normalisation& stats = model->stats;
   std::vector<int> idx;
   if (all_takes) {
     for (std::size_t i = 0; i < clips.windows.size(); ++i) idx.push_back(int(i));
@@ -66,6 +70,7 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   constexpr int T = motion::FeatureLayout::kTrajectoryChannels;
   double ae_sum = 0, reg_sum = 0, mean_sum = 0, n = 0, n2 = 0, n3 = 0;
   Tensor<float> x(1, C, W), traj(1, T, W);
+  std::vector<double> ae_by_point(std::size_t(layout.joints), 0.0);
   // The mean pose is 0 once normalised.
   const std::vector<float> mean_pose(std::size_t(C) * W, 0.f);
   for (int i : idx) {
@@ -76,7 +81,7 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
     std::copy(normal.values.begin() + layout.trajectory() * W,
               normal.values.begin() + (layout.trajectory() + T) * W, traj.data.begin());
     const auto& y = ws.autoencoder.decode(ws.autoencoder.encode(x));
-    ae_sum += position_error(y.data.data(), truth, stats, layout, n);
+    ae_sum += position_error(y.data.data(), truth, stats, layout, n, &ae_by_point);
     mean_sum += position_error(mean_pose.data(), truth, stats, layout, n3);
     if (ws.regressor) {
       const auto& z = ws.autoencoder.decode(ws.regressor->forward(traj));
@@ -93,6 +98,12 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
   for (int i : idx) files.insert(clips.labels[std::size_t(i)].file);
   r["files"] = files;
   r["autoencoder_mpjpe_cm"] = 100 * ae_sum / n;
+  // Which points the manifold misses (named as the model's own skeleton names them).
+  auto& points = r["autoencoder_mpjpe_by_point_cm"] = nlohmann::ordered_json::object();
+  for (int j = 0; j < layout.joints; ++j)
+    points[j < int(model->profile.joints.size()) ? model->profile.joints[std::size_t(j)]
+                                                 : std::to_string(j)] =
+        100 * ae_by_point[std::size_t(j)] / (n / layout.joints);
   if (has_regressor) r["regressor_mpjpe_cm"] = 100 * reg_sum / n2;
   r["mean_pose_mpjpe_cm"] = 100 * mean_sum / n3;
   if (has_regressor) r["regressor_to_mean_pose"] = (reg_sum / n2) / (mean_sum / n3);

@@ -91,6 +91,17 @@ AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels, bool in
 
 namespace {
 
+// The normalisation a checkpoint's networks were trained with (its training clips'), which
+// every later stage reads its windows through.
+motion::Normalisation checkpoint_stats(const Checkpoint& ck, int channels, const std::string& path) {
+  if (ck.meta.value("channels", channels) != channels)
+    throw std::runtime_error(path + ": its channels differ from the clip set's");
+  motion::Normalisation stats;
+  stats.mean = ck.values<double>("stats.mean", {channels});
+  stats.std = ck.values<double>("stats.std", {channels});
+  return stats;
+}
+
 void put_rng(Checkpoint& ck, const Rng& rng) {
   double words[4];
   std::memcpy(words, rng.state(), sizeof words);  // 64-bit words kept bit for bit
@@ -261,16 +272,20 @@ struct Run {
           return rc;
         }()),
         adam(AdamOptions{c.learning_rate, 0.9, 0.999, 1e-8}) {
-    for (auto& w : clips.windows) normalise(w, clips.stats);
-    split = split_by_take(clips, c.validation_share, c.seed);
-    if (split.train.empty()) throw std::runtime_error(c.data + ": no training windows");
     if (regressor_stage) {
-      Checkpoint::load(c.autoencoder).get_parameters(ae.parameters());
+      const auto ck = Checkpoint::load(c.autoencoder);
+      ck.get_parameters(ae.parameters());
       ae.set_frozen(true);
       reg.init(rng);
+      // The windows are read as the autoencoder read its own (and the model is written with
+      // those statistics): a clip set prepared apart has others.
+      clips.stats = checkpoint_stats(ck, clips.channels, c.autoencoder);
     } else {
       ae.init(rng);
     }
+    for (auto& w : clips.windows) normalise(w, clips.stats);
+    split = split_by_take(clips, c.validation_share, c.seed);
+    if (split.train.empty()) throw std::runtime_error(c.data + ": no training windows");
     params = regressor_stage ? reg.parameters() : ae.parameters();
   }
 
@@ -519,6 +534,7 @@ TrainSummary train_classifier_stage(const TrainConfig& config) {
   if (clips.channels != ck.meta.at("channels").get<int>())
     throw std::runtime_error(config.data + ": its channels differ from " + config.autoencoder +
                              "'s");
+  clips.stats = checkpoint_stats(ck, clips.channels, config.autoencoder);
   for (auto& w : clips.windows) normalise(w, clips.stats);
   Autoencoder<float> ae(autoencoder_config(saved, clips.channels, true));
   ck.get_parameters(ae.parameters());
