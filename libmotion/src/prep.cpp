@@ -18,6 +18,7 @@
 #include "strider/common/text.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/humanoid.h"
+#include "strider/motion/kinematics.h"
 
 namespace strider::motion {
 
@@ -78,6 +79,9 @@ const settings::Schema<PrepConfig>& prep_settings() {
                  "Also add this many copies of every take with its bone lengths varied")
         .number("proportion_jitter", &PrepConfig::proportion_jitter, 0, 1,
                 "Spread of the varied bone lengths (0.12: each bone x 1/1.12 to 1.12)")
+        .number("placement_jitter_deg", &PrepConfig::placement_jitter_deg, 0, 30,
+                "Varied copies also turn the place of every torso point, hip socket, shoulder "
+                "and toe on its parent by up to this angle (degrees; 0: as they are)")
         .number("canonical_leg_length_m", &PrepConfig::canonical_leg_length_m, 0, 10,
                 "Every body is scaled so its legs (hip to ankle) have this length (m; 0: as "
                 "they are)")
@@ -283,6 +287,93 @@ BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& pro
   return out;
 }
 
+std::vector<quat> placement_turns(const BvhDocument& doc, const SkeletonProfile& profile,
+                                  const std::vector<int>& joint_map, double degrees, int take,
+                                  int copy) {
+  if (!(degrees >= 0 && degrees <= 30))
+    throw std::invalid_argument("the placement jitter must be in [0, 30] degrees");
+  const std::size_t n = profile.joints.size();
+  if (joint_map.size() != n)
+    throw std::invalid_argument("placement_turns: one mapped joint per point");
+  std::vector<quat> turns(n);
+  if (degrees == 0 || n != kSharedPoints) return turns;
+  SplitMix64 rng(0x706c6163656d656eULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                 std::uint64_t(std::uint32_t(copy)));
+  // Every rotation zero, each OFFSET is in the root's frame.
+  const std::vector<vec3> rest = rest_positions(doc);
+  std::vector<int> partner(n, -1);
+  for (const auto& [a, b] : profile_mirror_pairs(profile)) {
+    partner[std::size_t(a)] = b;
+    partner[std::size_t(b)] = a;
+  }
+  // The points whose place differs most between rigs: the spine's joints and head, where a
+  // clavicle, a shoulder and a hip socket sit, and the toe. The limbs' own joints (elbow, wrist,
+  // knee, ankle) are not turned: that would bend the limb in every frame.
+  static constexpr std::array<int, 12> kPlaced = {1, 2, 3, 4, 5, 6, 9, 10, 13, 16, 17, 20};
+  const double limit = degrees * std::acos(-1.0) / 180;
+  std::vector<vec3> axis(n);
+  std::vector<double> angle(n, 0);
+  for (std::size_t j = 1; j < n; ++j) {
+    // Drawn for every point, placed or not: a fixed stream.
+    vec3 a{rng.normal(), rng.normal(), rng.normal()};
+    const double turn = rng.uniform(-limit, limit);
+    const double len = length(a);
+    axis[j] = len > 1e-12 ? a * (1 / len) : vec3{1, 0, 0};
+    angle[j] = turn;
+  }
+  for (int j : kPlaced) {
+    const auto u = std::size_t(j);
+    if (profile.is_virtual(j) || joint_map[u] < 0) continue;
+    vec3 a = axis[u];
+    double turn = angle[u];
+    const int q = partner[u];
+    if (q >= 0 && q < j && !profile.is_virtual(q) && joint_map[std::size_t(q)] >= 0) {
+      // The second of a left/right pair: the first's turn mirrored across the plane between
+      // them (a reflection M turns a rotation about a into one about -M a, by the same angle).
+      const vec3 across = rest[std::size_t(joint_map[u])] - rest[std::size_t(joint_map[std::size_t(q)])];
+      const double d = length(across);
+      if (d > 1e-12) {
+        const vec3 m = across * (1 / d), b = axis[std::size_t(q)];
+        a = m * (2 * dot(b, m)) - b;
+        turn = angle[std::size_t(q)];
+      }
+    }
+    turns[u] = {std::cos(turn / 2), a.x * std::sin(turn / 2), a.y * std::sin(turn / 2),
+                a.z * std::sin(turn / 2)};
+  }
+  return turns;
+}
+
+BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, const std::vector<quat>& turns) {
+  if (turns.size() != profile.joints.size() || joint_map.size() != turns.size())
+    throw std::invalid_argument("with_placements: one turn and one mapped joint per point");
+  BvhDocument out = doc;
+  for (std::size_t j = 1; j < turns.size(); ++j) {
+    const quat& q = turns[j];
+    if (q.w == 1 || joint_map[j] < 0 || profile.is_virtual(int(j))) continue;
+    BvhJoint& joint = out.joints[std::size_t(joint_map[j])];
+    int position_channels = 0, slot[3] = {-1, -1, -1};
+    for (std::size_t c = 0; c < joint.channels.size(); ++c)
+      if (is_position(joint.channels[c])) {
+        ++position_channels;
+        slot[axis_of(joint.channels[c])] = joint.first_channel + int(c);
+      }
+    // A joint with one or two translation channels cannot be turned: those would mix axes.
+    if (position_channels != 0 && position_channels != 3) continue;
+    joint.offset = rotate(q, joint.offset);
+    if (position_channels == 3)
+      for (int f = 0; f < out.frame_count; ++f) {
+        double* row = out.frame(f);
+        const vec3 v = rotate(q, {row[slot[0]], row[slot[1]], row[slot[2]]});
+        row[slot[0]] = v.x;
+        row[slot[1]] = v.y;
+        row[slot[2]] = v.z;
+      }
+  }
+  return out;
+}
+
 namespace {
 
 struct TakeResult {
@@ -331,6 +422,10 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
         varied = with_bone_lengths(
             doc, r.profile, joint_map,
             bone_length_factors(r.profile, config.proportion_jitter, index, copy));
+        if (config.placement_jitter_deg > 0)
+          varied = with_placements(varied, r.profile, joint_map,
+                                   placement_turns(varied, r.profile, joint_map,
+                                                   config.placement_jitter_deg, index, copy));
         profile = profile_for_doc(varied, file, choice);
       }
       Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
@@ -620,11 +715,17 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
       SkeletonChoice choice;
       choice.preferred = &own;
       const SkeletonProfile profile = profile_for_doc(source, l.file, choice);
-      copies.emplace(l.proportions,
-                     with_bone_lengths(source, profile, map_profile(profile, source, l.file),
-                                       bone_length_factors(profile, config.proportion_jitter,
-                                                           clips.windows[i].source,
-                                                           l.proportions)));
+      const auto joint_map = map_profile(profile, source, l.file);
+      BvhDocument varied = with_bone_lengths(
+          source, profile, joint_map,
+          bone_length_factors(profile, config.proportion_jitter, clips.windows[i].source,
+                              l.proportions));
+      if (config.placement_jitter_deg > 0)
+        varied = with_placements(varied, profile, joint_map,
+                                 placement_turns(varied, profile, joint_map,
+                                                 config.placement_jitter_deg,
+                                                 clips.windows[i].source, l.proportions));
+      copies.emplace(l.proportions, std::move(varied));
     }
     const BvhDocument& doc = copies.at(l.proportions);
     int real = 0;

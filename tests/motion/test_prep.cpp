@@ -244,3 +244,51 @@ TEST_CASE("prep with varied bone lengths: one more window per window, labelled, 
   CHECK(head(exported) == Approx(head(expected)));
   CHECK(std::abs(head(exported) - head(take)) > 1e-3);
 }
+
+TEST_CASE("varied placements: torso points, hip sockets, shoulders and toes move on their parents, "
+          "limbs keep their bones",
+          "[prep][data]") {
+  const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
+  const auto map = map_profile(profile, doc, "walk");
+  const auto turns = placement_turns(doc, profile, map, 10, 3, 1);
+  REQUIRE(turns.size() == 21);
+  const double limit = 10 * std::acos(-1.0) / 180;
+  for (int j : {1, 2, 3, 4, 5, 6, 9, 10, 13, 16, 17, 20}) {
+    CHECK(angle_of(turns[std::size_t(j)]) <= limit + 1e-12);
+    CHECK(angle_of(turns[std::size_t(j)]) > 0);
+  }
+  for (int j : {0, 7, 8, 11, 12, 14, 15, 18, 19}) CHECK(turns[std::size_t(j)].w == 1);
+  // The right hip socket's turn is the left's mirrored: the same angle.
+  CHECK(angle_of(turns[17]) == Approx(angle_of(turns[13])));
+  CHECK(angle_of(turns[20]) == Approx(angle_of(turns[16])));
+  // Seeded: the same take and copy give the same turns, another copy others.
+  CHECK(placement_turns(doc, profile, map, 10, 3, 1)[13].x == turns[13].x);
+  CHECK(placement_turns(doc, profile, map, 10, 3, 2)[13].x != turns[13].x);
+  CHECK(placement_turns(doc, profile, map, 0, 3, 1)[13].w == 1);
+  CHECK_THROWS_WITH(placement_turns(doc, profile, map, 31, 3, 1), Catch::Contains("[0, 30] degrees"));
+
+  const auto varied = with_placements(doc, profile, map, turns);
+  const auto before = profile_positions(doc, profile, map, 1);
+  const auto after = profile_positions(varied, profile, map, 1);
+  const std::size_t J = 21;
+  const auto bone = [&](const std::vector<vec3>& p, int frame, int j) {
+    return p[std::size_t(frame) * J + std::size_t(j)] -
+           p[std::size_t(frame) * J + std::size_t(profile.parents[std::size_t(j)])];
+  };
+  for (int frame : {0, doc.frame_count / 2, doc.frame_count - 1}) {
+    for (int j = 1; j < 21; ++j)  // every bone keeps its length
+      CHECK(length(bone(after, frame, j)) == Approx(length(bone(before, frame, j))).epsilon(1e-9));
+    // A limb's bones below a moved point keep their direction (the leg moves as one piece) ...
+    for (int j : {14, 15, 7, 8}) CHECK(length(bone(after, frame, j) - bone(before, frame, j)) < 1e-9);
+    // ... and a moved point's bone turns by its turn's angle, seen in the frame of its parent.
+    for (int j : {13, 16}) {
+      const vec3 a = bone(before, frame, j), b = bone(after, frame, j);
+      const double cosine = dot(a, b) / (length(a) * length(b));
+      CHECK(std::acos(std::min(1.0, cosine)) <= angle_of(turns[std::size_t(j)]) + 1e-9);
+      CHECK(length(a - b) > 1e-4);
+    }
+  }
+  CHECK_THROWS_WITH(with_placements(doc, profile, map, std::vector<quat>(20)),
+                    Catch::Contains("one turn and one mapped joint per point"));
+}

@@ -33,6 +33,9 @@ struct PrepConfig {
   // the manifold learns proportions beyond those of the skeletons in the data. 0: none.
   int proportion_copies = 0;
   double proportion_jitter = 0.12;
+  // Degrees: each varied copy also turns the place of the points that sit differently on
+  // different rigs (placement_turns), up to this angle; 0: places as they are.
+  double placement_jitter_deg = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -99,6 +102,24 @@ std::vector<double> bone_length_factors(const SkeletonProfile& profile, double s
 // count other than the profile's points or a factor that is not finite and positive.
 BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& profile,
                               const std::vector<int>& joint_map, const std::vector<double>& factors);
+
+// Seeded turns for the placement augmentation: one per profile point (identity for most), a
+// rotation by an angle uniform in [-degrees, degrees] about a random axis for the points whose
+// place differs most between rigs (spine, chest, neck, head, clavicles, shoulders, hip sockets,
+// toes), mirrored for the second of a left/right pair across the plane between the two (in the
+// rest pose, every rotation zero). Identity for a virtual point or a profile not of the shared
+// 21 points. Seeded from (take, copy) like bone_length_factors. Throws std::invalid_argument for
+// degrees outside [0, 30] or a joint map of another size.
+std::vector<quat> placement_turns(const BvhDocument& doc, const SkeletonProfile& profile,
+                                  const std::vector<int>& joint_map, double degrees, int take,
+                                  int copy);
+
+// The take with each point's mapped joint moved on its parent: its OFFSET and, if it has all
+// three, its translation channels turned by turns[j] (in the parent's frame; the joint's own
+// rotations, and so the bones below it, stay as they are). A joint with one or two translation
+// channels is left as it is. Throws std::invalid_argument for counts other than the profile's.
+BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, const std::vector<quat>& turns);
 
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
 // Each take is seen through profile_for_doc(take, choice) with config.canonical_leg_length_m,
