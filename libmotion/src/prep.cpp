@@ -82,6 +82,9 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .number("placement_jitter_deg", &PrepConfig::placement_jitter_deg, 0, 30,
                 "Varied copies also turn the place of every torso point, hip socket, shoulder "
                 "and toe on its parent by up to this angle (degrees; 0: as they are)")
+        .number("hips_shift_m", &PrepConfig::hips_shift_m, 0, 0.3,
+                "Varied copies also move the hips joint along the pelvis, towards the spine or "
+                "away, by up to this (m, canonical body; 0: as it is)")
         .number("canonical_leg_length_m", &PrepConfig::canonical_leg_length_m, 0, 10,
                 "Every body is scaled so its legs (hip to ankle) have this length (m; 0: as "
                 "they are)")
@@ -374,6 +377,76 @@ BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profi
   return out;
 }
 
+double hips_shift_draw(double metres, int take, int copy) {
+  if (!(metres >= 0 && metres <= 0.3))
+    throw std::invalid_argument("the hips shift must be in [0, 0.3] m");
+  SplitMix64 rng(0x6869707368696674ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                 std::uint64_t(std::uint32_t(copy)));
+  return rng.uniform(-metres, metres);
+}
+
+BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, double metres) {
+  if (joint_map.size() != profile.joints.size() || profile.joints.size() < 2)
+    throw std::invalid_argument("with_hips_shift: one mapped joint per point");
+  if (!std::isfinite(metres)) throw std::invalid_argument("with_hips_shift: a shift that is not finite");
+  const int hips = joint_map[0];
+  if (metres == 0 || hips < 0 || profile.is_virtual(0)) return doc;
+  // The pelvis's up: from the hips joint to the first point up the spine (spine, chest, neck,
+  // head: a CMU LowerBack sits on the hips) that is apart from it in the rest pose (every
+  // rotation zero: the hips joint's frame is the root's).
+  const std::vector<vec3> rest = rest_positions(doc);
+  vec3 up{0, 0, 0};
+  for (std::size_t j = 1; j < std::min<std::size_t>(5, joint_map.size()) && length(up) < 1e-9; ++j)
+    if (joint_map[j] >= 0 && profile.parents[j] == int(j) - 1)
+      up = rest[std::size_t(joint_map[j])] - rest[std::size_t(hips)];
+  const double scale = profile.metres_per_unit * profile.body_scale;
+  if (!(length(up) > 1e-12) || !(scale > 0)) return doc;
+  const vec3 shift = up * (metres / scale / length(up));
+  // Translation slots of a joint (x, y, z), or none; false if it has one or two.
+  auto slots = [&](const BvhJoint& j, int* slot) {
+    int n = 0;
+    slot[0] = slot[1] = slot[2] = -1;
+    for (std::size_t c = 0; c < j.channels.size(); ++c)
+      if (is_position(j.channels[c])) {
+        ++n;
+        slot[axis_of(j.channels[c])] = j.first_channel + int(c);
+      }
+    return n == 0 || n == 3;
+  };
+  int own[3];
+  if (!slots(doc.joints[std::size_t(hips)], own) || own[0] < 0) return doc;  // cannot move it
+  std::vector<std::array<int, 3>> children;
+  std::vector<std::size_t> child_index;
+  for (std::size_t k = 0; k < doc.joints.size(); ++k)
+    if (doc.joints[k].parent == hips) {
+      std::array<int, 3> s3{};
+      if (!slots(doc.joints[k], s3.data())) return doc;
+      children.push_back(s3);
+      child_index.push_back(k);
+    }
+  // The hips joint moves by `shift` in its own frame (by its rotation times `shift` in its
+  // parent's), and every child's place on it moves back by as much, so that no other joint
+  // moves in the world.
+  BvhDocument out = doc;
+  const BvhJoint& joint = doc.joints[std::size_t(hips)];
+  for (int f = 0; f < out.frame_count; ++f) {
+    double* row = out.frame(f);
+    const vec3 d = rotate(local_transform(joint, row).rotation, shift);
+    row[own[0]] += d.x;
+    row[own[1]] += d.y;
+    row[own[2]] += d.z;
+    for (std::size_t c = 0; c < children.size(); ++c)
+      if (children[c][0] >= 0) {
+        row[children[c][0]] -= shift.x;
+        row[children[c][1]] -= shift.y;
+        row[children[c][2]] -= shift.z;
+      }
+  }
+  for (std::size_t k : child_index) out.joints[k].offset = out.joints[k].offset - shift;
+  return out;
+}
+
 namespace {
 
 struct TakeResult {
@@ -426,6 +499,9 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
           varied = with_placements(varied, r.profile, joint_map,
                                    placement_turns(varied, r.profile, joint_map,
                                                    config.placement_jitter_deg, index, copy));
+        if (config.hips_shift_m > 0)
+          varied = with_hips_shift(varied, r.profile, joint_map,
+                                   hips_shift_draw(config.hips_shift_m, index, copy));
         profile = profile_for_doc(varied, file, choice);
       }
       Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
@@ -725,6 +801,10 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
                                  placement_turns(varied, profile, joint_map,
                                                  config.placement_jitter_deg,
                                                  clips.windows[i].source, l.proportions));
+      if (config.hips_shift_m > 0)
+        varied = with_hips_shift(
+            varied, profile, joint_map,
+            hips_shift_draw(config.hips_shift_m, clips.windows[i].source, l.proportions));
       copies.emplace(l.proportions, std::move(varied));
     }
     const BvhDocument& doc = copies.at(l.proportions);

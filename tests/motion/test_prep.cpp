@@ -292,3 +292,30 @@ TEST_CASE("varied placements: torso points, hip sockets, shoulders and toes move
   CHECK_THROWS_WITH(with_placements(doc, profile, map, std::vector<quat>(20)),
                     Catch::Contains("one turn and one mapped joint per point"));
 }
+
+TEST_CASE("a shifted hips joint moves along the pelvis alone, every other point stays",
+          "[prep][data]") {
+  for (const char* file : {"dataset-2_walk_normal_013.bvh", "cmu_131_01.bvh"}) {
+    const auto doc = read_bvh_file(test::golden(file).string());
+    const auto profile = detect_profile(doc, file, kConfigs + "/skeletons");
+    const auto map = map_profile(profile, doc, file);
+    const auto moved = with_hips_shift(doc, profile, map, 0.08);
+    const auto before = profile_positions(doc, profile, map, 1);  // metres
+    const auto after = profile_positions(moved, profile, map, 1);
+    const std::size_t J = profile.joints.size();
+    for (int frame : {0, doc.frame_count / 2, doc.frame_count - 1}) {
+      const std::size_t row = std::size_t(frame) * J;
+      for (std::size_t j = 1; j < J; ++j) CHECK(length(after[row + j] - before[row + j]) < 1e-9);
+      // 8 cm up the spine (the body as it is: body_scale 1 here), towards the head.
+      const vec3 d = after[row] - before[row];
+      CHECK(length(d) == Approx(0.08).epsilon(1e-9));
+      const vec3 up = before[row + 4] - before[row];
+      CHECK(dot(d, up) / (length(d) * length(up)) > 0.8);
+    }
+    CHECK(with_hips_shift(doc, profile, map, 0).motion == doc.motion);
+  }
+  CHECK(hips_shift_draw(0.1, 4, 1) == hips_shift_draw(0.1, 4, 1));
+  CHECK(hips_shift_draw(0.1, 4, 1) != hips_shift_draw(0.1, 4, 2));
+  CHECK(std::abs(hips_shift_draw(0.1, 4, 1)) <= 0.1);
+  CHECK_THROWS_WITH(hips_shift_draw(0.5, 4, 1), Catch::Contains("[0, 0.3] m"));
+}

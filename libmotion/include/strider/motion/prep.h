@@ -36,6 +36,10 @@ struct PrepConfig {
   // Degrees: each varied copy also turns the place of the points that sit differently on
   // different rigs (placement_turns), up to this angle; 0: places as they are.
   double placement_jitter_deg = 0;
+  // m (canonical body): each varied copy also moves its hips joint along the pelvis by a seeded
+  // amount in [-hips_shift_m, hips_shift_m] (with_hips_shift): rigs put the hips joint from level
+  // with the hip sockets (Bandai: 2 cm above) to 12 cm above them (CMU, Xia, m21). 0: as it is.
+  double hips_shift_m = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -120,6 +124,19 @@ std::vector<quat> placement_turns(const BvhDocument& doc, const SkeletonProfile&
 // channels is left as it is. Throws std::invalid_argument for counts other than the profile's.
 BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, const std::vector<quat>& turns);
+
+// The seeded hips shift of a take's varied copy: uniform in [-metres, metres], from (take, copy).
+// Throws std::invalid_argument for metres outside [0, 0.3].
+double hips_shift_draw(double metres, int take, int copy);
+
+// The take with its hips joint moved `metres` (canonical body: file units times
+// metres_per_unit and body_scale) along the pelvis, from the hips joint towards the spine point
+// in the rest pose, and every child's OFFSET and translation channels moved back by as much: no
+// other joint moves in the world, only the hips point's place on the body. Unchanged if the hips
+// joint or one of its children has one or two translation channels, or the hips joint none.
+// Throws std::invalid_argument for a joint map of another size or a shift that is not finite.
+BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, double metres);
 
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
 // Each take is seen through profile_for_doc(take, choice) with config.canonical_leg_length_m,
