@@ -290,6 +290,30 @@ BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& pro
   return out;
 }
 
+namespace {
+
+// A joint's translation channels: their row slots by axis (x, y, z; -1 where none) and their
+// count. A joint with one or two cannot be moved in any direction without mixing axes.
+int translation_slots(const BvhJoint& joint, std::array<int, 3>& slot) {
+  int n = 0;
+  slot = {-1, -1, -1};
+  for (std::size_t c = 0; c < joint.channels.size(); ++c)
+    if (is_position(joint.channels[c])) {
+      ++n;
+      slot[std::size_t(axis_of(joint.channels[c]))] = joint.first_channel + int(c);
+    }
+  return n;
+}
+
+// Adds v to a joint's three translation channels in one row.
+void add_translation(double* row, const std::array<int, 3>& slot, vec3 v) {
+  row[slot[0]] += v.x;
+  row[slot[1]] += v.y;
+  row[slot[2]] += v.z;
+}
+
+}  // namespace
+
 std::vector<quat> placement_turns(const BvhDocument& doc, const SkeletonProfile& profile,
                                   const std::vector<int>& joint_map, double degrees, int take,
                                   int copy) {
@@ -356,22 +380,15 @@ BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profi
     const quat& q = turns[j];
     if (q.w == 1 || joint_map[j] < 0 || profile.is_virtual(int(j))) continue;
     BvhJoint& joint = out.joints[std::size_t(joint_map[j])];
-    int position_channels = 0, slot[3] = {-1, -1, -1};
-    for (std::size_t c = 0; c < joint.channels.size(); ++c)
-      if (is_position(joint.channels[c])) {
-        ++position_channels;
-        slot[axis_of(joint.channels[c])] = joint.first_channel + int(c);
-      }
-    // A joint with one or two translation channels cannot be turned: those would mix axes.
-    if (position_channels != 0 && position_channels != 3) continue;
+    std::array<int, 3> slot{};
+    const int translations = translation_slots(joint, slot);
+    if (translations != 0 && translations != 3) continue;
     joint.offset = rotate(q, joint.offset);
-    if (position_channels == 3)
+    if (translations == 3)
       for (int f = 0; f < out.frame_count; ++f) {
         double* row = out.frame(f);
-        const vec3 v = rotate(q, {row[slot[0]], row[slot[1]], row[slot[2]]});
-        row[slot[0]] = v.x;
-        row[slot[1]] = v.y;
-        row[slot[2]] = v.z;
+        const vec3 v{row[slot[0]], row[slot[1]], row[slot[2]]};
+        add_translation(row, slot, rotate(q, v) - v);
       }
   }
   return out;
@@ -403,26 +420,16 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
   const double scale = profile.metres_per_unit * profile.body_scale;
   if (!(length(up) > 1e-12) || !(scale > 0)) return doc;
   const vec3 shift = up * (metres / scale / length(up));
-  // Translation slots of a joint (x, y, z), or none; false if it has one or two.
-  auto slots = [&](const BvhJoint& j, int* slot) {
-    int n = 0;
-    slot[0] = slot[1] = slot[2] = -1;
-    for (std::size_t c = 0; c < j.channels.size(); ++c)
-      if (is_position(j.channels[c])) {
-        ++n;
-        slot[axis_of(j.channels[c])] = j.first_channel + int(c);
-      }
-    return n == 0 || n == 3;
-  };
-  int own[3];
-  if (!slots(doc.joints[std::size_t(hips)], own) || own[0] < 0) return doc;  // cannot move it
+  std::array<int, 3> own{};
+  if (translation_slots(doc.joints[std::size_t(hips)], own) != 3) return doc;  // cannot move it
   std::vector<std::array<int, 3>> children;
   std::vector<std::size_t> child_index;
   for (std::size_t k = 0; k < doc.joints.size(); ++k)
     if (doc.joints[k].parent == hips) {
-      std::array<int, 3> s3{};
-      if (!slots(doc.joints[k], s3.data())) return doc;
-      children.push_back(s3);
+      std::array<int, 3> slot{};
+      const int translations = translation_slots(doc.joints[k], slot);
+      if (translations != 0 && translations != 3) return doc;
+      children.push_back(slot);
       child_index.push_back(k);
     }
   // The hips joint moves by `shift` in its own frame (by its rotation times `shift` in its
@@ -432,16 +439,9 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
   const BvhJoint& joint = doc.joints[std::size_t(hips)];
   for (int f = 0; f < out.frame_count; ++f) {
     double* row = out.frame(f);
-    const vec3 d = rotate(local_transform(joint, row).rotation, shift);
-    row[own[0]] += d.x;
-    row[own[1]] += d.y;
-    row[own[2]] += d.z;
-    for (std::size_t c = 0; c < children.size(); ++c)
-      if (children[c][0] >= 0) {
-        row[children[c][0]] -= shift.x;
-        row[children[c][1]] -= shift.y;
-        row[children[c][2]] -= shift.z;
-      }
+    add_translation(row, own, rotate(local_transform(joint, row).rotation, shift));
+    for (const auto& slot : children)
+      if (slot[0] >= 0) add_translation(row, slot, -shift);
   }
   for (std::size_t k : child_index) out.joints[k].offset = out.joints[k].offset - shift;
   return out;
