@@ -3,7 +3,7 @@
 # shared data set, each take seen through its own skeleton's humanoid mapping: the Bandai
 # locomotion takes, the CMU golden take, the Xia takes and the m21 takes (not m21's rest pose
 # t.bvh, which holds no motion), with configs/default-model-prep.json (two copies of every take
-# with varied bone lengths). The training configs and the evaluation scripts read it, so the
+# with varied bone lengths and joint places). The training configs and the evaluation scripts read it, so the
 # model's validation takes are the same everywhere.
 # Usage: scripts/default-clips.sh   (STRIDER_DATA, BUILD_DIR as elsewhere)
 set -euo pipefail
