@@ -422,15 +422,13 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
   const vec3 shift = up * (metres / scale / length(up));
   std::array<int, 3> own{};
   if (translation_slots(doc.joints[std::size_t(hips)], own) != 3) return doc;  // cannot move it
-  std::vector<std::array<int, 3>> children;
-  std::vector<std::size_t> child_index;
+  std::vector<std::pair<std::size_t, std::array<int, 3>>> children;  // node, its slots
   for (std::size_t k = 0; k < doc.joints.size(); ++k)
     if (doc.joints[k].parent == hips) {
       std::array<int, 3> slot{};
       const int translations = translation_slots(doc.joints[k], slot);
       if (translations != 0 && translations != 3) return doc;
-      children.push_back(slot);
-      child_index.push_back(k);
+      children.emplace_back(k, slot);
     }
   // The hips joint moves by `shift` in its own frame (by its rotation times `shift` in its
   // parent's), and every child's place on it moves back by as much, so that no other joint
@@ -440,11 +438,27 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
   for (int f = 0; f < out.frame_count; ++f) {
     double* row = out.frame(f);
     add_translation(row, own, rotate(local_transform(joint, row).rotation, shift));
-    for (const auto& slot : children)
+    for (const auto& [k, slot] : children)
       if (slot[0] >= 0) add_translation(row, slot, -shift);
   }
-  for (std::size_t k : child_index) out.joints[k].offset = out.joints[k].offset - shift;
+  for (const auto& [k, slot] : children) out.joints[k].offset = out.joints[k].offset - shift;
   return out;
+}
+
+BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
+                        const std::vector<int>& joint_map, const PrepConfig& config, int take,
+                        int copy) {
+  BvhDocument varied =
+      with_bone_lengths(doc, profile, joint_map,
+                        bone_length_factors(profile, config.proportion_jitter, take, copy));
+  if (config.placement_jitter_deg > 0)
+    varied = with_placements(
+        varied, profile, joint_map,
+        placement_turns(varied, profile, joint_map, config.placement_jitter_deg, take, copy));
+  if (config.hips_shift_m > 0)
+    varied = with_hips_shift(varied, profile, joint_map,
+                             hips_shift_draw(config.hips_shift_m, take, copy));
+  return varied;
 }
 
 namespace {
@@ -492,16 +506,7 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
       SkeletonProfile profile = r.profile;
       BvhDocument varied;
       if (copy > 0) {
-        varied = with_bone_lengths(
-            doc, r.profile, joint_map,
-            bone_length_factors(r.profile, config.proportion_jitter, index, copy));
-        if (config.placement_jitter_deg > 0)
-          varied = with_placements(varied, r.profile, joint_map,
-                                   placement_turns(varied, r.profile, joint_map,
-                                                   config.placement_jitter_deg, index, copy));
-        if (config.hips_shift_m > 0)
-          varied = with_hips_shift(varied, r.profile, joint_map,
-                                   hips_shift_draw(config.hips_shift_m, index, copy));
+        varied = varied_take(doc, r.profile, joint_map, config, index, copy);
         profile = profile_for_doc(varied, file, choice);
       }
       Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
@@ -791,21 +796,9 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
       SkeletonChoice choice;
       choice.preferred = &own;
       const SkeletonProfile profile = profile_for_doc(source, l.file, choice);
-      const auto joint_map = map_profile(profile, source, l.file);
-      BvhDocument varied = with_bone_lengths(
-          source, profile, joint_map,
-          bone_length_factors(profile, config.proportion_jitter, clips.windows[i].source,
-                              l.proportions));
-      if (config.placement_jitter_deg > 0)
-        varied = with_placements(varied, profile, joint_map,
-                                 placement_turns(varied, profile, joint_map,
-                                                 config.placement_jitter_deg,
-                                                 clips.windows[i].source, l.proportions));
-      if (config.hips_shift_m > 0)
-        varied = with_hips_shift(
-            varied, profile, joint_map,
-            hips_shift_draw(config.hips_shift_m, clips.windows[i].source, l.proportions));
-      copies.emplace(l.proportions, std::move(varied));
+      copies.emplace(l.proportions,
+                     varied_take(source, profile, map_profile(profile, source, l.file), config,
+                                 clips.windows[i].source, l.proportions));
     }
     const BvhDocument& doc = copies.at(l.proportions);
     int real = 0;

@@ -7,6 +7,16 @@ namespace strider::synth {
 
 using namespace strider::nn;
 
+motion::Normalisation checkpoint_stats(const nn::Checkpoint& ck, int channels,
+                                       const std::string& path) {
+  if (ck.meta.value("channels", channels) != channels)
+    throw std::runtime_error(path + ": its channels differ from the clip set's");
+  motion::Normalisation stats;
+  stats.mean = ck.values<double>("stats.mean", {channels});
+  stats.std = ck.values<double>("stats.std", {channels});
+  return stats;
+}
+
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir) {
   const auto ck = Checkpoint::load(path);
   check_model_header(ck, path);
@@ -38,8 +48,7 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
       ck.get_parameters(model->regressor->parameters());
       for (auto* p : model->regressor->parameters()) p->frozen = true;
     }
-    model->stats.mean = ck.values<double>("stats.mean", {channels});
-    model->stats.std = ck.values<double>("stats.std", {channels});
+    model->stats = checkpoint_stats(ck, channels, path);
     if (ck.meta.contains("profile_definition") && ck.meta["profile_definition"].is_object())
       model->profile =
           motion::profile_from_json(ck.meta["profile_definition"], path + " (profile)");

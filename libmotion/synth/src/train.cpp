@@ -91,17 +91,6 @@ AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels, bool in
 
 namespace {
 
-// The normalisation a checkpoint's networks were trained with (its training clips'), which
-// every later stage reads its windows through.
-motion::Normalisation checkpoint_stats(const Checkpoint& ck, int channels, const std::string& path) {
-  if (ck.meta.value("channels", channels) != channels)
-    throw std::runtime_error(path + ": its channels differ from the clip set's");
-  motion::Normalisation stats;
-  stats.mean = ck.values<double>("stats.mean", {channels});
-  stats.std = ck.values<double>("stats.std", {channels});
-  return stats;
-}
-
 void put_rng(Checkpoint& ck, const Rng& rng) {
   double words[4];
   std::memcpy(words, rng.state(), sizeof words);  // 64-bit words kept bit for bit

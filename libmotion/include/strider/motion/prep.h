@@ -138,6 +138,13 @@ double hips_shift_draw(double metres, int take, int copy);
 BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double metres);
 
+// Copy `copy` (>= 1) of take number `take` as the augmentation makes it: with_bone_lengths
+// (config.proportion_jitter), then with_placements (config.placement_jitter_deg) and
+// with_hips_shift (config.hips_shift_m) where those are on; the same draws on every machine.
+BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
+                        const std::vector<int>& joint_map, const PrepConfig& config, int take,
+                        int copy);
+
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
 // Each take is seen through profile_for_doc(take, choice) with config.canonical_leg_length_m,
 // so takes of different skeletons mix; the clip set keeps the first take's profile and

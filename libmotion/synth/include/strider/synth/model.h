@@ -75,6 +75,12 @@ void check_model_header(const TensorFile& file, const std::string& path);
 // kModelFormat), std::runtime_error for a missing part.
 std::unique_ptr<Model> load_model(const std::string& path, const std::string& profiles_dir);
 
+// The normalisation a checkpoint's networks were trained with (its training clips' stats.mean
+// and stats.std), which every later stage and every use reads its windows through. Throws
+// std::runtime_error naming `path` if the checkpoint's channels are not `channels`.
+motion::Normalisation checkpoint_stats(const nn::Checkpoint& ck, int channels,
+                                       const std::string& path);
+
 // What a model file holds for inference, as training produces it.
 struct ModelParts {
   const TrainConfig* config = nullptr;
