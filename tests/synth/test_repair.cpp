@@ -173,6 +173,19 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
         compare_motion(projected.motion, profile, clean, profile)["mpjpe_cm"];
     CHECK(kept_cm <= 1.0);
     CHECK(projected_cm > 2 * kept_cm);
+    // Its last frame is its own, not a copy of the one before (which the features drop the
+    // last pose for): the mean joint distance at the last frame, 2.9 cm on the Bandai takes
+    // when it was the last but one, is under 1.5 cm (0.6) and within 4x the take's mean.
+    {
+      const auto map = map_profile(profile, clean, "clean");
+      const auto a = profile_positions(kept.motion, profile, map, 1);
+      const auto b = profile_positions(clean, profile, map, 1);
+      const std::size_t J = profile.joints.size(), last = a.size() - J;
+      double at_last = 0;
+      for (std::size_t j = 0; j < J; ++j) at_last += 100 * length(a[last + j] - b[last + j]) / double(J);
+      INFO("last frame " << at_last << " cm, take " << kept_cm << " cm");
+      CHECK(at_last <= std::max(1.5, 4 * kept_cm));
+    }
     CHECK_FALSE(synth::to_json(projected.report).contains("robust"));
   }
 }

@@ -170,14 +170,16 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
         double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
         double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
         vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
-        for (int v = std::max(0, t - span); v <= std::min(N - 1, t + span); ++v) {
+        static const bool mirror = getenv("MIRROR_ENDS") != nullptr;
+        for (int v = mirror ? t - span : std::max(0, t - span); v <= (mirror ? t + span : std::min(N - 1, t + span)); ++v) {
+          const int at_v = std::clamp(v < 0 ? -v : v > N - 1 ? 2 * (N - 1) - v : v, 0, N - 1);
           const double u = double(v - t) / width;
-          const double k = std::exp(-0.5 * u * u) * w[std::size_t(v)];
+          const double k = std::exp(-0.5 * u * u) * w[std::size_t(at_v)];
           double p = k, pk = k * k;
           for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
             m[i] += p;
             q[i] += pk;
-            if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
+            if (i < 3) b[i] = b[i] + r[std::size_t(at_v)] * p;
           }
         }
         // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
@@ -426,9 +428,18 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   const motion::BvhDocument take = at_frame_rate(input, ws.model.fps);
   if (take.frame_count < 2) throw std::runtime_error(source + ": needs at least two frames");
   const auto map = map_profile(profile, take, source);
+  // A feature row holds a frame and the step to the next, so features drop the last frame's
+  // pose (profile_world_positions repeats the last row for it, and the output's last frame was
+  // its last but one: 2.9 cm MPJPE on a clean 30 fps take). Seen with its last frame once more,
+  // the take keeps every frame's own pose, in the manifold's motion as in the input's; the
+  // extra frame is dropped again from the positions.
+  motion::BvhDocument held_on = take;
+  held_on.motion.insert(held_on.motion.end(), take.motion.end() - take.channel_count,
+                        take.motion.end());
+  ++held_on.frame_count;
   motion::FeatureOptions seen;
   seen.position_sigma = options.smoothing;
-  const motion::Features features = compute_features(take, profile, map, seen);
+  const motion::Features features = compute_features(held_on, profile, map, seen);
   const auto lengths = profile_bone_lengths(take, profile);
   const WindowSet set = cut_windows(features, ws.model, options.segment_frames);
   auto targets = targets_of(set.windows);
@@ -457,11 +468,13 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
 
   auto positions =
       profile_world_positions(repaired, profile, features.yaw[0], features.reference[0]);
+  positions.resize(std::size_t(take.frame_count) * profile.joints.size());
   if (options.method == RepairMethod::robust) {
     // The input's own positions, through the same features and integration as the manifold's
     // (unsmoothed), so that both live in one frame.
-    const motion::Features raw = compute_features(take, profile, map);
-    const auto given = profile_world_positions(raw, profile, raw.yaw[0], raw.reference[0]);
+    const motion::Features raw = compute_features(held_on, profile, map);
+    auto given = profile_world_positions(raw, profile, raw.yaw[0], raw.reference[0]);
+    given.resize(positions.size());
     const int step = std::max(1, int(std::lround(ws.model.fps * source_frame_time(input))));
     const int J = int(profile.joints.size()), N = take.frame_count;
     // Feet to hold: planted in the manifold's motion (the rule of the features, on its decoded
