@@ -170,16 +170,14 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
         double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
         double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
         vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
-        static const bool mirror = getenv("MIRROR_ENDS") != nullptr;
-        for (int v = mirror ? t - span : std::max(0, t - span); v <= (mirror ? t + span : std::min(N - 1, t + span)); ++v) {
-          const int at_v = std::clamp(v < 0 ? -v : v > N - 1 ? 2 * (N - 1) - v : v, 0, N - 1);
+        for (int v = std::max(0, t - span); v <= std::min(N - 1, t + span); ++v) {
           const double u = double(v - t) / width;
-          const double k = std::exp(-0.5 * u * u) * w[std::size_t(at_v)];
+          const double k = std::exp(-0.5 * u * u) * w[std::size_t(v)];
           double p = k, pk = k * k;
           for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
             m[i] += p;
             q[i] += pk;
-            if (i < 3) b[i] = b[i] + r[std::size_t(at_v)] * p;
+            if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
           }
         }
         // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
