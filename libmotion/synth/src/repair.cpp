@@ -196,7 +196,29 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
                          2 * B * C * q[3] + C * C * q[4]) /
                             (det * det)
                       : q[0] / (m[0] * m[0]);
-        const double own_weight = w[std::size_t(t)] * (quadratic ? A / det : 1 / m[0]);
+        double own_weight = w[std::size_t(t)] * (quadratic ? A / det : 1 / m[0]);
+        // Near a take's ends the window is one-sided and the quadratic extrapolates: at the
+        // first frame its noise gain is five times the interior's and most of that frame's
+        // noise passed through. Within 1.5 widths of an end the fit blends linearly into the
+        // local line, whose gain there is half the quadratic's.
+        const double line_det = m[0] * m[2] - m[1] * m[1];
+        if (quadratic && line_det > 1e-9 * m[0] * m[0]) {
+          const vec3 line = (b[0] * m[2] - b[1] * m[1]) * (1 / line_det);
+          const double line_gain =
+              (m[2] * m[2] * q[0] - 2 * m[1] * m[2] * q[1] + m[1] * m[1] * q[2]) /
+              (line_det * line_det);
+          const vec3 apart = part[std::size_t(t)] - line;
+          const double extra =
+              3 * noise * noise * step * std::max(0.0, gain[std::size_t(t)] - line_gain);
+          const double keep_quadratic =
+              dot(apart, apart) > extra ? 1 - extra / dot(apart, apart) : 0.0;
+          const double inside = std::clamp(std::min(t, N - 1 - t) / (1.5 * width), 0.0, 1.0);
+          const double toward = inside + (1 - inside) * keep_quadratic;
+          const double line_own = w[std::size_t(t)] * m[2] / line_det;
+          part[std::size_t(t)] = line + (part[std::size_t(t)] - line) * toward;
+          gain[std::size_t(t)] = line_gain + toward * toward * (gain[std::size_t(t)] - line_gain);
+          own_weight = line_own + toward * (own_weight - line_own);
+        }
         const vec3 e = r[std::size_t(t)] - part[std::size_t(t)];
         risk += w[std::size_t(t)] * (dot(e, e) + 6 * noise * noise * step * own_weight);
       }
