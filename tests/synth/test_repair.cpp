@@ -514,3 +514,48 @@ TEST_CASE("bone vectors relative to their parent bone: a parent's turn is taken 
   CHECK_THROWS_AS(synth::relative_to_parents(b, reference, parents), std::invalid_argument);
   CHECK_THROWS_AS(synth::relative_to_parents(b, m, {-1, 2, 0, 2, 2}), std::invalid_argument);
 }
+
+TEST_CASE("keep_input by hand: at a take's ends noise is damped nearly as inside it, and a clean "
+          "residual is kept to its last frame",
+          "[repair]") {
+  using motion::vec3;
+  // 200 points, each a residual swinging 5 cm (a sine of 0.7-1.5 Hz, so the Wiener gain keeps it)
+  // plus white noise of 1 cm per coordinate, 60 fps. A local quadratic fitted at the first
+  // frame sees one side only and passes five times the interior's noise power; leaning to the
+  // line there, the end frames' squared error is 3.6x the interior's (4.4x before).
+  const int N = 241, points = 200;
+  Uniform uniform{11};
+  std::vector<vec3> manifold(std::size_t(N) * points, vec3{0, 1, 0}), input(manifold),
+      clean(manifold);
+  std::vector<vec3> signal(manifold.size());
+  for (int j = 0; j < points; ++j) {
+    const double hz = 0.7 + 0.004 * j, phase = 0.3 * j;
+    for (int t = 0; t < N; ++t) {
+      const std::size_t at = std::size_t(t) * points + std::size_t(j);
+      signal[at] = {0.05 * std::sin(2 * M_PI * hz * t / 60.0 + phase), 0, 0};
+      clean[at] = manifold[at] + signal[at];
+      const double spread = std::sqrt(12.0) * 0.01;  // uniform() is in [-0.5, 0.5): rms 1/sqrt(12)
+      input[at] = clean[at] + vec3{spread * uniform(), spread * uniform(), spread * uniform()};
+    }
+  }
+  const auto kept = synth::keep_input(input, manifold, points, 60, 1, synth::RepairOptions{});
+  double ends = 0, inside = 0;
+  for (int j = 0; j < points; ++j)
+    for (int t = 0; t < N; ++t) {
+      const std::size_t at = std::size_t(t) * points + std::size_t(j);
+      const vec3 e = kept.positions[at] - clean[at];
+      if (t == 0 || t == N - 1)
+        ends += dot(e, e) / (2.0 * points);
+      else if (t > 20 && t < N - 21)
+        inside += dot(e, e) / (double(N - 41) * points);
+    }
+  INFO("end frames' squared error / the interior's: " << ends / inside);
+  CHECK(ends < 4 * inside);
+  // The same residuals without noise come back to within 1 mm at every frame, the ends too.
+  const auto exact = synth::keep_input(clean, manifold, points, 60, 1, synth::RepairOptions{});
+  double worst = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i)
+    worst = std::max(worst, length(exact.positions[i] - clean[i]));
+  INFO("clean residual, worst frame " << worst << " m");
+  CHECK(worst < 0.001);
+}

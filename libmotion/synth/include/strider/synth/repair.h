@@ -102,7 +102,10 @@ struct KeptInput {
 // bone out and back; a manifold that cannot follow fast smooth motion does not make one);
 // the smooth part s = at each frame, the value there of a quadratic in time fitted to r by least
 // squares with weights w times a Gaussian (which follows the residual's peaks where an average
-// would flatten them), every fit reading r itself, its sigma for the point the one of 0.6, 0.8,
+// would flatten them; within 1.5 widths of a take's end blended towards the local line's value,
+// by the share of the two fits' squared difference that the quadratic's extra noise does not
+// explain: one-sided, a quadratic passes five times the noise), every fit reading r itself,
+// its sigma for the point the one of 0.6, 0.8,
 // 1, 1.3 or 1.7 times keep_sigma of least Stein's unbiased risk estimate over frames that are
 // not outliers (sum w |r - s|^2 + 6 noise^2 step l_t, l_t the fit's own weight on r_t: a noisy
 // point gets a wider fit, a fast one a narrower); its
