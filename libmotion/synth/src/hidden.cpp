@@ -152,6 +152,9 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
   std::vector<float> v;
   Tensor<float> dy, dh;
   std::vector<double> totals;
+  std::vector<float> best_h;  // options.keep_best: the hidden values of least total cost
+  ConstraintCosts best_costs;
+  double best_total = HUGE_VAL;
   for (int it = 0;; ++it) {
     h.data = hidden.value;
     decode_motion(ws, h, v);
@@ -160,6 +163,11 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
     if (it == 0) result.before = costs;
     result.after = costs;
     result.iterations = it;
+    if (options.keep_best && costs.total() < best_total) {
+      best_total = costs.total();
+      best_h = h.data;
+      best_costs = costs;
+    }
     totals.push_back(costs.total());
     check_descent("the constraint optimisation", it, totals.front(), costs.total());
     if (it == options.iterations) break;
@@ -173,6 +181,10 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
       check_descent("the constraint optimisation's extra term", it, HUGE_VAL, extra(h, dh));
     hidden.grad = dh.data;
     adam.step({&hidden}, it + 1);
+  }
+  if (options.keep_best && !best_h.empty()) {
+    h.data = best_h;
+    result.after = best_costs;
   }
   return result;
 }

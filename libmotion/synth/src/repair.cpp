@@ -471,6 +471,7 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   // (unreliable on noisy input: a jittering foot is never slow), the second towards the labels
   // of the motion the first pass made, with a more generous speed limit.
   OptimiseOptions pass = options.optimise;
+  pass.keep_best = true;
   pass.iterations = options.optimise.iterations / 2;
   OptimiseResult opt = optimise_constraints(ws, profile, h, targets, lengths, pass);
   if (options.optimise.iterations > 0) {

@@ -42,6 +42,11 @@ struct OptimiseOptions {
   // changes come from a path, not from the motion being decoded); repair keeps the input's own
   // changes at full weight.
   int contact_fade_frames = 0;
+  // Return the step of least total cost instead of the last. Adam's first steps overshoot (a
+  // fresh pass's cost doubles at its first step), and a pass that starts near its optimum, as
+  // repair's second one, could stop ten steps on worse than it began. Repair sets it;
+  // synthesis does not (its style term is not part of the reported costs).
+  bool keep_best = false;
 };
 // The settings table of the constraint pass (settings.h): iterations, learning_rate, tolerance
 // contact_fade_frames and weights {foot, floor, bone, trajectory}, with their ranges.
@@ -70,7 +75,8 @@ using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<f
 
 // Minimises the constraint costs of decode(h), the contact labels of `targets` faded over
 // options.contact_fade_frames, (plus `extra` when given, e.g. synthesis's style
-// loss, which is not part of the reported costs) over h with Adam (fresh moments), in place.
+// loss, which is not part of the reported costs) over h with Adam (fresh moments), in place;
+// with options.keep_best, h ends at the step of least total cost (result.after its costs).
 // Throws std::runtime_error (check_descent) when the costs diverge.
 OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,
                                     nn::Tensor<float>& h,

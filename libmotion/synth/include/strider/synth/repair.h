@@ -24,7 +24,7 @@ struct RepairOptions {
   // encoding. The manifold alone removes little of per-frame rotation noise.
   double smoothing = 4;
   // m/s: the contact speed limit of the relabelling between the two halves of the steps.
-  double relabel_speed = 1.5;
+  double relabel_speed = 1.0;
   int segment_frames = kMaxSegmentFrames;  // longest piece the network sees at once (hidden.h)
   // Method robust (keep_input): seconds, the Gaussian sigma of the kept residual's smooth part;
   double keep_sigma = 0.07;
