@@ -563,3 +563,35 @@ TEST_CASE("keep_input by hand: at a take's ends noise is damped nearly as inside
   INFO("clean residual, worst frame " << worst << " m");
   CHECK(worst < 0.001);
 }
+
+TEST_CASE("the constraint pass with keep_best ends at its step of least cost, never above its "
+          "start",
+          "[repair][data]") {
+  auto& ws = default_workspace();
+  const auto take =
+      at_frame_rate(read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string()), 60);
+  const auto profile = bandai();
+  const auto features =
+      compute_features(take, profile, map_profile(profile, take, "walk"), FeatureOptions{});
+  const auto set = synth::cut_windows(features, ws.model);
+  const auto targets = synth::targets_of(set.windows);
+  const auto lengths = synth::profile_bone_lengths(take, profile);
+  // A step size large enough that Adam's first steps overshoot: five steps end above the start.
+  synth::OptimiseOptions options;
+  options.learning_rate = 0.5;
+  options.iterations = 5;
+  options.tolerance = 0;
+  auto last = ws.autoencoder.encode(set.x);
+  const auto plain = synth::optimise_constraints(ws, profile, last, targets, lengths, options);
+  INFO("start " << plain.before.total() << ", last step " << plain.after.total());
+  CHECK(plain.after.total() > plain.before.total());
+  options.keep_best = true;
+  auto best = ws.autoencoder.encode(set.x);
+  const auto kept = synth::optimise_constraints(ws, profile, best, targets, lengths, options);
+  INFO("kept " << kept.after.total());
+  CHECK(kept.after.total() <= kept.before.total());
+  CHECK(kept.before.total() == Approx(plain.before.total()));
+  // h holds the step reported: its costs, recomputed, are the ones returned.
+  const auto again = synth::costs_of(ws, profile, best, targets, lengths, options.weights);
+  CHECK(again.total() == Approx(kept.after.total()).epsilon(1e-4));
+}
