@@ -154,7 +154,6 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
   std::vector<double> totals;
   std::vector<float> best_h;  // options.keep_best: the hidden values of least total cost
   ConstraintCosts best_costs;
-  double best_total = HUGE_VAL;
   for (int it = 0;; ++it) {
     h.data = hidden.value;
     decode_motion(ws, h, v);
@@ -163,8 +162,7 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
     if (it == 0) result.before = costs;
     result.after = costs;
     result.iterations = it;
-    if (options.keep_best && costs.total() < best_total) {
-      best_total = costs.total();
+    if (options.keep_best && (best_h.empty() || costs.total() < best_costs.total())) {
       best_h = h.data;
       best_costs = costs;
     }

@@ -30,6 +30,13 @@ ConstraintCosts input_costs(const WindowSet& set, const motion::SkeletonProfile&
   return mean_costs(each);
 }
 
+// Repeats the document's last frame until it has `frames` frames (no change if it has as many).
+void hold_last_frame(motion::BvhDocument& doc, int frames) {
+  const auto c = static_cast<std::ptrdiff_t>(doc.channel_count);
+  for (; doc.frame_count < frames; ++doc.frame_count)
+    doc.motion.insert(doc.motion.end(), doc.motion.end() - c, doc.motion.end());
+}
+
 }  // namespace
 
 const settings::Schema<RepairOptions>& repair_settings() {
@@ -199,8 +206,9 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
         double own_weight = w[std::size_t(t)] * (quadratic ? A / det : 1 / m[0]);
         // Near a take's ends the window is one-sided and the quadratic extrapolates: at the
         // first frame its noise gain is five times the interior's and most of that frame's
-        // noise passed through. Within 1.5 widths of an end the fit blends linearly into the
-        // local line, whose gain there is half the quadratic's.
+        // noise passed through. Within 1.5 widths of an end the fit moves towards the local line
+        // (whose gain there is half the quadratic's), keeping of the quadratic the share of the
+        // two fits' squared difference that its extra noise does not explain.
         const double line_det = m[0] * m[2] - m[1] * m[1];
         if (quadratic && line_det > 1e-9 * m[0] * m[0]) {
           const vec3 line = (b[0] * m[2] - b[1] * m[1]) * (1 / line_det);
@@ -208,14 +216,14 @@ KeptInput keep_input(const std::vector<motion::vec3>& input,
               (m[2] * m[2] * q[0] - 2 * m[1] * m[2] * q[1] + m[1] * m[1] * q[2]) /
               (line_det * line_det);
           const vec3 apart = part[std::size_t(t)] - line;
+          const double apart2 = dot(apart, apart);
           const double extra =
               3 * noise * noise * step * std::max(0.0, gain[std::size_t(t)] - line_gain);
-          const double keep_quadratic =
-              dot(apart, apart) > extra ? 1 - extra / dot(apart, apart) : 0.0;
+          const double keep_quadratic = apart2 > extra ? 1 - extra / apart2 : 0.0;
           const double inside = std::clamp(std::min(t, N - 1 - t) / (1.5 * width), 0.0, 1.0);
           const double toward = inside + (1 - inside) * keep_quadratic;
           const double line_own = w[std::size_t(t)] * m[2] / line_det;
-          part[std::size_t(t)] = line + (part[std::size_t(t)] - line) * toward;
+          part[std::size_t(t)] = line + apart * toward;
           gain[std::size_t(t)] = line_gain + toward * toward * (gain[std::size_t(t)] - line_gain);
           own_weight = line_own + toward * (own_weight - line_own);
         }
@@ -454,9 +462,7 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   // the take keeps every frame's own pose, in the manifold's motion as in the input's; the
   // extra frame is dropped again from the positions.
   motion::BvhDocument held_on = take;
-  held_on.motion.insert(held_on.motion.end(), take.motion.end() - take.channel_count,
-                        take.motion.end());
-  ++held_on.frame_count;
+  hold_last_frame(held_on, take.frame_count + 1);
   motion::FeatureOptions seen;
   seen.position_sigma = options.smoothing;
   const motion::Features features = compute_features(held_on, profile, map, seen);
@@ -469,7 +475,7 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   report.ms.add("encode", watch.lap_ms());
   // Two passes: the first half of the steps pulls towards the input's own contact labels
   // (unreliable on noisy input: a jittering foot is never slow), the second towards the labels
-  // of the motion the first pass made, with a more generous speed limit.
+  // of the motion the first pass made, at relabel_speed. Each pass ends at its best step.
   OptimiseOptions pass = options.optimise;
   pass.keep_best = true;
   pass.iterations = options.optimise.iterations / 2;
@@ -539,9 +545,9 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
       const int p = profile.parents[std::size_t(j)];
       as_is[std::size_t(j)] = p == profile.left_hip || p == profile.right_hip || as_is[std::size_t(p)];
     }
-    const auto manifold_bones = to_bones(positions);
+    const auto manifold_bones = to_bones(positions), input_bones = to_bones(given);
     const KeptInput kept =
-        keep_input(relative_to_parents(to_bones(given), manifold_bones, profile.parents, as_is),
+        keep_input(relative_to_parents(input_bones, manifold_bones, profile.parents, as_is),
                    manifold_bones, J, ws.model.fps, step, options, true);
     positions = absolute_from_parents(kept.positions, manifold_bones, profile.parents, as_is);
     // Each kept bone vector at the input's own length (its median over the take, which also
@@ -550,7 +556,6 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
     // stretch one, then bends a leg to reach its ankle and turns thigh and shin (on 12 Bandai
     // validation takes the mean IK error fell from 2.7 to 0.7 mm, the MPJPE ratio 0.43 -> 0.42).
     {
-      const auto input_bones = to_bones(given);
       std::vector<double> lengths_now(static_cast<std::size_t>(N));
       for (int j = 1; j < J; ++j) {
         for (int t = 0; t < N; ++t)
@@ -593,10 +598,7 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   // resample() keeps the duration, which at the model's rate may end up to one source frame
   // short (e.g. 994 frames at 120 fps): the last frame is held to give the input's count.
   motion::BvhDocument& out = result.motion;
-  while (out.frame_count < input.frame_count) {
-    out.motion.insert(out.motion.end(), out.motion.end() - out.channel_count, out.motion.end());
-    ++out.frame_count;
-  }
+  hold_last_frame(out, input.frame_count);
   if (out.frame_count > input.frame_count) out = trim(out, 0, input.frame_count);
   out.frame_time = input.frame_time;  // written back as it was
   report.ms.add("ik", watch.lap_ms());
