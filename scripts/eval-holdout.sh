@@ -5,13 +5,15 @@
 # positions, the same measure as motion-eval --model) on every window of the held-out sets, and
 # the committed default model's on the same windows (it trained on them) for comparison.
 # Resumes a run that was stopped. Results: runs/holdout-NAME/result.json and one line on stdout.
-# Usage: [PREP_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval-holdout.sh [SETS]
+# Usage: [PREP_CONFIG=F] [AUTOENCODER_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval-holdout.sh [SETS]
 #   SETS         comma-separated, of xia, m21, cmu (default xia,m21: m21's style clips are partly
 #                derived from Xia's performers, so holding out one alone would leak the other)
 #   PREP_CONFIG  prep settings of the training takes (default configs/default-model-prep.json,
 #                the default model's; the held-out takes are always prepared with
 #                configs/prep.json, without varied copies)
-#   EPOCHS       autoencoder epochs (default autoencoder.json's)
+#   AUTOENCODER_CONFIG  the autoencoder's training settings (default configs/autoencoder.json;
+#                its data and output are redirected)
+#   EPOCHS       autoencoder epochs (default the autoencoder config's)
 #   TAG          suffix of the run's directory, runs/holdout-SETS-TAG
 # Run it in the background: nohup scripts/eval-holdout.sh > runs/holdout.log 2>&1 &
 set -euo pipefail
@@ -44,14 +46,14 @@ done
 [ ${#test[@]} -gt 0 ] || { echo "eval-holdout: nothing held out" >&2; exit 2; }
 [ -f "$dir/train.clips.bin" ] || "$bin/motion-prep" -q --config "$prep" -o "$dir/train.clips.bin" "${train[@]}"
 [ -f "$dir/test.clips.bin" ] || "$bin/motion-prep" -q -o "$dir/test.clips.bin" "${test[@]}"
-python3 - "$dir" "${EPOCHS:-}" << 'PY'
+python3 - "$dir" "${EPOCHS:-}" "${AUTOENCODER_CONFIG:-configs/autoencoder.json}" << 'PY'
 import json, sys
-d, epochs = sys.argv[1:]
-c = json.load(open("configs/autoencoder.json"))
+d, epochs, config = sys.argv[1:]
+c = json.load(open(config))
 c.update(data=f"{d}/train.clips.bin", output=f"{d}/autoencoder.ckpt")
 if epochs:
     c["epochs"] = int(epochs)
-c["comment"] = "configs/autoencoder.json with the held-out data sets left out (scripts/eval-holdout.sh)"
+c["comment"] = f"{config} with the held-out data sets left out (scripts/eval-holdout.sh)"
 json.dump(c, open(f"{d}/autoencoder.json", "w"), indent=2)
 PY
 start=$(date +%s)

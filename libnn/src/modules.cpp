@@ -69,7 +69,7 @@ template <class T>
 Autoencoder<T>::Autoencoder(const AutoencoderConfig& c)
     : config_(checked(c)),
       drop_in_(c.dropout),
-      drop_hidden_(c.dropout),
+      drop_hidden_(c.hidden_dropout),
       enc_("ae.enc", c.channels, c.hidden, c.width),
       dec_("ae.dec", c.hidden, c.channels, c.width),
       poly_("ae.dec.poly", c.hidden, 2 * c.channels, 2 * poly_half(c.width) + 1),
@@ -155,7 +155,7 @@ const Tensor<T>& Autoencoder<T>::encode(const Tensor<T>& x, bool train, Rng& rng
 
 template <class T>
 const Tensor<T>& Autoencoder<T>::decode(const Tensor<T>& h, bool train, Rng& rng) {
-  fused_ = config_.unpool == UnpoolMode::Repeat && !(train && config_.dropout > 0);
+  fused_ = config_.unpool == UnpoolMode::Repeat && !(train && config_.hidden_dropout > 0);
   if (fused_) {
     // Derived afresh unless the decoder is frozen and its weights were not handed out since
     // the last derivation (parameters() gives write access: a load or an optimizer step).

@@ -14,7 +14,7 @@ using namespace strider::nn;
 
 namespace {
 
-const AutoencoderConfig kSmall{6, 4, 3, 0.25, Activation::PReLU, UnpoolMode::Repeat};
+const AutoencoderConfig kSmall{6, 4, 3, 0.25, 0.25, Activation::PReLU, UnpoolMode::Repeat};
 
 std::string temp_path(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "strider-ckpt-test";
@@ -127,7 +127,7 @@ TEST_CASE("write the golden checkpoint (run by hand only)", "[.generate-golden]"
 TEST_CASE("training resumed from a checkpoint ends with the very weights of an uninterrupted run",
           "[nn][checkpoint]") {
   set_threads(2);
-  const AutoencoderConfig cfg{6, 8, 5, 0.25, Activation::PReLU, UnpoolMode::RandomSlot};
+  const AutoencoderConfig cfg{6, 8, 5, 0.25, 0.25, Activation::PReLU, UnpoolMode::RandomSlot};
   auto step = [](Autoencoder<float>& ae, Adam<float>& adam, Rng& rng, const Tensor<float>& x,
                  long long s) {
     auto params = ae.parameters();

@@ -20,7 +20,7 @@ TEST_CASE("composed autoencoder: gradients to every parameter and to the input",
   for (Activation act : {Activation::PReLU, Activation::ReLU}) {
     for (UnpoolMode unpool : {UnpoolMode::Repeat, UnpoolMode::RandomSlot}) {
       CAPTURE(int(act), int(unpool));
-      AutoencoderConfig cfg{5, 6, 3, 0.25, act, unpool};
+      AutoencoderConfig cfg{5, 6, 3, 0.25, 0.25, act, unpool};
       Autoencoder<double> ae(cfg);
       Rng init(1);
       ae.init(init);
@@ -63,7 +63,7 @@ TEST_CASE("composed regressor through a frozen decoder: gradients", "[nn][grad]"
   rc.widths = {5, 3, 3};
   rc.activation = Activation::PReLU;
   Regressor<double> reg(rc);
-  Autoencoder<double> ae(AutoencoderConfig{4, 4, 3, 0.25, Activation::PReLU, UnpoolMode::Repeat});
+  Autoencoder<double> ae(AutoencoderConfig{4, 4, 3, 0.25, 0.25, Activation::PReLU, UnpoolMode::Repeat});
   Rng init(3);
   reg.init(init);
   ae.init(init);
@@ -122,7 +122,7 @@ TEST_CASE("the seed's shapes and parameter counts", "[nn]") {
 namespace {
 std::vector<float> train_autoencoder(std::uint64_t seed, int steps) {
   Autoencoder<float> ae(
-      AutoencoderConfig{8, 16, 5, 0.25, Activation::PReLU, UnpoolMode::RandomSlot});
+      AutoencoderConfig{8, 16, 5, 0.25, 0.25, Activation::PReLU, UnpoolMode::RandomSlot});
   Rng rng(seed);
   ae.init(rng);
   Tensor<float> x(4, 8, 32), dy;
@@ -162,7 +162,7 @@ TEST_CASE("the polyphase decoder equals unpool + convolution, forward and backwa
     CAPTURE(width);
     // Dropout 0 so that training mode (explicit unpool + conv) and inference (polyphase) must
     // agree.
-    AutoencoderConfig cfg{5, 6, width, 0.0, Activation::PReLU, UnpoolMode::Repeat};
+    AutoencoderConfig cfg{5, 6, width, 0.0, 0.0, Activation::PReLU, UnpoolMode::Repeat};
     Autoencoder<double> ae(cfg);
     Rng rng(31);
     ae.init(rng);
@@ -189,4 +189,35 @@ TEST_CASE("the polyphase decoder equals unpool + convolution, forward and backwa
     for (std::size_t i = 0; i < dw.size(); ++i) REQUIRE(dw[i] == Approx(dw_plain[i]).margin(1e-12));
     CHECK(ae.decoder_parameters()[1]->grad == db_plain);
   }
+}
+
+TEST_CASE("the input's and the hidden units' dropout are separate rates", "[nn]") {
+  // Input dropout 0, hidden dropout 0.5: training-mode encoding is the inference encoding, and
+  // about half the unpooled hidden units are dropped (the rest doubled), so decoding differs.
+  AutoencoderConfig cfg{5, 6, 3, 0.0, 0.5, Activation::PReLU, UnpoolMode::Repeat};
+  Autoencoder<double> ae(cfg);
+  Rng rng(5);
+  ae.init(rng);
+  const auto x = random_tensor(2, 5, 8, rng);
+  const Tensor<double> trained = ae.encode(x, true, rng);
+  const Tensor<double> inferred = ae.encode(x, false, rng);
+  CHECK(trained.data == inferred.data);
+  const Tensor<double> decoded_train = ae.decode(inferred, true, rng);
+  const Tensor<double> decoded = ae.decode(inferred, false, rng);
+  double apart = 0;
+  for (std::size_t i = 0; i < decoded.data.size(); ++i)
+    apart += std::abs(decoded_train.data[i] - decoded.data[i]);
+  CHECK(apart > 1e-3);
+  // And the other way round: hidden dropout 0 decodes as inference does, input dropout 0.5
+  // changes the encoding.
+  Autoencoder<double> other(AutoencoderConfig{5, 6, 3, 0.5, 0.0, Activation::PReLU, UnpoolMode::Repeat});
+  other.init(rng);
+  const Tensor<double> h = other.encode(x, false, rng);
+  const Tensor<double> a = other.decode(h, true, rng);
+  const Tensor<double> b = other.decode(h, false, rng);
+  for (std::size_t i = 0; i < a.data.size(); ++i) CHECK(a.data[i] == Approx(b.data[i]).margin(1e-12));
+  const Tensor<double> h_train = other.encode(x, true, rng);
+  double moved = 0;
+  for (std::size_t i = 0; i < h.data.size(); ++i) moved += std::abs(h_train.data[i] - h.data[i]);
+  CHECK(moved > 1e-3);
 }

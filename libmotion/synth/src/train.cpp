@@ -59,7 +59,10 @@ const settings::Schema<TrainConfig>& train_settings() {
                 "Largest global L2 norm of the gradient; a larger one is scaled down to it "
                 "(0: no clipping). Keeps a rare extreme window from throwing the weights off")
         .number("l1", &TrainConfig::l1, 0, 100, "Weight of the mean absolute weight")
-        .number("dropout", &TrainConfig::dropout, 0, 0.95, "Dropout rate while training")
+        .number("dropout", &TrainConfig::dropout, 0, 0.95,
+                "Dropout rate while training: the encoder's input (and the regressor's layers)")
+        .number("hidden_dropout", &TrainConfig::hidden_dropout, 0, 0.95,
+                "Dropout rate while training on the decoder's unpooled hidden units")
         .number("validation_share", &TrainConfig::validation_share, 0, 0.9,
                 "Share of the takes held out for validation")
         .choice("activation", &TrainConfig::activation,
@@ -86,7 +89,13 @@ const settings::Schema<TrainConfig>& train_settings() {
 }
 
 AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels, bool inference) {
-  return {channels, c.hidden, c.width, inference ? 0.0 : c.dropout, c.activation, c.unpool};
+  return {channels,
+          c.hidden,
+          c.width,
+          inference ? 0.0 : c.dropout,
+          inference ? 0.0 : c.hidden_dropout,
+          c.activation,
+          c.unpool};
 }
 
 namespace {

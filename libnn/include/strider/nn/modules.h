@@ -34,7 +34,8 @@ inline constexpr long long kMaxParameters = 1LL << 24;
 
 struct AutoencoderConfig {
   int channels = 73, hidden = 256, width = 25;
-  double dropout = 0.25;
+  double dropout = 0.25;         // on the encoder's input, while training
+  double hidden_dropout = 0.25;  // on the decoder's unpooled hidden units, while training
   Activation activation = Activation::PReLU;
   UnpoolMode unpool = UnpoolMode::Repeat;
 };

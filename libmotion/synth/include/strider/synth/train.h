@@ -39,7 +39,8 @@ struct TrainConfig {
                             // stage: the finished model whose encoder the heads read
   int hidden = 256, width = 25;
   int epochs = 40, batch = 32, threads = 2;
-  double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, validation_share = 0.1;
+  double learning_rate = 1e-3, l1 = 0.01, dropout = 0.25, hidden_dropout = 0.25,
+         validation_share = 0.1;
   LearningRateSchedule schedule = LearningRateSchedule::constant;
   double final_learning_rate = 0;  // the cosine schedule's last step size
   // Largest global L2 norm of the gradient (all trained parameters, L1 penalty included); a
