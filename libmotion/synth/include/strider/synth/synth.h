@@ -50,7 +50,7 @@ struct SynthOptions {
   // Gaussian sigma (frames at the model's rate) of the decoded joint positions along time,
   // before IK. The decoder's output jitters from frame to frame (most of all in a swinging
   // foot, and where the constraint pass releases a planted one); mocap has no such jitter.
-  double smoothing = 1.5;
+  double smoothing = 2.0;
   double foot_smoothing = 2.5;  // the same for the four contact joints
 };
 
