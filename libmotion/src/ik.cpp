@@ -118,6 +118,30 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
     solved_at[std::size_t(s.node)] = int(solved.size());
     solved.push_back(std::move(s));
   }
+  // A joint between two points that leads to one of them alone (CMU's lowerback and LHipJoint,
+  // Xia's Neck) would otherwise keep the motion it starts from, noise and all: after the point
+  // above has turned, it turns to aim its branch's point exactly.
+  for (std::size_t k = 0, n = solved.size(); k < n; ++k)
+    for (std::size_t c = 0; c < solved[k].children.size(); ++c) {
+      const std::vector<int> path = solved[k].paths[c];  // a copy: `solved` grows below
+      if (path.size() < 2) continue;
+      const int between = path.front();
+      if (solved_at[std::size_t(between)] >= 0 ||
+          !std::any_of(skeleton.joints[std::size_t(between)].channels.begin(),
+                       skeleton.joints[std::size_t(between)].channels.end(),
+                       [](Channel ch) { return !is_position(ch); }))
+        continue;
+      bool alone = true;
+      for (std::size_t o = 0; o < solved[k].children.size(); ++o)
+        if (o != c && solved[k].paths[o].front() == between) alone = false;
+      if (!alone) continue;
+      Solved s;
+      s.node = between;
+      s.children = {solved[k].children[c]};  // before the push_back below
+      s.paths = {std::vector<int>(path.begin() + 1, path.end())};
+      solved_at[std::size_t(between)] = int(solved.size());
+      solved.push_back(std::move(s));
+    }
 
   // Legs: the hip point whose one child is the knee whose one child is the ankle. The hip's
   // turn aims the thigh not at the knee's target but at the knee that lets the shin, at its

@@ -1,5 +1,8 @@
 // The profile of any humanoid skeleton from its mapping (features.h humanoid_profile).
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "strider/motion/features.h"
 #include "strider/motion/kinematics.h"
@@ -18,14 +21,76 @@ constexpr double kClavicleInward = 0.75;  // clavicle from the shoulder joint to
 constexpr double kClavicleBelow = 0.04;   // clavicle below the shoulder joints, of the leg
 constexpr double kNeckBelowHead = 0.15;   // neck below the head joint, of the leg length
 constexpr double kChestUpTheSpine = 0.6;  // chest from the spine towards the neck
+// Where the spine, chest and neck points sit along the chain from the hips to the head joint,
+// as shares of its length: the Bandai skeleton's (15.7, 24.7 and 41.0 of 47.6 cm). Rigs place
+// their spine joints very differently (Xia's and CMU's first spine joint sits on the hips, their
+// neck joint on the chest), so the names alone give the features torso points up to 18 cm from
+// where the model learnt them; the chain's joints nearest these places are taken instead.
+constexpr std::array<double, 3> kTorsoShares = {0.331, 0.520, 0.864};
 
 using Bone = HumanBone;
+
+// The three joints strictly between `hips` and `head` (on head's chain of parents) that sit
+// nearest kTorsoShares of the chain's length, in order, at distinct places (of joints at one
+// place, the upper one: the others' siblings hang from it), the chest's at or above where the
+// arms branch off; empty when there are not three such places.
+std::vector<int> torso_joints(const BvhDocument& doc, const std::vector<vec3>& position, int hips,
+                              int head, std::array<int, 2> arms) {
+  std::vector<int> chain;  // hips' child ... head, top down
+  for (int n = head; n != hips; n = doc.joints[std::size_t(n)].parent) {
+    if (n < 0) return {};
+    chain.push_back(n);
+  }
+  std::reverse(chain.begin(), chain.end());
+  std::vector<double> along(chain.size());
+  double total = 0;
+  vec3 last = position[std::size_t(hips)];
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    total += length(position[std::size_t(chain[i])] - last);
+    along[i] = total;
+    last = position[std::size_t(chain[i])];
+  }
+  if (!(total > 0)) return {};
+  std::vector<int> candidates;  // indices into chain, the head excluded
+  for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+    const double before = candidates.empty() ? 0 : along[std::size_t(candidates.back())];
+    if (along[i] - before > 1e-3 * total) candidates.push_back(int(i));
+  }
+  // A place on the head itself is no torso point either.
+  while (!candidates.empty() && along.back() - along[std::size_t(candidates.back())] <= 1e-3 * total)
+    candidates.pop_back();
+  // The chest point carries the clavicles: it must be above both arms' chains.
+  auto above_arms = [&](std::size_t i) {
+    for (int arm : arms) {
+      int n = arm;
+      while (n >= 0 && n != chain[i]) n = doc.joints[std::size_t(n)].parent;
+      if (n < 0) return false;
+    }
+    return true;
+  };
+  const std::size_t m = candidates.size();
+  if (m < 3) return {};
+  double best = std::numeric_limits<double>::infinity();
+  std::array<std::size_t, 3> pick{};
+  auto cost = [&](std::size_t c, int k) {
+    return std::fabs(along[std::size_t(candidates[c])] / total - kTorsoShares[std::size_t(k)]);
+  };
+  for (std::size_t a = 0; a < m; ++a)
+    for (std::size_t b = a + 1; b < m; ++b)
+      for (std::size_t c = b + 1; c < m; ++c)
+        if (const double e = cost(a, 0) + cost(b, 1) + cost(c, 2);
+            e < best && above_arms(std::size_t(candidates[b])))
+          best = e, pick = {a, b, c};
+  if (!std::isfinite(best)) return {};
+  return {chain[std::size_t(candidates[pick[0]])], chain[std::size_t(candidates[pick[1]])],
+          chain[std::size_t(candidates[pick[2]])]};
+}
 
 }  // namespace
 
 SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
                                  const std::string& source) {
-  const auto bones = resolve_bones(map, doc, source);
+  auto bones = resolve_bones(map, doc, source);
   auto node = [&](Bone b) { return bones[static_cast<std::size_t>(b)]; };
   // The shared order of the 21 points (features.h), by role; the chest point is the upper
   // chest where there is one.
@@ -48,6 +113,18 @@ SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
     rest.frame_count = 1;
     rest.motion.assign(std::size_t(doc.channel_count), 0.0);
     forward_kinematics_frame(rest, 0, rotation.data(), position.data());
+  }
+  // Where the mapping names a spine, a chest and a neck, the torso's points are the joints at
+  // the places of kTorsoShares along the spine, whatever their names.
+  const bool torso_mapped = node(Bone::Spine) >= 0 && node(chest) >= 0 && node(Bone::Neck) >= 0;
+  if (const auto t = torso_mapped ? torso_joints(doc, position, node(Bone::Hips), node(Bone::Head),
+                                                 {node(Bone::LeftUpperArm), node(Bone::RightUpperArm)})
+                                  : std::vector<int>{};
+      !t.empty()) {
+    bones[static_cast<std::size_t>(Bone::Spine)] = t[0];
+    bones[static_cast<std::size_t>(Bone::Chest)] = t[1];
+    bones[static_cast<std::size_t>(Bone::UpperChest)] = t[1];
+    bones[static_cast<std::size_t>(Bone::Neck)] = t[2];
   }
   auto at = [&](Bone b) { return position[std::size_t(node(b))]; };
   const vec3 up = direction(map.up), forward = direction(map.forward);

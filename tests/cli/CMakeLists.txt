@@ -119,7 +119,7 @@ cli_test(motion-prep_no_input "${prep} -o ${work}/x.bin" "^error: INPUT and --ou
 cli_test(motion-prep_bad_config "${prep} --config ${work}/bad_prep.json -o ${work}/x.bin ${golden}"
   "^error: .*bad_prep\.json: unknown key 'strid' in the prep config \\(fps, window, stride, [^\n]*\\)\nexit code: 1\n")
 cli_test(motion-prep_misfit "${prep} --skeleton cmu -o ${work}/x.bin ${golden}/dataset-2_run_normal_001.bvh"
-  "\nerror: [^\n]*dataset-2_run_normal_001[.]bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2, LeftCollar, [^\n]*RightToe\nexit code: 1\n")
+  "\nerror: [^\n]*dataset-2_run_normal_001[.]bvh: does not fit skeleton profile 'cmu': no joint Chest2, LeftCollar, [^\n]*RightToe\nexit code: 1\n")
 cli_test(motion-prep_missing_input "${prep} -o ${work}/x.bin ${work}/nowhere" "^error: .*nowhere: no such file or directory\nexit code: 1\n")
 # Sharded preparation: shards 0/3, 1/3, 2/3 of three golden takes, merged in another order, give
 # the file of one run over all three, byte for byte.

@@ -65,7 +65,7 @@ TEST_CASE("skeleton profiles load, give 73 channels and name what a file lacks",
   CHECK_THROWS_WITH(
       map_profile(cmu, doc, "run.bvh"),
       Catch::StartsWith(
-          "run.bvh: does not fit skeleton profile 'cmu': no joint lowerback, Chest2,"));
+          "run.bvh: does not fit skeleton profile 'cmu': no joint Chest2, LeftCollar,"));
   CHECK(profile_mirror_pairs(bandai).size() == 8);
   CHECK(profile_mirror_pairs(cmu).size() == 8);
 }

@@ -114,3 +114,35 @@ TEST_CASE("profiles: a take no profile fits is seen through its mapping, a non-h
       "odd.bvh");
   CHECK_THROWS_AS(profile_for_doc(odd, "odd.bvh", {"", kProfiles, nullptr, 0.801}), HumanoidError);
 }
+
+TEST_CASE("profiles: the torso points are the spine joints at the canonical places, not names",
+          "[profile][data]") {
+  // Xia's rig puts LowerBack on the hips and Neck on Spine1: by name the spine point would sit
+  // on the hips and the neck point on the chest. By place (shares 0.331, 0.520, 0.864 of the
+  // hips-to-head chain, 0 / 11.5 / 23.1 / 23.1 / 33.0 / 43.0 cm on it) they are Spine, Spine1
+  // and Neck1.
+  const auto xia = read_bvh_file((test::data_dir() / "other-skeletons/xia/neutral_01_000.bvh").string());
+  const auto map = detect_humanoid(xia, "xia");
+  CHECK(map[HumanBone::Spine] == "LowerBack");
+  CHECK(map[HumanBone::Neck] == "Neck");
+  const auto p = humanoid_profile(map, xia, "xia");
+  CHECK(p.joints[1] == "Spine");
+  CHECK(p.joints[2] == "Spine1");
+  CHECK(p.joints[3] == "Neck1");
+  CHECK(p.joints[4] == "Head");
+  CHECK(p.anchors.empty());
+  // The take fits onto itself through the new points.
+  const auto m = map_profile(p, xia, "xia");
+  const auto x = profile_positions(xia, p, m, 1);
+  const int frames = std::min(xia.frame_count, 60);
+  const auto fit = fit_positions(xia, p, std::vector<vec3>(x.begin(), x.begin() + frames * 21),
+                                 frames, xia.frame_time);
+  CHECK(fit.max_error_m < 1e-6);
+  // m21's Spine, Spine1 and Neck1 already sit near those places (0.27, 0.54, 0.78): unchanged.
+  const auto m21 = read_bvh_file((test::data_dir() / "other-skeletons/m21/content_walk.bvh").string());
+  const auto q = humanoid_profile(detect_humanoid(m21, "m21"), m21, "m21");
+  CHECK(q.joints[1] == "Spine");
+  CHECK(q.joints[2] == "Spine1");
+  CHECK(q.joints[3] == "Neck1");
+  // A mapping that leaves the chest out keeps its virtual chest (the previous test).
+}
