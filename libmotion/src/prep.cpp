@@ -85,6 +85,10 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .number("hips_shift_m", &PrepConfig::hips_shift_m, 0, 0.3,
                 "Varied copies also move the hips joint along the pelvis, towards the spine or "
                 "away, by up to this (m, canonical body; 0: as it is)")
+        .number("shoulder_jitter", &PrepConfig::shoulder_jitter, 0, 3,
+                "Varied copies also scale the bones from the chest to the clavicle and from the "
+                "clavicle to the shoulder by up to 1 + this, or its inverse (0: as "
+                "proportion_jitter makes them)")
         .number("canonical_leg_length_m", &PrepConfig::canonical_leg_length_m, 0, 10,
                 "Every body is scaled so its legs (hip to ankle) have this length (m; 0: as "
                 "they are)")
@@ -261,6 +265,16 @@ std::vector<double> bone_length_factors(const SkeletonProfile& profile, double s
     factors[j] = partner[j] >= 0 && std::size_t(partner[j]) < j ? factors[std::size_t(partner[j])] : f;
   }
   return factors;
+}
+
+std::array<double, 2> shoulder_factors(double spread, int take, int copy) {
+  if (!(spread >= 0 && spread <= 3))
+    throw std::invalid_argument("the shoulder spread must be in [0, 3]");
+  SplitMix64 rng(0x73686f756c646572ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                 std::uint64_t(std::uint32_t(copy)));
+  const double span = std::log1p(spread);
+  const double inner = std::exp(rng.uniform(-span, span));
+  return {inner, std::exp(rng.uniform(-span, span))};
 }
 
 BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& profile,
@@ -448,9 +462,14 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
                         int copy) {
-  BvhDocument varied =
-      with_bone_lengths(doc, profile, joint_map,
-                        bone_length_factors(profile, config.proportion_jitter, take, copy));
+  auto factors = bone_length_factors(profile, config.proportion_jitter, take, copy);
+  if (config.shoulder_jitter > 0 && factors.size() == kSharedPoints) {
+    // The shared order's clavicles (5, 9) hang from the chest, the shoulders (6, 10) from them.
+    const auto [inner, outer] = shoulder_factors(config.shoulder_jitter, take, copy);
+    factors[5] *= inner, factors[9] *= inner;
+    factors[6] *= outer, factors[10] *= outer;
+  }
+  BvhDocument varied = with_bone_lengths(doc, profile, joint_map, factors);
   if (config.placement_jitter_deg > 0)
     varied = with_placements(
         varied, profile, joint_map,

@@ -319,3 +319,36 @@ TEST_CASE("a shifted hips joint moves along the pelvis alone, every other point 
   CHECK(std::abs(hips_shift_draw(0.1, 4, 1)) <= 0.1);
   CHECK_THROWS_WITH(hips_shift_draw(0.5, 4, 1), Catch::Contains("[0, 0.3] m"));
 }
+
+TEST_CASE("shoulder augmentation: the shoulders' two bones scale by their seeded factors alone",
+          "[prep][data]") {
+  const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const auto profile = detect_profile(doc, "walk", kConfigs + "/skeletons");
+  const auto map = map_profile(profile, doc, "walk");
+  PrepConfig config;
+  config.proportion_jitter = 0;  // every other bone as it is
+  config.shoulder_jitter = 1;
+  const auto [inner, outer] = shoulder_factors(1, 3, 1);
+  CHECK(inner >= 0.5 - 1e-12);
+  CHECK(inner <= 2 + 1e-12);
+  CHECK(outer >= 0.5 - 1e-12);
+  CHECK(outer <= 2 + 1e-12);
+  CHECK(std::abs(std::log(inner)) + std::abs(std::log(outer)) > 0.01);  // something changes
+  const auto varied = varied_take(doc, profile, map, config, 3, 1);
+  const auto a = profile_positions(doc, profile, map, 1), b = profile_positions(varied, profile, map, 1);
+  const std::size_t J = profile.joints.size();
+  auto bone = [&](const std::vector<vec3>& x, int f, int j) {
+    return length(x[std::size_t(f) * J + std::size_t(j)] -
+                  x[std::size_t(f) * J + std::size_t(profile.parents[std::size_t(j)])]);
+  };
+  for (int f : {0, doc.frame_count - 1})
+    for (int j = 1; j < int(J); ++j) {
+      INFO(profile.joints[std::size_t(j)] << " frame " << f);
+      const double factor = j == 5 || j == 9 ? inner : j == 6 || j == 10 ? outer : 1.0;
+      CHECK(bone(b, f, j) == Approx(factor * bone(a, f, j)).epsilon(1e-9));
+    }
+  CHECK(shoulder_factors(1, 3, 1) == shoulder_factors(1, 3, 1));
+  CHECK(shoulder_factors(1, 3, 2) != shoulder_factors(1, 3, 1));
+  CHECK(shoulder_factors(0, 3, 1) == std::array<double, 2>{1, 1});
+  CHECK_THROWS_WITH(shoulder_factors(4, 3, 1), Catch::Contains("[0, 3]"));
+}

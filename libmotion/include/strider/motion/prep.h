@@ -1,6 +1,7 @@
 #pragma once
 // motion-prep's work: BVH takes -> resampled features -> windows (and mirrored windows) with
 // labels from the file names -> normalisation statistics -> a clip set.
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ struct PrepConfig {
   // amount in [-hips_shift_m, hips_shift_m] (with_hips_shift): rigs put the hips joint from level
   // with the hip sockets (Bandai: 2 cm above) to 12 cm above them (CMU, Xia, m21). 0: as it is.
   double hips_shift_m = 0;
+  // Each varied copy also scales the two bones that place each shoulder joint (chest to
+  // clavicle, clavicle to shoulder) by factors of shoulder_factors with this spread: rigs put the
+  // shoulder joints 10 cm (Bandai) to 21 cm (Xia, m21, CMU) from the midline, and up to 10 cm
+  // lower on the chest, far beyond proportion_jitter. 0: as proportion_jitter makes them.
+  double shoulder_jitter = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -97,6 +103,12 @@ SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source
 std::vector<double> bone_length_factors(const SkeletonProfile& profile, double spread, int take,
                                         int copy);
 
+// Seeded factors for the shoulder augmentation (PrepConfig::shoulder_jitter): {chest to
+// clavicle, clavicle to shoulder}, each log-uniform in [1 / (1 + spread), 1 + spread], one pair
+// for both sides, from a SplitMix64 stream of its own seeded from (take, copy). Throws
+// std::invalid_argument for a spread outside [0, 3].
+std::array<double, 2> shoulder_factors(double spread, int take, int copy);
+
 // The take with the profile's bones scaled: factors[j] scales every node on the chain from
 // point j's parent (exclusive) down to point j (their OFFSETs and position channels,
 // scale_joint_lengths), and the nodes from the root down to the hips point scale by the change
@@ -139,7 +151,8 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
                             const std::vector<int>& joint_map, double metres);
 
 // Copy `copy` (>= 1) of take number `take` as the augmentation makes it: with_bone_lengths
-// (config.proportion_jitter), then with_placements (config.placement_jitter_deg) and
+// (config.proportion_jitter, the shoulders' bones also by shoulder_factors where
+// config.shoulder_jitter is on), then with_placements (config.placement_jitter_deg) and
 // with_hips_shift (config.hips_shift_m) where those are on; the same draws on every machine.
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
