@@ -29,6 +29,12 @@ std::vector<int> path_between(const BvhDocument& doc, int top, int bottom) {
   return path;
 }
 
+// Whether any of the joint's channels is one `pred` accepts.
+template <class Pred>
+bool any_channel(const BvhJoint& joint, Pred pred) {
+  return std::any_of(joint.channels.begin(), joint.channels.end(), pred);
+}
+
 // Position of the path's last node in the frame of the node above the path's first, and the
 // rotation of that frame composed with the rotations of the path's nodes but the last, given
 // the local transforms in `row`.
@@ -90,8 +96,7 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   std::vector<int> to_hips = path_between(skeleton, -1, map[0]);
   int mover = -1;
   for (int n : to_hips)
-    if (std::any_of(skeleton.joints[std::size_t(n)].channels.begin(),
-                    skeleton.joints[std::size_t(n)].channels.end(), is_position)) {
+    if (any_channel(skeleton.joints[std::size_t(n)], is_position)) {
       mover = n;
       break;
     }
@@ -126,18 +131,17 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
       const std::vector<int> path = solved[k].paths[c];  // a copy: `solved` grows below
       if (path.size() < 2) continue;
       const int between = path.front();
-      if (solved_at[std::size_t(between)] >= 0 ||
-          !std::any_of(skeleton.joints[std::size_t(between)].channels.begin(),
-                       skeleton.joints[std::size_t(between)].channels.end(),
+      const auto& paths = solved[k].paths;
+      const bool alone = std::count_if(paths.begin(), paths.end(), [&](const auto& other) {
+                           return other.front() == between;
+                         }) == 1;
+      if (!alone || solved_at[std::size_t(between)] >= 0 ||
+          !any_channel(skeleton.joints[std::size_t(between)],
                        [](Channel ch) { return !is_position(ch); }))
         continue;
-      bool alone = true;
-      for (std::size_t o = 0; o < solved[k].children.size(); ++o)
-        if (o != c && solved[k].paths[o].front() == between) alone = false;
-      if (!alone) continue;
       Solved s;
       s.node = between;
-      s.children = {solved[k].children[c]};  // before the push_back below
+      s.children = {solved[k].children[c]};
       s.paths = {std::vector<int>(path.begin() + 1, path.end())};
       solved_at[std::size_t(between)] = int(solved.size());
       solved.push_back(std::move(s));

@@ -273,8 +273,8 @@ std::array<double, 2> shoulder_factors(double spread, int take, int copy) {
   SplitMix64 rng(0x73686f756c646572ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
                  std::uint64_t(std::uint32_t(copy)));
   const double span = std::log1p(spread);
-  const double inner = std::exp(rng.uniform(-span, span));
-  return {inner, std::exp(rng.uniform(-span, span))};
+  // A braced list is evaluated left to right: inner first.
+  return {std::exp(rng.uniform(-span, span)), std::exp(rng.uniform(-span, span))};
 }
 
 BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& profile,
@@ -463,11 +463,13 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
                         int copy) {
   auto factors = bone_length_factors(profile, config.proportion_jitter, take, copy);
-  if (config.shoulder_jitter > 0 && factors.size() == kSharedPoints) {
-    // The shared order's clavicles (5, 9) hang from the chest, the shoulders (6, 10) from them.
+  if (config.shoulder_jitter > 0) {
+    // Each shoulder joint's bone hangs from its clavicle's, which hangs from the chest.
     const auto [inner, outer] = shoulder_factors(config.shoulder_jitter, take, copy);
-    factors[5] *= inner, factors[9] *= inner;
-    factors[6] *= outer, factors[10] *= outer;
+    for (int shoulder : {profile.left_shoulder, profile.right_shoulder}) {
+      factors[std::size_t(shoulder)] *= outer;
+      factors[std::size_t(profile.parents[std::size_t(shoulder)])] *= inner;
+    }
   }
   BvhDocument varied = with_bone_lengths(doc, profile, joint_map, factors);
   if (config.placement_jitter_deg > 0)

@@ -75,12 +75,13 @@ std::vector<int> torso_joints(const BvhDocument& doc, const std::vector<vec3>& p
   auto cost = [&](std::size_t c, int k) {
     return std::fabs(along[std::size_t(candidates[c])] / total - kTorsoShares[std::size_t(k)]);
   };
-  for (std::size_t a = 0; a < m; ++a)
-    for (std::size_t b = a + 1; b < m; ++b)
+  for (std::size_t b = 1; b + 1 < m; ++b) {
+    if (!above_arms(std::size_t(candidates[b]))) continue;
+    for (std::size_t a = 0; a < b; ++a)
       for (std::size_t c = b + 1; c < m; ++c)
-        if (const double e = cost(a, 0) + cost(b, 1) + cost(c, 2);
-            e < best && above_arms(std::size_t(candidates[b])))
+        if (const double e = cost(a, 0) + cost(b, 1) + cost(c, 2); e < best)
           best = e, pick = {a, b, c};
+  }
   if (!std::isfinite(best)) return {};
   return {chain[std::size_t(candidates[pick[0]])], chain[std::size_t(candidates[pick[1]])],
           chain[std::size_t(candidates[pick[2]])]};

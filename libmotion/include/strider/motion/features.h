@@ -130,11 +130,11 @@ double leg_length_m(const BvhDocument& doc, const SkeletonProfile& profile,
 // chest and a neck, those three points are instead the joints between the hips and the head
 // nearest 0.331, 0.520 and 0.864 of that chain's length (the Bandai skeleton's places), at
 // distinct places, the chest's above both arms: rigs that put their first spine joint on the
-// hips or their neck joint on the chest then give the torso points the model knows. A role the mapping leaves out is a
-// point fixed to the nearest joint above it at the place such joints have on a typical body,
-// measured in the document's first frame: a toe ahead of and below the ankle, a clavicle
-// between the shoulder joint and the body's middle, a neck between the chest and the head, a
-// chest up the spine. Throws HumanoidError as resolve_bones.
+// hips or their neck joint on the chest then give the torso points the model knows. A role the
+// mapping leaves out is a point fixed to the nearest joint above it at the place such joints
+// have on a typical body, measured in the document's first frame: a toe ahead of and below the
+// ankle, a clavicle between the shoulder joint and the body's middle, a neck between the chest
+// and the head, a chest up the spine. Throws HumanoidError as resolve_bones.
 SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
                                  const std::string& source);
 
