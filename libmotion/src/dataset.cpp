@@ -1,9 +1,13 @@
 #include "strider/motion/dataset.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include "strider/common/random.h"
+#include "strider/motion/rotation.h"
 
 namespace strider::motion {
 
@@ -117,6 +121,69 @@ void denormalise(Window& w, const Normalisation& n) {
       float& v = w.values[std::size_t(c) * w.frames + t];
       v = float(v * n.std[std::size_t(c)] + n.mean[std::size_t(c)]);
     }
+}
+
+void corrupt_window(Window& w, const std::vector<int>& parents, const Corruption& c) {
+  check_corruption(c);
+  const int J = int(parents.size());
+  if (J < 1 || w.channels != FeatureLayout(J).channels ||
+      w.values.size() != std::size_t(w.channels) * std::size_t(w.frames) ||
+      w.mask.size() != std::size_t(w.frames))
+    throw std::invalid_argument("corrupt_window: the window is not the layout of " +
+                                std::to_string(J) + " joints");
+  if (parents[0] != -1)
+    throw std::invalid_argument("corrupt_window: the first joint must have no parent");
+  // below[j]: the joints whose chain to the first passes through j.
+  std::vector<std::vector<int>> below(static_cast<std::size_t>(J));
+  for (int k = 1; k < J; ++k) {
+    if (parents[std::size_t(k)] < 0 || parents[std::size_t(k)] >= k)
+      throw std::invalid_argument("corrupt_window: parents must come before their children");
+    for (int a = parents[std::size_t(k)]; a >= 0; a = parents[std::size_t(a)])
+      below[std::size_t(a)].push_back(k);
+  }
+  std::vector<int> turning;
+  for (int j = 1; j < J; ++j)
+    if (!below[std::size_t(j)].empty()) turning.push_back(j);
+  std::vector<int> real;
+  for (int t = 0; t < w.frames; ++t)
+    if (w.mask[std::size_t(t)] > 0) real.push_back(t);
+  if (turning.empty() || real.empty()) return;
+
+  const FeatureLayout layout(J);
+  auto value = [&](int channel, int t) -> float& {
+    return w.values[std::size_t(channel) * std::size_t(w.frames) + std::size_t(t)];
+  };
+  auto get = [&](int t, int j) {
+    const int x = layout.position(j);
+    return vec3{value(x, t), value(x + 1, t), value(x + 2, t)};
+  };
+  auto turn_below = [&](int t, int j, const mat3& r) {
+    const vec3 pivot = get(t, j);
+    for (int k : below[std::size_t(j)]) {
+      const vec3 p = pivot + r * (get(t, k) - pivot);
+      const int x = layout.position(k);
+      value(x, t) = float(p.x), value(x + 1, t) = float(p.y), value(x + 2, t) = float(p.z);
+    }
+  };
+  SplitMix64 rng(c.seed);
+  const double sigma = deg_to_rad(c.noise_degrees);
+  if (sigma > 0)
+    for (int t : real)
+      for (int j : turning) {
+        const std::array<double, 3> angles = {sigma * rng.normal(), sigma * rng.normal(),
+                                              sigma * rng.normal()};
+        turn_below(t, j, mat3_from_euler(EulerOrder::XYZ, angles));
+      }
+  const int spikes =
+      std::min(int(real.size()), int(std::lround(c.spike_share * double(real.size()))));
+  const double spike = deg_to_rad(c.spike_degrees);
+  for (int i = 0; i < spikes; ++i) {  // a partial Fisher-Yates shuffle: distinct frames
+    std::swap(real[std::size_t(i)], real[std::size_t(i) + rng.below(real.size() - std::size_t(i))]);
+    const int j = turning[rng.below(turning.size())];
+    std::array<double, 3> angles{};
+    for (double& a : angles) a = rng.uniform() < 0.5 ? -spike : spike;
+    turn_below(real[std::size_t(i)], j, mat3_from_euler(EulerOrder::XYZ, angles));
+  }
 }
 
 }  // namespace strider::motion

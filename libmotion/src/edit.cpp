@@ -334,12 +334,16 @@ BvhDocument smooth_rotations(const BvhDocument& doc, double sigma_frames, double
   return out;
 }
 
-BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
+void check_corruption(const Corruption& c) {
   if (!std::isfinite(c.noise_degrees) || c.noise_degrees < 0 || c.noise_degrees > 1e6 ||
       !std::isfinite(c.spike_degrees) || c.spike_degrees < 0 || c.spike_degrees > 1e6 ||
       !(c.spike_share >= 0 && c.spike_share <= 1))
     throw std::invalid_argument(
         "corruption needs finite noise and spike degrees in [0, 1e6] and a spike share in [0, 1]");
+}
+
+BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
+  check_corruption(c);
   BvhDocument out = doc;
   SplitMix64 rng(c.seed);  // a stream fixed by its definition on every machine
   std::vector<int>

@@ -63,3 +63,105 @@ TEST_CASE("normalisation: shared position std, own root stds, contacts 0.5/0.5, 
   for (std::size_t i = 0; i < w.values.size(); ++i)
     REQUIRE(w.values[i] == Approx(windows[0].values[i]).margin(1e-5));
 }
+
+namespace {
+double direction_change_deg(vec3 a0, vec3 b0, vec3 a1, vec3 b1) {
+  const vec3 u = b0 - a0, v = b1 - a1;
+  const double c = dot(u, v) / (length(u) * length(v));
+  return rad_to_deg(std::acos(std::clamp(c, -1.0, 1.0)));
+}
+vec3 point_at(const Window& w, int j, int t) {
+  const int x = FeatureLayout(21).position(j);
+  auto v = [&](int c) { return double(w.values[std::size_t(c) * std::size_t(w.frames) + t]); };
+  return {v(x), v(x + 1), v(x + 2)};
+}
+}  // namespace
+
+TEST_CASE("corrupt_window: the take's corruption as the features see it", "[dataset][data]") {
+  const auto f = walk_features("dataset-2_walk_normal_013.bvh");
+  const Window clean = make_windows(f, 0).front();  // 240 real frames
+  const std::vector<int> parents(kSharedParents.begin(), kSharedParents.end());
+  const FeatureLayout layout(21);
+  auto corrupted = [&](Corruption c) {
+    Window w = clean;
+    corrupt_window(w, parents, c);
+    return w;
+  };
+
+  SECTION("nothing to do leaves the window as it is") {
+    CHECK(corrupted({0, 0, 30, 7, false}).values == clean.values);
+  }
+  SECTION("rotations about the points: bone lengths kept, the first joint's children fixed") {
+    const Window w = corrupted({3, 0.02, 30, 7, false});
+    double moved = 0;
+    for (int t = 0; t < 240; ++t) {
+      for (int j = 1; j < 21; ++j) {
+        const int p = parents[std::size_t(j)];
+        const double before = length(point_at(clean, j, t) - point_at(clean, p, t)),
+                     after = length(point_at(w, j, t) - point_at(w, p, t));
+        CHECK(after == Approx(before).margin(2e-6));
+        if (p == 0) CHECK(length(point_at(w, j, t) - point_at(clean, j, t)) < 1e-6);
+        moved += length(point_at(w, j, t) - point_at(clean, j, t));
+      }
+      CHECK(length(point_at(w, 0, t) - point_at(clean, 0, t)) == 0);
+    }
+    CHECK(moved > 0.001 * 240);
+    // Reference point, trajectory and contacts untouched.
+    for (int c = 0; c < 3; ++c)
+      for (int t = 0; t < 240; ++t)
+        CHECK(w.values[std::size_t(c) * 240 + t] == clean.values[std::size_t(c) * 240 + t]);
+    for (int c = layout.trajectory(); c < layout.channels; ++c)
+      for (int t = 0; t < 240; ++t)
+        CHECK(w.values[std::size_t(c) * 240 + t] == clean.values[std::size_t(c) * 240 + t]);
+  }
+  SECTION("noise of 3 degrees turns a bone of one joint by the Rayleigh mean 3.76 degrees") {
+    // The spine point turns the chest about itself alone: Euler angles of sigma 3 degrees each
+    // turn a direction by sigma sqrt(pi / 2) = 3.76 degrees on average (two axes across it).
+    const Window w = corrupted({3, 0, 30, 11, false});
+    double sum = 0;
+    for (int t = 0; t < 240; ++t)
+      sum += direction_change_deg(point_at(clean, 1, t), point_at(clean, 2, t), point_at(w, 1, t),
+                                  point_at(w, 2, t));
+    CHECK(sum / 240 == Approx(3.76).margin(0.4));
+  }
+  SECTION("spikes: round(share x real frames) frames, each one joint turned by about 30 degrees") {
+    const Window w = corrupted({0, 0.02, 30, 5, false});  // 240 x 0.02 = 4.8: 5 frames
+    int frames = 0;
+    for (int t = 0; t < 240; ++t) {
+      double largest = 0;
+      for (int j = 1; j < 21; ++j)
+        largest = std::max(largest, direction_change_deg(point_at(clean, parents[std::size_t(j)], t),
+                                                         point_at(clean, j, t),
+                                                         point_at(w, parents[std::size_t(j)], t),
+                                                         point_at(w, j, t)));
+      if (largest > 1e-3) {
+        ++frames;
+        CHECK(largest > 20);
+        CHECK(largest < 80);
+      }
+    }
+    CHECK(frames == 5);
+  }
+  SECTION("seeded: one seed, one window; another seed, another") {
+    CHECK(corrupted({3, 0.02, 30, 9, false}).values == corrupted({3, 0.02, 30, 9, false}).values);
+    CHECK(corrupted({3, 0.02, 30, 9, false}).values != corrupted({3, 0.02, 30, 10, false}).values);
+  }
+  SECTION("padding is left alone") {
+    Window w = clean;
+    std::fill(w.mask.begin() + 200, w.mask.end(), 0.f);
+    corrupt_window(w, parents, {3, 0.02, 30, 3, false});
+    for (int c = 0; c < layout.channels; ++c)
+      for (int t = 200; t < 240; ++t)
+        CHECK(w.values[std::size_t(c) * 240 + t] == clean.values[std::size_t(c) * 240 + t]);
+  }
+  SECTION("errors") {
+    Window w = clean;
+    CHECK_THROWS_AS(corrupt_window(w, {-1, 0, 1}, {}), std::invalid_argument);  // 3 joints
+    auto bad = parents;
+    bad[5] = 7;  // a parent after its child
+    CHECK_THROWS_AS(corrupt_window(w, bad, {}), std::invalid_argument);
+    CHECK_THROWS_AS(corrupt_window(w, parents, {-1, 0.02, 30, 1, false}), std::invalid_argument);
+    CHECK_THROWS_AS(corrupt_window(w, parents, {3, 1.5, 30, 1, false}), std::invalid_argument);
+    CHECK(w.values == clean.values);
+  }
+}

@@ -52,12 +52,13 @@ std::string clips() {
 // An autoencoder config: the default network, batch 5 (18 training windows: batches of 5, 5, 5
 // and 3, so the last one splits 1 + 2 over two ranks), random unpooling and dropout on, so every
 // random draw of the layers is shared out.
-std::string config(const std::string& name, int epochs, int threads = 1) {
+std::string config(const std::string& name, int epochs, int threads = 1,
+                   const std::string& more = "") {
   const auto data = clips(), path = (kWork / (name + ".json")).string();
   std::ofstream(path) << "{\"stage\": \"autoencoder\", \"data\": \"" << data << "\", \"output\": \""
                       << (kWork / (name + ".ckpt")).string() << "\", \"epochs\": " << epochs
                       << ", \"batch\": 5, \"threads\": " << threads
-                      << ", \"seed\": 7, \"unpool\": \"random\"}";
+                      << ", \"seed\": 7, \"unpool\": \"random\"" << more << "}";
   return path;
 }
 
@@ -121,6 +122,17 @@ TEST_CASE("2 ranks with a global batch B train the weights of one process with b
   // A fixed rank and thread count gives the same weights, bit for bit, run after run.
   REQUIRE(sh(train(2, config("again", 13))) == 0);
   CHECK(same_weights(ckpt("two"), ckpt("again")));
+}
+
+TEST_CASE("under the denoising objective 2 ranks train the weights of one process", "[mpi]") {
+  // Each rank corrupts its own windows, drawing for the whole batch: half of the windows, 5
+  // epochs (20 steps), the parts of the last batch of 3 split 1 + 2.
+  const std::string denoising = ", \"corrupt_share\": 0.5, \"corrupt_spike_share\": 0.05";
+  REQUIRE(sh(train(0, config("denoise-one", 5, 1, denoising))) == 0);
+  REQUIRE(sh(train(2, config("denoise-two", 5, 1, denoising))) == 0);
+  CHECK(max_difference(ckpt("denoise-one"), ckpt("denoise-two")) < 2e-5);
+  REQUIRE(sh(train(0, config("plain", 5))) == 0);
+  CHECK(max_difference(ckpt("denoise-one"), ckpt("plain")) > 100 * 2e-5);
 }
 
 TEST_CASE("a 2-rank run killed after a checkpoint resumes, on 2 ranks or 1, to an unbroken run",

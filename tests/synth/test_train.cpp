@@ -122,6 +122,37 @@ TEST_CASE("a run stopped and resumed ends with the weights of an uninterrupted r
                     Catch::Contains("is not a finished model"));
 }
 
+TEST_CASE("the denoising objective: corrupted windows in, the clean ones compared, resumable",
+          "[train][data]") {
+  const auto data = golden_clips();
+  auto config = [&](const char* name, double share) {
+    auto c = small(data, (kWork / name).string());
+    c.epochs = 2;
+    c.corrupt_share = share;
+    c.corrupt_spike_share = 0.05;
+    return c;
+  };
+  std::vector<double> plain, denoising, split;
+  auto record = [](std::vector<double>& into) {
+    return [&into](const synth::EpochReport& r) {
+      into.push_back(r.train_loss);
+      into.push_back(*r.validation_loss);
+    };
+  };
+  synth::train(config("plain.ckpt", 0), false, 0, {}, record(plain));
+  synth::train(config("denoising.ckpt", 1), false, 0, {}, record(denoising));
+  synth::train(config("denoising-split.ckpt", 1), false, 1, {}, record(split));
+  synth::train(config("denoising-split.ckpt", 1), true, 0, {}, record(split));
+  REQUIRE(plain.size() == 4);
+  CHECK(denoising != plain);  // the encoder saw other input
+  CHECK(split == denoising);  // the corruption's draws are in the checkpointed generator
+  CHECK(weights((kWork / "denoising.ckpt").string(), "ae.enc.weight") ==
+        weights((kWork / "denoising-split.ckpt").string(), "ae.enc.weight"));
+  synth::TrainConfig c;
+  CHECK_THROWS_WITH(synth::train_settings().read(c, {{"corrupt_share", 1.5}}, "x.json"),
+                    Catch::Contains("corrupt_share"));
+}
+
 TEST_CASE("training configs: errors name the file, NaN losses stop with the epoch", "[train]") {
   std::filesystem::create_directories(kWork);
   const auto bad = (kWork / "bad.json").string();

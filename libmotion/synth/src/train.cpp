@@ -63,6 +63,16 @@ const settings::Schema<TrainConfig>& train_settings() {
                 "Dropout rate while training: the encoder's input (and the regressor's layers)")
         .number("hidden_dropout", &TrainConfig::hidden_dropout, 0, 0.95,
                 "Dropout rate while training on the decoder's unpooled hidden units")
+        .number("corrupt_share", &TrainConfig::corrupt_share, 0, 1,
+                "Denoising objective: the share of training windows the encoder sees corrupted "
+                "as bvh-edit --corrupt corrupts a take (the loss still compares with the clean "
+                "window; 0: off)")
+        .number("corrupt_noise_deg", &TrainConfig::corrupt_noise_degrees, 0, 180,
+                "The corrupted windows' rotation noise: sigma of each joint's Euler angles (deg)")
+        .number("corrupt_spike_share", &TrainConfig::corrupt_spike_share, 0, 1,
+                "The share of a corrupted window's frames in which one joint spikes")
+        .number("corrupt_spike_deg", &TrainConfig::corrupt_spike_degrees, 0, 180,
+                "The spike on each of that joint's Euler angles (deg, sign drawn)")
         .number("validation_share", &TrainConfig::validation_share, 0, 0.9,
                 "Share of the takes held out for validation")
         .choice("activation", &TrainConfig::activation,
@@ -116,6 +126,7 @@ void get_rng(const Checkpoint& ck, Rng& rng) {
 struct Batch {
   Tensor<float> x, traj;
   std::vector<float> mask;
+  Tensor<float> corrupted;  // the encoder's input under the denoising objective
 };
 
 void fill_batch(const motion::ClipSet& clips, const std::vector<int>& idx, std::size_t from,
@@ -287,11 +298,51 @@ struct Run {
     params = regressor_stage ? reg.parameters() : ae.parameters();
   }
 
-  // The hidden units of the batch: the regressor's from the trajectory, or the encoder's.
-  const Tensor<float>& hidden_of(bool train) {
-    return regressor_stage ? reg.forward(batch.traj, train, rng) : ae.encode(batch.x, train, rng);
+  // The hidden units of the batch: the regressor's from the trajectory, or the encoder's (of
+  // `input`: the batch, or its corrupted copy).
+  const Tensor<float>& hidden_of(bool train, const Tensor<float>* input = nullptr) {
+    return regressor_stage ? reg.forward(batch.traj, train, rng)
+                           : ae.encode(input ? *input : batch.x, train, rng);
   }
 };
+
+// The parents of the clip set's points (the shared order's, or its profile's).
+std::vector<int> point_parents(const motion::ClipSet& clips) {
+  const auto layout = motion::FeatureLayout::of_channels(clips.channels);
+  if (std::size_t(layout.joints) == motion::kSharedPoints)
+    return {motion::kSharedParents.begin(), motion::kSharedParents.end()};
+  if (clips.profile_definition.is_object() && !clips.profile_definition.empty())
+    return motion::profile_from_json(clips.profile_definition, "the clip set's profile").parents;
+  throw std::runtime_error("corrupt_share needs a clip set whose profile it holds (prepare it "
+                           "again with this motion-prep)");
+}
+
+// The denoising objective's input: the rank's part [first, first + part) of a batch of `count`
+// from `from` in `order`, with config.corrupt_share of the windows corrupted. Every rank draws
+// for the whole batch, so that the generator stays the same on all of them. Returns the batch
+// itself when nothing is corrupted.
+const Tensor<float>* corrupted_input(Run& run, const std::vector<int>& order, std::size_t from,
+                                     std::size_t count, std::size_t first, std::size_t part,
+                                     const std::vector<int>& parents) {
+  const TrainConfig& c = run.config;
+  run.batch.corrupted = run.batch.x;
+  bool any = false;
+  for (std::size_t k = 0; k < count; ++k) {
+    const bool hit = run.rng.uniform() < c.corrupt_share;
+    const std::uint64_t seed = run.rng.next_u64();
+    if (!hit || k < first || k >= first + part) continue;
+    const motion::Window& source = run.clips.windows[std::size_t(order[from + k])];
+    motion::Window w = source;  // normalised
+    motion::denormalise(w, run.clips.stats);
+    motion::corrupt_window(w, parents,
+                           {c.corrupt_noise_degrees, c.corrupt_spike_share,
+                            c.corrupt_spike_degrees, seed, false});
+    motion::normalise(w, run.clips.stats);
+    std::copy(w.values.begin(), w.values.end(), run.batch.corrupted.sample(int(k - first)));
+    any = true;
+  }
+  return any ? &run.batch.corrupted : &run.batch.x;
+}
 
 // Continues from the checkpoint at config.output: weights, Adam state, epoch, history, draws.
 void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_changes) {
@@ -397,6 +448,8 @@ double train_epoch(Run& run, const std::function<void(int, int, int, double)>& o
   const TrainConfig& config = run.config;
   std::vector<int> order = run.split.train;
   shuffle(order, run.rng);
+  const bool denoising = !run.regressor_stage && config.corrupt_share > 0;
+  const std::vector<int> parents = denoising ? point_parents(run.clips) : std::vector<int>{};
   const int batches =
       int((order.size() + std::size_t(config.batch) - 1) / std::size_t(config.batch));
   double sum = 0, exact = 0;  // exact: this rank's loss parts in double, summed once per epoch
@@ -414,7 +467,9 @@ double train_epoch(Run& run, const std::function<void(int, int, int, double)>& o
     double loss = 0;
     {
       const ShardScope shard(run, first, count);
-      const Tensor<float>& h = run.hidden_of(true);
+      const Tensor<float>* input =
+          denoising ? corrupted_input(run, order, from, count, first, part, parents) : nullptr;
+      const Tensor<float>& h = run.hidden_of(true, input);
       const Tensor<float>& y = run.ae.decode(h, true, run.rng);
       loss = masked_mse(y, run.batch.x, run.batch.mask, &run.dy, frames);
       run.dh.resize_zero(h.batch, h.channels, h.frames);

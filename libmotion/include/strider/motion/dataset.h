@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strider/motion/edit.h"
 #include "strider/motion/features.h"
 
 namespace strider::motion {
@@ -47,6 +48,19 @@ Normalisation normalisation_of(const std::vector<Moments>& moments);
 // (x - mean) / std in place, padding included.
 void normalise(Window& w, const Normalisation& n);
 void denormalise(Window& w, const Normalisation& n);
+
+// corrupt()'s corruption (edit.h) as the features see it, so that a manifold can be trained to
+// undo it (a denoising objective, docs/design.md §4). `w` is un-normalised, in the layout of
+// parents.size() joints (parents before children, -1 for the first). In every real frame, each
+// joint but the first with points below it turns them about itself by Euler angles of
+// noise_degrees sigma each, parents first; then in round(spike_share * real frames) distinct real
+// frames one such joint (uniform) turns them by +-spike_degrees about each axis (signs uniform).
+// The reference point, trajectory and contact channels are untouched. A rig's joints between the
+// points are not modelled: their rotations fold into the points'. Drawn from one splitmix64
+// stream seeded with corruption.seed (corruption.root is ignored: the first joint never turns).
+// Throws std::invalid_argument for a window whose shape is not that layout's, parents out of
+// order, or corruption settings that corrupt() refuses.
+void corrupt_window(Window& w, const std::vector<int>& parents, const Corruption& corruption);
 
 }  // namespace strider::motion
 

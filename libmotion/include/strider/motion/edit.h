@@ -94,7 +94,8 @@ struct Corruption {
   bool root = false;  // also corrupt the root joint's rotation channels
 };
 // Throws std::invalid_argument for noise or spike degrees that are not finite or outside
-// [0, 1e6], or a spike share outside [0, 1].
+// [0, 1e6], or a spike share outside [0, 1] (check_corruption).
+void check_corruption(const Corruption& corruption);
 BvhDocument corrupt(const BvhDocument& doc, const Corruption& corruption);
 
 }  // namespace strider::motion

@@ -46,6 +46,11 @@ struct TrainConfig {
   // Largest global L2 norm of the gradient (all trained parameters, L1 penalty included); a
   // larger gradient is scaled down to it before the Adam step. 0: no clipping.
   double clip_norm = 0;
+  // The denoising objective (autoencoder stage): this share of the training windows reaches the
+  // encoder corrupted by motion::corrupt_window with these settings (each window its own seed),
+  // while the loss still compares the decoder's output with the clean window. 0: off.
+  double corrupt_share = 0, corrupt_noise_degrees = 3, corrupt_spike_share = 0.02,
+         corrupt_spike_degrees = 30;
   nn::Activation activation = nn::Activation::PReLU;
   nn::UnpoolMode unpool = nn::UnpoolMode::Repeat;
   std::uint64_t seed = 1;
