@@ -443,9 +443,9 @@ TEST_CASE("loss chart: the committed autoencoder loss, a log axis for a wide spa
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");
   REQUIRE(curve.epoch.size() == 14);
   CHECK(curve.epoch[0] == 1);
-  CHECK(curve.train[0] == Approx(0.144696304));
-  CHECK(curve.validation[13] == Approx(0.0175027798));
-  // 0.145 down to 0.0174: a factor of 8.3, under the 10 a log axis needs.
+  CHECK(curve.train[0] == Approx(0.122301752));
+  CHECK(curve.validation[13] == Approx(0.0134794717));
+  // 0.122 down to 0.0135: a factor of 9.1, under the 10 a log axis needs.
   CHECK_FALSE(loss_uses_log_scale({curve}));
   CHECK(loss_uses_log_scale({{"wide", {1, 2, 3}, {0.5, 0.05, 0.004}, {0.3, NAN, 0.01}}}));
   CHECK_FALSE(loss_uses_log_scale({{"flat", {1, 2}, {0.5, 0.2}, {0.3, NAN}}}));
