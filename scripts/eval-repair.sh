@@ -147,7 +147,7 @@ print()
 print("| family | method | takes | MPJPE ratio: mean, worst (goal <= 0.50) | clean change cm: mean, worst (goal <= 1.0) | bone dir. p99 deg: mean, worst (goal <= 10) | weighted skate - clean cm/s: mean, worst (goal <= +2) | at goal |")
 print("|---|---|---|---|---|---|---|---|")
 for family, refused, per in summary:
-    if refused or not per["robust"]:
+    if refused or not any(per.values()):  # METHODS may name projection alone
         print(f"| {family} | refused | 0 | {refused or 'no takes'} | | | | |")
         continue
     for method, xs in per.items():
