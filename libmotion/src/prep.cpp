@@ -89,6 +89,12 @@ const settings::Schema<PrepConfig>& prep_settings() {
                 "Varied copies also scale the bones from the chest to the clavicle and from the "
                 "clavicle to the shoulder by up to 1 + this, or its inverse (0: as "
                 "proportion_jitter makes them)")
+        .number("limb_swing_deg", &PrepConfig::limb_swing_deg, 0, 90,
+                "Varied copies also swing their upper arms and legs on slow seeded courses, by "
+                "up to this angle per rotation channel (degrees; 0: as they are)")
+        .number("speed_jitter", &PrepConfig::speed_jitter, 0, 1,
+                "Varied copies also play their take faster or slower, by up to 1 + this or its "
+                "inverse (0: at the take's own speed)")
         .number("canonical_leg_length_m", &PrepConfig::canonical_leg_length_m, 0, 10,
                 "Every body is scaled so its legs (hip to ankle) have this length (m; 0: as "
                 "they are)")
@@ -416,6 +422,22 @@ double hips_shift_draw(double metres, int take, int copy) {
   return rng.uniform(-metres, metres);
 }
 
+double speed_factor_draw(double spread, int take, int copy) {
+  if (!(spread >= 0 && spread <= 1))
+    throw std::invalid_argument("the speed spread must be in [0, 1]");
+  SplitMix64 rng(0x7370656564666163ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                 std::uint64_t(std::uint32_t(copy)));
+  const double span = std::log1p(spread);
+  return std::exp(rng.uniform(-span, span));
+}
+
+BvhDocument copy_source(const BvhDocument& raw, const PrepConfig& config, int take, int copy) {
+  if (copy < 1 || config.speed_jitter <= 0) return resample(raw, config.fps);
+  BvhDocument played = raw;
+  played.frame_time /= speed_factor_draw(config.speed_jitter, take, copy);
+  return resample(played, config.fps);
+}
+
 BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double metres) {
   if (joint_map.size() != profile.joints.size() || profile.joints.size() < 2)
@@ -459,6 +481,36 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
   return out;
 }
 
+BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, double degrees, int take, int copy) {
+  if (!(degrees >= 0 && degrees <= 90))
+    throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
+  if (joint_map.size() != profile.joints.size())
+    throw std::invalid_argument("with_limb_swing: the joint map does not fit the profile");
+  SplitMix64 rng(0x6c696d6273776e67ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                 std::uint64_t(std::uint32_t(copy)));
+  BvhDocument out = doc;
+  for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
+    // Drawn for every limb and channel whether used or not: a fixed stream.
+    std::array<double, 4> course[3];
+    for (auto& c : course)
+      c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2),
+           rng.uniform(1, 4), rng.uniform(0, 2 * kPi)};
+    if (profile.is_virtual(point)) continue;
+    const BvhJoint& joint = out.joints[std::size_t(joint_map[std::size_t(point)])];
+    const auto channels = rotation_channels(joint);
+    if (channels.size() != 3) continue;
+    for (int f = 0; f < out.frame_count; ++f) {
+      const double t = f * out.frame_time;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto& [c, a, period, phase] = course[k];
+        out.frame(f)[joint.first_channel + channels[k]] += c + a * std::sin(2 * kPi * t / period + phase);
+      }
+    }
+  }
+  return out;
+}
+
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
                         int copy) {
@@ -479,6 +531,8 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
   if (config.hips_shift_m > 0)
     varied = with_hips_shift(varied, profile, joint_map,
                              hips_shift_draw(config.hips_shift_m, take, copy));
+  if (config.limb_swing_deg > 0)
+    varied = with_limb_swing(varied, profile, joint_map, config.limb_swing_deg, take, copy);
   return varied;
 }
 
@@ -513,7 +567,8 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
                         const PrepConfig& config, const std::vector<CompiledRule>& rules) {
   TakeResult r;
   try {
-    const BvhDocument doc = resample(read_bvh_file(file), config.fps);
+    const BvhDocument raw = read_bvh_file(file);
+    const BvhDocument doc = copy_source(raw, config, index, 0);
     if (doc.frame_count < 2) throw std::runtime_error(file + ": needs at least two frames");
     r.profile = profile_for_doc(doc, file, choice);
     const auto pairs = profile_mirror_pairs(r.profile);
@@ -527,7 +582,13 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
       SkeletonProfile profile = r.profile;
       BvhDocument varied;
       if (copy > 0) {
-        varied = varied_take(doc, r.profile, joint_map, config, index, copy);
+        if (config.speed_jitter > 0) {
+          const BvhDocument played = copy_source(raw, config, index, copy);
+          if (played.frame_count < 2) continue;  // too short at this speed for features
+          varied = varied_take(played, r.profile, joint_map, config, index, copy);
+        } else {
+          varied = varied_take(doc, r.profile, joint_map, config, index, copy);
+        }
         profile = profile_for_doc(varied, file, choice);
       }
       Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
@@ -803,23 +864,26 @@ int export_window_bvh(const ClipSet& clips, const std::string& dir) {
                        "the clip set's prep config");
   // The resampled take and its varied copies (by copy number); windows of a take are adjacent.
   std::string cached;
+  BvhDocument raw;
   std::map<int, BvhDocument> copies;
   int written = 0;
   for (std::size_t i = 0; i < clips.labels.size(); ++i) {
     const ClipLabel& l = clips.labels[i];
     if (cached != l.file || copies.empty()) {
       copies.clear();
-      copies.emplace(0, resample(read_bvh_file(l.file), clips.fps));
+      raw = read_bvh_file(l.file);
+      copies.emplace(0, copy_source(raw, config, clips.windows[i].source, 0));
       cached = l.file;
     }
     if (copies.count(l.proportions) == 0) {  // the varied copy the window was made from
-      const BvhDocument& source = copies.at(0);
       SkeletonChoice choice;
       choice.preferred = &own;
-      const SkeletonProfile profile = profile_for_doc(source, l.file, choice);
+      const SkeletonProfile profile = profile_for_doc(copies.at(0), l.file, choice);
+      const int take = clips.windows[i].source;
+      const BvhDocument played = copy_source(raw, config, take, l.proportions);
       copies.emplace(l.proportions,
-                     varied_take(source, profile, map_profile(profile, source, l.file), config,
-                                 clips.windows[i].source, l.proportions));
+                     varied_take(played, profile, map_profile(profile, played, l.file), config,
+                                 take, l.proportions));
     }
     const BvhDocument& doc = copies.at(l.proportions);
     int real = 0;

@@ -1,10 +1,12 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <set>
 
 #include "strider/common/fileio.h"
 #include "strider/common/tensor_file.h"
 #include "strider/motion/edit.h"
+#include "strider/motion/kinematics.h"
 #include "strider/motion/prep.h"
 #include "test_data.h"
 
@@ -351,4 +353,119 @@ TEST_CASE("shoulder augmentation: the shoulders' two bones scale by their seeded
   CHECK(shoulder_factors(1, 3, 2) != shoulder_factors(1, 3, 1));
   CHECK(shoulder_factors(0, 3, 1) == std::array<double, 2>{1, 1});
   CHECK_THROWS_WITH(shoulder_factors(4, 3, 1), Catch::Contains("[0, 3]"));
+}
+
+TEST_CASE("speed augmentation: a varied copy plays its take faster or slower over the same path",
+          "[prep][data]") {
+  const auto file = test::golden("dataset-2_walk_normal_013.bvh").string();
+  const auto raw = read_bvh_file(file);
+  auto config = prep_settings().load(kConfigs + "/prep.json");
+  config.proportion_copies = 2;  // copy 1's draw is 0.998; copy 2's, 0.872, shows the change
+  config.proportion_jitter = 0;  // bones as they are: a copy differs by its speed alone
+  config.speed_jitter = 0.25;
+  const int copy = 2;
+  const double f = speed_factor_draw(0.25, 0, copy);
+  CHECK(f >= 0.8 - 1e-12);
+  CHECK(f <= 1.25 + 1e-12);
+  CHECK(std::abs(std::log(f)) > 0.01);
+  CHECK(speed_factor_draw(0.25, 0, copy) == f);
+  CHECK(speed_factor_draw(0.25, 0, 1) != f);
+  CHECK(speed_factor_draw(0.25, 1, copy) != f);
+  CHECK(speed_factor_draw(0, 0, 1) == 1);
+  CHECK_THROWS_WITH(speed_factor_draw(1.5, 0, 1), Catch::Contains("[0, 1]"));
+
+  const auto own = copy_source(raw, config, 0, 0);  // copy 0: the take as it is, at 60 fps
+  CHECK(own.frame_count == resample(raw, 60).frame_count);
+  const auto played = copy_source(raw, config, 0, copy);
+  CHECK(played.frame_time == Approx(1.0 / 60));
+  // The same duration of the source over f times fewer frames (within a frame's rounding).
+  CHECK(std::abs((played.frame_count - 1) - (own.frame_count - 1) / f) <= 1.0);
+  // The same path: the forward distance summed over frames is the same, covered f times faster.
+  const auto profile = detect_profile(raw, "walk", kConfigs + "/skeletons");
+  const auto map = map_profile(profile, raw, "walk");
+  const FeatureLayout layout(int(profile.joints.size()));
+  auto forward = [&](const BvhDocument& d) {
+    const Features x = compute_features(d, profile, map, config.features);
+    double sum = 0;
+    for (int t = 0; t < x.frames; ++t) sum += x.row(t)[layout.root_vz()];
+    return std::pair{sum, sum / x.frames};
+  };
+  const auto [distance, speed] = forward(own);
+  const auto [played_distance, played_speed] = forward(played);
+  REQUIRE(distance > 1.0);  // metres: the walk covers ground
+  CHECK(played_distance == Approx(distance).epsilon(0.01));
+  CHECK(played_speed == Approx(f * speed).epsilon(0.01));
+
+  // Prepared and exported: the varied copy's windows are made from, and export, the played take.
+  const auto clips = prepare_clips({file}, {"bandai", kConfigs + "/skeletons"}, config);
+  const auto plain = [&] {
+    auto c = config;
+    c.speed_jitter = 0;
+    return prepare_clips({file}, {"bandai", kConfigs + "/skeletons"}, c);
+  }();
+  int real_played = 0, real_plain = 0;
+  for (std::size_t i = 0; i < clips.windows.size(); ++i)
+    if (clips.labels[i].proportions == copy && !clips.labels[i].mirrored)
+      for (float m : clips.windows[i].mask) real_played += m > 0;
+  for (std::size_t i = 0; i < plain.windows.size(); ++i)
+    if (plain.labels[i].proportions == copy && !plain.labels[i].mirrored)
+      for (float m : plain.windows[i].mask) real_plain += m > 0;
+  CHECK(real_plain > 0);
+  CHECK(real_played != real_plain);
+  const auto dir = std::filesystem::temp_directory_path() / "strider-prep-speed-test";
+  std::filesystem::remove_all(dir);
+  const int written = export_window_bvh(clips, dir.string());
+  CHECK(written == int(clips.windows.size()));
+  const auto exported = read_bvh_file((dir / "dataset-2_walk_normal_013_0_p2.bvh").string());
+  REQUIRE(exported.frame_count > 1);
+  // Its first two frames are the played take's (every channel, bones unvaried; as written).
+  REQUIRE(exported.channel_count == played.channel_count);
+  for (int t = 0; t < 2; ++t)
+    for (int c = 0; c < exported.channel_count; ++c)
+      CHECK(exported.frame(t)[c] == Approx(played.frame(t)[c]).margin(1e-4));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("limb swing: the upper arms and legs turn on slow seeded courses, nothing else moves",
+          "[prep][data]") {
+  const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
+  const auto profile = detect_profile(doc, "walk", kConfigs + "/skeletons");
+  const auto map = map_profile(profile, doc, "walk");
+  const double degrees = 20;
+  const auto swung = with_limb_swing(doc, profile, map, degrees, 3, 1);
+  REQUIRE(swung.frame_count == doc.frame_count);
+  std::set<int> limb_channels;
+  for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
+    const BvhJoint& joint = doc.joints[std::size_t(map[std::size_t(point)])];
+    for (int ch : rotation_channels(joint)) limb_channels.insert(joint.first_channel + ch);
+  }
+  REQUIRE(limb_channels.size() == 12);  // four ball joints, three rotation channels each
+  double largest = 0, fastest = 0;
+  for (int f = 0; f < doc.frame_count; ++f)
+    for (int c = 0; c < doc.channel_count; ++c) {
+      const double d = swung.frame(f)[c] - doc.frame(f)[c];
+      if (!limb_channels.count(c)) {
+        CHECK(d == 0);
+        continue;
+      }
+      largest = std::max(largest, std::abs(d));
+      if (f > 0) fastest = std::max(fastest, std::abs(d - (swung.frame(f - 1)[c] - doc.frame(f - 1)[c])));
+    }
+  CHECK(largest <= degrees + 1e-9);
+  CHECK(largest > degrees / 4);  // the swing is there
+  // At most pi x degrees per second: 2.1 degrees a frame at 30 fps.
+  CHECK(fastest <= kPi * degrees * doc.frame_time + 1e-9);
+  // The bones keep their lengths: the points move on their spheres.
+  const auto a = profile_positions(doc, profile, map, 1), b = profile_positions(swung, profile, map, 1);
+  const std::size_t J = profile.joints.size();
+  for (std::size_t j = 1; j < J; ++j) {
+    const auto p = std::size_t(profile.parents[j]);
+    CHECK(length(b[j] - b[p]) == Approx(length(a[j] - a[p])).epsilon(1e-9));
+  }
+  CHECK(length(b[std::size_t(profile.left_hip) + 2] - a[std::size_t(profile.left_hip) + 2]) > 0.01);  // the foot
+  CHECK(with_limb_swing(doc, profile, map, degrees, 3, 1).motion == swung.motion);
+  CHECK(with_limb_swing(doc, profile, map, degrees, 3, 2).motion != swung.motion);
+  CHECK(with_limb_swing(doc, profile, map, 0, 3, 1).motion == doc.motion);
+  CHECK_THROWS_WITH(with_limb_swing(doc, profile, map, 91, 3, 1), Catch::Contains("[0, 90]"));
+  CHECK_THROWS_WITH(with_limb_swing(doc, profile, {0, 1}, 10, 3, 1), Catch::Contains("joint map"));
 }

@@ -46,6 +46,16 @@ struct PrepConfig {
   // shoulder joints 10 cm (Bandai) to 21 cm (Xia, m21, CMU) from the midline, and up to 10 cm
   // lower on the chest, far beyond proportion_jitter. 0: as proportion_jitter makes them.
   double shoulder_jitter = 0;
+  // Each varied copy also plays its take faster or slower, by a seeded factor of
+  // speed_factor_draw with this spread (time and every velocity scale with it; the poses stay):
+  // performers and data sets walk, run and gesture at other tempos than the training takes.
+  // 0: at the take's own speed.
+  double speed_jitter = 0;
+  // Degrees: each varied copy also swings its upper arms and upper legs away from the take's
+  // motion, each on its own slow seeded course (with_limb_swing), up to this angle per rotation
+  // channel: the takes' limbs keep to locomotion's few directions, other motion (boxing,
+  // dancing, kicks) reaches beyond them. 0: the take's own limbs.
+  double limb_swing_deg = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -141,6 +151,17 @@ BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profi
 // Throws std::invalid_argument for metres outside [0, 0.3].
 double hips_shift_draw(double metres, int take, int copy);
 
+// The seeded playback speed of a take's varied copy: log-uniform in [1 / (1 + spread),
+// 1 + spread] (> 1: faster), from a SplitMix64 stream of its own seeded from (take, copy).
+// Throws std::invalid_argument for a spread outside [0, 1].
+double speed_factor_draw(double spread, int take, int copy);
+
+// The take that copy `copy` of take number `take` is made from, at config.fps: `raw` (the file
+// as read) resampled, for a varied copy (copy >= 1) with config.speed_jitter on after its frame
+// time is divided by speed_factor_draw, so that it plays faster or slower over fewer or more
+// frames. Throws as resample() does.
+BvhDocument copy_source(const BvhDocument& raw, const PrepConfig& config, int take, int copy);
+
 // The take with its hips joint moved `metres` (canonical body: file units times
 // metres_per_unit and body_scale) along the pelvis, from the hips joint towards the spine point
 // in the rest pose, and every child's OFFSET and translation channels moved back by as much: no
@@ -150,10 +171,23 @@ double hips_shift_draw(double metres, int take, int copy);
 BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double metres);
 
-// Copy `copy` (>= 1) of take number `take` as the augmentation makes it: with_bone_lengths
+// The take with the joints of the upper arm and upper leg points (profile.left_shoulder,
+// right_shoulder, left_hip, right_hip) swung: to each of their rotation channels, in every frame
+// at time t, is added c + a sin(2 pi t / T + phi) degrees, with c uniform in [-degrees / 2,
+// degrees / 2], a in [0, degrees / 2], T in [1, 4] s and phi in [0, 2 pi), drawn per joint and
+// channel from a SplitMix64 stream seeded from (take, copy). The turn stays within `degrees` and
+// changes smoothly (at most pi x degrees per second), so a swing is a pose the take never had,
+// never a jerk. A virtual point or a joint without three rotation channels is left as it is.
+// Throws std::invalid_argument for degrees outside [0, 90] or a joint map of another size.
+BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, double degrees, int take, int copy);
+
+// Copy `copy` (>= 1) of take number `take` as the augmentation makes it, from its copy_source:
+// with_bone_lengths
 // (config.proportion_jitter, the shoulders' bones also by shoulder_factors where
 // config.shoulder_jitter is on), then with_placements (config.placement_jitter_deg) and
-// with_hips_shift (config.hips_shift_m) where those are on; the same draws on every machine.
+// with_hips_shift (config.hips_shift_m) and with_limb_swing (config.limb_swing_deg) where those
+// are on; the same draws on every machine.
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
                         int copy);
