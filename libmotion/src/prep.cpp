@@ -250,23 +250,37 @@ SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& sourc
   return profile;
 }
 
+namespace {
+
+// The draws of one augmentation for copy `copy` of take `take`: a SplitMix64 stream seeded from
+// the augmentation's own tag and (take, copy), so each copy is the same on every machine.
+SplitMix64 copy_stream(std::uint64_t tag, int take, int copy) {
+  return SplitMix64(tag ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
+                    std::uint64_t(std::uint32_t(copy)));
+}
+
+// A factor log-uniform in [1 / (1 + spread), 1 + spread].
+double log_uniform_factor(SplitMix64& rng, double spread) {
+  const double span = std::log1p(spread);
+  return std::exp(rng.uniform(-span, span));
+}
+
+}  // namespace
+
 std::vector<double> bone_length_factors(const SkeletonProfile& profile, double spread, int take,
                                         int copy) {
   if (!(spread >= 0 && spread <= 1))
     throw std::invalid_argument("the bone-length spread must be in [0, 1]");
   const std::size_t n = profile.joints.size();
-  std::uint64_t seed = 0x70726f706f727469ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
-                       std::uint64_t(std::uint32_t(copy));
-  SplitMix64 rng(seed);
+  SplitMix64 rng = copy_stream(0x70726f706f727469ULL, take, copy);
   std::vector<double> factors(n, 1.0);
   std::vector<int> partner(n, -1);
   for (const auto& [a, b] : profile_mirror_pairs(profile)) {
     partner[std::size_t(a)] = b;
     partner[std::size_t(b)] = a;
   }
-  const double span = std::log1p(spread);
   for (std::size_t j = 1; j < n; ++j) {
-    const double f = std::exp(rng.uniform(-span, span));  // drawn for every point: a fixed stream
+    const double f = log_uniform_factor(rng, spread);  // drawn for every point: a fixed stream
     // The second of a left/right pair takes the first's factor.
     factors[j] = partner[j] >= 0 && std::size_t(partner[j]) < j ? factors[std::size_t(partner[j])] : f;
   }
@@ -276,11 +290,9 @@ std::vector<double> bone_length_factors(const SkeletonProfile& profile, double s
 std::array<double, 2> shoulder_factors(double spread, int take, int copy) {
   if (!(spread >= 0 && spread <= 3))
     throw std::invalid_argument("the shoulder spread must be in [0, 3]");
-  SplitMix64 rng(0x73686f756c646572ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
-                 std::uint64_t(std::uint32_t(copy)));
-  const double span = std::log1p(spread);
+  SplitMix64 rng = copy_stream(0x73686f756c646572ULL, take, copy);
   // A braced list is evaluated left to right: inner first.
-  return {std::exp(rng.uniform(-span, span)), std::exp(rng.uniform(-span, span))};
+  return {log_uniform_factor(rng, spread), log_uniform_factor(rng, spread)};
 }
 
 BvhDocument with_bone_lengths(const BvhDocument& doc, const SkeletonProfile& profile,
@@ -344,8 +356,7 @@ std::vector<quat> placement_turns(const BvhDocument& doc, const SkeletonProfile&
     throw std::invalid_argument("placement_turns: one mapped joint per point");
   std::vector<quat> turns(n);
   if (degrees == 0 || n != kSharedPoints) return turns;
-  SplitMix64 rng(0x706c6163656d656eULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
-                 std::uint64_t(std::uint32_t(copy)));
+  SplitMix64 rng = copy_stream(0x706c6163656d656eULL, take, copy);
   // Every rotation zero, each OFFSET is in the root's frame.
   const std::vector<vec3> rest = rest_positions(doc);
   std::vector<int> partner(n, -1);
@@ -417,18 +428,15 @@ BvhDocument with_placements(const BvhDocument& doc, const SkeletonProfile& profi
 double hips_shift_draw(double metres, int take, int copy) {
   if (!(metres >= 0 && metres <= 0.3))
     throw std::invalid_argument("the hips shift must be in [0, 0.3] m");
-  SplitMix64 rng(0x6869707368696674ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
-                 std::uint64_t(std::uint32_t(copy)));
+  SplitMix64 rng = copy_stream(0x6869707368696674ULL, take, copy);
   return rng.uniform(-metres, metres);
 }
 
 double speed_factor_draw(double spread, int take, int copy) {
   if (!(spread >= 0 && spread <= 1))
     throw std::invalid_argument("the speed spread must be in [0, 1]");
-  SplitMix64 rng(0x7370656564666163ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
-                 std::uint64_t(std::uint32_t(copy)));
-  const double span = std::log1p(spread);
-  return std::exp(rng.uniform(-span, span));
+  SplitMix64 rng = copy_stream(0x7370656564666163ULL, take, copy);
+  return log_uniform_factor(rng, spread);
 }
 
 BvhDocument copy_source(const BvhDocument& raw, const PrepConfig& config, int take, int copy) {
@@ -487,8 +495,7 @@ BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profi
     throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
   if (joint_map.size() != profile.joints.size())
     throw std::invalid_argument("with_limb_swing: the joint map does not fit the profile");
-  SplitMix64 rng(0x6c696d6273776e67ULL ^ (std::uint64_t(std::uint32_t(take)) << 20) ^
-                 std::uint64_t(std::uint32_t(copy)));
+  SplitMix64 rng = copy_stream(0x6c696d6273776e67ULL, take, copy);
   BvhDocument out = doc;
   for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
     // Drawn for every limb and channel whether used or not: a fixed stream.
