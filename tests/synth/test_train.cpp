@@ -153,6 +153,62 @@ TEST_CASE("the denoising objective: corrupted windows in, the clean ones compare
                     Catch::Contains("corrupt_share"));
 }
 
+TEST_CASE("windows as_recorded: a stage and the style bank leave the varied copies out",
+          "[train][data]") {
+  std::filesystem::create_directories(kWork);
+  const auto data = (kWork / "varied.bin").string();
+  std::vector<std::string> files;
+  for (const char* n : {"dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_013.bvh",
+                        "dataset-2_run_normal_001.bvh"})
+    files.push_back(test::golden(n).string());
+  const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
+  auto prep = prep_settings().load(configs + "/prep.json");
+  prep.proportion_copies = 1;
+  prep.limb_swing_deg = 30;
+  const ClipSet clips = prepare_clips(files, {"bandai", configs + "/skeletons"}, prep);
+  save_clips(clips, data);
+
+  // By hand: the windows of copy 0 (mirrored ones too), in their order.
+  const synth::Split all = synth::split_by_take(clips, 0, 5);
+  std::vector<int> recorded_by_hand;
+  int recorded_normal = 0;
+  for (int i : all.train)
+    if (clips.labels[std::size_t(i)].proportions == 0) {
+      recorded_by_hand.push_back(i);
+      recorded_normal += clips.labels[std::size_t(i)].style == "normal";
+    }
+  REQUIRE(recorded_by_hand.size() * 2 == all.train.size());  // one varied copy of every window
+  CHECK(synth::as_recorded(clips, all).train == recorded_by_hand);
+  CHECK(synth::as_recorded(clips, all).validation.empty());
+
+  auto ae = small(data, (kWork / "varied-ae.ckpt").string());
+  ae.epochs = 1;
+  ae.validation_share = 0;
+  auto reg = ae;
+  reg.stage = synth::TrainStage::regressor;
+  reg.autoencoder = ae.output;
+  std::vector<int> steps;
+  auto count_steps = [&](const synth::EpochReport& r) { steps.push_back(r.steps); };
+  synth::train(ae, false, 0, {}, count_steps);
+  reg.output = (kWork / "varied-all.ckpt").string();
+  synth::train(reg, false, 0, {}, count_steps);
+  reg.windows = synth::TrainWindows::as_recorded;
+  reg.output = (kWork / "varied-recorded.ckpt").string();
+  synth::train(reg, false, 0, {}, count_steps);
+  const auto batches = [&](std::size_t n) { return int((n + 3) / 4); };
+  CHECK(steps == std::vector<int>{batches(all.train.size()), batches(all.train.size()),
+                                  batches(recorded_by_hand.size())});
+  // Either way the style bank counts the takes as recorded, not the copies.
+  for (const char* model : {"varied-all.ckpt", "varied-recorded.ckpt"})
+    CHECK(nn::Checkpoint::load((kWork / model).string()).meta["styles"]["normal"] ==
+          recorded_normal);
+  synth::TrainConfig c;
+  synth::train_settings().read(c, {{"windows", "as_recorded"}}, "x.json");
+  CHECK(c.windows == synth::TrainWindows::as_recorded);
+  CHECK_THROWS_WITH(synth::train_settings().read(c, {{"windows", "copies"}}, "x.json"),
+                    Catch::Contains("windows"));
+}
+
 TEST_CASE("training configs: errors name the file, NaN losses stop with the epoch", "[train]") {
   std::filesystem::create_directories(kWork);
   const auto bad = (kWork / "bad.json").string();

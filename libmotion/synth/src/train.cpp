@@ -81,6 +81,10 @@ const settings::Schema<TrainConfig>& train_settings() {
         .choice("unpool", &TrainConfig::unpool,
                 {{"repeat", UnpoolMode::Repeat}, {"random", UnpoolMode::RandomSlot}},
                 "Unpooling in the decoder")
+        .choice("windows", &TrainConfig::windows,
+                {{"all", TrainWindows::all}, {"as_recorded", TrainWindows::as_recorded}},
+                "Windows to train and validate on: all, or those of the takes as recorded "
+                "(without motion-prep's varied copies)")
         .integer("seed", &TrainConfig::seed, 0, 18446744073709551615.0,
                  "Seed of initialisation, batches, dropout and the validation split")
         .rule([](const TrainConfig& c, const std::string& where) {
@@ -240,6 +244,17 @@ Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t se
   return split;
 }
 
+Split as_recorded(const motion::ClipSet& clips, const Split& split) {
+  auto recorded = [&](const std::vector<int>& windows) {
+    std::vector<int> out;
+    for (int i : windows)
+      if (std::size_t(i) >= clips.labels.size() || clips.labels[std::size_t(i)].proportions == 0)
+        out.push_back(i);
+    return out;
+  };
+  return {recorded(split.train), recorded(split.validation)};
+}
+
 namespace {
 
 // One training run: the data, the networks being trained, the optimiser and the draws.
@@ -294,6 +309,7 @@ struct Run {
     }
     for (auto& w : clips.windows) normalise(w, clips.stats);
     split = split_by_take(clips, c.validation_share, c.seed);
+    if (c.windows == TrainWindows::as_recorded) split = as_recorded(clips, split);
     if (split.train.empty()) throw std::runtime_error(c.data + ": no training windows");
     params = regressor_stage ? reg.parameters() : ae.parameters();
   }
@@ -541,17 +557,23 @@ void save_checkpoint(Run& run) {
 // written by an older build lacks (an older style bank or gait model is fitted again whole:
 // the same windows give the same entries), leaving the networks as they are. Adds them to `ck`
 // and returns whether it added anything; the caller saves.
+//
+// The style bank and the gait model are statistics of performances, so they are fitted on the
+// takes as recorded: a varied copy's swung limbs and changed speed are no style's and would blur
+// each style's statistics and cadence. The classifier reads every training window: the copies'
+// proportions and places teach it to name a style on any skeleton.
 bool finish_model(Run& run, Checkpoint& ck, TrainSummary& summary) {
   bool changed = false;
+  const Split recorded = as_recorded(run.clips, run.split);
   if (!ck.meta.contains("styles") || !ck.meta.contains("style_kinds")) {
-    add_style_bank(ck, run.ae, run.clips, run.split.train, run.config.batch, run.rng);
+    add_style_bank(ck, run.ae, run.clips, recorded.train, run.config.batch, run.rng);
     changed = true;
   }
   if (!ck.has("gait") || !ck.meta["gait"].contains("styles")) {
     // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
     // model, and synthesis from a path spec then says so.
     try {
-      put_gait(ck, fit_gait(motion::load_clips(run.config.data), run.split.train));
+      put_gait(ck, fit_gait(motion::load_clips(run.config.data), recorded.train));
       changed = true;
     } catch (const std::runtime_error& e) {
       summary.gait_missing = e.what();

@@ -31,6 +31,11 @@ inline const char* to_string(TrainStage s) {
 // step to final_learning_rate at the last (epochs x mini-batches per epoch).
 enum class LearningRateSchedule { constant, cosine };
 
+// Which of a clip set's windows a stage trains and validates on: every window, or only those of
+// the takes as recorded (label.proportions == 0; mirrored ones included), leaving out the varied
+// copies of motion-prep's augmentation (prep.h).
+enum class TrainWindows { all, as_recorded };
+
 struct TrainConfig {
   TrainStage stage = TrainStage::autoencoder;
   std::string data;         // clips.bin from motion-prep
@@ -53,6 +58,9 @@ struct TrainConfig {
          corrupt_spike_degrees = 30;
   nn::Activation activation = nn::Activation::PReLU;
   nn::UnpoolMode unpool = nn::UnpoolMode::Repeat;
+  // The regressor learns how a performer moves along a path; a varied copy with swung limbs
+  // moves along the same path as no performer did, so that stage can leave the copies out.
+  TrainWindows windows = TrainWindows::all;
   std::uint64_t seed = 1;
 };
 
@@ -136,5 +144,9 @@ struct Split {
   std::vector<int> train, validation;
 };
 Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t seed);
+
+// The windows of `split` that belong to takes as recorded (label.proportions == 0), in order; a
+// window without a label counts as recorded.
+Split as_recorded(const motion::ClipSet& clips, const Split& split);
 
 }  // namespace strider::synth
