@@ -89,9 +89,12 @@ const settings::Schema<PrepConfig>& prep_settings() {
                 "Varied copies also scale the bones from the chest to the clavicle and from the "
                 "clavicle to the shoulder by up to 1 + this, or its inverse (0: as "
                 "proportion_jitter makes them)")
-        .number("limb_swing_deg", &PrepConfig::limb_swing_deg, 0, 90,
-                "Varied copies also swing their upper arms and legs on slow seeded courses, by "
-                "up to this angle per rotation channel (degrees; 0: as they are)")
+        .number("arm_swing_deg", &PrepConfig::arm_swing_deg, 0, 90,
+                "Varied copies also swing their upper arms on slow seeded courses, by up to "
+                "this angle per rotation channel (degrees; 0: as they are)")
+        .number("leg_swing_deg", &PrepConfig::leg_swing_deg, 0, 90,
+                "Varied copies also swing their upper legs on slow seeded courses, by up to "
+                "this angle per rotation channel (degrees; 0: as they are)")
         .number("speed_jitter", &PrepConfig::speed_jitter, 0, 1,
                 "Varied copies also play their take faster or slower, by up to 1 + this or its "
                 "inverse (0: at the take's own speed)")
@@ -490,20 +493,24 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
 }
 
 BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
-                            const std::vector<int>& joint_map, double degrees, int take, int copy) {
-  if (!(degrees >= 0 && degrees <= 90))
-    throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
+                            const std::vector<int>& joint_map, double arm_degrees,
+                            double leg_degrees, int take, int copy) {
+  for (double degrees : {arm_degrees, leg_degrees})
+    if (!(degrees >= 0 && degrees <= 90))
+      throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
   if (joint_map.size() != profile.joints.size())
     throw std::invalid_argument("with_limb_swing: the joint map does not fit the profile");
   SplitMix64 rng = copy_stream(0x6c696d6273776e67ULL, take, copy);
   BvhDocument out = doc;
   for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
+    const bool arm = point == profile.left_shoulder || point == profile.right_shoulder;
+    const double degrees = arm ? arm_degrees : leg_degrees;
     // Drawn for every limb and channel whether used or not: a fixed stream.
     std::array<double, 4> course[3];
     for (auto& c : course)
       c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2),
            rng.uniform(1, 4), rng.uniform(0, 2 * kPi)};
-    if (profile.is_virtual(point)) continue;
+    if (degrees == 0 || profile.is_virtual(point)) continue;
     const BvhJoint& joint = out.joints[std::size_t(joint_map[std::size_t(point)])];
     const auto channels = rotation_channels(joint);
     if (channels.size() != 3) continue;
@@ -538,8 +545,9 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
   if (config.hips_shift_m > 0)
     varied = with_hips_shift(varied, profile, joint_map,
                              hips_shift_draw(config.hips_shift_m, take, copy));
-  if (config.limb_swing_deg > 0)
-    varied = with_limb_swing(varied, profile, joint_map, config.limb_swing_deg, take, copy);
+  if (config.arm_swing_deg > 0 || config.leg_swing_deg > 0)
+    varied = with_limb_swing(varied, profile, joint_map, config.arm_swing_deg,
+                             config.leg_swing_deg, take, copy);
   return varied;
 }
 

@@ -432,7 +432,7 @@ TEST_CASE("limb swing: the upper arms and legs turn on slow seeded courses, noth
   const auto profile = detect_profile(doc, "walk", kConfigs + "/skeletons");
   const auto map = map_profile(profile, doc, "walk");
   const double degrees = 20;
-  const auto swung = with_limb_swing(doc, profile, map, degrees, 3, 1);
+  const auto swung = with_limb_swing(doc, profile, map, degrees, degrees, 3, 1);
   REQUIRE(swung.frame_count == doc.frame_count);
   std::set<int> limb_channels;
   for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
@@ -463,9 +463,22 @@ TEST_CASE("limb swing: the upper arms and legs turn on slow seeded courses, noth
     CHECK(length(b[j] - b[p]) == Approx(length(a[j] - a[p])).epsilon(1e-9));
   }
   CHECK(length(b[std::size_t(profile.left_hip) + 2] - a[std::size_t(profile.left_hip) + 2]) > 0.01);  // the foot
-  CHECK(with_limb_swing(doc, profile, map, degrees, 3, 1).motion == swung.motion);
-  CHECK(with_limb_swing(doc, profile, map, degrees, 3, 2).motion != swung.motion);
-  CHECK(with_limb_swing(doc, profile, map, 0, 3, 1).motion == doc.motion);
-  CHECK_THROWS_WITH(with_limb_swing(doc, profile, map, 91, 3, 1), Catch::Contains("[0, 90]"));
-  CHECK_THROWS_WITH(with_limb_swing(doc, profile, {0, 1}, 10, 3, 1), Catch::Contains("joint map"));
+  CHECK(with_limb_swing(doc, profile, map, degrees, degrees, 3, 1).motion == swung.motion);
+  CHECK(with_limb_swing(doc, profile, map, degrees, degrees, 3, 2).motion != swung.motion);
+  CHECK(with_limb_swing(doc, profile, map, 0, 0, 3, 1).motion == doc.motion);
+  // The arms alone: their six channels turn as in the swing of both, the legs' stay.
+  const auto arms = with_limb_swing(doc, profile, map, degrees, 0, 3, 1);
+  std::set<int> arm_channels;
+  for (int point : {profile.left_shoulder, profile.right_shoulder}) {
+    const BvhJoint& joint = doc.joints[std::size_t(map[std::size_t(point)])];
+    for (int ch : rotation_channels(joint)) arm_channels.insert(joint.first_channel + ch);
+  }
+  REQUIRE(arm_channels.size() == 6);
+  for (int f = 0; f < doc.frame_count; f += 7)
+    for (int c = 0; c < doc.channel_count; ++c)
+      CHECK(arms.frame(f)[c] == (arm_channels.count(c) ? swung.frame(f)[c] : doc.frame(f)[c]));
+  CHECK_THROWS_WITH(with_limb_swing(doc, profile, map, 91, 0, 3, 1), Catch::Contains("[0, 90]"));
+  CHECK_THROWS_WITH(with_limb_swing(doc, profile, map, 0, -1, 3, 1), Catch::Contains("[0, 90]"));
+  CHECK_THROWS_WITH(with_limb_swing(doc, profile, {0, 1}, 10, 10, 3, 1),
+                    Catch::Contains("joint map"));
 }

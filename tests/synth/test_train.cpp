@@ -164,7 +164,7 @@ TEST_CASE("windows as_recorded: a stage and the style bank leave the varied copi
   const std::string configs = std::string(STRIDER_SOURCE_DIR) + "/configs";
   auto prep = prep_settings().load(configs + "/prep.json");
   prep.proportion_copies = 1;
-  prep.limb_swing_deg = 30;
+  prep.arm_swing_deg = prep.leg_swing_deg = 30;
   const ClipSet clips = prepare_clips(files, {"bandai", configs + "/skeletons"}, prep);
   save_clips(clips, data);
 
@@ -198,10 +198,13 @@ TEST_CASE("windows as_recorded: a stage and the style bank leave the varied copi
   const auto batches = [&](std::size_t n) { return int((n + 3) / 4); };
   CHECK(steps == std::vector<int>{batches(all.train.size()), batches(all.train.size()),
                                   batches(recorded_by_hand.size())});
-  // Either way the style bank counts the takes as recorded, not the copies.
-  for (const char* model : {"varied-all.ckpt", "varied-recorded.ckpt"})
-    CHECK(nn::Checkpoint::load((kWork / model).string()).meta["styles"]["normal"] ==
-          recorded_normal);
+  // Either way the style bank counts the takes as recorded, not the copies, and the classifier
+  // reads every window of the split.
+  for (const char* name : {"varied-all.ckpt", "varied-recorded.ckpt"}) {
+    const auto model = nn::Checkpoint::load((kWork / name).string());
+    CHECK(model.meta["styles"]["normal"] == recorded_normal);
+    CHECK(model.meta["classifier"]["validation"]["training_windows"] == all.train.size());
+  }
   synth::TrainConfig c;
   synth::train_settings().read(c, {{"windows", "as_recorded"}}, "x.json");
   CHECK(c.windows == synth::TrainWindows::as_recorded);

@@ -560,7 +560,8 @@ void save_checkpoint(Run& run) {
 //
 // The style bank and the gait model are statistics of performances, so they are fitted on the
 // takes as recorded: a varied copy's swung limbs and changed speed are no style's and would blur
-// each style's statistics and cadence. The classifier reads every training window: the copies'
+// each style's statistics and cadence. The classifier reads every window of the model's split
+// (as the classifier stage does), whichever windows the stage trained on: the copies'
 // proportions and places teach it to name a style on any skeleton.
 bool finish_model(Run& run, Checkpoint& ck, TrainSummary& summary) {
   bool changed = false;
@@ -588,7 +589,8 @@ bool finish_model(Run& run, Checkpoint& ck, TrainSummary& summary) {
   if (!ck.meta.contains("classifier")) {
     // A data set with fewer than two labelled styles gets no classifier.
     try {
-      put_classifier(ck, train_classifier(run.ae, run.clips, run.split, ClassifierOptions{}));
+      const Split every = split_by_take(run.clips, run.config.validation_share, run.config.seed);
+      put_classifier(ck, train_classifier(run.ae, run.clips, every, ClassifierOptions{}));
       changed = true;
     } catch (const std::runtime_error& e) {
       summary.classifier_missing = e.what();

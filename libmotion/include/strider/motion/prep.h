@@ -51,11 +51,12 @@ struct PrepConfig {
   // performers and data sets walk, run and gesture at other tempos than the training takes.
   // 0: at the take's own speed.
   double speed_jitter = 0;
-  // Degrees: each varied copy also swings its upper arms and upper legs away from the take's
-  // motion, each on its own slow seeded course (with_limb_swing), up to this angle per rotation
-  // channel: the takes' limbs keep to locomotion's few directions, other motion (boxing,
-  // dancing, kicks) reaches beyond them. 0: the take's own limbs.
-  double limb_swing_deg = 0;
+  // Degrees: each varied copy also swings its upper arms (arm_swing_deg) and upper legs
+  // (leg_swing_deg) away from the take's motion, each on its own slow seeded course
+  // (with_limb_swing), up to this angle per rotation channel: the takes' limbs keep to
+  // locomotion's few directions, other motion (boxing, dancing, kicks) reaches beyond them.
+  // 0: the take's own limbs.
+  double arm_swing_deg = 0, leg_swing_deg = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -171,22 +172,26 @@ BvhDocument copy_source(const BvhDocument& raw, const PrepConfig& config, int ta
 BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double metres);
 
-// The take with the joints of the upper arm and upper leg points (profile.left_shoulder,
-// right_shoulder, left_hip, right_hip) swung: to each of their rotation channels, in every frame
-// at time t, is added c + a sin(2 pi t / T + phi) degrees, with c uniform in [-degrees / 2,
-// degrees / 2], a in [0, degrees / 2], T in [1, 4] s and phi in [0, 2 pi), drawn per joint and
-// channel from a SplitMix64 stream seeded from (take, copy). The turn stays within `degrees` and
-// changes smoothly (at most pi x degrees per second), so a swing is a pose the take never had,
-// never a jerk. A virtual point or a joint without three rotation channels is left as it is.
-// Throws std::invalid_argument for degrees outside [0, 90] or a joint map of another size.
+// The take with the joints of the upper arm points (profile.left_shoulder, right_shoulder) swung
+// by up to arm_degrees and those of the upper leg points (left_hip, right_hip) by up to
+// leg_degrees: to each of their rotation channels, in every frame at time t, is added
+// c + a sin(2 pi t / T + phi) degrees, with c uniform in [-degrees / 2, degrees / 2], a in
+// [0, degrees / 2], T in [1, 4] s and phi in [0, 2 pi), drawn per joint and channel from a
+// SplitMix64 stream seeded from (take, copy) (the same draws whatever the angles, scaled by
+// them). The turn stays within the angle and changes smoothly (at most pi x degrees per second),
+// so a swing is a pose the take never had, never a jerk. A virtual point or a joint without
+// three rotation channels is left as it is. Throws std::invalid_argument for an angle outside
+// [0, 90] or a joint map of another size.
 BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
-                            const std::vector<int>& joint_map, double degrees, int take, int copy);
+                            const std::vector<int>& joint_map, double arm_degrees,
+                            double leg_degrees, int take, int copy);
 
 // Copy `copy` (>= 1) of take number `take` as the augmentation makes it, from its copy_source:
 // with_bone_lengths
 // (config.proportion_jitter, the shoulders' bones also by shoulder_factors where
 // config.shoulder_jitter is on), then with_placements (config.placement_jitter_deg) and
-// with_hips_shift (config.hips_shift_m) and with_limb_swing (config.limb_swing_deg) where those
+// with_hips_shift (config.hips_shift_m) and with_limb_swing (config.arm_swing_deg,
+// config.leg_swing_deg) where those
 // are on; the same draws on every machine.
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
