@@ -95,6 +95,10 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .number("leg_swing_deg", &PrepConfig::leg_swing_deg, 0, 90,
                 "Varied copies also swing their upper legs on slow seeded courses, by up to "
                 "this angle per rotation channel (degrees; 0: as they are)")
+        .number("joint_swing_deg", &PrepConfig::joint_swing_deg, 0, 90,
+                "Varied copies also swing their clavicles, elbows, knees and ankles on slow "
+                "seeded courses, by up to this angle per rotation channel (degrees; 0: as they "
+                "are)")
         .number("speed_jitter", &PrepConfig::speed_jitter, 0, 1,
                 "Varied copies also play their take faster or slower, by up to 1 + this or its "
                 "inverse (0: at the take's own speed)")
@@ -492,35 +496,78 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
   return out;
 }
 
-BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
-                            const std::vector<int>& joint_map, double arm_degrees,
-                            double leg_degrees, int take, int copy) {
-  for (double degrees : {arm_degrees, leg_degrees})
+namespace {
+
+// Adds to each rotation channel of point `point`'s joint a seeded course c + a sin(2 pi t / T +
+// phi) within `degrees` (with_limb_swing), drawing its three courses from `rng` whether or not
+// the point can turn, so the stream stays fixed.
+void swing_point(BvhDocument& out, const SkeletonProfile& profile,
+                 const std::vector<int>& joint_map, int point, double degrees, SplitMix64& rng) {
+  std::array<double, 4> course[3];
+  for (auto& c : course)
+    c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2), rng.uniform(1, 4),
+         rng.uniform(0, 2 * kPi)};
+  if (degrees == 0 || profile.is_virtual(point)) return;
+  const BvhJoint& joint = out.joints[std::size_t(joint_map[std::size_t(point)])];
+  const auto channels = rotation_channels(joint);
+  if (channels.size() != 3) return;
+  for (int f = 0; f < out.frame_count; ++f) {
+    const double t = f * out.frame_time;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto& [c, a, period, phase] = course[k];
+      out.frame(f)[joint.first_channel + channels[k]] += c + a * std::sin(2 * kPi * t / period + phase);
+    }
+  }
+}
+
+void check_swing(const SkeletonProfile& profile, const std::vector<int>& joint_map,
+                 std::initializer_list<double> angles) {
+  for (double degrees : angles)
     if (!(degrees >= 0 && degrees <= 90))
       throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
   if (joint_map.size() != profile.joints.size())
     throw std::invalid_argument("with_limb_swing: the joint map does not fit the profile");
+}
+
+// The first point whose parent is `point` (-1: none).
+int first_child(const SkeletonProfile& profile, int point) {
+  for (std::size_t j = 0; j < profile.parents.size(); ++j)
+    if (profile.parents[j] == point) return int(j);
+  return -1;
+}
+
+}  // namespace
+
+BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                            const std::vector<int>& joint_map, double arm_degrees,
+                            double leg_degrees, int take, int copy) {
+  check_swing(profile, joint_map, {arm_degrees, leg_degrees});
   SplitMix64 rng = copy_stream(0x6c696d6273776e67ULL, take, copy);
   BvhDocument out = doc;
   for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
     const bool arm = point == profile.left_shoulder || point == profile.right_shoulder;
-    const double degrees = arm ? arm_degrees : leg_degrees;
-    // Drawn for every limb and channel whether used or not: a fixed stream.
-    std::array<double, 4> course[3];
-    for (auto& c : course)
-      c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2),
-           rng.uniform(1, 4), rng.uniform(0, 2 * kPi)};
-    if (degrees == 0 || profile.is_virtual(point)) continue;
-    const BvhJoint& joint = out.joints[std::size_t(joint_map[std::size_t(point)])];
-    const auto channels = rotation_channels(joint);
-    if (channels.size() != 3) continue;
-    for (int f = 0; f < out.frame_count; ++f) {
-      const double t = f * out.frame_time;
-      for (std::size_t k = 0; k < 3; ++k) {
-        const auto& [c, a, period, phase] = course[k];
-        out.frame(f)[joint.first_channel + channels[k]] += c + a * std::sin(2 * kPi * t / period + phase);
-      }
-    }
+    swing_point(out, profile, joint_map, point, arm ? arm_degrees : leg_degrees, rng);
+  }
+  return out;
+}
+
+BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                             const std::vector<int>& joint_map, double degrees, int take,
+                             int copy) {
+  check_swing(profile, joint_map, {degrees});
+  SplitMix64 rng = copy_stream(0x6a6f696e7473776eULL, take, copy);
+  BvhDocument out = doc;
+  for (int shoulder : {profile.left_shoulder, profile.right_shoulder}) {
+    const int clavicle = profile.parents[std::size_t(shoulder)];
+    const int elbow = first_child(profile, shoulder);
+    for (int point : {clavicle, elbow})
+      if (point > 0) swing_point(out, profile, joint_map, point, degrees, rng);
+  }
+  for (int hip : {profile.left_hip, profile.right_hip}) {
+    const int knee = first_child(profile, hip);
+    const int ankle = knee >= 0 ? first_child(profile, knee) : -1;
+    for (int point : {knee, ankle})
+      if (point > 0) swing_point(out, profile, joint_map, point, degrees, rng);
   }
   return out;
 }
@@ -548,6 +595,8 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
   if (config.arm_swing_deg > 0 || config.leg_swing_deg > 0)
     varied = with_limb_swing(varied, profile, joint_map, config.arm_swing_deg,
                              config.leg_swing_deg, take, copy);
+  if (config.joint_swing_deg > 0)
+    varied = with_joint_swing(varied, profile, joint_map, config.joint_swing_deg, take, copy);
   return varied;
 }
 

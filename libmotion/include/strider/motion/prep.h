@@ -57,6 +57,9 @@ struct PrepConfig {
   // locomotion's few directions, other motion (boxing, dancing, kicks) reaches beyond them.
   // 0: the take's own limbs.
   double arm_swing_deg = 0, leg_swing_deg = 0;
+  // Degrees: the same for the joints either side of those (with_joint_swing): clavicles and
+  // elbows, knees and ankles, which place the shoulders, hands, feet and toes. 0: as they are.
+  double joint_swing_deg = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -186,12 +189,20 @@ BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profi
                             const std::vector<int>& joint_map, double arm_degrees,
                             double leg_degrees, int take, int copy);
 
+// The same swing, by up to `degrees`, on the joints of the clavicle and elbow points (the parent
+// and first child of profile.left_shoulder and right_shoulder) and of the knee and ankle points
+// (the child and grandchild of left_hip and right_hip), from a stream of its own. Throws as
+// with_limb_swing.
+BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                             const std::vector<int>& joint_map, double degrees, int take,
+                             int copy);
+
 // Copy `copy` (>= 1) of take number `take` as the augmentation makes it, from its copy_source:
 // with_bone_lengths
 // (config.proportion_jitter, the shoulders' bones also by shoulder_factors where
 // config.shoulder_jitter is on), then with_placements (config.placement_jitter_deg) and
-// with_hips_shift (config.hips_shift_m) and with_limb_swing (config.arm_swing_deg,
-// config.leg_swing_deg) where those
+// with_hips_shift (config.hips_shift_m), with_limb_swing (config.arm_swing_deg,
+// config.leg_swing_deg) and with_joint_swing (config.joint_swing_deg) where those
 // are on; the same draws on every machine.
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
