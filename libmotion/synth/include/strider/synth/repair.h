@@ -22,7 +22,7 @@ struct RepairOptions {
   OptimiseOptions optimise;  // iterations 0: the plain projection onto the manifold
   // Frames (at the model's rate): Gaussian smoothing of the input's joint positions before
   // encoding. The manifold alone removes little of per-frame rotation noise.
-  double smoothing = 4;
+  double smoothing = 2.5;
   // m/s: the contact speed limit of the relabelling between the two halves of the steps.
   double relabel_speed = 1.0;
   int segment_frames = kMaxSegmentFrames;  // longest piece the network sees at once (hidden.h)
