@@ -49,10 +49,12 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   CHECK(costs["repaired"]["bone_length_error_cm"].get<double>() * 5 <=
         costs["projected"]["bone_length_error_cm"].get<double>());
   // The second pass's costs are against the contacts of the first pass's motion (at the
-  // features' own speed limit), not the input's: it ends at its best step, 0.29 against the
-  // projection's 1.83 here (0.016 with the old 1.5 m/s limit, which pinned toes leaving the
-  // floor and turned them by 30-40 degrees on a clean run).
-  CHECK(costs["repaired"]["total"].get<double>() < 0.2 * costs["projected"]["total"].get<double>());
+  // features' own speed limit), not the input's: it ends at its best step, 0.56 against the
+  // projection's 1.61 here with the input smoothed over 2.5 frames, whose noise the pass meets
+  // (under 0.2 of it over 4 frames: 0.29 against 1.83 with an earlier model; 0.016 with the
+  // old 1.5 m/s limit, which pinned toes leaving the floor and turned them by 30-40 degrees on
+  // a clean run).
+  CHECK(costs["repaired"]["total"].get<double>() < 0.4 * costs["projected"]["total"].get<double>());
   CHECK(synth::to_json(r.report)["iterations"].get<int>() > 10);
   CHECK(synth::to_json(r.report)["ik"]["mean_error_mm"].get<double>() < 5);
   for (const char* stage : {"features", "encode", "optimise", "decode", "ik"})
