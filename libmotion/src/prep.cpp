@@ -520,13 +520,14 @@ void swing_point(BvhDocument& out, const SkeletonProfile& profile,
   }
 }
 
-void check_swing(const SkeletonProfile& profile, const std::vector<int>& joint_map,
-                 std::initializer_list<double> angles) {
+// `what` names the caller in the joint map's error.
+void check_swing(const char* what, const SkeletonProfile& profile,
+                 const std::vector<int>& joint_map, std::initializer_list<double> angles) {
   for (double degrees : angles)
     if (!(degrees >= 0 && degrees <= 90))
       throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
   if (joint_map.size() != profile.joints.size())
-    throw std::invalid_argument("with_limb_swing: the joint map does not fit the profile");
+    throw std::invalid_argument(std::string(what) + ": the joint map does not fit the profile");
 }
 
 // The first point whose parent is `point` (-1: none).
@@ -541,20 +542,20 @@ int first_child(const SkeletonProfile& profile, int point) {
 BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double arm_degrees,
                             double leg_degrees, int take, int copy) {
-  check_swing(profile, joint_map, {arm_degrees, leg_degrees});
+  check_swing("with_limb_swing", profile, joint_map, {arm_degrees, leg_degrees});
   SplitMix64 rng = copy_stream(0x6c696d6273776e67ULL, take, copy);
   BvhDocument out = doc;
-  for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
-    const bool arm = point == profile.left_shoulder || point == profile.right_shoulder;
-    swing_point(out, profile, joint_map, point, arm ? arm_degrees : leg_degrees, rng);
-  }
+  for (const auto& [point, degrees] :
+       {std::pair{profile.left_shoulder, arm_degrees}, std::pair{profile.right_shoulder, arm_degrees},
+        std::pair{profile.left_hip, leg_degrees}, std::pair{profile.right_hip, leg_degrees}})
+    swing_point(out, profile, joint_map, point, degrees, rng);
   return out;
 }
 
 BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                              const std::vector<int>& joint_map, double degrees, int take,
                              int copy) {
-  check_swing(profile, joint_map, {degrees});
+  check_swing("with_joint_swing", profile, joint_map, {degrees});
   SplitMix64 rng = copy_stream(0x6a6f696e7473776eULL, take, copy);
   BvhDocument out = doc;
   for (int shoulder : {profile.left_shoulder, profile.right_shoulder}) {
