@@ -187,7 +187,7 @@ TEST_CASE("synthesis options: the committed config loads, bad values name the fi
   const auto& schema = synth::synth_settings();
   const auto o = schema.load(kSource + "/configs/synth.json");
   CHECK(o.method == synth::SynthMethod::seed);
-  CHECK(o.alpha == 100);
+  CHECK(o.alpha == 200);
   CHECK(o.constraints.weights.foot == 4);
   const auto dir = std::filesystem::temp_directory_path() / "strider-synth-test";
   std::filesystem::create_directories(dir);
