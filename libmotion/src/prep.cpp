@@ -99,6 +99,9 @@ const settings::Schema<PrepConfig>& prep_settings() {
                 "Varied copies also swing their clavicles, elbows, knees and ankles on slow "
                 "seeded courses, by up to this angle per rotation channel (degrees; 0: as they "
                 "are)")
+        .number("torso_swing_deg", &PrepConfig::torso_swing_deg, 0, 90,
+                "Varied copies also swing their spine, chest and neck on slow seeded courses, by "
+                "up to this angle per rotation channel (degrees; 0: as they are)")
         .number("speed_jitter", &PrepConfig::speed_jitter, 0, 1,
                 "Varied copies also play their take faster or slower, by up to 1 + this or its "
                 "inverse (0: at the take's own speed)")
@@ -573,6 +576,24 @@ BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& prof
   return out;
 }
 
+BvhDocument with_torso_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                             const std::vector<int>& joint_map, double degrees, int take,
+                             int copy) {
+  check_swing("with_torso_swing", profile, joint_map, {degrees});
+  SplitMix64 rng = copy_stream(0x746f72736f73776eULL, take, copy);
+  BvhDocument out = doc;
+  const int chest = profile.parents[std::size_t(profile.parents[std::size_t(profile.left_shoulder)])];
+  std::vector<int> torso;
+  for (int point = chest; point > 0; point = profile.parents[std::size_t(point)])
+    torso.insert(torso.begin(), point);
+  for (std::size_t j = 0; j < profile.parents.size(); ++j)
+    if (profile.parents[j] == chest && int(j) != profile.parents[std::size_t(profile.left_shoulder)] &&
+        int(j) != profile.parents[std::size_t(profile.right_shoulder)])
+      torso.push_back(int(j));
+  for (int point : torso) swing_point(out, profile, joint_map, point, degrees, rng);
+  return out;
+}
+
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
                         int copy) {
@@ -598,6 +619,8 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                              config.leg_swing_deg, take, copy);
   if (config.joint_swing_deg > 0)
     varied = with_joint_swing(varied, profile, joint_map, config.joint_swing_deg, take, copy);
+  if (config.torso_swing_deg > 0)
+    varied = with_torso_swing(varied, profile, joint_map, config.torso_swing_deg, take, copy);
   return varied;
 }
 

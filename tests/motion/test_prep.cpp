@@ -426,7 +426,42 @@ TEST_CASE("speed augmentation: a varied copy plays its take faster or slower ove
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("limb swing: the upper arms and legs, or the joints either side, turn on slow seeded courses, nothing else moves",
+namespace {
+
+// Checks that `swung` turns the rotation channels of the joints of `points` by at most
+// `degrees` and by more than a quarter of it somewhere, leaves every other channel as `doc` has
+// it, and keeps every bone's length. Returns the swung take's points at frame 1.
+std::vector<vec3> check_swung_points(const BvhDocument& doc, const BvhDocument& swung,
+                                     const SkeletonProfile& profile, const std::vector<int>& map,
+                                     double degrees, std::initializer_list<int> points) {
+  std::set<int> channels;
+  for (int point : points) {
+    const BvhJoint& joint = doc.joints[std::size_t(map[std::size_t(point)])];
+    for (int ch : rotation_channels(joint)) channels.insert(joint.first_channel + ch);
+  }
+  REQUIRE(channels.size() == 3 * points.size());
+  double largest = 0;
+  for (int f = 0; f < doc.frame_count; ++f)
+    for (int c = 0; c < doc.channel_count; ++c) {
+      const double d = swung.frame(f)[c] - doc.frame(f)[c];
+      if (channels.count(c))
+        largest = std::max(largest, std::abs(d));
+      else
+        CHECK(d == 0);
+    }
+  CHECK(largest <= degrees + 1e-9);
+  CHECK(largest > degrees / 4);
+  const auto a = profile_positions(doc, profile, map, 1), b = profile_positions(swung, profile, map, 1);
+  for (std::size_t j = 1; j < profile.joints.size(); ++j) {
+    const auto p = std::size_t(profile.parents[j]);
+    CHECK(length(b[j] - b[p]) == Approx(length(a[j] - a[p])).epsilon(1e-9));
+  }
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the torso turn on slow seeded courses, nothing else moves",
           "[prep][data]") {
   const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
   const auto profile = detect_profile(doc, "walk", kConfigs + "/skeletons");
@@ -485,33 +520,25 @@ TEST_CASE("limb swing: the upper arms and legs, or the joints either side, turn 
   // The joints either side: clavicles, elbows, knees and ankles turn, within the angle, bones
   // kept; nothing else moves.
   const auto bent = with_joint_swing(doc, profile, map, degrees, 3, 1);
-  std::set<int> side_channels;
-  for (int point : {profile.parents[std::size_t(profile.left_shoulder)], profile.left_shoulder + 1,
-                    profile.parents[std::size_t(profile.right_shoulder)], profile.right_shoulder + 1,
-                    profile.left_hip + 1, profile.left_hip + 2, profile.right_hip + 1,
-                    profile.right_hip + 2}) {
-    const BvhJoint& joint = doc.joints[std::size_t(map[std::size_t(point)])];
-    for (int ch : rotation_channels(joint)) side_channels.insert(joint.first_channel + ch);
-  }
-  REQUIRE(side_channels.size() == 24);
-  double bent_largest = 0;
-  for (int f = 0; f < doc.frame_count; ++f)
-    for (int c = 0; c < doc.channel_count; ++c) {
-      const double d = bent.frame(f)[c] - doc.frame(f)[c];
-      if (side_channels.count(c))
-        bent_largest = std::max(bent_largest, std::abs(d));
-      else
-        CHECK(d == 0);
-    }
-  CHECK(bent_largest <= degrees + 1e-9);
-  CHECK(bent_largest > degrees / 4);
-  const auto c = profile_positions(bent, profile, map, 1);
-  for (std::size_t j = 1; j < J; ++j) {
-    const auto p = std::size_t(profile.parents[j]);
-    CHECK(length(c[j] - c[p]) == Approx(length(a[j] - a[p])).epsilon(1e-9));
-  }
+  const auto c = check_swung_points(doc, bent, profile, map, degrees,
+                                    {profile.parents[std::size_t(profile.left_shoulder)],
+                                     profile.left_shoulder + 1,
+                                     profile.parents[std::size_t(profile.right_shoulder)],
+                                     profile.right_shoulder + 1, profile.left_hip + 1,
+                                     profile.left_hip + 2, profile.right_hip + 1,
+                                     profile.right_hip + 2});
   CHECK(length(c[std::size_t(profile.left_hip) + 3] - a[std::size_t(profile.left_hip) + 3]) > 0.005);  // the toe
   CHECK(with_joint_swing(doc, profile, map, degrees, 3, 1).motion == bent.motion);
   CHECK(with_joint_swing(doc, profile, map, 0, 3, 1).motion == doc.motion);
   CHECK_THROWS_WITH(with_joint_swing(doc, profile, map, 95, 3, 1), Catch::Contains("[0, 90]"));
+
+  // The torso: the spine, chest and neck points' joints (1, 2, 3 of the shared order) turn,
+  // the head (no child) and the hips do not; the hands move with the chest.
+  const auto leaned = with_torso_swing(doc, profile, map, degrees, 3, 1);
+  const auto t = check_swung_points(doc, leaned, profile, map, degrees, {1, 2, 3});
+  CHECK(length(t[std::size_t(profile.left_shoulder) + 2] - a[std::size_t(profile.left_shoulder) + 2]) > 0.02);  // the hand
+  CHECK(length(t[0] - a[0]) < 1e-9);
+  CHECK(with_torso_swing(doc, profile, map, degrees, 3, 2).motion != leaned.motion);
+  CHECK(with_torso_swing(doc, profile, map, 0, 3, 1).motion == doc.motion);
+  CHECK_THROWS_WITH(with_torso_swing(doc, profile, map, -1, 3, 1), Catch::Contains("[0, 90]"));
 }

@@ -60,6 +60,10 @@ struct PrepConfig {
   // Degrees: the same for the joints either side of those (with_joint_swing): clavicles and
   // elbows, knees and ankles, which place the shoulders, hands, feet and toes. 0: as they are.
   double joint_swing_deg = 0;
+  // Degrees: the same for the torso (with_torso_swing): the joints of the points from the spine
+  // up to the chest and of the neck, so the body leans, bends and twists as in boxing, dancing
+  // or a crouch; locomotion holds the torso nearly upright. 0: as it is.
+  double torso_swing_deg = 0;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -197,13 +201,21 @@ BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& prof
                              const std::vector<int>& joint_map, double degrees, int take,
                              int copy);
 
+// The same swing, by up to `degrees`, on the joints of the torso points: every point between
+// the hips and the clavicles' parent (the spine and the chest, the chest included) and the
+// chest's children other than the clavicles (the neck), from a stream of its own. Throws as
+// with_limb_swing.
+BvhDocument with_torso_swing(const BvhDocument& doc, const SkeletonProfile& profile,
+                             const std::vector<int>& joint_map, double degrees, int take,
+                             int copy);
+
 // Copy `copy` (>= 1) of take number `take` as the augmentation makes it, from its copy_source:
 // with_bone_lengths
 // (config.proportion_jitter, the shoulders' bones also by shoulder_factors where
 // config.shoulder_jitter is on), then with_placements (config.placement_jitter_deg) and
 // with_hips_shift (config.hips_shift_m), with_limb_swing (config.arm_swing_deg,
-// config.leg_swing_deg) and with_joint_swing (config.joint_swing_deg) where those
-// are on; the same draws on every machine.
+// config.leg_swing_deg), with_joint_swing (config.joint_swing_deg) and with_torso_swing
+// (config.torso_swing_deg) where those are on; the same draws on every machine.
 BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                         const std::vector<int>& joint_map, const PrepConfig& config, int take,
                         int copy);
