@@ -677,7 +677,12 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
         } else {
           varied = varied_take(doc, r.profile, joint_map, config, index, copy);
         }
-        profile = profile_for_doc(varied, file, choice);
+        // The take's own mapping, not one detected anew: a varied copy may no longer read as
+        // upright, or place the torso's points on other joints, and the windows of one take
+        // must all be measured on the same joints.
+        if (choice.canonical_leg_length_m > 0)
+          profile.body_scale =
+              choice.canonical_leg_length_m / leg_length_m(varied, profile, joint_map);
       }
       Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
       label.proportions = copy;

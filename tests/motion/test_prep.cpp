@@ -1,11 +1,13 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
 #include "strider/common/fileio.h"
 #include "strider/common/tensor_file.h"
 #include "strider/motion/edit.h"
+#include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/prep.h"
 #include "test_data.h"
@@ -353,6 +355,41 @@ TEST_CASE("shoulder augmentation: the shoulders' two bones scale by their seeded
   CHECK(shoulder_factors(1, 3, 2) != shoulder_factors(1, 3, 1));
   CHECK(shoulder_factors(0, 3, 1) == std::array<double, 2>{1, 1});
   CHECK_THROWS_WITH(shoulder_factors(4, 3, 1), Catch::Contains("[0, 3]"));
+}
+
+TEST_CASE("a varied copy is seen through its take's mapping, even where it no longer reads "
+          "as upright",
+          "[prep][data]") {
+  // The draws depend on the take's place in the list: Xia's old_13_000 as take 12 turns its
+  // torso in copy 1 so far that the copy alone is not found upright.
+  const std::string file = (test::data_dir() / "other-skeletons/xia/old_13_000.bvh").string();
+  const std::vector<std::string> files(13, file);
+  const int take = 12, copy = 1;
+  const auto config = prep_settings().load(kConfigs + "/default-model-prep.json");
+  const SkeletonChoice given{"", kConfigs + "/skeletons"};
+  SkeletonChoice choice = given;
+  choice.canonical_leg_length_m = config.canonical_leg_length_m;
+  const auto doc = copy_source(read_bvh_file(file), config, take, 0);
+  const auto profile = profile_for_doc(doc, file, choice);  // a humanoid mapping: Xia's names
+  const auto map = map_profile(profile, doc, file);
+  const auto varied = varied_take(doc, profile, map, config, take, copy);
+  CHECK_THROWS_WITH(profile_for_doc(varied, file, choice), Catch::Contains("not an upright body"));
+
+  const auto clips = prepare_clips(files, given, config);
+  // Its windows are its features through the take's own mapping, scaled by its own legs.
+  auto scaled = profile;
+  scaled.body_scale = config.canonical_leg_length_m / leg_length_m(varied, profile, map);
+  CHECK(std::abs(scaled.body_scale - profile.body_scale) > 1e-3);  // the bones were varied
+  const auto expected = make_windows(compute_features(varied, scaled, map, config.features), take,
+                                     config.window, config.stride);
+  std::vector<const Window*> got;
+  for (std::size_t i = 0; i < clips.labels.size(); ++i)
+    if (clips.windows[i].source == take && clips.labels[i].proportions == copy &&
+        !clips.labels[i].mirrored)
+      got.push_back(&clips.windows[i]);
+  REQUIRE(!got.empty());
+  REQUIRE(got.size() == expected.size());
+  CHECK(got[0]->values == expected[0].values);
 }
 
 TEST_CASE("speed augmentation: a varied copy plays its take faster or slower over the same path",
