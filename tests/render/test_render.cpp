@@ -441,11 +441,11 @@ TEST_CASE("loss chart: the committed autoencoder loss, a log axis for a wide spa
   const auto curve = read_loss_csv(std::string(STRIDER_SOURCE_DIR) +
                                    "/samples/models/bandai-locomotion.autoencoder-loss.csv");
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");
-  REQUIRE(curve.epoch.size() == 14);
+  REQUIRE(curve.epoch.size() == 28);
   CHECK(curve.epoch[0] == 1);
-  CHECK(curve.train[0] == Approx(0.132849749));
-  CHECK(curve.validation[13] == Approx(0.010777009));
-  // 0.133 down to 0.0108: a factor of 12.3, over the 10 a log axis needs.
+  CHECK(curve.train[0] == Approx(0.137853697));
+  CHECK(curve.validation[27] == Approx(0.00793826412));
+  // 0.138 down to 0.0079: a factor of 17.4, over the 10 a log axis needs.
   CHECK(loss_uses_log_scale({curve}));
   CHECK(loss_uses_log_scale({{"wide", {1, 2, 3}, {0.5, 0.05, 0.004}, {0.3, NAN, 0.01}}}));
   CHECK_FALSE(loss_uses_log_scale({{"flat", {1, 2}, {0.5, 0.2}, {0.3, NAN}}}));
