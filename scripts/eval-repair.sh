@@ -32,10 +32,8 @@ families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
 out="${OUT:-runs/eval-repair}"
 config="${REPAIR_CONFIG:-configs/repair.json}"
 mkdir -p "$out"
-# The default model's own clip set, so that its validation takes are the ones it never saw.
-clips="$(scripts/default-clips.sh)"
-"$bin/motion-eval" --model "$model" --clips "$clips" > "$out/model.json"
-mapfile -t validation < <(python3 -c "import json; print('\n'.join(json.load(open('$out/model.json'))['files']))")
+mapfile -t validation < <(scripts/validation-takes.sh "$model" "$out/model.json")
+[ ${#validation[@]} -gt 0 ] || { echo "eval-repair: $model has no validation takes" >&2; exit 1; }
 
 # Runs a command; on failure writes its first error line to the file $1 and returns 1.
 attempt() {

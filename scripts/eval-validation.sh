@@ -11,10 +11,8 @@ bin="${BUILD_DIR:-build}/apps"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 out="${OUT:-runs/eval-validation}"
 mkdir -p "$out"
-clips="$(scripts/default-clips.sh)"
-"$bin/motion-eval" --model "$model" --clips "$clips" > "$out/model.json"
-mapfile -t files < <(python3 -c "import json, sys; print('\n'.join(json.load(open(sys.argv[1]))['files']))" "$out/model.json")
-[ ${#files[@]} -gt 0 ] || { echo "eval-validation: $model has no validation takes in $clips" >&2; exit 1; }
+mapfile -t files < <(scripts/validation-takes.sh "$model" "$out/model.json")
+[ ${#files[@]} -gt 0 ] || { echo "eval-validation: $model has no validation takes" >&2; exit 1; }
 # The family of a take by its directory, as scripts/default-clips.sh gathers them.
 family() {
   case "$1" in

@@ -211,6 +211,13 @@ bool has_joints(const SkeletonProfile& profile, const BvhDocument& doc) {
   }
 }
 
+// canonical_leg_length_m / the legs' length of `doc` as `profile` maps it; 1 for 0.
+double body_scale_of(const BvhDocument& doc, const SkeletonProfile& profile,
+                     const std::vector<int>& joint_map, double canonical_leg_length_m) {
+  return canonical_leg_length_m > 0 ? canonical_leg_length_m / leg_length_m(doc, profile, joint_map)
+                                    : 1.0;
+}
+
 }  // namespace
 
 SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& source,
@@ -255,8 +262,8 @@ SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& sourc
   }
   profile.body_scale = 1;
   if (choice.canonical_leg_length_m > 0)
-    profile.body_scale = choice.canonical_leg_length_m /
-                         leg_length_m(doc, profile, map_profile(profile, doc, source));
+    profile.body_scale = body_scale_of(doc, profile, map_profile(profile, doc, source),
+                                       choice.canonical_leg_length_m);
   return profile;
 }
 
@@ -582,14 +589,15 @@ BvhDocument with_torso_swing(const BvhDocument& doc, const SkeletonProfile& prof
   check_swing("with_torso_swing", profile, joint_map, {degrees});
   SplitMix64 rng = copy_stream(0x746f72736f73776eULL, take, copy);
   BvhDocument out = doc;
-  const int chest = profile.parents[std::size_t(profile.parents[std::size_t(profile.left_shoulder)])];
+  const int left_clavicle = profile.parents[std::size_t(profile.left_shoulder)];
+  const int right_clavicle = profile.parents[std::size_t(profile.right_shoulder)];
+  const int chest = profile.parents[std::size_t(left_clavicle)];
   std::vector<int> torso;
   for (int point = chest; point > 0; point = profile.parents[std::size_t(point)])
     torso.insert(torso.begin(), point);
-  for (std::size_t j = 0; j < profile.parents.size(); ++j)
-    if (profile.parents[j] == chest && int(j) != profile.parents[std::size_t(profile.left_shoulder)] &&
-        int(j) != profile.parents[std::size_t(profile.right_shoulder)])
-      torso.push_back(int(j));
+  for (int j = 0; j < int(profile.parents.size()); ++j)
+    if (profile.parents[std::size_t(j)] == chest && j != left_clavicle && j != right_clavicle)
+      torso.push_back(j);
   for (int point : torso) swing_point(out, profile, joint_map, point, degrees, rng);
   return out;
 }
@@ -680,9 +688,8 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
         // The take's own mapping, not one detected anew: a varied copy may no longer read as
         // upright, or place the torso's points on other joints, and the windows of one take
         // must all be measured on the same joints.
-        if (choice.canonical_leg_length_m > 0)
-          profile.body_scale =
-              choice.canonical_leg_length_m / leg_length_m(varied, profile, joint_map);
+        profile.body_scale =
+            body_scale_of(varied, profile, joint_map, choice.canonical_leg_length_m);
       }
       Features f = compute_features(copy > 0 ? varied : doc, profile, joint_map, config.features);
       label.proportions = copy;

@@ -223,7 +223,8 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
 // Prepares the takes in parallel (OpenMP); the result does not depend on the thread count.
 // Each take is seen through profile_for_doc(take, choice) with config.canonical_leg_length_m,
 // so takes of different skeletons mix; its varied copies through the same profile, with the
-// body scale of their own legs. The clip set keeps the first take's profile and skeleton. Throws std::runtime_error naming the first take that fails.
+// body scale of their own legs. The clip set keeps the first take's profile and skeleton.
+// Throws std::runtime_error naming the first take that fails.
 // `progress(done, total)` is called from the calling thread only.
 ClipSet prepare_clips(const std::vector<std::string>& files, const SkeletonChoice& choice,
                       const PrepConfig& config, const std::function<void(int, int)>& progress = {});
