@@ -4,7 +4,8 @@
 # every shared data set but the held-out ones, then measures its MPJPE (cm, root-local joint
 # positions, the same measure as motion-eval --model) on every window of the held-out sets, and
 # the committed default model's on the same windows (it trained on them) for comparison.
-# Resumes a run that was stopped. Results: runs/holdout-NAME/result.json and one line on stdout.
+# Resumes a run that was stopped. Results: runs/holdout-NAME/result.json (also each held-out set
+# alone) and one line on stdout.
 # Usage: [PREP_CONFIG=F] [AUTOENCODER_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval-holdout.sh [SETS]
 #   SETS         comma-separated, of xia, m21, cmu (default xia,m21: m21's style clips are partly
 #                derived from Xia's performers, so holding out one alone would leak the other)
@@ -65,17 +66,27 @@ fi
 seconds=$(($(date +%s) - start))
 "$bin/motion-eval" --model "$dir/autoencoder.ckpt" --clips "$dir/test.clips.bin" --all > "$dir/heldout.json"
 "$bin/motion-eval" --model "$model" --clips "$dir/test.clips.bin" --all > "$dir/default.json"
+# Each held-out set alone (m21's 296 windows would otherwise hide Xia's 18).
+for s in "${held[@]}"; do
+  mapfile -t t < <(takes_of "$s")
+  [ -f "$dir/$s.clips.bin" ] || "$bin/motion-prep" -q -o "$dir/$s.clips.bin" "${t[@]}"
+  "$bin/motion-eval" --model "$dir/autoencoder.ckpt" --clips "$dir/$s.clips.bin" --all > "$dir/heldout.$s.json"
+done
 python3 - "$dir" "$sets" "$seconds" "${#train[@]}" "${#test[@]}" << 'PY'
 import json, sys
 d, sets, seconds, ntrain, ntest = sys.argv[1:]
 h, m = json.load(open(f"{d}/heldout.json")), json.load(open(f"{d}/default.json"))
+by_set = {s: json.load(open(f"{d}/heldout.{s}.json")) for s in sets.split(",")}
 r = dict(held_out=sets.split(","), train_takes=int(ntrain), test_takes=int(ntest),
          windows=h["windows"], train_seconds=int(seconds),
          held_out_model_mpjpe_cm=h["autoencoder_mpjpe_cm"],
+         held_out_model_mpjpe_cm_by_set={s: e["autoencoder_mpjpe_cm"] for s, e in by_set.items()},
+         windows_by_set={s: e["windows"] for s, e in by_set.items()},
          default_model_mpjpe_cm=m["autoencoder_mpjpe_cm"],
          mean_pose_mpjpe_cm=h["mean_pose_mpjpe_cm"])
 json.dump(r, open(f"{d}/result.json", "w"), indent=2)
+split = ", ".join(f"{s} {e['autoencoder_mpjpe_cm']:.2f} ({e['windows']} windows)" for s, e in by_set.items())
 print(f"held out {sets}: {ntest} takes, {h['windows']} windows; autoencoder MPJPE {r['held_out_model_mpjpe_cm']:.2f} cm "
-      f"never seen, {r['default_model_mpjpe_cm']:.2f} cm by the default model (trained on them), mean pose "
-      f"{r['mean_pose_mpjpe_cm']:.2f} cm; trained on {ntrain} takes in {seconds} s")
+      f"never seen ({split}), {r['default_model_mpjpe_cm']:.2f} cm by the default model (trained on them), mean pose "
+      f"{r['mean_pose_mpjpe_cm']:.2f} cm; trained on {ntrain} takes ({seconds} s of training in this call)")
 PY
