@@ -32,8 +32,8 @@ families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
 out="${OUT:-runs/eval-repair}"
 config="${REPAIR_CONFIG:-configs/repair.json}"
 mkdir -p "$out"
-mapfile -t validation < <(scripts/validation-takes.sh "$model" "$out/model.json")
-[ ${#validation[@]} -gt 0 ] || { echo "eval-repair: $model has no validation takes" >&2; exit 1; }
+listed="$(scripts/validation-takes.sh "$model" "$out/model.json")"
+mapfile -t validation <<< "$listed"
 
 # Runs a command; on failure writes its first error line to the file $1 and returns 1.
 attempt() {

@@ -11,8 +11,8 @@ bin="${BUILD_DIR:-build}/apps"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 out="${OUT:-runs/eval-validation}"
 mkdir -p "$out"
-mapfile -t files < <(scripts/validation-takes.sh "$model" "$out/model.json")
-[ ${#files[@]} -gt 0 ] || { echo "eval-validation: $model has no validation takes" >&2; exit 1; }
+listed="$(scripts/validation-takes.sh "$model" "$out/model.json")"
+mapfile -t files <<< "$listed"
 # The family of a take by its directory, as scripts/default-clips.sh gathers them.
 family() {
   case "$1" in
