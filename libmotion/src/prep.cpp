@@ -102,6 +102,10 @@ const settings::Schema<PrepConfig>& prep_settings() {
         .number("torso_swing_deg", &PrepConfig::torso_swing_deg, 0, 90,
                 "Varied copies also swing their spine, chest and neck on slow seeded courses, by "
                 "up to this angle per rotation channel (degrees; 0: as they are)")
+        .number("swing_shortest_period_s", &PrepConfig::swing_shortest_period_s,
+                kShortestSwingPeriodS, 4,
+                "The swings' periods are drawn from this to 4 s (s; 1: slow courses only, "
+                "shorter ones also swing a limb out and back as a punch or a kick does)")
         .number("speed_jitter", &PrepConfig::speed_jitter, 0, 1,
                 "Varied copies also play their take faster or slower, by up to 1 + this or its "
                 "inverse (0: at the take's own speed)")
@@ -509,14 +513,15 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
 namespace {
 
 // Adds to each rotation channel of point `point`'s joint a seeded course c + a sin(2 pi t / T +
-// phi) within `degrees` (with_limb_swing), drawing its three courses from `rng` whether or not
-// the point can turn, so the stream stays fixed.
+// phi) within `degrees`, T in [shortest_period_s, 4) (with_limb_swing), drawing its three courses
+// from `rng` whether or not the point can turn, so the stream stays fixed.
 void swing_point(BvhDocument& out, const SkeletonProfile& profile,
-                 const std::vector<int>& joint_map, int point, double degrees, SplitMix64& rng) {
+                 const std::vector<int>& joint_map, int point, double degrees,
+                 double shortest_period_s, SplitMix64& rng) {
   std::array<double, 4> course[3];
   for (auto& c : course)
-    c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2), rng.uniform(1, 4),
-         rng.uniform(0, 2 * kPi)};
+    c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2),
+         rng.uniform(shortest_period_s, 4), rng.uniform(0, 2 * kPi)};
   if (degrees == 0 || profile.is_virtual(point)) return;
   const BvhJoint& joint = out.joints[std::size_t(joint_map[std::size_t(point)])];
   const auto channels = rotation_channels(joint);
@@ -532,10 +537,13 @@ void swing_point(BvhDocument& out, const SkeletonProfile& profile,
 
 // `what` names the caller in the joint map's error.
 void check_swing(const char* what, const SkeletonProfile& profile,
-                 const std::vector<int>& joint_map, std::initializer_list<double> angles) {
+                 const std::vector<int>& joint_map, std::initializer_list<double> angles,
+                 double shortest_period_s) {
   for (double degrees : angles)
     if (!(degrees >= 0 && degrees <= 90))
       throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
+  if (!(shortest_period_s >= kShortestSwingPeriodS && shortest_period_s <= 4))
+    throw std::invalid_argument("the swing's shortest period must be in [0.25, 4] s");
   if (joint_map.size() != profile.joints.size())
     throw std::invalid_argument(std::string(what) + ": the joint map does not fit the profile");
 }
@@ -551,42 +559,43 @@ int first_child(const SkeletonProfile& profile, int point) {
 
 BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double arm_degrees,
-                            double leg_degrees, int take, int copy) {
-  check_swing("with_limb_swing", profile, joint_map, {arm_degrees, leg_degrees});
+                            double leg_degrees, int take, int copy, double shortest_period_s) {
+  check_swing("with_limb_swing", profile, joint_map, {arm_degrees, leg_degrees},
+              shortest_period_s);
   SplitMix64 rng = copy_stream(0x6c696d6273776e67ULL, take, copy);
   BvhDocument out = doc;
   for (const auto& [point, degrees] :
        {std::pair{profile.left_shoulder, arm_degrees}, std::pair{profile.right_shoulder, arm_degrees},
         std::pair{profile.left_hip, leg_degrees}, std::pair{profile.right_hip, leg_degrees}})
-    swing_point(out, profile, joint_map, point, degrees, rng);
+    swing_point(out, profile, joint_map, point, degrees, shortest_period_s, rng);
   return out;
 }
 
 BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                              const std::vector<int>& joint_map, double degrees, int take,
-                             int copy) {
-  check_swing("with_joint_swing", profile, joint_map, {degrees});
+                             int copy, double shortest_period_s) {
+  check_swing("with_joint_swing", profile, joint_map, {degrees}, shortest_period_s);
   SplitMix64 rng = copy_stream(0x6a6f696e7473776eULL, take, copy);
   BvhDocument out = doc;
   for (int shoulder : {profile.left_shoulder, profile.right_shoulder}) {
     const int clavicle = profile.parents[std::size_t(shoulder)];
     const int elbow = first_child(profile, shoulder);
     for (int point : {clavicle, elbow})
-      if (point > 0) swing_point(out, profile, joint_map, point, degrees, rng);
+      if (point > 0) swing_point(out, profile, joint_map, point, degrees, shortest_period_s, rng);
   }
   for (int hip : {profile.left_hip, profile.right_hip}) {
     const int knee = first_child(profile, hip);
     const int ankle = knee >= 0 ? first_child(profile, knee) : -1;
     for (int point : {knee, ankle})
-      if (point > 0) swing_point(out, profile, joint_map, point, degrees, rng);
+      if (point > 0) swing_point(out, profile, joint_map, point, degrees, shortest_period_s, rng);
   }
   return out;
 }
 
 BvhDocument with_torso_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                              const std::vector<int>& joint_map, double degrees, int take,
-                             int copy) {
-  check_swing("with_torso_swing", profile, joint_map, {degrees});
+                             int copy, double shortest_period_s) {
+  check_swing("with_torso_swing", profile, joint_map, {degrees}, shortest_period_s);
   SplitMix64 rng = copy_stream(0x746f72736f73776eULL, take, copy);
   BvhDocument out = doc;
   const int left_clavicle = profile.parents[std::size_t(profile.left_shoulder)];
@@ -598,7 +607,8 @@ BvhDocument with_torso_swing(const BvhDocument& doc, const SkeletonProfile& prof
   for (int j = 0; j < int(profile.parents.size()); ++j)
     if (profile.parents[std::size_t(j)] == chest && j != left_clavicle && j != right_clavicle)
       torso.push_back(j);
-  for (int point : torso) swing_point(out, profile, joint_map, point, degrees, rng);
+  for (int point : torso)
+    swing_point(out, profile, joint_map, point, degrees, shortest_period_s, rng);
   return out;
 }
 
@@ -624,11 +634,13 @@ BvhDocument varied_take(const BvhDocument& doc, const SkeletonProfile& profile,
                              hips_shift_draw(config.hips_shift_m, take, copy));
   if (config.arm_swing_deg > 0 || config.leg_swing_deg > 0)
     varied = with_limb_swing(varied, profile, joint_map, config.arm_swing_deg,
-                             config.leg_swing_deg, take, copy);
+                             config.leg_swing_deg, take, copy, config.swing_shortest_period_s);
   if (config.joint_swing_deg > 0)
-    varied = with_joint_swing(varied, profile, joint_map, config.joint_swing_deg, take, copy);
+    varied = with_joint_swing(varied, profile, joint_map, config.joint_swing_deg, take, copy,
+                              config.swing_shortest_period_s);
   if (config.torso_swing_deg > 0)
-    varied = with_torso_swing(varied, profile, joint_map, config.torso_swing_deg, take, copy);
+    varied = with_torso_swing(varied, profile, joint_map, config.torso_swing_deg, take, copy,
+                              config.swing_shortest_period_s);
   return varied;
 }
 

@@ -553,6 +553,25 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
   CHECK_THROWS_WITH(with_limb_swing(doc, profile, map, 0, -1, 3, 1), Catch::Contains("[0, 90]"));
   CHECK_THROWS_WITH(with_limb_swing(doc, profile, {0, 1}, 10, 10, 3, 1),
                     Catch::Contains("joint map"));
+  // The shortest period 1 s is the default's draw exactly; shorter periods swing faster but
+  // stay within the angle and within pi x degrees / period per second.
+  CHECK(with_limb_swing(doc, profile, map, degrees, degrees, 3, 1, 1.0).motion == swung.motion);
+  const double shortest = 0.3;
+  const auto quick = with_limb_swing(doc, profile, map, degrees, degrees, 3, 1, shortest);
+  double quick_largest = 0, quick_fastest = 0;
+  for (int f = 1; f < doc.frame_count; ++f)
+    for (int ch : limb_channels) {
+      const double d = quick.frame(f)[ch] - doc.frame(f)[ch];
+      quick_largest = std::max(quick_largest, std::abs(d));
+      quick_fastest = std::max(quick_fastest, std::abs(d - (quick.frame(f - 1)[ch] - doc.frame(f - 1)[ch])));
+    }
+  CHECK(quick_largest <= degrees + 1e-9);
+  CHECK(quick_fastest <= kPi * degrees / shortest * doc.frame_time + 1e-9);
+  CHECK(quick_fastest > fastest);
+  CHECK_THROWS_WITH(with_limb_swing(doc, profile, map, degrees, degrees, 3, 1, 0.2),
+                    Catch::Contains("[0.25, 4]"));
+  CHECK_THROWS_WITH(with_torso_swing(doc, profile, map, degrees, 3, 1, 5),
+                    Catch::Contains("[0.25, 4]"));
 
   // The joints either side: clavicles, elbows, knees and ankles turn, within the angle, bones
   // kept; nothing else moves.

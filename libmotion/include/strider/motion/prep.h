@@ -64,6 +64,9 @@ struct PrepConfig {
   // up to the chest and of the neck, so the body leans, bends and twists as in boxing, dancing
   // or a crouch; locomotion holds the torso nearly upright. 0: as it is.
   double torso_swing_deg = 0;
+  // Seconds: the swings' periods are drawn from [swing_shortest_period_s, 4); at 1 every course
+  // is slow, shorter ones also throw a limb out and back as punches and kicks do.
+  double swing_shortest_period_s = 1;
   FeatureOptions features;
   // Labels from the file name (without directories): group numbers of content and style.
   std::string label_regex = "^dataset-2_([^_]+)_([^_]+)_[0-9]+\\.bvh$";
@@ -179,19 +182,24 @@ BvhDocument copy_source(const BvhDocument& raw, const PrepConfig& config, int ta
 BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double metres);
 
+// The shortest period a swing may take (s): a quarter second is a fast punch's out and back.
+inline constexpr double kShortestSwingPeriodS = 0.25;
+
 // The take with the joints of the upper arm points (profile.left_shoulder, right_shoulder) swung
 // by up to arm_degrees and those of the upper leg points (left_hip, right_hip) by up to
 // leg_degrees: to each of their rotation channels, in every frame at time t, is added
 // c + a sin(2 pi t / T + phi) degrees, with c uniform in [-degrees / 2, degrees / 2], a in
-// [0, degrees / 2], T in [1, 4] s and phi in [0, 2 pi), drawn per joint and channel from a
-// SplitMix64 stream seeded from (take, copy) (the same draws whatever the angles, scaled by
-// them). The turn stays within the angle and changes smoothly (at most pi x degrees per second),
-// so a swing is a pose the take never had, never a jerk. A virtual point or a joint without
-// three rotation channels is left as it is. Throws std::invalid_argument for an angle outside
-// [0, 90] or a joint map of another size.
+// [0, degrees / 2], T in [shortest_period_s, 4) s and phi in [0, 2 pi), drawn per joint and
+// channel from a SplitMix64 stream seeded from (take, copy) (the same draws whatever the angles,
+// scaled by them). The turn stays within the angle and changes smoothly (at most pi x degrees /
+// shortest_period_s per second), so a swing is a pose the take never had, never a jerk. A
+// virtual point or a joint without three rotation channels is left as it is. Throws
+// std::invalid_argument for an angle outside [0, 90], a shortest period outside
+// [kShortestSwingPeriodS, 4] s or a joint map of another size.
 BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double arm_degrees,
-                            double leg_degrees, int take, int copy);
+                            double leg_degrees, int take, int copy,
+                            double shortest_period_s = 1);
 
 // The same swing, by up to `degrees`, on the joints of the clavicle and elbow points (the parent
 // and first child of profile.left_shoulder and right_shoulder) and of the knee and ankle points
@@ -199,7 +207,7 @@ BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profi
 // with_limb_swing.
 BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                              const std::vector<int>& joint_map, double degrees, int take,
-                             int copy);
+                             int copy, double shortest_period_s = 1);
 
 // The same swing, by up to `degrees`, on the joints of the torso points: every point between
 // the hips and the clavicles' parent (the spine and the chest, the chest included) and the
@@ -207,7 +215,7 @@ BvhDocument with_joint_swing(const BvhDocument& doc, const SkeletonProfile& prof
 // with_limb_swing.
 BvhDocument with_torso_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                              const std::vector<int>& joint_map, double degrees, int take,
-                             int copy);
+                             int copy, double shortest_period_s = 1);
 
 // Copy `copy` (>= 1) of take number `take` as the augmentation makes it, from its copy_source:
 // with_bone_lengths
