@@ -360,11 +360,11 @@ TEST_CASE("shoulder augmentation: the shoulders' two bones scale by their seeded
 TEST_CASE("a varied copy is seen through its take's mapping, even where it no longer reads "
           "as upright",
           "[prep][data]") {
-  // The draws depend on the take's place in the list: Xia's old_13_000 as take 12 turns its
-  // torso in copy 1 so far that the copy alone is not found upright.
+  // The draws depend on the take's place in the list: Xia's old_13_000 as take 61 turns its
+  // torso in copy 2 so far that the copy alone is not found upright.
   const std::string file = (test::data_dir() / "other-skeletons/xia/old_13_000.bvh").string();
-  const std::vector<std::string> files(13, file);
-  const int take = 12, copy = 1;
+  const std::vector<std::string> files(62, file);
+  const int take = 61, copy = 2;
   const auto config = prep_settings().load(kConfigs + "/default-model-prep.json");
   const SkeletonChoice given{"", kConfigs + "/skeletons"};
   SkeletonChoice choice = given;
