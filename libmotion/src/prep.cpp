@@ -103,7 +103,7 @@ const settings::Schema<PrepConfig>& prep_settings() {
                 "Varied copies also swing their spine, chest and neck on slow seeded courses, by "
                 "up to this angle per rotation channel (degrees; 0: as they are)")
         .number("swing_shortest_period_s", &PrepConfig::swing_shortest_period_s,
-                kShortestSwingPeriodS, 4,
+                kShortestSwingPeriodS, kLongestSwingPeriodS,
                 "The swings' periods are drawn from this to 4 s (s; 1: slow courses only, "
                 "shorter ones also swing a limb out and back as a punch or a kick does)")
         .number("speed_jitter", &PrepConfig::speed_jitter, 0, 1,
@@ -513,15 +513,16 @@ BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profi
 namespace {
 
 // Adds to each rotation channel of point `point`'s joint a seeded course c + a sin(2 pi t / T +
-// phi) within `degrees`, T in [shortest_period_s, 4) (with_limb_swing), drawing its three courses
-// from `rng` whether or not the point can turn, so the stream stays fixed.
+// phi) within `degrees`, T in [shortest_period_s, kLongestSwingPeriodS) (with_limb_swing),
+// drawing its three courses from `rng` whether or not the point can turn, so the stream stays
+// fixed.
 void swing_point(BvhDocument& out, const SkeletonProfile& profile,
                  const std::vector<int>& joint_map, int point, double degrees,
                  double shortest_period_s, SplitMix64& rng) {
   std::array<double, 4> course[3];
   for (auto& c : course)
     c = {rng.uniform(-degrees / 2, degrees / 2), rng.uniform(0, degrees / 2),
-         rng.uniform(shortest_period_s, 4), rng.uniform(0, 2 * kPi)};
+         rng.uniform(shortest_period_s, kLongestSwingPeriodS), rng.uniform(0, 2 * kPi)};
   if (degrees == 0 || profile.is_virtual(point)) return;
   const BvhJoint& joint = out.joints[std::size_t(joint_map[std::size_t(point)])];
   const auto channels = rotation_channels(joint);
@@ -542,7 +543,7 @@ void check_swing(const char* what, const SkeletonProfile& profile,
   for (double degrees : angles)
     if (!(degrees >= 0 && degrees <= 90))
       throw std::invalid_argument("the limb swing must be in [0, 90] degrees");
-  if (!(shortest_period_s >= kShortestSwingPeriodS && shortest_period_s <= 4))
+  if (!(shortest_period_s >= kShortestSwingPeriodS && shortest_period_s <= kLongestSwingPeriodS))
     throw std::invalid_argument("the swing's shortest period must be in [0.25, 4] s");
   if (joint_map.size() != profile.joints.size())
     throw std::invalid_argument(std::string(what) + ": the joint map does not fit the profile");

@@ -512,17 +512,22 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
     for (int ch : rotation_channels(joint)) limb_channels.insert(joint.first_channel + ch);
   }
   REQUIRE(limb_channels.size() == 12);  // four ball joints, three rotation channels each
-  double largest = 0, fastest = 0;
   for (int f = 0; f < doc.frame_count; ++f)
-    for (int c = 0; c < doc.channel_count; ++c) {
-      const double d = swung.frame(f)[c] - doc.frame(f)[c];
-      if (!limb_channels.count(c)) {
-        CHECK(d == 0);
-        continue;
+    for (int c = 0; c < doc.channel_count; ++c)
+      if (!limb_channels.count(c)) CHECK(swung.frame(f)[c] == doc.frame(f)[c]);
+  // The largest turn added to a limb channel and its largest change from one frame to the next.
+  const auto course_extent = [&](const BvhDocument& turned) {
+    double largest = 0, fastest = 0;
+    for (int f = 0; f < doc.frame_count; ++f)
+      for (int c : limb_channels) {
+        const double d = turned.frame(f)[c] - doc.frame(f)[c];
+        largest = std::max(largest, std::abs(d));
+        if (f > 0)
+          fastest = std::max(fastest, std::abs(d - (turned.frame(f - 1)[c] - doc.frame(f - 1)[c])));
       }
-      largest = std::max(largest, std::abs(d));
-      if (f > 0) fastest = std::max(fastest, std::abs(d - (swung.frame(f - 1)[c] - doc.frame(f - 1)[c])));
-    }
+    return std::pair{largest, fastest};
+  };
+  const auto [largest, fastest] = course_extent(swung);
   CHECK(largest <= degrees + 1e-9);
   CHECK(largest > degrees / 4);  // the swing is there
   // At most pi x degrees per second: 2.1 degrees a frame at 30 fps.
@@ -558,13 +563,7 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
   CHECK(with_limb_swing(doc, profile, map, degrees, degrees, 3, 1, 1.0).motion == swung.motion);
   const double shortest = 0.3;
   const auto quick = with_limb_swing(doc, profile, map, degrees, degrees, 3, 1, shortest);
-  double quick_largest = 0, quick_fastest = 0;
-  for (int f = 1; f < doc.frame_count; ++f)
-    for (int ch : limb_channels) {
-      const double d = quick.frame(f)[ch] - doc.frame(f)[ch];
-      quick_largest = std::max(quick_largest, std::abs(d));
-      quick_fastest = std::max(quick_fastest, std::abs(d - (quick.frame(f - 1)[ch] - doc.frame(f - 1)[ch])));
-    }
+  const auto [quick_largest, quick_fastest] = course_extent(quick);
   CHECK(quick_largest <= degrees + 1e-9);
   CHECK(quick_fastest <= kPi * degrees / shortest * doc.frame_time + 1e-9);
   CHECK(quick_fastest > fastest);

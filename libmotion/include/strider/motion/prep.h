@@ -182,20 +182,21 @@ BvhDocument copy_source(const BvhDocument& raw, const PrepConfig& config, int ta
 BvhDocument with_hips_shift(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double metres);
 
-// The shortest period a swing may take (s): a quarter second is a fast punch's out and back.
-inline constexpr double kShortestSwingPeriodS = 0.25;
+// The shortest period a swing may take (s): a quarter second is a fast punch's out and back;
+// and the longest, every swing's upper bound.
+inline constexpr double kShortestSwingPeriodS = 0.25, kLongestSwingPeriodS = 4;
 
 // The take with the joints of the upper arm points (profile.left_shoulder, right_shoulder) swung
 // by up to arm_degrees and those of the upper leg points (left_hip, right_hip) by up to
 // leg_degrees: to each of their rotation channels, in every frame at time t, is added
 // c + a sin(2 pi t / T + phi) degrees, with c uniform in [-degrees / 2, degrees / 2], a in
-// [0, degrees / 2], T in [shortest_period_s, 4) s and phi in [0, 2 pi), drawn per joint and
-// channel from a SplitMix64 stream seeded from (take, copy) (the same draws whatever the angles,
-// scaled by them). The turn stays within the angle and changes smoothly (at most pi x degrees /
-// shortest_period_s per second), so a swing is a pose the take never had, never a jerk. A
-// virtual point or a joint without three rotation channels is left as it is. Throws
-// std::invalid_argument for an angle outside [0, 90], a shortest period outside
-// [kShortestSwingPeriodS, 4] s or a joint map of another size.
+// [0, degrees / 2], T in [shortest_period_s, kLongestSwingPeriodS) s and phi in [0, 2 pi), drawn
+// per joint and channel from a SplitMix64 stream seeded from (take, copy) (the same draws
+// whatever the angles, scaled by them). The turn stays within the angle and changes smoothly (at
+// most pi x degrees / shortest_period_s per second), so a swing is a pose the take never had,
+// never a jerk. A virtual point or a joint without three rotation channels is left as it is.
+// Throws std::invalid_argument for an angle outside [0, 90], a shortest period outside
+// [kShortestSwingPeriodS, kLongestSwingPeriodS] s or a joint map of another size.
 BvhDocument with_limb_swing(const BvhDocument& doc, const SkeletonProfile& profile,
                             const std::vector<int>& joint_map, double arm_degrees,
                             double leg_degrees, int take, int copy,
