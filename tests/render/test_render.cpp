@@ -443,9 +443,9 @@ TEST_CASE("loss chart: the committed autoencoder loss, a log axis for a wide spa
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");
   REQUIRE(curve.epoch.size() == 28);
   CHECK(curve.epoch[0] == 1);
-  CHECK(curve.train[0] == Approx(0.127131971));
-  CHECK(curve.validation[27] == Approx(0.00956506497));
-  // 0.127 down to 0.0096: a factor of 13.3, over the 10 a log axis needs.
+  CHECK(curve.train[0] == Approx(0.104076359));
+  CHECK(curve.validation[27] == Approx(0.00340231565));
+  // 0.104 down to 0.0034: a factor of 31, over the 10 a log axis needs.
   CHECK(loss_uses_log_scale({curve}));
   CHECK(loss_uses_log_scale({{"wide", {1, 2, 3}, {0.5, 0.05, 0.004}, {0.3, NAN, 0.01}}}));
   CHECK_FALSE(loss_uses_log_scale({{"flat", {1, 2}, {0.5, 0.2}, {0.3, NAN}}}));

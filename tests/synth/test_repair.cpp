@@ -581,9 +581,10 @@ TEST_CASE("the constraint pass with keep_best ends at its step of least cost, ne
   const auto set = synth::cut_windows(features, ws.model);
   const auto targets = synth::targets_of(set.windows);
   const auto lengths = synth::profile_bone_lengths(take, profile);
-  // A step size large enough that Adam's first steps overshoot: five steps end above the start.
+  // A step size large enough that Adam's first steps overshoot: five steps end above the start
+  // (64 times it with the committed model; 0.5 crossed the 1000-fold divergence guard).
   synth::OptimiseOptions options;
-  options.learning_rate = 0.5;
+  options.learning_rate = 0.2;
   options.iterations = 5;
   options.tolerance = 0;
   auto last = ws.autoencoder.encode(set.x);
