@@ -63,9 +63,10 @@ target_include_directories(strider_version INTERFACE ${CMAKE_BINARY_DIR}/generat
 add_subdirectory(common)
 add_subdirectory(libmotion)
 add_subdirectory(libnn)
-add_subdirectory(libmotion/synth)
-add_subdirectory(libmotion/render)
-add_subdirectory(libmotion/view)
+add_subdirectory(libsynth)
+add_subdirectory(librender)
+add_subdirectory(libview)
+add_subdirectory(bench)
 add_subdirectory(apps)
 
 if(STRIDER_FUZZ)

@@ -5,15 +5,15 @@
 
 #include "cli.h"
 #include "strider/common/parallel.h"
-#include "strider/motion/bench.h"
-#include "strider/nn/bench.h"
-#include "strider/synth/bench.h"
+#include "strider/bench/bvh.h"
+#include "strider/bench/nn.h"
+#include "strider/bench/synth.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Measure strider's throughput on this machine.", "motion-bench"};
   app.require_subcommand(1);
   const char* env = std::getenv("STRIDER_DATA");
-  strider::motion::BvhBenchOptions bvh;
+  strider::bench::BvhBenchOptions bvh;
   bvh.data_dir = env ? env : "../shared/data";
   bool json = false;
   auto* bvh_cmd = app.add_subcommand("bvh",
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   bvh_cmd->add_option("--repeats", bvh.repeats, "Runs per figure; the median is reported")
       ->check(strider::cli::number_in(1, 1e6));
   bvh_cmd->add_flag("--json", json, "JSON output");
-  strider::nn::NnBenchOptions nn;
+  strider::bench::NnBenchOptions nn;
   auto* nn_cmd =
       app.add_subcommand("nn",
                          "Training steps, inference and style transfer of the two networks, "
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   nn_cmd->add_option("--repeats", nn.repeats, "Timed training steps; the median is reported")
       ->check(strider::cli::number_in(1, 1e6));
   nn_cmd->add_flag("--json", json, "JSON output");
-  strider::synth::SynthBenchOptions sb;
+  strider::bench::SynthBenchOptions sb;
   sb.model = strider::cli::default_model();
   sb.profiles_dir = strider::cli::config_dir() + "/skeletons";
   sb.content = bvh.data_dir + "/golden/dataset-2_walk_elderly_001.bvh";
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
       return strider::cli::kOk;
     }
     if (synth_cmd->parsed()) {
-      const auto r = strider::synth::bench_synth(sb);
+      const auto r = strider::bench::bench_synth(sb);
       if (json) {
         std::cout << r.dump(2) << '\n';
         return strider::cli::kOk;
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
       return strider::cli::kOk;
     }
     if (nn_cmd->parsed()) {
-      const auto r = strider::nn::bench_nn(nn);
+      const auto r = strider::bench::bench_nn(nn);
       if (json) {
         std::cout << r.dump(2) << '\n';
         return strider::cli::kOk;
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       for (const auto& [key, value] : r.items()) std::cout << key << " " << value.dump() << '\n';
       return strider::cli::kOk;
     }
-    const auto r = strider::motion::bench_bvh(bvh);
+    const auto r = strider::bench::bench_bvh(bvh);
     if (json) {
       std::cout << r.dump(2) << '\n';
       return strider::cli::kOk;

@@ -6,7 +6,6 @@ add_library(strider_motion
   src/kinematics.cpp
   src/edit.cpp
   src/info.cpp
-  src/bench_bvh.cpp
   src/features.cpp
   src/profile.cpp
   src/dataset.cpp

@@ -7,7 +7,6 @@ add_library(strider_nn
   src/adam.cpp
   src/checkpoint.cpp
   src/modules.cpp
-  src/bench_nn.cpp
 )
 target_include_directories(strider_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(strider_nn

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what strider needs to build (and, with --blender, to run the Blender import check;
 # with --web, Chromium for motion-view's browser test) from Debian/Ubuntu packages, then the
-# locked three.js for motion-view (`npm ci` in web/ when web/node_modules is missing or stale).
+# locked three.js for motion-view (`npm ci` in libview/web-deps/ when its node_modules is missing or stale).
 # Idempotent: only missing packages are installed.
 set -euo pipefail
 
@@ -21,18 +21,18 @@ done
 packages+=(zlib1g-dev)
 command -v npm >/dev/null || packages+=(nodejs npm)
 
-# web/node_modules is stale when its three.js is not the version web/package-lock.json locks.
+# libview/web-deps/node_modules is stale when its three.js is not the version its package-lock.json locks.
 web_stale() {
   local locked installed
-  locked=$(node -p "require('./web/package-lock.json').packages['node_modules/three'].version")
-  installed=$(node -p "require('./web/node_modules/three/package.json').version" 2>/dev/null || true)
+  locked=$(node -p "require('./libview/web-deps/package-lock.json').packages['node_modules/three'].version")
+  installed=$(node -p "require('./libview/web-deps/node_modules/three/package.json').version" 2>/dev/null || true)
   [ "$locked" != "$installed" ]
 }
 install_web() {
   cd "$(dirname "$0")/.."
   if web_stale; then
     echo "setup: npm ci (three.js for motion-view)"
-    (cd web && npm ci --no-audit --no-fund)
+    (cd libview/web-deps && npm ci --no-audit --no-fund)
   fi
 }
 

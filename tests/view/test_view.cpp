@@ -166,9 +166,9 @@ TEST_CASE("the page is one file with three.js and the data embedded") {
   CHECK(page.find("/*STRIDER_") == std::string::npos);
   CHECK(page.find("dataset-2_walk_elderly_001.bvh, cmu_131_01.bvh - motion-view") !=
         std::string::npos);
-  // three.js and its addon inflate to the files of web/node_modules, byte for byte.
+  // three.js and its addon inflate to the files of libview/web-deps/node_modules, byte for byte.
   const auto sources = script_json(page, "strider-sources");
-  const std::string three = std::string(STRIDER_SOURCE_DIR) + "/web/node_modules/three/";
+  const std::string three = std::string(STRIDER_SOURCE_DIR) + "/libview/web-deps/node_modules/three/";
   CHECK(gunzip(unbase64(sources["core"])) == read_text_file(three + "build/three.core.js"));
   CHECK(gunzip(unbase64(sources["module"])) == read_text_file(three + "build/three.module.js"));
   CHECK(gunzip(unbase64(sources["orbit"])) ==

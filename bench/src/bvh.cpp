@@ -1,4 +1,4 @@
-#include "strider/motion/bench.h"
+#include "strider/bench/bvh.h"
 
 #include "strider/common/timing.h"
 
@@ -14,7 +14,9 @@
 #include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
 
-namespace strider::motion {
+namespace strider::bench {
+
+using namespace strider::motion;
 
 namespace {
 
@@ -132,4 +134,4 @@ nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options) {
           {"cmu_131_01", bench_corpus(load({cmu}), std::max(options.repeats, 20))}};
 }
 
-}  // namespace strider::motion
+}  // namespace strider::bench

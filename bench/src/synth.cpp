@@ -1,10 +1,12 @@
-#include "strider/synth/bench.h"
+#include "strider/bench/synth.h"
 
 #include "strider/common/timing.h"
 #include "strider/motion/metrics.h"
 #include "strider/synth/synth.h"
 
-namespace strider::synth {
+namespace strider::bench {
+
+using namespace strider::synth;
 
 nlohmann::ordered_json bench_synth(const SynthBenchOptions& o) {
   if (o.repeats < 1) throw std::invalid_argument("repeats must be positive");
@@ -57,4 +59,4 @@ nlohmann::ordered_json bench_synth(const SynthBenchOptions& o) {
   return r;
 }
 
-}  // namespace strider::synth
+}  // namespace strider::bench

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace strider::synth {
+namespace strider::bench {
 
 struct SynthBenchOptions {
   std::string model;         // model file
@@ -24,4 +24,4 @@ struct SynthBenchOptions {
 // root_path_error_m and heading_error_median_deg (of the written take against the path clip).
 nlohmann::ordered_json bench_synth(const SynthBenchOptions& options);
 
-}  // namespace strider::synth
+}  // namespace strider::bench

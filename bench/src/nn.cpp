@@ -1,4 +1,4 @@
-#include "strider/nn/bench.h"
+#include "strider/bench/nn.h"
 
 #include "strider/common/timing.h"
 
@@ -10,7 +10,9 @@
 #include "strider/nn/loss.h"
 #include "strider/nn/modules.h"
 
-namespace strider::nn {
+namespace strider::bench {
+
+using namespace strider::nn;
 
 namespace {
 
@@ -150,4 +152,4 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
   return r;
 }
 
-}  // namespace strider::nn
+}  // namespace strider::bench

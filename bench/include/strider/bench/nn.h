@@ -3,7 +3,7 @@
 // (../shared/bench/torch_peer.py): window 240, 73 channels, hidden 256, batch 32.
 #include <nlohmann/json.hpp>
 
-namespace strider::nn {
+namespace strider::bench {
 
 struct NnBenchOptions {
   int threads = 2;
@@ -19,4 +19,4 @@ struct NnBenchOptions {
 // steps.
 nlohmann::ordered_json bench_nn(const NnBenchOptions& options);
 
-}  // namespace strider::nn
+}  // namespace strider::bench

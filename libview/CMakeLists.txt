@@ -1,7 +1,7 @@
 # strider_view: motion-view's self-contained HTML player. three.js comes from the npm package
-# pinned in web/package-lock.json (scripts/setup.sh runs `npm ci`); its module files and the
+# pinned in web-deps/package-lock.json (scripts/setup.sh runs `npm ci`); its module files and the
 # player's own HTML, CSS and JS (web/ here) are embedded into the library at build time.
-set(strider_three "${CMAKE_SOURCE_DIR}/web/node_modules/three")
+set(strider_three "${CMAKE_CURRENT_SOURCE_DIR}/web-deps/node_modules/three")
 set(strider_web "${CMAKE_CURRENT_SOURCE_DIR}/web")
 set(player_files ${strider_web}/player.html ${strider_web}/player.css ${strider_web}/player.js)
 set(three_files "")
@@ -23,7 +23,7 @@ else()
     "motion-view is built but exits 1")
 endif()
 # Reconfigure when the installed three.js changes (or appears).
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/package-lock.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web-deps/package-lock.json)
 # Whether three.js is embedded, for the tests.
 if(three_version STREQUAL "")
   set(strider_view_three OFF CACHE INTERNAL "")

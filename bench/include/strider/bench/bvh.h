@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace strider::motion {
+namespace strider::bench {
 
 struct BvhBenchOptions {
   std::string data_dir;  // holds bandai-locomotion/ and golden/cmu_131_01.bvh
@@ -20,4 +20,4 @@ struct BvhBenchOptions {
 // std::runtime_error if data is missing.
 nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options);
 
-}  // namespace strider::motion
+}  // namespace strider::bench

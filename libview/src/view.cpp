@@ -196,7 +196,7 @@ std::string page_for(const std::vector<render::Take>& takes, const ViewOptions& 
   if (takes.empty()) throw std::invalid_argument("make_page: no takes");
   if (!player_available())
     throw std::runtime_error(
-        "this motion-view was built without three.js (web/node_modules is missing): run "
+        "this motion-view was built without three.js (libview/web-deps/node_modules is missing): run "
         "scripts/setup.sh, then rebuild");
   nlohmann::ordered_json data;
   data["generator"] = std::string("motion-view (strider) ") + kVersion;

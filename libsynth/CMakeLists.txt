@@ -1,0 +1,23 @@
+# strider_synth: the layer that joins motion and networks. runtime/ is what a finished model needs
+# to repair, synthesise and classify (the model file, the hidden-unit optimisation, the
+# pipelines); offline/ is what makes and measures a model (the training loop, the finishing
+# stages that add the style bank, gait model and classifier, the evaluation). The only target that
+# uses both strider_motion and strider_nn.
+add_library(strider_synth
+  src/runtime/model.cpp
+  src/runtime/model_check.cpp
+  src/runtime/hidden.cpp
+  src/runtime/repair.cpp
+  src/runtime/synth.cpp
+  src/runtime/classify.cpp
+  src/offline/train.cpp
+  src/offline/eval.cpp
+  src/gait.cpp
+  src/constraints.cpp
+  src/path.cpp
+)
+target_include_directories(strider_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(strider_synth PUBLIC strider_motion strider_nn PRIVATE Eigen3::Eigen strider_parallel strider_warnings)
+target_compile_options(strider_synth PRIVATE -Wno-maybe-uninitialized)
+find_package(OpenMP REQUIRED)
+target_link_libraries(strider_synth PRIVATE OpenMP::OpenMP_CXX)
