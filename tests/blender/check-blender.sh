@@ -1,30 +1,31 @@
 #!/usr/bin/env bash
 # Blender as the reference client: for every golden take and one take of each other shared
-# skeleton (Xia, m21), bvh-edit writes the identity rewrite,
-# a 60 fps resample and a mirror, motion-repair (with the default model) a repaired take and
-# motion-synth the take's style along samples/paths/s-curve.json on the take's skeleton,
-# bvh-retarget the take onto another golden skeleton (and,
-# once, the README's main command: --style elderly along samples/paths/circle.json);
-# fk_positions gives our joint positions at the first, middle
-# and last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with
-# the same frame and bone counts (tests/blender/check_import.py, one Blender run for all files).
+# skeleton (Xia, m21), bvh-edit writes the identity rewrite, a 60 fps resample and a mirror,
+# motion-repair (with the default model) a repaired take, motion-synth the take's style along
+# samples/paths/s-curve.json on the take's skeleton, and bvh-retarget the take onto another
+# golden skeleton (and, once, the README's main command: --style elderly along
+# samples/paths/circle.json); fk_positions gives our joint positions at the first, middle and
+# last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with the
+# same frame and bone counts (check_import.py beside this script, one Blender run for all files).
+# CTest runs it as blender_import_golden. Needs the built tools and Blender; about a minute.
 #
-# Usage: scripts/check-blender.sh [BUILD_DIR]      (default: build; nothing is built here)
+# Usage: tests/blender/check-blender.sh [BUILD_DIR]   (default: $BUILD_DIR or build under the
+#   repository root; nothing is built here)
 # Environment: STRIDER_DATA (default: ../shared/data from the repository root), BLENDER,
 #   BVH_EDIT, MOTION_REPAIR, MOTION_SYNTH, BVH_RETARGET, FK_POSITIONS (default: blender,
 #   BUILD_DIR/apps/{bvh-edit,motion-repair,motion-synth,bvh-retarget},
 #   BUILD_DIR/tests/blender/fk_positions),
 #   KEEP_TMP=1 keeps the work directory.
 # Exit: 0 all passed, 1 a failure, 77 Blender is not installed (skip), 2 usage.
-set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/lib.sh"
 
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+script_file="$root/tests/blender/check-blender.sh"
 if [[ $# -gt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,19s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  sed -n '2,19s/^# \{0,1\}//p' "$script_file"
   exit 2
 fi
-build="${1:-build}"
-data="${STRIDER_DATA:-$root/../shared/data}"
+build="$BUILD_DIR"
+[[ $# -eq 1 ]] && build="$(caller_path "$1")"
 blender="${BLENDER:-blender}"
 bvh_edit="${BVH_EDIT:-$build/apps/bvh-edit}"
 motion_repair="${MOTION_REPAIR:-$build/apps/motion-repair}"
