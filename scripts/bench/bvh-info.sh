@@ -1,4 +1,4 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # bvh-info end to end (read, parse, summarise, print) over every take of bandai-locomotion in one
 # process, against the in-memory std::from_chars scan of the same bytes that `motion-bench bvh`
 # measures on one thread. Prints the throughputs and their ratio (medians of 5 runs) for
@@ -6,10 +6,14 @@
 # with OMP_NUM_THREADS=1: otherwise the idle OpenMP workers of the benchmark's earlier parallel
 # parts spin beside it on a 2-core machine and halve it.
 #
-# usage: scripts/bench-bvh-info.sh [BUILD_DIR] [DATA_DIR]
-set -eu
-build=${1:-build}
-data=${2:-${STRIDER_DATA:-$(dirname "$0")/../../shared/data}}
+# Needs bvh-info and motion-bench built, and the shared data; about a minute.
+#
+# usage: scripts/bench/bvh-info.sh [BUILD_DIR] [DATA_DIR]   (default: $BUILD_DIR and
+#        $STRIDER_DATA as in scripts/lib.sh; paths given here are relative to where it is run)
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
+build="$BUILD_DIR"
+[ $# -ge 1 ] && build="$(caller_path "$1")"
+[ $# -ge 2 ] && data="$(caller_path "$2")"
 dir=$data/bandai-locomotion
 [ -d "$dir" ] || { echo "error: no $dir" >&2; exit 1; }
 baseline=$(OMP_NUM_THREADS=1 "$build/apps/motion-bench" bvh --data "$data" --repeats 5 --json |

@@ -5,21 +5,21 @@
 # 2 cores, for the record), and the median time of one MPI_Allreduce of the real gradient size
 # (autoencoder + regressor: 1.65 M floats, 6.6 MB) on 2 ranks. Prints a JSON summary last, with
 # the load average before and after (the cores may be shared: run it when the load is lowest).
-# usage: scripts/bench-mpi.sh   (env: BUILD_DIR=build, STRIDER_DATA=../shared/data, TAKES=48
+# Needs a build with STRIDER_MPI (OpenMPI's mpirun) and the shared data; about 15 minutes with
+# the defaults.
+# usage: scripts/bench/mpi.sh   (env: BUILD_DIR=build, STRIDER_DATA=../shared/data, TAKES=48
 #        Bandai takes, EPOCHS=2 per run, REPEATS=3 runs per layout, BATCH=32)
-set -euo pipefail
-cd "$(dirname "$0")/.."
-build_dir="${BUILD_DIR:-build}"
-data="${STRIDER_DATA:-../shared/data}/bandai-locomotion"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
+takes_dir="$data/bandai-locomotion"
 takes="${TAKES:-48}"
 epochs="${EPOCHS:-2}"
 repeats="${REPEATS:-3}"
 batch="${BATCH:-32}"
 for tool in motion-prep motion-train motion-bench; do
-  [ -x "$build_dir/apps/$tool" ] || { echo "error: $build_dir/apps/$tool missing: build first" >&2; exit 1; }
+  [ -x "$bin/$tool" ] || { echo "error: $bin/$tool missing: build first" >&2; exit 1; }
 done
-command -v mpirun >/dev/null || { echo "error: mpirun missing (scripts/setup.sh installs openmpi-bin)" >&2; exit 1; }
-[ -d "$data" ] || { echo "error: $data not found (set STRIDER_DATA)" >&2; exit 1; }
+command -v mpirun >/dev/null || { echo "error: mpirun missing (scripts/dev/setup.sh installs openmpi-bin)" >&2; exit 1; }
+[ -d "$takes_dir" ] || { echo "error: $takes_dir not found (set STRIDER_DATA)" >&2; exit 1; }
 # OpenMPI refuses root unless told; CI and containers run as root.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpirun=(mpirun --oversubscribe --bind-to none -np 2)
@@ -27,8 +27,8 @@ mpirun=(mpirun --oversubscribe --bind-to none -np 2)
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
-mapfile -t files < <(find "$data" -name '*.bvh' | sort | head -n "$takes")
-"$build_dir/apps/motion-prep" -q -o "$out/clips.bin" "${files[@]}"
+mapfile -t files < <(find "$takes_dir" -name '*.bvh' | sort | head -n "$takes")
+"$bin/motion-prep" -q -o "$out/clips.bin" "${files[@]}"
 
 config() {  # STAGE THREADS OUTPUT
   local ae=""
@@ -42,11 +42,11 @@ run() {  # STAGE RANKS THREADS REPEAT
   local launch=()
   [ "$2" -gt 1 ] && launch=("${mpirun[@]}")
   echo "$1: $2 rank(s) × $3 thread(s), run $4 ..." >&2
-  "${launch[@]}" "$build_dir/apps/motion-train" -q --config "$out/$name.json" --report "$out/$name.report.json"
+  "${launch[@]}" "$bin/motion-train" -q --config "$out/$name.json" --report "$out/$name.report.json"
 }
 # The autoencoder the regressor stage trains through.
 config autoencoder 2 "$out/ae.ckpt" > "$out/ae.json"
-"$build_dir/apps/motion-train" -q --config "$out/ae.json"
+"$bin/motion-train" -q --config "$out/ae.json"
 for stage in autoencoder regressor; do
   for r in $(seq "$repeats"); do
     run "$stage" 1 2 "$r"
@@ -54,7 +54,7 @@ for stage in autoencoder regressor; do
     run "$stage" 2 2 "$r"
   done
 done
-"${mpirun[@]}" "$build_dir/apps/motion-bench" allreduce --floats 1650000 --repeats 100 > "$out/allreduce.json"
+"${mpirun[@]}" "$bin/motion-bench" allreduce --floats 1650000 --repeats 100 > "$out/allreduce.json"
 load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
 
 /usr/bin/env python3 - "$out" "$batch" "$load_before" "$load_after" <<'PY'

@@ -2,25 +2,24 @@
 # Runs the PyTorch peer (../shared/bench/torch_peer.py, Debian python3-torch) and
 # `motion-bench nn` with the same shapes and thread count, one after the other in this run, and
 # prints our time / PyTorch's time for each measurement.
-# usage: scripts/bench-peer.sh [THREADS] [STYLE_ITERS]   (BUILD_DIR, STRIDER_SHARED override)
-set -euo pipefail
-cd "$(dirname "$0")/.."
+# Needs motion-bench built and Debian's python3-torch; a minute or two.
+# usage: scripts/bench/peer.sh [THREADS] [STYLE_ITERS]   (BUILD_DIR, STRIDER_SHARED override)
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 threads="${1:-2}"
 iters="${2:-250}"
-build_dir="${BUILD_DIR:-build}"
 shared="${STRIDER_SHARED:-../shared}"
 peer="$shared/bench/torch_peer.py"
 [ -f "$peer" ] || { echo "error: $peer not found (set STRIDER_SHARED)" >&2; exit 1; }
 /usr/bin/python3 -c "import torch" 2>/dev/null || {
   echo "error: PyTorch missing; install Debian's python3-torch (apt-get install python3-torch)" >&2; exit 1; }
-[ -x "$build_dir/apps/motion-bench" ] || { echo "error: build first (scripts/build.sh)" >&2; exit 1; }
+[ -x "$bin/motion-bench" ] || { echo "error: build first (scripts/dev/build.sh)" >&2; exit 1; }
 
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 echo "PyTorch peer, $threads threads ..." >&2
 /usr/bin/python3 "$peer" --threads "$threads" --iters "$iters" > "$out/peer.json"
 echo "strider, $threads threads ..." >&2
-"$build_dir/apps/motion-bench" nn --json --threads "$threads" --iters "$iters" > "$out/ours.json"
+"$bin/motion-bench" nn --json --threads "$threads" --iters "$iters" > "$out/ours.json"
 /usr/bin/python3 - "$out/peer.json" "$out/ours.json" <<'PY'
 import json, sys
 peer = json.load(open(sys.argv[1]))

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Configures and builds strider in build/ (Release by default; BUILD_DIR and BUILD_TYPE override).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-build_dir="${BUILD_DIR:-build}"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" >/dev/null
-cmake --build "$build_dir" -j "$(nproc)"
+# Configures and builds strider in BUILD_DIR (default build/), Release unless BUILD_TYPE says
+# otherwise, on every core. Needs the packages scripts/dev/setup.sh installs. About 15 minutes
+# from nothing on 2 cores; seconds when nothing changed.
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" >/dev/null
+cmake --build "$BUILD_DIR" -j "$(nproc)"

@@ -3,18 +3,17 @@
 # synthesise an elderly walk around samples/paths/circle.json: out.bvh (loads in Blender) and
 # out.png (a filmstrip of it). Then repair a corrupted golden take (needs the shared data):
 # out/repaired.bvh, out/repair.png (clean, corrupted and repaired side by side) and metrics.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-scripts/setup.sh
-scripts/build.sh >/dev/null
-bin="${BUILD_DIR:-build}/apps"
+# Needs what scripts/dev/setup.sh installs (it runs it, so apt may ask for sudo); the build
+# first, then under a minute.
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
+scripts/dev/setup.sh
+scripts/dev/build.sh >/dev/null
 "$bin/motion-synth" --style elderly --path samples/paths/circle.json -o out.bvh --report out.json
 "$bin/motion-render" out.bvh --times 8 -o out.png
 "$bin/motion-render" out.bvh -o out.gif
 "$bin/motion-view" out.bvh -o out.html
 echo "wrote out.bvh, out.png, out.gif and out.html (open it in a browser to play out.bvh; report: out.json)"
 
-data="${STRIDER_DATA:-../shared/data}"
 clean="$data/golden/dataset-2_walk_normal_013.bvh"
 [ -f "$clean" ] || { echo "no shared data at $data: skipping the repair demo (set STRIDER_DATA)"; exit 0; }
 mkdir -p out

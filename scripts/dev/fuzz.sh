@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harness for the BVH parser and runs it.
 #
-#   scripts/fuzz.sh [SECONDS]        # default 600
+#   scripts/dev/fuzz.sh [SECONDS]    # default 600
 #
 # Builds in build-fuzz/ with clang (-DSTRIDER_FUZZ=ON -DSTRIDER_TESTS=OFF), seeds a corpus
 # outside the repository from the golden BVH files plus small hand-written seeds, and runs
 # fuzz_bvh_parse as one job. Nothing is written into the repository except build-fuzz/.
+# Needs clang and its runtime (scripts/dev/setup.sh --fuzz). Takes SECONDS, after a build of a
+# few minutes on one core.
 #
 # Environment:
 #   FUZZ_WORK      work directory (default /tmp/strider-fuzz): corpus/, seeds/, artifacts/
@@ -19,24 +21,22 @@
 #                  nul-column,brace-name,lying-frames; see tests/fuzz/fuzz_bvh_parse.cpp
 #   FUZZ_ARGS      extra libFuzzer arguments
 #   FUZZ_NO_BUILD=1  skip configure and build
-set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 
 seconds="${1:-600}"
 case "$seconds" in
   ''|*[!0-9]*) echo "usage: $0 [SECONDS]" >&2; exit 2 ;;
 esac
 
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-work="${FUZZ_WORK:-/tmp/strider-fuzz}"
-build="${FUZZ_BUILD:-$repo/build-fuzz}"
-data="${STRIDER_DATA:-$repo/../shared/data}"
+work="$(caller_path "${FUZZ_WORK:-/tmp/strider-fuzz}")"
+build="$(caller_path "${FUZZ_BUILD:-$root/build-fuzz}")"
 corpus="$work/corpus"
 seeds="$work/seeds"
 artifacts="$work/artifacts"
-dict="$repo/tests/fuzz/bvh.dict"
+dict="$root/tests/fuzz/bvh.dict"
 
 if [[ "${FUZZ_NO_BUILD:-0}" != 1 ]]; then
-  CC=clang CXX=clang++ cmake -S "$repo" -B "$build" \
+  CC=clang CXX=clang++ cmake -S "$root" -B "$build" \
     -DCMAKE_BUILD_TYPE=Debug \
     -DSTRIDER_FUZZ=ON -DSTRIDER_TESTS=OFF \
     -DSTRIDER_WERROR="${FUZZ_WERROR:-OFF}"

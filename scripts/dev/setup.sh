@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # Installs what strider needs to build (and, with --blender, to run the Blender import check;
 # with --web, Chromium for motion-view's browser test) from Debian/Ubuntu packages, then the
-# locked three.js for motion-view (`npm ci` in libview/web-deps/ when its node_modules is missing or stale).
-# Idempotent: only missing packages are installed.
-set -euo pipefail
+# locked three.js for motion-view (`npm ci` in libview/web-deps/ when its node_modules is missing or
+# stale), and clang-format for the format check (CTest's format_check). Needs root or sudo for
+# apt-get, and the network for apt and npm. Idempotent: only missing packages are installed;
+# seconds when everything is there, minutes for a fresh machine.
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 
-packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev libgif-dev libwebp-dev python3 libopenmpi-dev openmpi-bin)
+packages=(build-essential cmake pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2 libcairo2-dev libgif-dev libwebp-dev python3 libopenmpi-dev openmpi-bin clang-format)
 for arg in "$@"; do
   case "$arg" in
     --blender) packages+=(blender) ;;
     --fuzz) packages+=(clang libclang-rt-dev) ;;
     --web) packages+=(chromium) ;;
-    -h|--help) echo "usage: scripts/setup.sh [--blender] [--fuzz] [--web]"; exit 0 ;;
-    *) echo "error: unknown option '$arg' (usage: scripts/setup.sh [--blender] [--fuzz] [--web])" >&2; exit 2 ;;
+    -h|--help) echo "usage: scripts/dev/setup.sh [--blender] [--fuzz] [--web]"; exit 0 ;;
+    *) echo "error: unknown option '$arg' (usage: scripts/dev/setup.sh [--blender] [--fuzz] [--web])" >&2; exit 2 ;;
   esac
 done
 
@@ -29,7 +31,6 @@ web_stale() {
   [ "$locked" != "$installed" ]
 }
 install_web() {
-  cd "$(dirname "$0")/.."
   if web_stale; then
     echo "setup: npm ci (three.js for motion-view)"
     (cd libview/web-deps && npm ci --no-audit --no-fund)

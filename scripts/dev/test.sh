@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Sets up (packages, Blender included), builds, and runs every test. The shared data is found
-# through STRIDER_DATA (default: ../shared/data beside the repository).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-scripts/setup.sh --blender --web
-scripts/build.sh
-build_dir="${BUILD_DIR:-build}"
-ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" "$@"
+# Sets up (packages, Blender and Chromium included: scripts/dev/setup.sh), builds
+# (scripts/dev/build.sh), and runs every test; arguments go to ctest (e.g. -R cli_, -L blender).
+# The shared data is found through STRIDER_DATA (default: ../shared/data beside the
+# repository). Needs apt (root or sudo) the first time. The tests take about 15 minutes on 2
+# cores after the build.
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
+scripts/dev/setup.sh --blender --web
+scripts/dev/build.sh
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" "$@"

@@ -3,14 +3,13 @@
 # unpooling, l1 0.01) against ReLU, random-slot unpooling and other l1 weights, each trained for
 # the same number of epochs from the same seed on runs/bandai-locomotion.clips.bin, then
 # evaluated on the validation takes. Resumes what a previous run left in runs/compare/.
-# Usage: scripts/compare-autoencoders.sh [EPOCHS [THREADS]]   (defaults 10 and 1)
+# Needs the build and the shared data; 6-9 minutes a variant on 2 cores with the defaults, so
+# about 40 minutes for the five.
+# Usage: scripts/eval/compare-autoencoders.sh [EPOCHS [THREADS]]   (defaults 10 and 1)
 # Prints a Markdown table; each variant's metrics are in runs/compare/<name>.json.
-set -euo pipefail
-cd "$(dirname "$0")/.."
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 epochs="${1:-10}"
 threads="${2:-1}"
-bin="${BUILD_DIR:-build}/apps"
-data="${STRIDER_DATA:-../shared/data}"
 mkdir -p runs/compare
 [ -f runs/bandai-locomotion.clips.bin ] ||
   "$bin/motion-prep" -q -o runs/bandai-locomotion.clips.bin "$data/bandai-locomotion"

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# The manifold on performers it has never seen (issue 13, item 4): held out by data set, not by
-# take. Trains the autoencoder stage (configs/autoencoder.json, output and data redirected) on
-# every shared data set but the held-out ones, then measures its MPJPE (cm, root-local joint
-# positions, the same measure as motion-eval --model) on every window of the held-out sets, and
-# the committed default model's on the same windows (it trained on them) for comparison.
-# Resumes a run that was stopped. Results: runs/holdout-NAME/result.json (also each held-out set
-# alone) and one line on stdout.
-# Usage: [PREP_CONFIG=F] [AUTOENCODER_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval-holdout.sh [SETS]
+# The manifold on performers it has never seen: held out by data set, not by take. Trains the
+# autoencoder stage (configs/autoencoder.json, output and data redirected) on every shared data set
+# but the held-out ones, then measures its MPJPE (cm, root-local joint positions, the same measure
+# as motion-eval --model) on every window of the held-out sets, and the committed default model's on
+# the same windows (it trained on them) for comparison. Resumes a run that was stopped. Results:
+# runs/holdout-NAME/result.json (also each held-out set alone) and one line on stdout.
+# Needs the build and the shared data; trains an autoencoder, so about 15-30 minutes on 2 cores.
+# Usage: [PREP_CONFIG=F] [AUTOENCODER_CONFIG=F] [EPOCHS=N] [TAG=T] scripts/eval/holdout.sh [SETS]
 #   SETS         comma-separated, of xia, m21, cmu (default xia,m21: m21's style clips are partly
 #                derived from Xia's performers, so holding out one alone would leak the other)
 #   PREP_CONFIG  prep settings of the training takes (default configs/default-model-prep.json,
@@ -16,11 +16,8 @@
 #                its data and output are redirected)
 #   EPOCHS       autoencoder epochs (default the autoencoder config's)
 #   TAG          suffix of the run's directory, runs/holdout-SETS-TAG
-# Run it in the background: nohup scripts/eval-holdout.sh > runs/holdout.log 2>&1 &
-set -euo pipefail
-cd "$(dirname "$0")/.."
-bin="${BUILD_DIR:-build}/apps"
-data="${STRIDER_DATA:-../shared/data}"
+# Run it in the background: nohup scripts/eval/holdout.sh > runs/holdout.log 2>&1 &
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 sets="${1:-xia,m21}"
 prep="${PREP_CONFIG:-configs/default-model-prep.json}"
@@ -33,7 +30,7 @@ takes_of() {
     xia) ls "$data"/other-skeletons/xia/*.bvh ;;
     m21) ls "$data"/other-skeletons/m21/*.bvh | grep -v '/t\.bvh$' ;; # t.bvh: a T-pose
     *)
-      echo "eval-holdout: unknown data set '$1' (xia, m21, cmu)" >&2
+      echo "eval/holdout.sh: unknown data set '$1' (xia, m21, cmu)" >&2
       exit 2
       ;;
   esac
@@ -44,7 +41,7 @@ for s in bandai cmu xia m21; do
   mapfile -t t < <(takes_of "$s")
   if printf '%s\n' "${held[@]}" | grep -qx "$s"; then test+=("${t[@]}"); else train+=("${t[@]}"); fi
 done
-[ ${#test[@]} -gt 0 ] || { echo "eval-holdout: nothing held out" >&2; exit 2; }
+[ ${#test[@]} -gt 0 ] || { echo "eval/holdout.sh: nothing held out" >&2; exit 2; }
 [ -f "$dir/train.clips.bin" ] || "$bin/motion-prep" -q --config "$prep" -o "$dir/train.clips.bin" "${train[@]}"
 [ -f "$dir/test.clips.bin" ] || "$bin/motion-prep" -q -o "$dir/test.clips.bin" "${test[@]}"
 python3 - "$dir" "${EPOCHS:-}" "${AUTOENCODER_CONFIG:-configs/autoencoder.json}" << 'PY'
@@ -54,7 +51,7 @@ c = json.load(open(config))
 c.update(data=f"{d}/train.clips.bin", output=f"{d}/autoencoder.ckpt")
 if epochs:
     c["epochs"] = int(epochs)
-c["comment"] = f"{config} with the held-out data sets left out (scripts/eval-holdout.sh)"
+c["comment"] = f"{config} with the held-out data sets left out (scripts/eval/holdout.sh)"
 json.dump(c, open(f"{d}/autoencoder.json", "w"), indent=2)
 PY
 start=$(date +%s)

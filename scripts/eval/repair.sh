@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The repair benchmark (issue 13): takes the default model never trained on, per data family,
+# The repair benchmark: takes the default model never trained on, per data family,
 # corrupted by `bvh-edit --corrupt SEED` (Gaussian noise of 3 degrees on every non-root rotation
 # channel of every frame, and in 2 % of the frames one random non-root joint +-30 degrees on each
 # of its rotation channels; the seed is the take's number in its family), repaired with
@@ -16,23 +16,22 @@
 # against the clean take (degrees, goal <= 10) and the height-weighted foot skate repaired minus
 # clean (cm/s, goal <= +2), each as mean and worst take. Per-take files lie under
 # runs/eval-repair/FAMILY/.
-# Usage: [REPAIR_CONFIG=F] [OUT=DIR] [METHODS=M] scripts/eval-repair.sh [MAX_TAKES_PER_FAMILY [FAMILIES]]
+# Needs the build and the shared data; a few minutes with the defaults, an hour or more with
+# every take (MAX_TAKES_PER_FAMILY 0).
+# Usage: [REPAIR_CONFIG=F] [OUT=DIR] [METHODS=M] scripts/eval/repair.sh [MAX_TAKES_PER_FAMILY [FAMILIES]]
 #   MAX_TAKES_PER_FAMILY  default 3 (spread evenly over the family); 0 takes every take
 #   FAMILIES              comma-separated, default bandai,xia,m21,cmu,mm,zup,renamed
 #   REPAIR_CONFIG         repair settings (default configs/repair.json), to try others
 #   OUT                   where the per-take files go (default runs/eval-repair)
 #   METHODS               the methods to run (default "robust projection")
-set -euo pipefail
-cd "$(dirname "$0")/.."
-bin="${BUILD_DIR:-build}/apps"
-data="${STRIDER_DATA:-../shared/data}"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 max="${1:-3}"
 families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
 out="${OUT:-runs/eval-repair}"
 config="${REPAIR_CONFIG:-configs/repair.json}"
 mkdir -p "$out"
-listed="$(scripts/validation-takes.sh "$model" "$out/model.json")"
+listed="$(scripts/model/validation-takes.sh "$model" "$out/model.json")"
 mapfile -t validation <<< "$listed"
 
 # Runs a command; on failure writes its first error line to the file $1 and returns 1.
@@ -65,7 +64,7 @@ takes_of() {
       echo "$made"
       ;;
     *)
-      echo "eval-repair: unknown family '$1'" >&2
+      echo "eval/repair.sh: unknown family '$1'" >&2
       exit 2
       ;;
   esac

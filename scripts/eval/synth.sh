@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The synthesis benchmark of issue 6 on takes the default model never saw in training (its
+# The synthesis benchmark on takes the default model never saw in training (its
 # validation takes): for each pair of a walk A in a non-normal style and a normal walk B (both
 # validation takes), motion-synth A's style along B's path with the seed's method, and every
 # sample path spec in every style of the model's bank. Measured with motion-synth's report and
@@ -10,17 +10,15 @@
 # and jerk at the sources' frame rate (outputs resampled to 30 fps) against the source clips (A
 # and B for a pair, the style's held-out walks for a path spec); "n/a" where motion-eval gives
 # no such key. Prints Markdown tables and the aggregates; JSON under runs/eval-synth/.
-# Usage: scripts/eval-synth.sh [MAX_PAIRS]   (default 12)
-set -euo pipefail
-cd "$(dirname "$0")/.."
-bin="${BUILD_DIR:-build}/apps"
-data="${STRIDER_DATA:-../shared/data}"
+# Needs the build and the shared data; about ten minutes with the default 12 pairs.
+# Usage: scripts/eval/synth.sh [MAX_PAIRS]   (default 12)
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 max="${1:-12}"
 out=runs/eval-synth
 rm -rf "$out" && mkdir -p "$out"
 # The default model's own clip set, so that its validation takes are the ones it never saw.
-clips="$(scripts/default-clips.sh)"
+clips="$(scripts/model/default-clips.sh)"
 "$bin/motion-eval" --model "$model" --clips "$clips" > "$out/model.json"
 python3 - "$out/model.json" > "$out/heldout.txt" <<'PY'
 import json, sys
@@ -120,7 +118,7 @@ for x in specs:
     print(f"| {x['name']} | {x['path']:.3f} | {x['speed']:.3f} | {x['gram']:.3f} | {x['skate']:.1f} |")
 print(f"\npath specs: worst mean distance {max(x['path'] for x in specs):.3f} m (goal <= 0.2), speed ratio {min(x['speed'] for x in specs):.3f}-{max(x['speed'] for x in specs):.3f} (goal within 0.9-1.1)")
 
-# Classification and feet (issue 14).
+# Classification and feet.
 def top(p):
     return load(p)["takes"][0]
 def val(j, key):

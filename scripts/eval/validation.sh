@@ -4,16 +4,15 @@
 # configs/prep.json (no varied copies), then motion-eval --model MODEL --clips C --all on all of
 # them and on each data family among them. MPJPE in cm of root-local joint positions.
 # Prints one line per set; JSON under runs/eval-validation/ (OUT overrides).
-# Usage: [MODEL=M] scripts/eval-validation.sh   (STRIDER_DATA, BUILD_DIR as elsewhere)
-set -euo pipefail
-cd "$(dirname "$0")/.."
-bin="${BUILD_DIR:-build}/apps"
+# Needs the build and the shared data; a few minutes (the default clip set first, if missing).
+# Usage: [MODEL=M] scripts/eval/validation.sh   (STRIDER_DATA, BUILD_DIR as in scripts/lib.sh)
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 out="${OUT:-runs/eval-validation}"
 mkdir -p "$out"
-listed="$(scripts/validation-takes.sh "$model" "$out/model.json")"
+listed="$(scripts/model/validation-takes.sh "$model" "$out/model.json")"
 mapfile -t files <<< "$listed"
-# The family of a take by its directory, as scripts/default-clips.sh gathers them.
+# The family of a take by its directory, as scripts/model/default-clips.sh gathers them.
 family() {
   case "$1" in
     */bandai-locomotion/*) echo bandai ;;

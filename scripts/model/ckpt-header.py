@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Prints the JSON header of a strider tensor file (checkpoint or clip set): meta and the tensor
-table, without the labels list unless --labels. Usage: scripts/ckpt-header.py FILE [--labels]"""
+table, without the labels list unless --labels. Needs python3 alone; instant.
+Usage: scripts/model/ckpt-header.py FILE [--labels]"""
 import json
 import struct
 import sys
 
 if len(sys.argv) < 2:
-    sys.exit("usage: scripts/ckpt-header.py FILE [--labels]")
+    sys.exit("usage: scripts/model/ckpt-header.py FILE [--labels]")
 with open(sys.argv[1], "rb") as f:
     head = f.read(20)
     if len(head) < 20 or head[:6] != b"STRIDR":

@@ -2,14 +2,12 @@
 # Prepares (once) the clip set the default model is trained on, and prints its path: every
 # shared data set, each take seen through its own skeleton's humanoid mapping: the Bandai
 # locomotion takes, the CMU golden take, the Xia takes and the m21 takes (not m21's rest pose
-# t.bvh, which holds no motion), with configs/default-model-prep.json (two varied copies of
+# t.bvh, which holds no motion), with configs/default-model-prep.json (three varied copies of
 # every take; made again when that file changes). The training configs and the evaluation
-# scripts read it, so the model's validation takes are the same everywhere.
-# Usage: scripts/default-clips.sh   (STRIDER_DATA, BUILD_DIR as elsewhere)
-set -euo pipefail
-cd "$(dirname "$0")/.."
-data="${STRIDER_DATA:-../shared/data}"
-bin="${BUILD_DIR:-build}/apps"
+# scripts read it, so the model's validation takes are the same everywhere. Needs motion-prep
+# and the shared data; a few minutes the first time, then nothing to do.
+# Usage: scripts/model/default-clips.sh   (STRIDER_DATA, BUILD_DIR as in scripts/lib.sh)
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 clips=runs/default.clips.bin
 stamp=runs/default.clips.prep.json # the preparation the clip set was made with
 mkdir -p runs

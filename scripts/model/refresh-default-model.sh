@@ -3,14 +3,13 @@
 # training data (the style bank per style and content kind, the per-style gait, the classifier)
 # without retraining its networks (motion-train --refit: motion-eval --model ... --clips ...
 # gives the same MPJPE before and after). For a clip set of the same takes with new labels.
-# Usage: scripts/refresh-default-model.sh
-set -euo pipefail
-cd "$(dirname "$0")/.."
-data="${STRIDER_DATA:-../shared/data}"
-bin="${BUILD_DIR:-build}/apps"
+# Needs the build and the shared data; a few minutes (the clip set's preparation, if
+# scripts/model/default-clips.sh has not made it yet, then the finish step, under a minute).
+# Usage: scripts/model/refresh-default-model.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 mkdir -p runs
 # The clip set the default model was trained on (configs/regressor.json reads it).
-clips="$(scripts/default-clips.sh)"
+clips="$(scripts/model/default-clips.sh)"
 # The finished model is its own autoencoder input (resuming reads the frozen networks from it).
 cp samples/models/bandai-locomotion.ckpt runs/refresh-input.ckpt
 cp samples/models/bandai-locomotion.ckpt runs/refresh.ckpt

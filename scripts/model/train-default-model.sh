@@ -1,14 +1,13 @@
 #!/usr/bin/env bash
-# Trains the default model on all shared data (scripts/default-clips.sh: Bandai locomotion, the
-# CMU golden take, Xia and m21, mirrored, each through its own humanoid mapping), then the
-# autoencoder and the regressor stages (configs/*.json), resuming whatever a previous run of
-# this script left in runs/. Writes samples/models/bandai-locomotion.ckpt and its loss CSVs.
-# Run it in the background: nohup scripts/train-default-model.sh > runs/train.log 2>&1 &
-set -euo pipefail
-cd "$(dirname "$0")/.."
-bin="${BUILD_DIR:-build}/apps"
+# Trains the default model on all shared data (scripts/model/default-clips.sh: Bandai locomotion,
+# the CMU golden take, Xia and m21, mirrored, each through its own humanoid mapping), then the
+# autoencoder and the regressor stages (configs/*.json), resuming whatever a previous run of this
+# script left in runs/. Writes samples/models/bandai-locomotion.ckpt and its loss CSVs.
+# Needs the build and the shared data; about 30-40 minutes on 2 cores. Run it in the background:
+# nohup scripts/model/train-default-model.sh > runs/train.log 2>&1 &
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 mkdir -p runs samples/models
-scripts/default-clips.sh > /dev/null
+scripts/model/default-clips.sh > /dev/null
 start=$(date +%s)
 for stage in autoencoder regressor; do
   ckpt="runs/$stage.ckpt"
