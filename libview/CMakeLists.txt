@@ -1,5 +1,5 @@
 # strider_view: motion-view's self-contained HTML player. three.js comes from the npm package
-# pinned in web-deps/package-lock.json (scripts/setup.sh runs `npm ci`); its module files and the
+# pinned in web-deps/package-lock.json (scripts/dev/setup.sh runs `npm ci`); its module files and the
 # player's own HTML, CSS and JS (web/ here) are embedded into the library at build time.
 set(strider_three "${CMAKE_CURRENT_SOURCE_DIR}/web-deps/node_modules/three")
 set(strider_web "${CMAKE_CURRENT_SOURCE_DIR}/web")
@@ -19,7 +19,7 @@ if(EXISTS "${strider_three}/build/three.module.js"
   message(STATUS "motion-view: embedding three.js ${three_version} from ${strider_three}")
 else()
   set(three_core "")
-  message(STATUS "motion-view: no three.js in ${strider_three} (run scripts/setup.sh): "
+  message(STATUS "motion-view: no three.js in ${strider_three} (run scripts/dev/setup.sh): "
     "motion-view is built but exits 1")
 endif()
 # Reconfigure when the installed three.js changes (or appears).

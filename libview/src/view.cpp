@@ -197,7 +197,7 @@ std::string page_for(const std::vector<render::Take>& takes, const ViewOptions& 
   if (!player_available())
     throw std::runtime_error(
         "this motion-view was built without three.js (libview/web-deps/node_modules is missing): run "
-        "scripts/setup.sh, then rebuild");
+        "scripts/dev/setup.sh, then rebuild");
   nlohmann::ordered_json data;
   data["generator"] = std::string("motion-view (strider) ") + kVersion;
   data["three"] = three_version();

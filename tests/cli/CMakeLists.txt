@@ -404,7 +404,7 @@ cli_test(motion-view_missing_file "${view} ${work}/nonexistent.bvh -o ${work}/vi
 cli_test(motion-view_bad_data_no_page
   "rm -f ${work}/never.html; ${view} ${golden}/cmu_131_01.bvh ${work}/short.bvh -o ${work}/never.html; ls ${work}/never.html"
   "^error: .*short\\.bvh:12:1: the file ends after 2 of the 3 frames.*\nls: cannot access .*never\\.html.*exit code: 2\n")
-if(strider_view_three)  # the page needs three.js embedded (scripts/setup.sh)
+if(strider_view_three)  # the page needs three.js embedded (scripts/dev/setup.sh)
 cli_test(motion-view_page
   "rm -f ${work}/view.html; ${view} -q ${golden}/dataset-2_walk_elderly_001.bvh - -o ${work}/view.html < ${golden}/cmu_131_01.bvh && grep -c 'id=\"strider-data\"' ${work}/view.html && grep -c 'label.:.\\\\u003cstdin>' ${work}/view.html"
   "^1\n1\nexit code: 0\n")

@@ -1,4 +1,4 @@
-# libFuzzer harnesses (configure with -DSTRIDER_FUZZ=ON and clang; see scripts/fuzz.sh).
+# libFuzzer harnesses (configure with -DSTRIDER_FUZZ=ON and clang; see scripts/dev/fuzz.sh).
 #
 # The harness needs the libmotion sources compiled with the same sanitizers as itself, so it
 # does not link strider_motion (built without them): it builds its own static copy of the

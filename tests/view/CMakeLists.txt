@@ -13,7 +13,7 @@ target_compile_options(view_browser_check PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-
 
 find_program(CHROMIUM NAMES chromium chromium-browser)
 if(NOT CHROMIUM)
-  message(STATUS "motion-view: no chromium (scripts/setup.sh installs it): the browser test is not added")
+  message(STATUS "motion-view: no chromium (scripts/dev/setup.sh installs it): the browser test is not added")
 elseif(NOT strider_view_three)
   message(STATUS "motion-view: built without three.js: the browser test is not added")
 else()

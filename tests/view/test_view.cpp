@@ -152,9 +152,9 @@ TEST_CASE("a take's data: forward kinematics in metres, make_track's feet and pa
 
 TEST_CASE("the page is one file with three.js and the data embedded") {
   if (!view::player_available()) {
-    WARN("built without three.js (run scripts/setup.sh): the page cannot be made");
+    WARN("built without three.js (run scripts/dev/setup.sh): the page cannot be made");
     CHECK_THROWS_WITH(view::make_page({golden_take("cmu_131_01.bvh")}, {}),
-                      Catch::Contains("run scripts/setup.sh"));
+                      Catch::Contains("run scripts/dev/setup.sh"));
     return;
   }
   const std::vector<render::Take> takes = {golden_take("dataset-2_walk_elderly_001.bvh"),

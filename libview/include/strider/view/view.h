@@ -29,7 +29,7 @@ class OptionError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// Whether this build embedded three.js (it needs libview/web-deps/node_modules from scripts/setup.sh when
+// Whether this build embedded three.js (it needs libview/web-deps/node_modules from scripts/dev/setup.sh when
 // it was configured). Without it write_view throws.
 bool player_available();
 // The three.js version embedded ("0.187.0"), empty when none is.
@@ -62,7 +62,7 @@ nlohmann::ordered_json take_data(const render::FigureTrack& track, const motion:
                                  const render::Rgb& color);
 
 // The whole page for `takes` (at least one). Throws std::invalid_argument for no takes,
-// std::runtime_error if the build has no three.js ("... run scripts/setup.sh, then rebuild")
+// std::runtime_error if the build has no three.js ("... run scripts/dev/setup.sh, then rebuild")
 // or a take's positions are not finite.
 std::string make_page(const std::vector<render::Take>& takes, const ViewOptions& options);
 
