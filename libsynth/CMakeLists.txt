@@ -10,14 +10,21 @@ add_library(strider_synth
   src/runtime/repair.cpp
   src/runtime/synth.cpp
   src/runtime/classify.cpp
+  src/runtime/synth_command.cpp
   src/offline/train.cpp
   src/offline/eval.cpp
+  src/offline/train_command.cpp
+  src/offline/prep_command.cpp
+  src/offline/finish.cpp
+  src/train_config.cpp
   src/gait.cpp
   src/constraints.cpp
   src/path.cpp
 )
 target_include_directories(strider_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(strider_synth PUBLIC strider_motion strider_nn PRIVATE Eigen3::Eigen strider_parallel strider_warnings)
+# The *_command.cpp files, the tools' work after parsing, log as the tools do.
+target_link_libraries(strider_synth PRIVATE spdlog::spdlog)
 target_compile_options(strider_synth PRIVATE -Wno-maybe-uninitialized)
 find_package(OpenMP REQUIRED)
 target_link_libraries(strider_synth PRIVATE OpenMP::OpenMP_CXX)

@@ -1,116 +1,17 @@
 #include "strider/synth/train.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <map>
-#include <set>
 #include <stdexcept>
 
+#include "run.h"
 #include "strider/common/fileio.h"
-#include "strider/common/parallel.h"
 #include "strider/common/timing.h"
-#include "strider/motion/dataset.h"
-#include "strider/nn/adam.h"
-#include "strider/nn/checkpoint.h"
 #include "strider/nn/loss.h"
-#include "strider/nn/modules.h"
-#include "strider/synth/classify.h"
-#include "strider/synth/gait.h"
-#include "strider/synth/model.h"
 
 namespace strider::synth {
-
-using namespace strider::nn;
-
-const settings::Schema<TrainConfig>& train_settings() {
-  static const auto schema = [] {
-    settings::Schema<TrainConfig> s("the training config");
-    s.choice("stage", &TrainConfig::stage,
-             {{"autoencoder", TrainStage::autoencoder},
-              {"regressor", TrainStage::regressor},
-              {"classifier", TrainStage::classifier}},
-             "What to train: the manifold, the regressor through its frozen decoder, or the "
-             "style and content classifier of a finished model")
-        .text("data", &TrainConfig::data, "Clip set from motion-prep")
-        .text("output", &TrainConfig::output,
-              "Checkpoint written every epoch (OUTPUT.csv holds the losses)")
-        .text("autoencoder", &TrainConfig::autoencoder,
-              "Regressor stage: the trained autoencoder checkpoint; classifier stage: the "
-              "finished model")
-        .integer("hidden", &TrainConfig::hidden, 1, 4096, "Hidden units of the manifold")
-        .integer("width", &TrainConfig::width, 1, 255, "Convolution width (frames)")
-        .integer("epochs", &TrainConfig::epochs, 1, 100000, "Epochs to train")
-        .integer("batch", &TrainConfig::batch, 1, 65536, "Windows per mini-batch")
-        .integer("threads", &TrainConfig::threads, 1, 1024,
-                 "Threads (of each rank, under mpirun: ranks x threads fill a node)")
-        .number("learning_rate", &TrainConfig::learning_rate, 1e-9, 10, "Adam step size")
-        .choice("schedule", &TrainConfig::schedule,
-                {{"constant", LearningRateSchedule::constant},
-                 {"cosine", LearningRateSchedule::cosine}},
-                "Step size over the run: held at learning_rate, or a half cosine from "
-                "learning_rate down to final_learning_rate at the last step")
-        .number("final_learning_rate", &TrainConfig::final_learning_rate, 0, 10,
-                "The cosine schedule's step size at the last step")
-        .number("clip_norm", &TrainConfig::clip_norm, 0, 1e9,
-                "Largest global L2 norm of the gradient; a larger one is scaled down to it "
-                "(0: no clipping). Keeps a rare extreme window from throwing the weights off")
-        .number("l1", &TrainConfig::l1, 0, 100, "Weight of the mean absolute weight")
-        .number("dropout", &TrainConfig::dropout, 0, 0.95,
-                "Dropout rate while training: the encoder's input (and the regressor's layers)")
-        .number("hidden_dropout", &TrainConfig::hidden_dropout, 0, 0.95,
-                "Dropout rate while training on the decoder's unpooled hidden units")
-        .number("corrupt_share", &TrainConfig::corrupt_share, 0, 1,
-                "Denoising objective: the share of training windows the encoder sees corrupted "
-                "as bvh-edit --corrupt corrupts a take (the loss still compares with the clean "
-                "window; 0: off)")
-        .number("corrupt_noise_deg", &TrainConfig::corrupt_noise_degrees, 0, 180,
-                "The corrupted windows' rotation noise: sigma of each joint's Euler angles (deg)")
-        .number("corrupt_spike_share", &TrainConfig::corrupt_spike_share, 0, 1,
-                "The share of a corrupted window's frames in which one joint spikes")
-        .number("corrupt_spike_deg", &TrainConfig::corrupt_spike_degrees, 0, 180,
-                "The spike on each of that joint's Euler angles (deg, sign drawn)")
-        .number("validation_share", &TrainConfig::validation_share, 0, 0.9,
-                "Share of the takes held out for validation")
-        .choice("activation", &TrainConfig::activation,
-                {{"relu", Activation::ReLU}, {"prelu", Activation::PReLU}},
-                "Activation after the encoder's pooling")
-        .choice("unpool", &TrainConfig::unpool,
-                {{"repeat", UnpoolMode::Repeat}, {"random", UnpoolMode::RandomSlot}},
-                "Unpooling in the decoder")
-        .choice("windows", &TrainConfig::windows,
-                {{"all", TrainWindows::all}, {"as_recorded", TrainWindows::as_recorded}},
-                "Windows to train and validate on: all, or those of the takes as recorded "
-                "(without motion-prep's varied copies)")
-        .integer("seed", &TrainConfig::seed, 0, 18446744073709551615.0,
-                 "Seed of initialisation, batches, dropout and the validation split")
-        .rule([](const TrainConfig& c, const std::string& where) {
-          if (c.data.empty() || c.output.empty())
-            throw settings::SettingsError(where + ": \"data\" and \"output\" are required");
-          if (c.stage == TrainStage::regressor && c.autoencoder.empty())
-            throw settings::SettingsError(where + ": the regressor stage needs \"autoencoder\"");
-          if (c.stage == TrainStage::classifier && c.autoencoder.empty())
-            throw settings::SettingsError(where +
-                                          ": the classifier stage needs \"autoencoder\" (the "
-                                          "finished model)");
-        });
-    return s;
-  }();
-  return schema;
-}
-
-AutoencoderConfig autoencoder_config(const TrainConfig& c, int channels, bool inference) {
-  return {channels,
-          c.hidden,
-          c.width,
-          inference ? 0.0 : c.dropout,
-          inference ? 0.0 : c.hidden_dropout,
-          c.activation,
-          c.unpool};
-}
 
 namespace {
 
@@ -127,11 +28,7 @@ void get_rng(const Checkpoint& ck, Rng& rng) {
   rng.set_state(s);
 }
 
-struct Batch {
-  Tensor<float> x, traj;
-  std::vector<float> mask;
-  Tensor<float> corrupted;  // the encoder's input under the denoising objective
-};
+}  // namespace
 
 void fill_batch(const motion::ClipSet& clips, const std::vector<int>& idx, std::size_t from,
                 std::size_t count, Batch& b) {
@@ -151,6 +48,8 @@ void fill_batch(const motion::ClipSet& clips, const std::vector<int>& idx, std::
   }
 }
 
+namespace {
+
 void write_history_csv(const std::string& path, const nlohmann::ordered_json& history) {
   std::string csv = "epoch,train_loss,validation_loss,seconds\n";
   char line[160];
@@ -165,162 +64,6 @@ void write_history_csv(const std::string& path, const nlohmann::ordered_json& hi
   }
   write_file_atomic(path, csv);
 }
-
-// Mean Gram matrix (H H^T / real hidden frames) of the encoded training windows per style label,
-// "style.<label>" [hidden, hidden] and meta.styles {label: windows}, and per style label and
-// content kind (gait.h's content_kind), "style_kind.<label>.<kind>" and meta.style_kinds
-// {label: {kind: windows}}.
-void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const motion::ClipSet& clips,
-                    const std::vector<int>& idx, int batch_size, Rng& rng) {
-  const int H = ae.config().hidden;
-  using Sum = std::pair<std::vector<double>, int>;
-  std::map<std::string, Sum> bank;
-  std::map<std::string, std::map<std::string, Sum>> kinds;
-  auto add = [&](Sum& entry, const Eigen::MatrixXf& g, double frames) {
-    auto& [sum, n] = entry;
-    if (sum.empty()) sum.assign(std::size_t(H) * H, 0.0);
-    for (int i = 0; i < H; ++i)
-      for (int j = 0; j < H; ++j) sum[std::size_t(i) * H + j] += double(g(i, j)) / frames;
-    ++n;
-  };
-  Batch batch;
-  for (std::size_t from = 0; from < idx.size(); from += std::size_t(batch_size)) {
-    const std::size_t count = std::min(std::size_t(batch_size), idx.size() - from);
-    fill_batch(clips, idx, from, count, batch);
-    const Tensor<float>& h = ae.encode(batch.x, false, rng);
-    for (std::size_t k = 0; k < count; ++k) {
-      const motion::ClipLabel& label = clips.labels[std::size_t(idx[from + k])];
-      if (label.style.empty()) continue;
-      const float* hs = h.sample(int(k));
-      const float* mask = batch.mask.data() + k * std::size_t(clips.window);
-      std::vector<int> real;
-      for (int t = 0; t < h.frames; ++t)
-        if (mask[2 * t] > 0) real.push_back(t);
-      if (real.empty()) continue;
-      Eigen::MatrixXf m(H, int(real.size()));
-      for (int i = 0; i < H; ++i)
-        for (std::size_t r = 0; r < real.size(); ++r)
-          m(i, int(r)) = hs[std::size_t(i) * h.frames + real[r]];
-      const Eigen::MatrixXf g = m * m.transpose();
-      add(bank[label.style], g, double(real.size()));
-      if (!label.content.empty())
-        add(kinds[label.style][content_kind(label.content)], g, double(real.size()));
-    }
-  }
-  // The whole-style entries as ever (f64); the per-kind ones in f32, as the model holds them.
-  auto put = [&](const std::string& name, Sum& entry, bool f32) {
-    auto& [sum, n] = entry;
-    for (auto& v : sum) v /= n;
-    if (f32)
-      ck.put(name, {H, H}, std::vector<float>(sum.begin(), sum.end()).data());
-    else
-      ck.put(name, {H, H}, sum.data());
-    return n;
-  };
-  nlohmann::ordered_json styles = nlohmann::ordered_json::object();
-  for (auto& [style, entry] : bank) styles[style] = put("style." + style, entry, false);
-  nlohmann::ordered_json style_kinds = nlohmann::ordered_json::object();
-  for (auto& [style, by_kind] : kinds)
-    for (auto& [kind, entry] : by_kind)
-      style_kinds[style][kind] = put("style_kind." + style + "." + kind, entry, true);
-  ck.meta["styles"] = styles;
-  ck.meta["style_kinds"] = style_kinds;
-}
-
-}  // namespace
-
-Split split_by_take(const motion::ClipSet& clips, double share, std::uint64_t seed) {
-  std::set<std::string> names;
-  for (const auto& l : clips.labels) names.insert(l.file);
-  std::vector<std::string> takes(names.begin(), names.end());
-  Rng rng(seed ^ 0x5eed5911ULL);  // its own stream: the split does not move with the training draws
-  shuffle(takes, rng);
-  std::size_t n_valid = std::size_t(std::ceil(share * double(takes.size())));
-  if (takes.size() < 2) n_valid = 0;
-  const std::set<std::string> valid(takes.begin(), takes.begin() + std::ptrdiff_t(n_valid));
-  Split split;
-  for (std::size_t i = 0; i < clips.labels.size(); ++i)
-    (valid.count(clips.labels[i].file) ? split.validation : split.train).push_back(int(i));
-  return split;
-}
-
-Split as_recorded(const motion::ClipSet& clips, const Split& split) {
-  auto recorded = [&](const std::vector<int>& windows) {
-    std::vector<int> out;
-    for (int i : windows)
-      if (std::size_t(i) >= clips.labels.size() || clips.labels[std::size_t(i)].proportions == 0)
-        out.push_back(i);
-    return out;
-  };
-  return {recorded(split.train), recorded(split.validation)};
-}
-
-namespace {
-
-// One training run: the data, the networks being trained, the optimiser and the draws.
-//
-// Under mpirun every rank holds the whole run (data, weights, Adam state, generator) and they stay
-// equal: each rank takes its contiguous part of every mini-batch (the same mini-batches as one
-// process), the gradients of all parameters are summed over the ranks in one flat buffer, and
-// every rank takes the same Adam step. Rank 0 alone writes files.
-struct Run {
-  const TrainConfig& config;
-  int rank = parallel::rank(), ranks = parallel::size();
-  std::vector<float> flat;       // every parameter's gradient, then this rank's loss: one allreduce
-  double allreduce_seconds = 0;  // in this epoch
-  std::vector<double> gradient_norms;  // of this epoch's steps, before clipping
-  int clipped_steps = 0;               // in this epoch
-  motion::ClipSet clips;         // normalised windows
-  Split split;
-  bool regressor_stage;
-  Rng rng;
-  Autoencoder<float> ae;
-  Regressor<float> reg;
-  std::vector<Parameter<float>*> params;  // the parameters being trained
-  Adam<float> adam;
-  long long step = 0;  // Adam steps taken
-  int epoch = 0;       // epochs done
-  nlohmann::ordered_json history = nlohmann::ordered_json::array();
-  Batch batch;
-  Tensor<float> dy, dh;
-
-  explicit Run(const TrainConfig& c)
-      : config(c),
-        clips(motion::load_clips(c.data)),
-        regressor_stage(c.stage == TrainStage::regressor),
-        rng(c.seed),
-        ae(autoencoder_config(c, clips.channels, false)),
-        reg([&] {
-          RegressorConfig rc;
-          rc.hidden = c.hidden;
-          return rc;
-        }()),
-        adam(AdamOptions{c.learning_rate, 0.9, 0.999, 1e-8}) {
-    if (regressor_stage) {
-      const auto ck = Checkpoint::load(c.autoencoder);
-      ck.get_parameters(ae.parameters());
-      ae.set_frozen(true);
-      reg.init(rng);
-      // The windows are read as the autoencoder read its own (and the model is written with
-      // those statistics): a clip set prepared apart has others.
-      clips.stats = checkpoint_stats(ck, clips.channels, c.autoencoder);
-    } else {
-      ae.init(rng);
-    }
-    for (auto& w : clips.windows) normalise(w, clips.stats);
-    split = split_by_take(clips, c.validation_share, c.seed);
-    if (c.windows == TrainWindows::as_recorded) split = as_recorded(clips, split);
-    if (split.train.empty()) throw std::runtime_error(c.data + ": no training windows");
-    params = regressor_stage ? reg.parameters() : ae.parameters();
-  }
-
-  // The hidden units of the batch: the regressor's from the trajectory, or the encoder's (of
-  // `input`: the batch, or its corrupted copy).
-  const Tensor<float>& hidden_of(bool train, const Tensor<float>* input = nullptr) {
-    return regressor_stage ? reg.forward(batch.traj, train, rng)
-                           : ae.encode(input ? *input : batch.x, train, rng);
-  }
-};
 
 // The parents of the clip set's points (the shared order's, or its profile's).
 std::vector<int> point_parents(const motion::ClipSet& clips) {
@@ -361,6 +104,8 @@ const Tensor<float>* corrupted_input(Run& run, const std::vector<int>& order, st
 }
 
 // Continues from the checkpoint at config.output: weights, Adam state, epoch, history, draws.
+}  // namespace
+
 void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_changes) {
   const auto ck = Checkpoint::load(run.config.output);
   if (ck.meta.value("stage", "") != to_string(run.config.stage))
@@ -395,6 +140,8 @@ void resume_from_checkpoint(Run& run, const std::vector<std::string>& allow_chan
                                "writing it? Stop that run and resume again");
   }
 }
+
+namespace {
 
 // The rank's contiguous part [first, first + count) of a mini-batch of `count` windows.
 std::pair<std::size_t, std::size_t> part_of(const Run& run, std::size_t count) {
@@ -552,84 +299,7 @@ void save_checkpoint(Run& run) {
   write_history_csv(run.config.output + ".csv", run.history);
 }
 
-// What synthesis needs besides the networks, added once to a finished model: the style bank,
-// the gait model, the profile and rest skeleton. Resuming a finished run adds whatever a model
-// written by an older build lacks (an older style bank or gait model is fitted again whole:
-// the same windows give the same entries), leaving the networks as they are. Adds them to `ck`
-// and returns whether it added anything; the caller saves.
-//
-// The style bank and the gait model are statistics of performances, so they are fitted on the
-// takes as recorded: a varied copy's swung limbs and changed speed are no style's and would blur
-// each style's statistics and cadence. The classifier reads every window of the model's split
-// (as the classifier stage does), whichever windows the stage trained on: the copies'
-// proportions and places teach it to name a style on any skeleton.
-bool finish_model(Run& run, Checkpoint& ck, TrainSummary& summary) {
-  bool changed = false;
-  const Split recorded = as_recorded(run.clips, run.split);
-  if (!ck.meta.contains("styles") || !ck.meta.contains("style_kinds")) {
-    add_style_bank(ck, run.ae, run.clips, recorded.train, run.config.batch, run.rng);
-    changed = true;
-  }
-  if (!ck.has("gait") || !ck.meta["gait"].contains("styles")) {
-    // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
-    // model, and synthesis from a path spec then says so.
-    try {
-      put_gait(ck, fit_gait(motion::load_clips(run.config.data), recorded.train));
-      changed = true;
-    } catch (const std::runtime_error& e) {
-      summary.gait_missing = e.what();
-    }
-  }
-  summary.has_gait = ck.has("gait");
-  if (!ck.meta.contains("skeleton") && !run.clips.skeleton.empty()) {
-    ck.meta["profile_definition"] = run.clips.profile_definition;
-    ck.meta["skeleton"] = run.clips.skeleton;
-    changed = true;
-  }
-  if (!ck.meta.contains("classifier")) {
-    // A data set with fewer than two labelled styles gets no classifier.
-    try {
-      const Split every = split_by_take(run.clips, run.config.validation_share, run.config.seed);
-      put_classifier(ck, train_classifier(run.ae, run.clips, every, ClassifierOptions{}));
-      changed = true;
-    } catch (const std::runtime_error& e) {
-      summary.classifier_missing = e.what();
-    }
-  }
-  return changed;
-}
 
-// The classifier stage: the heads trained on the finished model's frozen encoder, added to it.
-TrainSummary train_classifier_stage(const TrainConfig& config) {
-  Checkpoint ck = Checkpoint::load(config.autoencoder);
-  if (ck.meta.value("kind", "") != "model")
-    throw std::runtime_error(config.autoencoder +
-                             ": is not a finished model (the regressor stage writes one)");
-  TrainConfig saved;
-  train_settings().read(saved, ck.meta.at("config"), config.autoencoder + " (training config)");
-  motion::ClipSet clips = motion::load_clips(config.data);
-  if (clips.channels != ck.meta.at("channels").get<int>())
-    throw std::runtime_error(config.data + ": its channels differ from " + config.autoencoder +
-                             "'s");
-  clips.stats = checkpoint_stats(ck, clips.channels, config.autoencoder);
-  for (auto& w : clips.windows) normalise(w, clips.stats);
-  Autoencoder<float> ae(autoencoder_config(saved, clips.channels, true));
-  ck.get_parameters(ae.parameters());
-  ae.set_frozen(true);
-  const Split split = split_by_take(clips, saved.validation_share, saved.seed);
-  ClassifierOptions options;
-  options.epochs = config.epochs;
-  options.batch = config.batch;
-  options.learning_rate = config.learning_rate;
-  options.l1 = config.l1;
-  options.seed = config.seed;
-  put_classifier(ck, train_classifier(ae, clips, split, options));
-  ck.save(config.output);
-  TrainSummary summary;
-  summary.complete = true;
-  summary.has_gait = ck.has("gait");
-  return summary;
-}
 
 }  // namespace
 
@@ -659,27 +329,6 @@ std::vector<std::string> changed_settings(const TrainConfig& config, const nlohm
   return out;
 }
 
-TrainSummary refit_model(const TrainConfig& config) {
-  if (config.stage != TrainStage::regressor)
-    throw std::runtime_error(config.output + ": only a finished model (the regressor stage's) is refitted");
-  set_threads(config.threads);
-  Run run(config);
-  resume_from_checkpoint(run, {"data", "autoencoder"});
-  if (run.epoch != config.epochs)
-    throw std::runtime_error(config.output + ": is not finished (epoch " +
-                             std::to_string(run.epoch) + " of " + std::to_string(config.epochs) +
-                             "); train it to the end first");
-  Checkpoint ck = Checkpoint::load(config.output);
-  for (const char* key : {"styles", "style_kinds", "gait", "classifier"}) ck.meta.erase(key);
-  for (const char* prefix : {"style.", "style_kind.", "gait", "classifier."}) ck.erase_prefix(prefix);
-  TrainSummary summary;
-  summary.complete = true;
-  if (run.rank == 0) {
-    finish_model(run, ck, summary);
-    ck.save(config.output);
-  }
-  return summary;
-}
 
 TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                    const std::function<void(int, int, int, double)>& on_batch,

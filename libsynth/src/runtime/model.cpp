@@ -2,6 +2,7 @@
 
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
+#include "strider/synth/train_config.h"
 
 namespace strider::synth {
 
@@ -32,7 +33,7 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
     auto model = std::make_unique<Model>(autoencoder_config(config, channels, true));
     model->source = path;
     model->meta = ck.meta;
-    model->config = config;
+    model->config = {config.validation_share, config.seed, config.threads};
     model->channels = channels;
     model->fps = ck.meta.at("fps").get<double>();
     model->window = ck.meta.at("window").get<int>();
@@ -76,27 +77,6 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
   } catch (const nlohmann::json::exception& e) {
     throw TensorFileError(path + ": bad model header: " + e.what());
   }
-}
-
-nn::Checkpoint model_checkpoint(const ModelParts& parts) {
-  const TrainConfig& config = *parts.config;
-  const motion::ClipSet& clips = *parts.clips;
-  Checkpoint ck;
-  ck.meta["model_format"] = kModelFormat;
-  ck.meta["kind"] = parts.regressor ? "model" : "autoencoder";
-  ck.meta["stage"] = to_string(config.stage);
-  ck.meta["config"] = train_settings().to_json(config);
-  ck.meta["profile"] = clips.profile;
-  ck.meta["fps"] = clips.fps;
-  ck.meta["window"] = clips.window;
-  ck.meta["channels"] = clips.channels;
-  ck.meta["validation_takes_seed"] = config.seed;
-  ck.meta["canonical_leg_length_m"] = clips.config.value("canonical_leg_length_m", 0.0);
-  ck.put("stats.mean", {std::int64_t(clips.channels)}, clips.stats.mean.data());
-  ck.put("stats.std", {std::int64_t(clips.channels)}, clips.stats.std.data());
-  ck.put_parameters(parts.autoencoder->parameters());
-  if (parts.regressor) ck.put_parameters(parts.regressor->parameters());
-  return ck;
 }
 
 motion::SkeletonProfile profile_for_take(const Model& model, const motion::BvhDocument& doc,

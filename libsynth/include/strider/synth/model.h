@@ -3,6 +3,7 @@
 // inference uses it: the immutable Model (weights, normalisation, skeleton profile and rest
 // skeleton, style bank, gait model) and a per-use Workspace (the networks' activations, scratch
 // and polyphase cache). One Model can serve several threads, each with its own Workspace.
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -15,7 +16,6 @@
 #include "strider/nn/modules.h"
 #include "strider/synth/classify.h"
 #include "strider/synth/gait.h"
-#include "strider/synth/train.h"
 
 namespace strider::synth {
 
@@ -23,10 +23,17 @@ namespace strider::synth {
 // 1: no meta.model_format (the first models); 2: meta.model_format, config as train_settings.
 inline constexpr int kModelFormat = 2;
 
+// The few training settings (train_config.h) that uses of a model read back from it.
+struct ModelConfig {
+  double validation_share = 0.1;  // share of the takes its training held out (split_by_take)
+  std::uint64_t seed = 1;         // the seed of that split
+  int threads = 2;                // the threads it was trained on: evaluation's default
+};
+
 struct Model {
   std::string source;  // the file
   nlohmann::ordered_json meta;
-  TrainConfig config;  // the training settings it was made with
+  ModelConfig config;  // from the training settings it was made with (meta.config)
   // The trained networks, with dropout off. They hold the weights; they are run through a
   // Workspace, never directly.
   nn::Autoencoder<float> autoencoder;
@@ -80,18 +87,6 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
 // std::runtime_error naming `path` if the checkpoint's channels are not `channels`.
 motion::Normalisation checkpoint_stats(const nn::Checkpoint& ck, int channels,
                                        const std::string& path);
-
-// What a model file holds for inference, as training produces it.
-struct ModelParts {
-  const TrainConfig* config = nullptr;
-  const motion::ClipSet* clips = nullptr;  // profile, fps, window, channels, stats, skeleton
-  nn::Autoencoder<float>* autoencoder = nullptr;
-  nn::Regressor<float>* regressor = nullptr;  // null for the autoencoder stage
-};
-// A checkpoint with the model's header (model_format, kind, stage, config, profile, fps,
-// window, channels) and tensors (stats, networks): what load_model reads. Training adds its own
-// state (epoch, history, optimiser, RNG) before saving it.
-nn::Checkpoint model_checkpoint(const ModelParts& parts);
 
 // The profile to see `doc` through (motion::profile_for_doc): `name_or_file` if given (a
 // profile name in `profiles_dir`, a profile file or a humanoid mapping file), else the model's
