@@ -8,8 +8,10 @@
 #   bin           $BUILD_DIR/apps, the built tools
 #   STRIDER_DATA  the shared data, relative to the root (default ../shared/data, the data
 #                 beside the repository); data is the same
+#   model         the model the evaluations measure: MODEL, else the committed default model
 #
-# BUILD_DIR and STRIDER_DATA keep what the environment gives; nothing is exported that was not.
+# BUILD_DIR, STRIDER_DATA and MODEL keep what the environment gives; nothing is exported that
+# was not.
 set -euo pipefail
 caller="$PWD"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -18,6 +20,7 @@ BUILD_DIR="${BUILD_DIR:-build}"
 bin="$BUILD_DIR/apps"
 STRIDER_DATA="${STRIDER_DATA:-../shared/data}"
 data="$STRIDER_DATA"
+model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 
 # A path given on a script's command line, as the caller meant it: relative paths are relative
 # to the directory the script was started from, not to the root it now runs in.

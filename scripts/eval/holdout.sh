@@ -18,7 +18,6 @@
 #   TAG          suffix of the run's directory, runs/holdout-SETS-TAG
 # Run it in the background: nohup scripts/eval/holdout.sh > runs/holdout.log 2>&1 &
 source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
-model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 sets="${1:-xia,m21}"
 prep="${PREP_CONFIG:-configs/default-model-prep.json}"
 dir="runs/holdout-${sets//,/-}${TAG:+-$TAG}"

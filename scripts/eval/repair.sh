@@ -25,7 +25,6 @@
 #   OUT                   where the per-take files go (default runs/eval-repair)
 #   METHODS               the methods to run (default "robust projection")
 source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
-model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 max="${1:-3}"
 families="${2:-bandai,xia,m21,cmu,mm,zup,renamed}"
 out="${OUT:-runs/eval-repair}"

@@ -13,7 +13,6 @@
 # Needs the build and the shared data; about ten minutes with the default 12 pairs.
 # Usage: scripts/eval/synth.sh [MAX_PAIRS]   (default 12)
 source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
-model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 max="${1:-12}"
 out=runs/eval-synth
 rm -rf "$out" && mkdir -p "$out"

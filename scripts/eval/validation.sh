@@ -7,7 +7,6 @@
 # Needs the build and the shared data; a few minutes (the default clip set first, if missing).
 # Usage: [MODEL=M] scripts/eval/validation.sh   (STRIDER_DATA, BUILD_DIR as in scripts/lib.sh)
 source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
-model="${MODEL:-samples/models/bandai-locomotion.ckpt}"
 out="${OUT:-runs/eval-validation}"
 mkdir -p "$out"
 listed="$(scripts/model/validation-takes.sh "$model" "$out/model.json")"
