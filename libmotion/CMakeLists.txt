@@ -8,12 +8,21 @@ add_library(strider_motion
   src/info.cpp
   src/features.cpp
   src/profile.cpp
+  src/augment.cpp
   src/dataset.cpp
   src/prep.cpp
+  src/prep_export.cpp
   src/metrics.cpp
   src/ik.cpp
   src/humanoid.cpp
+  src/humanoid_names.cpp
+  src/humanoid_chains.cpp
   src/retarget.cpp
+  src/robust.cpp
+  src/constraints.cpp
+  src/gait.cpp
+  src/path.cpp
+  src/edit_command.cpp
 )
 target_include_directories(strider_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(OpenMP REQUIRED)

@@ -17,9 +17,6 @@ add_library(strider_synth
   src/offline/prep_command.cpp
   src/offline/finish.cpp
   src/train_config.cpp
-  src/gait.cpp
-  src/constraints.cpp
-  src/path.cpp
 )
 target_include_directories(strider_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(strider_synth PUBLIC strider_motion strider_nn PRIVATE Eigen3::Eigen strider_parallel strider_warnings)

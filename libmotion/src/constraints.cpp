@@ -1,4 +1,4 @@
-#include "strider/synth/constraints.h"
+#include "strider/motion/constraints.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 
-namespace strider::synth {
+namespace strider::motion {
 
 namespace {
 constexpr double kCm = 100, kDegrees = 180 / motion::kPi, kPi_2 = motion::kPi / 2;
@@ -203,4 +203,4 @@ template ConstraintCosts constraint_costs<double>(const double*, int,
                                                   const ConstraintTargets&,
                                                   const ConstraintWeights&, double*);
 
-}  // namespace strider::synth
+}  // namespace strider::motion

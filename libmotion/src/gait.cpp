@@ -1,11 +1,11 @@
-#include "strider/synth/gait.h"
+#include "strider/motion/gait.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 
-namespace strider::synth {
+namespace strider::motion {
 
 namespace {
 
@@ -248,4 +248,4 @@ GaitModel get_gait(const TensorFile& file) {
   return g;
 }
 
-}  // namespace strider::synth
+}  // namespace strider::motion

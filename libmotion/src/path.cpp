@@ -1,4 +1,4 @@
-#include "strider/synth/path.h"
+#include "strider/motion/path.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "strider/common/fileio.h"
 
-namespace strider::synth {
+namespace strider::motion {
 
 namespace {
 
@@ -416,4 +416,4 @@ std::vector<double> path_channels(const GaitModel& gait, const PathTrajectory& t
   return out;
 }
 
-}  // namespace strider::synth
+}  // namespace strider::motion

@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
-#include "../nn/gradcheck.h"
 #include "strider/nn/rng.h"
-#include "strider/synth/constraints.h"
+#include "strider/motion/constraints.h"
+#include "support/gradcheck.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -21,7 +21,7 @@ struct Still {
   int F = 8, C = layout.channels, J = layout.joints, root = layout.root;
   std::vector<double> v = std::vector<double>(std::size_t(C) * F, 0.0);
   std::vector<double> lengths;
-  synth::ConstraintTargets targets;
+  motion::ConstraintTargets targets;
   Still() {
     for (int j = 0; j < J; ++j)
       for (int t = 0; t < F; ++t) {
@@ -43,8 +43,8 @@ struct Still {
   }
   void set(int c, int t, double x) { v[std::size_t(c) * F + t] = x; }
   double get(int c, int t) const { return v[std::size_t(c) * F + t]; }
-  synth::ConstraintCosts costs(std::vector<double>* grad = nullptr) const {
-    return synth::constraint_costs<double>(v.data(), F, profile, lengths, targets, {},
+  motion::ConstraintCosts costs(std::vector<double>* grad = nullptr) const {
+    return motion::constraint_costs<double>(v.data(), F, profile, lengths, targets, {},
                                            grad ? grad->data() : nullptr);
   }
 };
@@ -127,15 +127,15 @@ TEST_CASE("faded contacts by hand: sin^2 ramps at each contact change, none at a
   const std::vector<float> labels = {1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 1, 1};
   std::vector<float> mask(12, 1.f);
   mask[11] = 0;
-  const auto w = synth::faded_contacts(labels, mask, 12, 2);
+  const auto w = motion::faded_contacts(labels, mask, 12, 2);
   // d = frames to the nearer change: weights sin^2(30 deg) = 0.25, sin^2(60 deg) = 0.75, then 1.
   const std::vector<float> want = {1, 1, 0.75f, 0.25f, 0, 0, 0.25f, 0.75f, 1, 1, 1, 0};
   for (int t = 0; t < 12; ++t) CHECK(w[std::size_t(t)] == Approx(want[std::size_t(t)]).margin(1e-6));
   // A one-frame contact between two changes: d = 0 at both ends.
-  const auto single = synth::faded_contacts({0, 1, 0}, {1, 1, 1}, 3, 2);
+  const auto single = motion::faded_contacts({0, 1, 0}, {1, 1, 1}, 3, 2);
   CHECK(single[1] == Approx(0.25).margin(1e-6));
   // No fading: the labels themselves; two joints are faded independently.
-  const auto none = synth::faded_contacts({0, 1, 1, 0, 1, 0, 0, 1}, std::vector<float>(4, 1.f), 4, 0);
+  const auto none = motion::faded_contacts({0, 1, 1, 0, 1, 0, 0, 1}, std::vector<float>(4, 1.f), 4, 0);
   CHECK(none == std::vector<float>({0, 1, 1, 0, 1, 0, 0, 1}));
 }
 

@@ -2,10 +2,10 @@
 
 #include <filesystem>
 
-#include "../motion/test_data.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
-#include "strider/synth/gait.h"
+#include "strider/motion/gait.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -33,7 +33,7 @@ std::vector<int> all_windows(const ClipSet& c) {
 TEST_CASE("the gait model of the golden takes: walks step slower and stand longer than runs",
           "[gait][data]") {
   const ClipSet clips = golden_clip_set();
-  const auto gait = synth::fit_gait(clips, all_windows(clips), 0.25, 1);
+  const auto gait = motion::fit_gait(clips, all_windows(clips), 0.25, 1);
   REQUIRE(gait.bins.size() >= 2);
   const auto walk = gait.at(1.2), run = gait.at(3.0);
   CHECK(walk.cadence > 0.7);
@@ -61,18 +61,18 @@ TEST_CASE("the gait model of the golden takes: walks step slower and stand longe
 }
 
 TEST_CASE("content kinds are a content label up to its first dash", "[gait]") {
-  CHECK(synth::content_kind("walk-turn-left") == "walk");
-  CHECK(synth::content_kind("run") == "run");
-  CHECK(synth::content_kind("") == "");
+  CHECK(motion::content_kind("walk-turn-left") == "walk");
+  CHECK(motion::content_kind("run") == "run");
+  CHECK(motion::content_kind("") == "");
 }
 
 TEST_CASE("contacts from the gait model step at its cadence and duty, feet half a cycle apart",
           "[gait]") {
-  synth::GaitModel gait;
+  motion::GaitModel gait;
   gait.bins = {{1.0, 1.0, 0.6, 0.65, 0.1, 10}, {2.0, 1.5, 0.3, 0.35, 0.05, 10}};
   const double fps = 60;
   const std::vector<double> speed(600, 1.0);  // 10 s at 1 m/s: 10 cycles
-  const auto c = synth::gait_contacts(gait, speed, fps);
+  const auto c = motion::gait_contacts(gait, speed, fps);
   REQUIRE(c.size() == 4 * speed.size());
   double ankle_l = 0, toe_l = 0, both_ankles = 0;
   int onsets = 0;
@@ -89,27 +89,27 @@ TEST_CASE("contacts from the gait model step at its cadence and duty, feet half 
   CHECK(both_ankles == Approx(0.2).margin(0.01));
   // A style stepping at 1.2 cycles/s where the bins say 1.0 at its speed: scale 1.2, 12 cycles.
   gait.styles["brisk"]["walk"] = {1.0, 1.2, 10};
-  const double scale = synth::style_cadence_scale(gait, "brisk", "walk");
+  const double scale = motion::style_cadence_scale(gait, "brisk", "walk");
   CHECK(scale == Approx(1.2));
-  CHECK(synth::style_cadence_scale(gait, "brisk", "run") == 1.0);
-  CHECK(synth::style_cadence_scale(gait, "other", "walk") == 1.0);
-  const auto brisk = synth::gait_contacts(gait, speed, fps, scale);
+  CHECK(motion::style_cadence_scale(gait, "brisk", "run") == 1.0);
+  CHECK(motion::style_cadence_scale(gait, "other", "walk") == 1.0);
+  const auto brisk = motion::gait_contacts(gait, speed, fps, scale);
   int brisk_onsets = 0;
   for (std::size_t t = 1; t < speed.size(); ++t)
     if (brisk[4 * t] > brisk[4 * (t - 1)]) ++brisk_onsets;
   CHECK(brisk_onsets == 11);
   // A standing root plants every foot joint.
-  const auto still = synth::gait_contacts(gait, std::vector<double>(10, 0.0), fps);
+  const auto still = motion::gait_contacts(gait, std::vector<double>(10, 0.0), fps);
   for (double v : still) CHECK(v == 1.0);
 }
 
 TEST_CASE("the gait model goes through a checkpoint, a model without one says so", "[gait]") {
-  synth::GaitModel gait;
+  motion::GaitModel gait;
   gait.bins = {{1.0, 1.0, 0.6, 0.65, 0.1, 10}, {2.0, 1.5, 0.3, 0.35, 0.05, 12}};
   gait.styles["elderly"]["walk"] = {0.7, 0.95, 40};
   nn::Checkpoint ck;
-  synth::put_gait(ck, gait);
-  const auto back = synth::get_gait(nn::Checkpoint::parse(ck.serialize(), "test.ckpt"));
+  motion::put_gait(ck, gait);
+  const auto back = motion::get_gait(nn::Checkpoint::parse(ck.serialize(), "test.ckpt"));
   REQUIRE(back.bins.size() == 2);
   CHECK(back.bins[1].cadence == 1.5);
   CHECK(back.bins[1].windows == 12);
@@ -118,5 +118,5 @@ TEST_CASE("the gait model goes through a checkpoint, a model without one says so
   CHECK(back.styles.at("elderly").at("walk").speed == 0.7);
   CHECK(back.styles.at("elderly").at("walk").cadence == 0.95);
   CHECK(back.styles.at("elderly").at("walk").windows == 40);
-  CHECK_THROWS_WITH(synth::get_gait(nn::Checkpoint()), Catch::Contains("holds no gait model"));
+  CHECK_THROWS_WITH(motion::get_gait(nn::Checkpoint()), Catch::Contains("holds no gait model"));
 }

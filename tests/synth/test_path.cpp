@@ -1,27 +1,30 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
-#include "../motion/test_data.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/features.h"
-#include "strider/synth/path.h"
+#include "strider/motion/path.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
-using synth::PathTrajectory;
+using motion::PathTrajectory;
 
 namespace {
 
-synth::PathSpec spec_of(const char* text) {
-  return synth::parse_path_spec(nlohmann::json::parse(text), "p.json");
+motion::PathSpec spec_of(const char* text) {
+  return motion::parse_path_spec(nlohmann::json::parse(text), "p.json");
 }
-PathTrajectory trajectory(const char* text) { return synth::trajectory_of(spec_of(text)); }
+motion::PathTrajectory trajectory(const char* text) { return motion::trajectory_of(spec_of(text)); }
 
 // The root path from the feature channels alone, integrated as world_positions does it:
 // frames + 1 points from reference[0] and yaw[0].
-std::vector<vec3> integrate(const PathTrajectory& p) {
+std::vector<vec3> integrate(const motion::PathTrajectory& p) {
   std::vector<vec3> out{p.reference[0]};
   double yaw = p.yaw[0];
   vec3 r = p.reference[0];
@@ -40,7 +43,7 @@ double sum(const std::vector<double>& v) {
 }
 
 // The longest stretch of frames with zero speed and zero turning: {first, count}.
-std::pair<int, int> longest_stand(const PathTrajectory& p) {
+std::pair<int, int> longest_stand(const motion::PathTrajectory& p) {
   int best = 0, best_first = -1, run = 0;
   for (int t = 0; t < p.frames; ++t) {
     if (p.speed[std::size_t(t)] < 1e-9 && std::fabs(p.turning[std::size_t(t)]) < 1e-12) {
@@ -60,23 +63,23 @@ std::pair<int, int> longest_stand(const PathTrajectory& p) {
 TEST_CASE("a segment without a speed walks at the speed filled in by with_speed", "[path]") {
   const auto spec = spec_of(R"({"segments": [{"line": 3}, {"stop": 1}, {"arc": 90, "radius": 2,
                                  "speed": 0.5}]})");
-  CHECK(synth::needs_speed(spec));
+  CHECK(motion::needs_speed(spec));
   CHECK(spec.segments[0].speed == 0);
-  CHECK_THROWS_WITH(synth::trajectory_of(spec, 60),
+  CHECK_THROWS_WITH(motion::trajectory_of(spec, 60),
                     "path: segment 1 gives no speed (with_speed fills it)");
-  const auto filled = synth::with_speed(spec, 0.7);
-  CHECK_FALSE(synth::needs_speed(filled));
+  const auto filled = motion::with_speed(spec, 0.7);
+  CHECK_FALSE(motion::needs_speed(filled));
   CHECK(filled.segments[0].speed == 0.7);
   CHECK(filled.segments[1].speed == 0);    // a stop has none
   CHECK(filled.segments[2].speed == 0.5);  // a given speed stays
-  CHECK_THROWS_AS(synth::with_speed(spec, 0), std::invalid_argument);
+  CHECK_THROWS_AS(motion::with_speed(spec, 0), std::invalid_argument);
   // 3 m at 0.7 m/s with 1 m/s^2: cruising at 0.7 m/s, so the moving mean is a little below it.
-  const auto t = synth::trajectory_of(filled, 60);
-  const double cruise = synth::moving_speed(t.speed, 0.15);
+  const auto t = motion::trajectory_of(filled, 60);
+  const double cruise = motion::moving_speed(t.speed, 0.15);
   CHECK(cruise < 0.7);
   CHECK(cruise > 0.5);
-  CHECK(synth::moving_speed({0.1, 0.2, 0.4, 0.0}, 0.15) == Approx(0.3));
-  CHECK(synth::moving_speed({0.1}, 0.15) == 0);
+  CHECK(motion::moving_speed({0.1, 0.2, 0.4, 0.0}, 0.15) == Approx(0.3));
+  CHECK(motion::moving_speed({0.1}, 0.15) == 0);
 }
 
 TEST_CASE("bad path specs fail with one line naming the file and the segment", "[path]") {
@@ -128,18 +131,18 @@ TEST_CASE("bad path specs fail with one line naming the file and the segment", "
                     Equals("p.json: acceleration must be > 0, not 0"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 3, "speed": 1}], "start": {"y": 1}})"),
                     StartsWith("p.json: start: unknown key 'y'"));
-  CHECK_THROWS_WITH(synth::load_path_spec("/nonexistent/q.json"),
+  CHECK_THROWS_WITH(motion::load_path_spec("/nonexistent/q.json"),
                     StartsWith("/nonexistent/q.json: "));
   // Paths too long to sample fail before sampling.
   CHECK_THROWS_WITH(
-      synth::trajectory_of(spec_of(R"({"segments": [{"line": 1e5, "speed": 10}, {"stop": 1}]})")),
+      motion::trajectory_of(spec_of(R"({"segments": [{"line": 1e5, "speed": 10}, {"stop": 1}]})")),
       Equals("path: lasts at least 10001 s, more than the 3600 s limit"));
-  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(
+  CHECK_THROWS_WITH(motion::trajectory_of(spec_of(
                         R"({"segments": [{"line": 1e5, "speed": 50}], "acceleration": 1e-3})")),
                     StartsWith("path: lasts 20000 s, more than the 3600 s limit"));
   // Within the duration cap, the frames a path may produce are bounded too.
   CHECK_THROWS_WITH(
-      synth::trajectory_of(spec_of(R"({"segments": [{"line": 4600, "speed": 1.3}]})")),
+      motion::trajectory_of(spec_of(R"({"segments": [{"line": 4600, "speed": 1.3}]})")),
       Contains("more than the 18000 frames a path may produce"));
   // Absurd lengths, radii, speeds and start coordinates are rejected when read.
   CHECK_THROWS_WITH(
@@ -149,14 +152,14 @@ TEST_CASE("bad path specs fail with one line naming the file and the segment", "
                     Equals("p.json: segment 1: speed 1e+09 m/s is more than the 50 m/s limit"));
   CHECK_THROWS_WITH(spec_of(R"({"segments": [{"line": 1, "speed": 1}], "start": {"x": 1e300}})"),
                     Equals("p.json: start: x and z must be within +-100000 m"));
-  CHECK_THROWS_WITH(synth::trajectory_of(spec_of(R"({"segments": [{"stop": 1}]})"), 0),
+  CHECK_THROWS_WITH(motion::trajectory_of(spec_of(R"({"segments": [{"stop": 1}]})"), 0),
                     StartsWith("path: fps must be > 0"));
   // A good one reads back what it says.
   const auto ok = spec_of(
       R"({"segments": [{"line": 3.0, "speed": 1.2}, {"arc": -45, "radius": 2.0, "speed": 1.0},
                               {"stop": 1.5}], "acceleration": 0.5, "start": {"x": 1, "z": -2, "heading": 30}})");
   REQUIRE(ok.segments.size() == 3);
-  CHECK(ok.segments[1].kind == synth::PathSegment::Kind::arc);
+  CHECK(ok.segments[1].kind == motion::PathSegment::Kind::arc);
   CHECK(ok.segments[1].angle == -45);
   CHECK(ok.segments[1].path_length() == Approx(kPi / 4 * 2));
   CHECK(ok.segments[2].seconds == 1.5);
@@ -323,15 +326,19 @@ TEST_CASE("a slower segment is entered slowed down, a faster one left at the slo
 
 TEST_CASE("the samples in samples/paths load and give walkable trajectories", "[path]") {
   const std::filesystem::path dir = std::filesystem::path(STRIDER_SOURCE_DIR) / "samples" / "paths";
-  int found = 0;
+  // Every sample in the folder is one of those checked here: a new one needs its own checks.
+  std::vector<std::string> samples;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".json") samples.push_back(e.path().stem().string());
+  std::sort(samples.begin(), samples.end());
+  CHECK(samples == std::vector<std::string>{"circle", "s-curve", "stop-and-go", "straight"});
   for (const char* name : {"straight", "circle", "s-curve", "stop-and-go"}) {
     CAPTURE(name);
     // The samples walk at the style's own pace: here 1.3 m/s, a brisk normal walk.
-    auto spec = synth::load_path_spec((dir / (std::string(name) + ".json")).string());
-    CHECK(synth::needs_speed(spec));
-    spec = synth::with_speed(spec, 1.3);
-    const auto p = synth::trajectory_of(spec, 60);
-    ++found;
+    auto spec = motion::load_path_spec((dir / (std::string(name) + ".json")).string());
+    CHECK(motion::needs_speed(spec));
+    spec = motion::with_speed(spec, 1.3);
+    const auto p = motion::trajectory_of(spec, 60);
     REQUIRE(p.frames > 120);
     double travelled = 0, planned = 0, top = 0;
     for (double s : p.speed) {
@@ -361,16 +368,15 @@ TEST_CASE("the samples in samples/paths load and give walkable trajectories", "[
       CHECK(length(path.back() - vec3{0, 0, 8}) < 0.01);
     }
   }
-  CHECK(found == 4);
 }
 
 TEST_CASE("path channels: the root motion, then contacts from the gait model", "[path]") {
-  synth::GaitModel gait;
+  motion::GaitModel gait;
   gait.bins = {{1.0, 1.0, 0.6, 0.65, 0.1, 10}, {2.0, 1.5, 0.3, 0.35, 0.05, 10}};
   const auto p = trajectory(R"({"segments": [{"line": 6, "speed": 1.2}]})");
-  const auto c = synth::path_channels(gait, p);
+  const auto c = motion::path_channels(gait, p);
   REQUIRE(c.size() == std::size_t(p.frames) * 7);
-  const auto contacts = synth::gait_contacts(gait, p.speed, 60);
+  const auto contacts = motion::gait_contacts(gait, p.speed, 60);
   int planted = 0;
   for (std::size_t t = 0; t < std::size_t(p.frames); ++t) {
     constexpr std::size_t T = FeatureLayout::kTrajectoryChannels;

@@ -3,13 +3,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../motion/test_data.h"
-#include "default_model.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
 #include "strider/synth/classify.h"
 #include "strider/synth/synth.h"
+#include "support/default_model.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -99,8 +99,8 @@ TEST_CASE("synthesis along a path spec in a named style follows its geometry and
   CHECK(pace > 0.5);
   CHECK(pace < 0.9);
   const auto spec =
-      synth::with_speed(synth::load_path_spec(kSource + "/samples/paths/straight.json"), pace);
-  const auto planned = synth::trajectory_of(spec, model.fps);
+      motion::with_speed(motion::load_path_spec(kSource + "/samples/paths/straight.json"), pace);
+  const auto planned = motion::trajectory_of(spec, model.fps);
   const auto path = synth::path_from_spec(model, spec, "straight.json");
   const auto skeleton = parse_bvh(model.skeleton, "model skeleton");
   const auto r = synth::synthesize(ws, path, synth::style_of_name(model, "elderly", "walk"),
@@ -132,7 +132,7 @@ TEST_CASE(
   auto& ws = default_workspace();
   const auto& model = ws.model;
   const auto spec =
-      synth::with_speed(synth::load_path_spec(kSource + "/samples/paths/circle.json"), 1.1);
+      motion::with_speed(motion::load_path_spec(kSource + "/samples/paths/circle.json"), 1.1);
   const auto path = synth::path_from_spec(model, spec, "circle.json");
   synth::SynthOptions holden;
   holden.method = synth::SynthMethod::holden;

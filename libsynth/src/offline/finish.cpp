@@ -4,7 +4,7 @@
 
 #include "run.h"
 #include "strider/synth/classify.h"
-#include "strider/synth/gait.h"
+#include "strider/motion/gait.h"
 
 namespace strider::synth {
 
@@ -48,7 +48,7 @@ void add_style_bank(Checkpoint& ck, Autoencoder<float>& ae, const motion::ClipSe
       const Eigen::MatrixXf g = m * m.transpose();
       add(bank[label.style], g, double(real.size()));
       if (!label.content.empty())
-        add(kinds[label.style][content_kind(label.content)], g, double(real.size()));
+        add(kinds[label.style][motion::content_kind(label.content)], g, double(real.size()));
     }
   }
   // The whole-style entries as ever (f64); the per-kind ones in f32, as the model holds them.
@@ -116,7 +116,7 @@ bool finish_model(Run& run, Checkpoint& ck, TrainSummary& summary) {
     // Fitted on the un-normalised windows. A data set without stepping takes gets no gait
     // model, and synthesis from a path spec then says so.
     try {
-      put_gait(ck, fit_gait(motion::load_clips(run.config.data), recorded.train));
+      motion::put_gait(ck, motion::fit_gait(motion::load_clips(run.config.data), recorded.train));
       changed = true;
     } catch (const std::runtime_error& e) {
       summary.gait_missing = e.what();

@@ -8,7 +8,7 @@
 #include "strider/common/random.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/adam.h"
-#include "strider/synth/gait.h"
+#include "strider/motion/gait.h"
 #include "strider/synth/model.h"
 #include "strider/synth/synth.h"
 #include "strider/synth/train.h"
@@ -142,7 +142,7 @@ Classifier train_classifier(Autoencoder<float>& encoder, const motion::ClipSet& 
   for (int i : split.train) {
     const auto& l = clips.labels[std::size_t(i)];
     if (!l.style.empty() && !l.content.empty())
-      styles.insert(l.style), contents.insert(content_kind(l.content));
+      styles.insert(l.style), contents.insert(motion::content_kind(l.content));
   }
   if (styles.size() < 2)
     throw std::runtime_error("the classifier needs training windows of two style labels at least");
@@ -176,7 +176,7 @@ Classifier train_classifier(Autoencoder<float>& encoder, const motion::ClipSet& 
     if (l.style.empty() || l.content.empty()) continue;
     train.push_back(i);
     style_y.push_back(index_of(c.styles, l.style));
-    content_y.push_back(index_of(c.contents, content_kind(l.content)));
+    content_y.push_back(index_of(c.contents, motion::content_kind(l.content)));
   }
   auto x = describe(train, nullptr);
   const std::size_t D = x.front().size();
@@ -218,7 +218,7 @@ Classifier train_classifier(Autoencoder<float>& encoder, const motion::ClipSet& 
   std::map<std::string, std::vector<int>> takes;
   for (int i : split.validation) {
     const auto& l = clips.labels[std::size_t(i)];
-    if (index_of(c.styles, l.style) >= 0 && index_of(c.contents, content_kind(l.content)) >= 0)
+    if (index_of(c.styles, l.style) >= 0 && index_of(c.contents, motion::content_kind(l.content)) >= 0)
       takes[l.file].push_back(i);
   }
   auto take_vote = [&](const std::vector<std::vector<double>>& ds, const std::vector<double>& w,
@@ -236,7 +236,7 @@ Classifier train_classifier(Autoencoder<float>& encoder, const motion::ClipSet& 
     const auto ds = describe(idx, nullptr);
     style_right += take_vote(ds, c.style_weight, c.style_bias) == index_of(c.styles, l.style);
     content_right += take_vote(ds, c.content_weight, c.content_bias) ==
-                     index_of(c.contents, content_kind(l.content));
+                     index_of(c.contents, motion::content_kind(l.content));
     for (std::size_t s = 0; s < c.styles.size(); ++s) {
       if (c.styles[s] == "normal") continue;
       const auto pd = describe(idx, &posture[s]);

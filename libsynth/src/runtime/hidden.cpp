@@ -29,12 +29,12 @@ WindowSet cut_windows(const motion::Features& features, const Model& model, int 
   return set;
 }
 
-std::vector<ConstraintTargets> targets_of(const std::vector<motion::Window>& windows) {
-  std::vector<ConstraintTargets> out;
+std::vector<motion::ConstraintTargets> targets_of(const std::vector<motion::Window>& windows) {
+  std::vector<motion::ConstraintTargets> out;
   for (const motion::Window& w : windows) {
     const int F = w.frames;
     const auto layout = motion::FeatureLayout::of_channels(w.channels);
-    ConstraintTargets t;
+    motion::ConstraintTargets t;
     t.trajectory.assign(w.values.begin() + std::ptrdiff_t(layout.root) * F,
                         w.values.begin() + std::ptrdiff_t(layout.contacts) * F);
     t.contacts.assign(w.values.begin() + std::ptrdiff_t(layout.contacts) * F,
@@ -47,11 +47,11 @@ std::vector<ConstraintTargets> targets_of(const std::vector<motion::Window>& win
 
 const settings::Schema<OptimiseOptions>& optimise_settings() {
   static const auto schema = [] {
-    settings::Schema<ConstraintWeights> weights("the constraint weights");
-    weights.number("foot", &ConstraintWeights::foot, 0, 1e6, "Weight of planted feet not moving")
-        .number("floor", &ConstraintWeights::floor, 0, 1e6, "Weight of feet not below the floor")
-        .number("bone", &ConstraintWeights::bone, 0, 1e6, "Weight of the bone lengths")
-        .number("trajectory", &ConstraintWeights::trajectory, 0, 1e6,
+    settings::Schema<motion::ConstraintWeights> weights("the constraint weights");
+    weights.number("foot", &motion::ConstraintWeights::foot, 0, 1e6, "Weight of planted feet not moving")
+        .number("floor", &motion::ConstraintWeights::floor, 0, 1e6, "Weight of feet not below the floor")
+        .number("bone", &motion::ConstraintWeights::bone, 0, 1e6, "Weight of the bone lengths")
+        .number("trajectory", &motion::ConstraintWeights::trajectory, 0, 1e6,
                 "Weight of the root velocity and turning");
     settings::Schema<OptimiseOptions> s("the constraint settings");
     s.integer("iterations", &OptimiseOptions::iterations, 0, 100000,
@@ -88,20 +88,20 @@ const Tensor<float>& decode_motion(Workspace& ws, const Tensor<float>& h, std::v
 
 // Costs of every window, mean over windows; gradient (with respect to the normalised decoder
 // output, mean over windows) into dy when not null.
-ConstraintCosts window_costs(const Model& model, const motion::SkeletonProfile& profile,
+motion::ConstraintCosts window_costs(const Model& model, const motion::SkeletonProfile& profile,
                              const std::vector<float>& v, int batch,
-                             const std::vector<ConstraintTargets>& targets,
+                             const std::vector<motion::ConstraintTargets>& targets,
                              const std::vector<double>& bone_lengths,
-                             const ConstraintWeights& weights, Tensor<float>* dy) {
+                             const motion::ConstraintWeights& weights, Tensor<float>* dy) {
   const int C = model.channels, F = int(v.size() / (std::size_t(batch) * C));
-  std::vector<ConstraintCosts> each(static_cast<std::size_t>(batch));
+  std::vector<motion::ConstraintCosts> each(static_cast<std::size_t>(batch));
   if (dy) dy->resize_zero(batch, C, F);
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < batch; ++b)
     each[std::size_t(b)] =
-        constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
+        motion::constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
                          targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
-  const ConstraintCosts mean = mean_costs(each);
+  const motion::ConstraintCosts mean = motion::mean_costs(each);
   if (dy)
     for (int b = 0; b < batch; ++b)
       for (int c = 0; c < C; ++c) {
@@ -114,10 +114,10 @@ ConstraintCosts window_costs(const Model& model, const motion::SkeletonProfile& 
 
 }  // namespace
 
-ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
-                         const Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+motion::ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
+                         const Tensor<float>& h, const std::vector<motion::ConstraintTargets>& targets,
                          const std::vector<double>& bone_lengths,
-                         const ConstraintWeights& weights) {
+                         const motion::ConstraintWeights& weights) {
   std::vector<float> v;
   decode_motion(ws, h, v);
   return window_costs(ws.model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
@@ -139,12 +139,12 @@ void check_descent(const std::string& what, int step, double first, double loss)
 }
 
 OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,
-                                    Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
+                                    Tensor<float>& h, const std::vector<motion::ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
                                     const OptimiseOptions& options, const HiddenTerm& extra) {
-  std::vector<ConstraintTargets> faded = targets;
+  std::vector<motion::ConstraintTargets> faded = targets;
   for (auto& t : faded)
-    t.contacts = faded_contacts(t.contacts, t.mask, int(t.mask.size()), options.contact_fade_frames);
+    t.contacts = motion::faded_contacts(t.contacts, t.mask, int(t.mask.size()), options.contact_fade_frames);
   OptimiseResult result;
   Parameter<float> hidden("hidden", {h.batch, h.channels, h.frames});
   hidden.value = h.data;
@@ -153,11 +153,11 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
   Tensor<float> dy, dh;
   std::vector<double> totals;
   std::vector<float> best_h;  // options.keep_best: the hidden values of least total cost
-  ConstraintCosts best_costs;
+  motion::ConstraintCosts best_costs;
   for (int it = 0;; ++it) {
     h.data = hidden.value;
     decode_motion(ws, h, v);
-    const ConstraintCosts costs =
+    const motion::ConstraintCosts costs =
         window_costs(ws.model, profile, v, h.batch, faded, bone_lengths, options.weights, &dy);
     if (it == 0) result.before = costs;
     result.after = costs;
@@ -189,7 +189,7 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
 
 void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile, const Tensor<float>& h,
                       double fps, const motion::FeatureOptions& options,
-                      std::vector<ConstraintTargets>& targets) {
+                      std::vector<motion::ConstraintTargets>& targets) {
   std::vector<float> v;
   decode_motion(ws, h, v);
   const motion::FeatureLayout layout = profile.layout();
@@ -201,7 +201,7 @@ void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile, con
       const int c = layout.position(profile.contacts[std::size_t(k)]);
       for (int t = 0; t < F; ++t) {
         const int u = std::min(t, F - 2);  // the last frame takes the speed of the one before
-        const double speed = length(foot_step(m, F, c, layout.root, u)) * fps;
+        const double speed = length(motion::foot_step(m, F, c, layout.root, u)) * fps;
         const double y = m[std::size_t(c + 1) * F + t];
         contacts[std::size_t(k) * F + t] = is_planted(k, speed, y, options) ? 1.f : 0.f;
       }

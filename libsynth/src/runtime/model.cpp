@@ -71,7 +71,7 @@ std::unique_ptr<Model> load_model(const std::string& path, const std::string& pr
         for (const auto& [kind, windows] : kinds.items())
           model->style_kinds[style][kind] =
               ck.values<float>("style_kind." + style + "." + kind, {H, H});
-    if (ck.has("gait")) model->gait = get_gait(ck);
+    if (ck.has("gait")) model->gait = motion::get_gait(ck);
     model->classifier = get_classifier(ck, H, channels);
     return model;
   } catch (const nlohmann::json::exception& e) {

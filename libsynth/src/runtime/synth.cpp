@@ -130,19 +130,19 @@ PathInput rescaled(const PathInput& path, double body_scale) {
 
 }  // namespace
 
-PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source,
+PathInput path_from_spec(const Model& model, const motion::PathSpec& spec, const std::string& source,
                          double cadence_scale) {
   if (!model.gait)
     throw std::runtime_error(
         model.source + ": holds no gait model, so it cannot follow a path spec (" + source + ")");
-  const PathTrajectory t = [&] {
+  const motion::PathTrajectory t = [&] {
     try {
-      return trajectory_of(spec, model.fps);
+      return motion::trajectory_of(spec, model.fps);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(source + ": " + e.what());
     }
   }();
-  const auto channels = path_channels(*model.gait, t, cadence_scale);
+  const auto channels = motion::path_channels(*model.gait, t, cadence_scale);
   PathInput p;
   p.source = source;
   p.trajectory.frames = t.frames;
@@ -178,7 +178,7 @@ double path_speed(const Model& model, const PathInput& path) {
     speed.push_back(std::hypot(path.trajectory.row(f)[layout.root_vx()],
                                path.trajectory.row(f)[layout.root_vz()]) *
                     model.fps);
-  return moving_speed(speed, model.gait ? model.gait->standing_speed : 0.15);
+  return motion::moving_speed(speed, model.gait ? model.gait->standing_speed : 0.15);
 }
 
 double typical_speed(const Model& model, const std::string& style, const std::string& kind) {
@@ -218,7 +218,7 @@ std::string style_line(const Model& model, const std::string& style) {
   for (const auto& [kind, gram] : kinds->second) {
     list += (list.empty() ? " " : ", ") + kind;
     if (model.gait && model.gait->styles.count(style) && model.gait->styles.at(style).count(kind)) {
-      const StyleGait& g = model.gait->styles.at(style).at(kind);
+      const motion::StyleGait& g = model.gait->styles.at(style).at(kind);
       std::snprintf(text, sizeof text, " %.2f m/s %.2f Hz", g.speed, g.cadence);
       list += text;
     }
@@ -415,7 +415,7 @@ SynthResult synthesize(Workspace& ws, const PathInput& given_path, const std::ve
   // style is held during the pass, which would otherwise undo it (eq. 14).
   const auto targets = targets_of(set.windows);  // the path's trajectory channels either way
   const motion::BvhDocument source = at_frame_rate(skeleton, model.fps);
-  const auto lengths = profile_bone_lengths(source, skeleton_profile);
+  const auto lengths = motion::profile_bone_lengths(source, skeleton_profile);
   HiddenTerm hold_style;
   if (options.constraint_style_share > 0)
     hold_style = [&](const Tensor<float>& hv, Tensor<float>& grad) {
@@ -531,8 +531,8 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   double default_speed = 0;
   PathInput route;
   if (is_json_object_file(files.path)) {
-    PathSpec spec = load_path_spec(files.path);
-    if (needs_speed(spec)) {
+    motion::PathSpec spec = motion::load_path_spec(files.path);
+    if (motion::needs_speed(spec)) {
       // The style's own pace, or the content clip's.
       if (content) {
         PathInput own =
@@ -548,21 +548,21 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
             (content ? files.content + " does not move"
                      : model.source + " holds no typical speed of style '" + files.style + "'") +
             "; give each line and arc a speed");
-      spec = with_speed(spec, default_speed);
+      spec = motion::with_speed(spec, default_speed);
     }
     if (!files.style.empty() && kind.empty()) {
       const auto t = [&] {
         try {
-          return trajectory_of(spec, model.fps);
+          return motion::trajectory_of(spec, model.fps);
         } catch (const std::runtime_error& e) {
           throw std::runtime_error(files.path + ": " + e.what());
         }
       }();
       kind = choose_content_kind(
-          model, files.style, moving_speed(t.speed, model.gait ? model.gait->standing_speed : 0));
+          model, files.style, motion::moving_speed(t.speed, model.gait ? model.gait->standing_speed : 0));
     }
     const double scale = !files.style.empty() && model.gait
-                             ? style_cadence_scale(*model.gait, files.style, kind)
+                             ? motion::style_cadence_scale(*model.gait, files.style, kind)
                              : 1.0;
     route = path_from_spec(model, spec, files.path, scale);
   } else {

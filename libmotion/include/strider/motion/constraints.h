@@ -17,7 +17,7 @@
 
 #include "strider/motion/features.h"
 
-namespace strider::synth {
+namespace strider::motion {
 
 struct ConstraintWeights {
   double foot = 1, floor = 1, bone = 1, trajectory = 1;
@@ -77,4 +77,4 @@ ConstraintCosts constraint_costs(const T* v, int frames, const motion::SkeletonP
 std::vector<double> profile_bone_lengths(const motion::BvhDocument& skeleton,
                                          const motion::SkeletonProfile& profile);
 
-}  // namespace strider::synth
+}  // namespace strider::motion

@@ -15,7 +15,7 @@
 #include "strider/common/tensor_file.h"
 #include "strider/motion/dataset.h"
 
-namespace strider::synth {
+namespace strider::motion {
 
 struct GaitBin {
   double speed = 0;       // m/s, the mean speed of the bin's windows
@@ -74,4 +74,4 @@ double style_cadence_scale(const GaitModel& gait, const std::string& style,
 void put_gait(TensorFile& file, const GaitModel& gait);
 GaitModel get_gait(const TensorFile& file);
 
-}  // namespace strider::synth
+}  // namespace strider::motion

@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "strider/motion/rotation.h"
-#include "strider/synth/gait.h"
+#include "strider/motion/gait.h"
 
-namespace strider::synth {
+namespace strider::motion {
 
 struct PathSegment {
   enum class Kind { line, arc, stop };
@@ -95,4 +95,4 @@ std::vector<double> path_channels(const GaitModel& gait, const PathTrajectory& t
 // The mean speed (m/s) of the frames of `speed` at or above `standing` m/s; 0 if none is.
 double moving_speed(const std::vector<double>& speed, double standing);
 
-}  // namespace strider::synth
+}  // namespace strider::motion

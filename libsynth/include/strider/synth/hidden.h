@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "strider/common/settings.h"
-#include "strider/synth/constraints.h"
+#include "strider/motion/constraints.h"
 #include "strider/synth/model.h"
 
 namespace strider::synth {
@@ -29,14 +29,14 @@ WindowSet cut_windows(const motion::Features& features, const Model& model,
 
 // Per window: the contact labels and trajectory channels of `windows` (the motion's own, or a
 // path's) as constraint targets.
-std::vector<ConstraintTargets> targets_of(const std::vector<motion::Window>& windows);
+std::vector<motion::ConstraintTargets> targets_of(const std::vector<motion::Window>& windows);
 
 struct OptimiseOptions {
   int iterations = 100;
   double learning_rate = 0.05;
   // Stop early once ten iterations improve the total cost by less than this share.
   double tolerance = 1e-4;
-  ConstraintWeights weights{4, 1, 1, 4};
+  motion::ConstraintWeights weights{4, 1, 1, 4};
   // Frames over which a contact's weight eases in and out at each contact change
   // (faded_contacts of constraints.h); 0 switches at full weight. Synthesis fades (its contact
   // changes come from a path, not from the motion being decoded); repair keeps the input's own
@@ -60,15 +60,15 @@ inline constexpr double kMaxLossGrowth = 1e3;
 void check_descent(const std::string& what, int step, double first, double loss);
 
 struct OptimiseResult {
-  ConstraintCosts before, after;  // mean over the windows
+  motion::ConstraintCosts before, after;  // mean over the windows
   int iterations = 0;
 };
 
 // The constraint costs (mean over windows) of hidden units h (windows x hidden x frames/2).
 // `profile` is the motion's skeleton family (its contact joints and bones).
-ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
-                         const nn::Tensor<float>& h, const std::vector<ConstraintTargets>& targets,
-                         const std::vector<double>& bone_lengths, const ConstraintWeights& weights);
+motion::ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
+                         const nn::Tensor<float>& h, const std::vector<motion::ConstraintTargets>& targets,
+                         const std::vector<double>& bone_lengths, const motion::ConstraintWeights& weights);
 
 // A further term of the objective: its value at h, its gradient accumulated into dh.
 using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<float>& dh)>;
@@ -80,7 +80,7 @@ using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<f
 // Throws std::runtime_error (check_descent) when the costs diverge.
 OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,
                                     nn::Tensor<float>& h,
-                                    const std::vector<ConstraintTargets>& targets,
+                                    const std::vector<motion::ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
                                     const OptimiseOptions& options, const HiddenTerm& extra = {});
 
@@ -90,7 +90,7 @@ OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile
 // targets[b].contacts.
 void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile,
                       const nn::Tensor<float>& h, double fps, const motion::FeatureOptions& options,
-                      std::vector<ConstraintTargets>& targets);
+                      std::vector<motion::ConstraintTargets>& targets);
 
 // Decodes h and joins the segments of `set` back into its rows, cross-fading the overlaps.
 motion::Features decode_blend(Workspace& ws, const nn::Tensor<float>& h, const WindowSet& set);

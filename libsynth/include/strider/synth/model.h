@@ -15,7 +15,7 @@
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/classify.h"
-#include "strider/synth/gait.h"
+#include "strider/motion/gait.h"
 
 namespace strider::synth {
 
@@ -49,7 +49,7 @@ struct Model {
   std::map<std::string, std::vector<float>> styles;  // hidden x hidden mean Gram per style label
   // The same per style label and content kind (walk, run, ...); empty in older models.
   std::map<std::string, std::map<std::string, std::vector<float>>> style_kinds;
-  std::optional<GaitModel> gait;
+  std::optional<motion::GaitModel> gait;
   std::optional<Classifier> classifier;  // style and content heads (classify.h), if trained
   int hidden() const { return autoencoder.config().hidden; }
 

@@ -17,7 +17,7 @@
 #include "strider/common/timing.h"
 #include "strider/motion/bvh.h"
 #include "strider/synth/hidden.h"
-#include "strider/synth/path.h"
+#include "strider/motion/path.h"
 
 namespace strider::synth {
 
@@ -79,7 +79,7 @@ PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
                          const motion::SkeletonProfile& profile, const std::string& source);
 // From a path spec whose segments all give a speed (with_speed); contacts from the model's gait
 // model (throws if it has none) with its cadence times `cadence_scale` (style_cadence_scale).
-PathInput path_from_spec(const Model& model, const PathSpec& spec, const std::string& source,
+PathInput path_from_spec(const Model& model, const motion::PathSpec& spec, const std::string& source,
                          double cadence_scale = 1.0);
 
 // The mean horizontal root speed (m/s) of the path's moving frames (those at or above the gait
@@ -134,7 +134,7 @@ struct SynthReport {
   double fps = 0;
   int segments = 0, style_iterations = 0, constraint_iterations = 0;
   double style_loss_before = 0, style_loss_after = 0;
-  ConstraintCosts constraints_before, constraints_after;
+  motion::ConstraintCosts constraints_before, constraints_after;
   SynthScores scores;
   double root_motion_replaced_max = 0;  // largest change of a root channel when placed
   double ik_mean_error_mm = 0, ik_max_error_mm = 0;
