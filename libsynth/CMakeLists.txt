@@ -9,6 +9,7 @@ add_library(strider_synth
   src/runtime/hidden.cpp
   src/runtime/repair.cpp
   src/runtime/synth.cpp
+  src/runtime/synth_files.cpp
   src/runtime/classify.cpp
   src/runtime/synth_command.cpp
   src/offline/train.cpp
@@ -16,6 +17,7 @@ add_library(strider_synth
   src/offline/train_command.cpp
   src/offline/prep_command.cpp
   src/offline/finish.cpp
+  src/offline/classifier_train.cpp
   src/train_config.cpp
 )
 target_include_directories(strider_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

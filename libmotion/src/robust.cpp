@@ -12,8 +12,8 @@ const settings::Schema<RobustOptions>& robust_settings() {
   static const auto schema = [] {
     settings::Schema<RobustOptions> s("the robust keep");
     s.number("keep_sigma", &RobustOptions::keep_sigma, 0.001, 10,
-                "Method robust: Gaussian sigma (seconds) of the kept input residual's smooth part "
-                "and half-width of its running median")
+             "Method robust: Gaussian sigma (seconds) of the kept input residual's smooth part "
+             "and half-width of its running median")
         .number("outlier_threshold", &RobustOptions::outlier_threshold, 0.1, 1000,
                 "Method robust: robust z beyond which a joint's frame is an outlier")
         .number("detail_threshold", &RobustOptions::detail_threshold, 0, 1000,
@@ -39,9 +39,164 @@ const settings::Schema<RobustOptions>& robust_settings() {
   return schema;
 }
 
-KeptInput keep_input(const std::vector<vec3>& input,
-                     const std::vector<vec3>& manifold, int joints, double fps, int step,
-                     const RobustOptions& options, bool bone_vectors) {
+namespace {
+
+// The running median of a point's residual `r`, coordinate by coordinate, over 2 half + 1
+// frames: those within `half`, the window shifted inwards near the ends (cut short there, a
+// spike in the take's first frames would fill half of it and be its own median). Writes each
+// frame's distance from it to `dist`; `window` is scratch.
+void distance_from_running_median(const std::vector<vec3>& r, int half, std::vector<double>& dist,
+                                  std::vector<double>& window) {
+  const int N = int(r.size());
+  for (int t = 0; t < N; ++t) {
+    const int a = std::max(0, std::min(t - half, N - 1 - 2 * half)),
+              b = std::min(N - 1, a + 2 * half);
+    double m[3];
+    for (int c = 0; c < 3; ++c) {
+      window.clear();
+      for (int u = a; u <= b; ++u) {
+        const vec3& q = r[std::size_t(u)];
+        window.push_back(c == 0 ? q.x : c == 1 ? q.y : q.z);
+      }
+      const auto mid = window.begin() + std::ptrdiff_t(window.size() / 2);
+      std::nth_element(window.begin(), mid, window.end());
+      m[c] = *mid;
+    }
+    dist[std::size_t(t)] = length(r[std::size_t(t)] - vec3{m[0], m[1], m[2]});
+  }
+}
+
+// A bone vector's frame is an outlier only if the input itself swings the bone out and back
+// within a source frame (second difference over `step` above `turn` times its mean length, at
+// the frame or a source frame from it): a spike does, the manifold failing to follow fast but
+// smooth motion does not. At the ends, where there is no second difference, the residual test
+// alone decides. Sets own[t] for the frames of `track` (the input's bone, N > 2 step) that may
+// be outliers; `swing` is scratch.
+void swinging_frames(const std::vector<vec3>& track, int step, double turn, std::vector<char>& own,
+                     std::vector<char>& swing) {
+  const int N = int(track.size());
+  double mean_length = 0;
+  for (int t = 0; t < N; ++t) mean_length += length(track[std::size_t(t)]) / N;
+  for (int t = step; t + step < N; ++t)
+    swing[std::size_t(t)] = length(track[std::size_t(t - step)] - track[std::size_t(t)] * 2 +
+                                   track[std::size_t(t + step)]) > turn * mean_length;
+  for (int t = step; t + step < N; ++t) {
+    bool any = false;
+    for (int u = std::max(step, t - step); u <= std::min(N - 1 - step, t + step); ++u)
+      any = any || swing[std::size_t(u)];
+    own[std::size_t(t)] = any;
+  }
+}
+
+// The input's noise level (norm per frame): white noise of norm n per frame gives fourth
+// differences (1, -4, 6, -4, 1) of norm about sqrt(70) n; smooth motion gives far less. At every
+// step-th frame from the first, the source's own frames: those between are interpolated and read
+// as less noisy. `scratch` holds the differences.
+double noise_level(const std::vector<vec3>& track, int step, std::vector<double>& scratch) {
+  const int N = int(track.size());
+  auto at = [&](int t) { return track[std::size_t(t)]; };
+  scratch.clear();
+  for (int t = 2 * step; t + 2 * step < N; t += step)
+    scratch.push_back(length(at(t - 2 * step) - at(t - step) * 4 + at(t) * 6 - at(t + step) * 4 +
+                             at(t + 2 * step)));
+  return median(scratch) / std::sqrt(70.0);
+}
+
+// The smooth part of residual `r` (weights `w`): a local quadratic in time fitted by weighted
+// least squares (weights a Gaussian of `width` frames times w), which follows the residual's
+// peaks where a plain average would flatten them; its value at each frame (`part`) and its
+// noise gain (`gain`). Returns Stein's unbiased estimate of its squared error against the
+// noise-free residual, over frames that are not outliers (up to a constant): sum |r - s|^2 +
+// 2 * 3 noise^2 step * (the fit's own weight on r_t), `noise` per coordinate.
+double fit_smooth_part(const std::vector<vec3>& r, const std::vector<double>& w, double width,
+                       double noise, int step, std::vector<vec3>& part, std::vector<double>& gain) {
+  const int N = int(r.size());
+  const int span = int(std::ceil(3 * width));
+  double risk = 0;
+  for (int t = 0; t < N; ++t) {
+    double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
+    double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
+    vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
+    for (int v = std::max(0, t - span); v <= std::min(N - 1, t + span); ++v) {
+      const double u = double(v - t) / width;
+      const double k = std::exp(-0.5 * u * u) * w[std::size_t(v)];
+      double p = k, pk = k * k;
+      for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
+        m[i] += p;
+        q[i] += pk;
+        if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
+      }
+    }
+    // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
+    // the cofactors A, -B, C of the first row); a window too one-sided for a quadratic falls
+    // back to the weighted mean.
+    const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
+                 C = m[1] * m[3] - m[2] * m[2];
+    const double det = m[0] * A - m[1] * B + m[2] * C;
+    const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
+    part[std::size_t(t)] =
+        quadratic ? (b[0] * A - b[1] * B + b[2] * C) * (1 / det) : b[0] * (1 / m[0]);
+    // The fit's noise gain: the sum of its squared weights l_v = k_v (A - B u + C u^2) / det
+    // (value = sum l_v r_v), from the sums of k^2 u^i; its own weight l_t = w_t A / det.
+    gain[std::size_t(t)] = quadratic
+                               ? (A * A * q[0] - 2 * A * B * q[1] + (B * B + 2 * A * C) * q[2] -
+                                  2 * B * C * q[3] + C * C * q[4]) /
+                                     (det * det)
+                               : q[0] / (m[0] * m[0]);
+    double own_weight = w[std::size_t(t)] * (quadratic ? A / det : 1 / m[0]);
+    // Near a take's ends the window is one-sided and the quadratic extrapolates: at the
+    // first frame its noise gain is five times the interior's and most of that frame's
+    // noise passed through. Within 1.5 widths of an end the fit moves towards the local line
+    // (whose gain there is half the quadratic's), keeping of the quadratic the share of the
+    // two fits' squared difference that its extra noise does not explain.
+    const double line_det = m[0] * m[2] - m[1] * m[1];
+    if (quadratic && line_det > 1e-9 * m[0] * m[0]) {
+      const vec3 line = (b[0] * m[2] - b[1] * m[1]) * (1 / line_det);
+      const double line_gain = (m[2] * m[2] * q[0] - 2 * m[1] * m[2] * q[1] + m[1] * m[1] * q[2]) /
+                               (line_det * line_det);
+      const vec3 apart = part[std::size_t(t)] - line;
+      const double apart2 = dot(apart, apart);
+      const double extra =
+          3 * noise * noise * step * std::max(0.0, gain[std::size_t(t)] - line_gain);
+      const double keep_quadratic = apart2 > extra ? 1 - extra / apart2 : 0.0;
+      const double inside = std::clamp(std::min(t, N - 1 - t) / (1.5 * width), 0.0, 1.0);
+      const double toward = inside + (1 - inside) * keep_quadratic;
+      const double line_own = w[std::size_t(t)] * m[2] / line_det;
+      part[std::size_t(t)] = line + apart * toward;
+      gain[std::size_t(t)] = line_gain + toward * toward * (gain[std::size_t(t)] - line_gain);
+      own_weight = line_own + toward * (own_weight - line_own);
+    }
+    const vec3 e = r[std::size_t(t)] - part[std::size_t(t)];
+    risk += w[std::size_t(t)] * (dot(e, e) + 6 * noise * noise * step * own_weight);
+  }
+  return risk;
+}
+
+// The smooth part still carries the input's noise, through the fit's gain (times `step`: noise
+// interpolated up to the model's rate is correlated over a source frame). Its variation about
+// its mean is scaled by the Wiener gain 1 - noise power / power, so that a point whose residual
+// is mostly noise keeps less of it; noise-free input keeps all. Applied to `kept_r`.
+void damp_smooth_noise(const std::vector<vec3>& smooth_part, const std::vector<double>& spread,
+                       double noise, int step, std::vector<vec3>& kept_r) {
+  const int N = int(smooth_part.size());
+  vec3 mean{0, 0, 0};
+  for (int t = 0; t < N; ++t) mean = mean + smooth_part[std::size_t(t)] * (1.0 / N);
+  double power = 0, noise_power = 0;
+  for (int t = 0; t < N; ++t) {
+    const vec3 d = smooth_part[std::size_t(t)] - mean;
+    power += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
+    noise_power += 3 * noise * noise * step * spread[std::size_t(t)] / N;
+  }
+  const double wiener = power > 0 ? std::max(0.0, 1 - noise_power / power) : 1.0;
+  for (int t = 0; t < N; ++t)
+    kept_r[std::size_t(t)] =
+        kept_r[std::size_t(t)] - (smooth_part[std::size_t(t)] - mean) * (1 - wiener);
+}
+
+}  // namespace
+
+KeptInput keep_input(const std::vector<vec3>& input, const std::vector<vec3>& manifold, int joints,
+                     double fps, int step, const RobustOptions& options, bool bone_vectors) {
   if (joints < 1 || input.size() != manifold.size() || input.size() % std::size_t(joints) != 0)
     throw std::invalid_argument("keep_input: position counts do not match");
   if (!(fps > 0) || step < 1 || !(options.keep_sigma > 0))
@@ -53,148 +208,38 @@ KeptInput keep_input(const std::vector<vec3>& input,
   out.positions = manifold;
   long long outliers = 0;
   double kept = 0;
-  std::vector<vec3> r(static_cast<std::size_t>(N)), med(static_cast<std::size_t>(N)),
-      kept_r(static_cast<std::size_t>(N));
+  std::vector<vec3> track(static_cast<std::size_t>(N)), r(track), kept_r(track);
   std::vector<double> dist(static_cast<std::size_t>(N)), w(static_cast<std::size_t>(N));
-  std::vector<double> window, second;
+  std::vector<double> window, scratch;
   std::vector<vec3> smooth_part(static_cast<std::size_t>(N)), trial_part(smooth_part);
   std::vector<double> spread(static_cast<std::size_t>(N)), trial_gain(spread);
   std::vector<char> own(static_cast<std::size_t>(N)), swing(static_cast<std::size_t>(N));
   for (int j = 0; j < joints; ++j) {
     auto at = [&](const std::vector<vec3>& v, int t) { return v[std::size_t(t) * joints + j]; };
-    for (int t = 0; t < N; ++t) r[std::size_t(t)] = at(input, t) - at(manifold, t);
-    // Running median, coordinate by coordinate, over 2 half + 1 frames: those within `half`,
-    // the window shifted inwards near the ends (cut short there, a spike in the take's first
-    // frames would fill half of it and be its own median).
     for (int t = 0; t < N; ++t) {
-      const int a = std::max(0, std::min(t - half, N - 1 - 2 * half)),
-                b = std::min(N - 1, a + 2 * half);
-      double m[3];
-      for (int c = 0; c < 3; ++c) {
-        window.clear();
-        for (int u = a; u <= b; ++u) {
-          const vec3& q = r[std::size_t(u)];
-          window.push_back(c == 0 ? q.x : c == 1 ? q.y : q.z);
-        }
-        const auto mid = window.begin() + std::ptrdiff_t(window.size() / 2);
-        std::nth_element(window.begin(), mid, window.end());
-        m[c] = *mid;
-      }
-      med[std::size_t(t)] = {m[0], m[1], m[2]};
-      dist[std::size_t(t)] = length(r[std::size_t(t)] - med[std::size_t(t)]);
+      track[std::size_t(t)] = at(input, t);
+      r[std::size_t(t)] = at(input, t) - at(manifold, t);
     }
+    distance_from_running_median(r, half, dist, window);
     const double scale = std::max(0.005, median(dist));
     const double limit = options.outlier_threshold * scale;
-    // A bone vector's frame is an outlier only if the input itself swings the bone out and back
-    // within a source frame (second difference over `step` above outlier_turn times its mean
-    // length, at the frame or a source frame from it): a spike does, the manifold failing to
-    // follow fast but smooth motion does not. At the ends, where there is no second
-    // difference, the residual test alone decides.
     std::fill(own.begin(), own.end(), true);
-    if (bone_vectors && j > 0 && options.outlier_turn > 0 && N > 2 * step) {
-      double mean_length = 0;
-      for (int t = 0; t < N; ++t) mean_length += length(at(input, t)) / N;
-      for (int t = step; t + step < N; ++t)
-        swing[std::size_t(t)] =
-            length(at(input, t - step) - at(input, t) * 2 + at(input, t + step)) >
-            options.outlier_turn * mean_length;
-      for (int t = step; t + step < N; ++t) {
-        bool any = false;
-        for (int u = std::max(step, t - step); u <= std::min(N - 1 - step, t + step); ++u)
-          any = any || swing[std::size_t(u)];
-        own[std::size_t(t)] = any;
-      }
-    }
+    if (bone_vectors && j > 0 && options.outlier_turn > 0 && N > 2 * step)
+      swinging_frames(track, step, options.outlier_turn, own, swing);
     for (int t = 0; t < N; ++t) {
       const double d = dist[std::size_t(t)];
       const bool is_out = d > limit && own[std::size_t(t)];
       w[std::size_t(t)] = !is_out ? 1.0 : (limit / d) * (limit / d);
       if (is_out) ++outliers;
     }
-    // The input's noise level: white noise of norm n per frame gives fourth differences
-    // (1, -4, 6, -4, 1) of norm about sqrt(70) n; smooth motion gives far less. At every step-th
-    // frame from the first, the source's own frames: those between are interpolated and read as
-    // less noisy.
-    second.clear();
-    for (int t = 2 * step; t + 2 * step < N; t += step)
-      second.push_back(length(at(input, t - 2 * step) - at(input, t - step) * 4 + at(input, t) * 6 -
-                              at(input, t + step) * 4 + at(input, t + 2 * step)));
-    const double level = median(second) / std::sqrt(70.0);  // norm per frame
+    const double level = noise_level(track, step, scratch);
     const double tau = options.detail_threshold * level;
     const double noise = level / 1.538;  // per coordinate
-    // The smooth part: a local quadratic in time fitted by weighted least squares (weights a
-    // Gaussian of `width` frames times w), which follows the residual's peaks where a plain
-    // average would flatten them; its value at each frame and its noise gain. Returns Stein's
-    // unbiased estimate of its squared error against the noise-free residual, over frames that
-    // are not outliers (up to a constant): sum |r - s|^2 + 2 * 3 noise^2 step * (the fit's own
-    // weight on r_t).
-    auto fit = [&](double width, std::vector<vec3>& part, std::vector<double>& gain) {
-      const int span = int(std::ceil(3 * width));
-      double risk = 0;
-      for (int t = 0; t < N; ++t) {
-        double m[5] = {0, 0, 0, 0, 0};                  // sums of k u^0 .. k u^4
-        double q[5] = {0, 0, 0, 0, 0};                  // sums of k^2 u^0 .. k^2 u^4
-        vec3 b[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // sums of k u^i r
-        for (int v = std::max(0, t - span); v <= std::min(N - 1, t + span); ++v) {
-          const double u = double(v - t) / width;
-          const double k = std::exp(-0.5 * u * u) * w[std::size_t(v)];
-          double p = k, pk = k * k;
-          for (int i = 0; i < 5; ++i, p *= u, pk *= u) {
-            m[i] += p;
-            q[i] += pk;
-            if (i < 3) b[i] = b[i] + r[std::size_t(v)] * p;
-          }
-        }
-        // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] x = b for the constant term (Cramer's rule, with
-        // the cofactors A, -B, C of the first row); a window too one-sided for a quadratic falls
-        // back to the weighted mean.
-        const double A = m[2] * m[4] - m[3] * m[3], B = m[1] * m[4] - m[3] * m[2],
-                     C = m[1] * m[3] - m[2] * m[2];
-        const double det = m[0] * A - m[1] * B + m[2] * C;
-        const bool quadratic = std::abs(det) > 1e-9 * m[0] * m[0] * m[0];
-        part[std::size_t(t)] = quadratic ? (b[0] * A - b[1] * B + b[2] * C) * (1 / det)
-                                         : b[0] * (1 / m[0]);
-        // The fit's noise gain: the sum of its squared weights l_v = k_v (A - B u + C u^2) / det
-        // (value = sum l_v r_v), from the sums of k^2 u^i; its own weight l_t = w_t A / det.
-        gain[std::size_t(t)] =
-            quadratic ? (A * A * q[0] - 2 * A * B * q[1] + (B * B + 2 * A * C) * q[2] -
-                         2 * B * C * q[3] + C * C * q[4]) /
-                            (det * det)
-                      : q[0] / (m[0] * m[0]);
-        double own_weight = w[std::size_t(t)] * (quadratic ? A / det : 1 / m[0]);
-        // Near a take's ends the window is one-sided and the quadratic extrapolates: at the
-        // first frame its noise gain is five times the interior's and most of that frame's
-        // noise passed through. Within 1.5 widths of an end the fit moves towards the local line
-        // (whose gain there is half the quadratic's), keeping of the quadratic the share of the
-        // two fits' squared difference that its extra noise does not explain.
-        const double line_det = m[0] * m[2] - m[1] * m[1];
-        if (quadratic && line_det > 1e-9 * m[0] * m[0]) {
-          const vec3 line = (b[0] * m[2] - b[1] * m[1]) * (1 / line_det);
-          const double line_gain =
-              (m[2] * m[2] * q[0] - 2 * m[1] * m[2] * q[1] + m[1] * m[1] * q[2]) /
-              (line_det * line_det);
-          const vec3 apart = part[std::size_t(t)] - line;
-          const double apart2 = dot(apart, apart);
-          const double extra =
-              3 * noise * noise * step * std::max(0.0, gain[std::size_t(t)] - line_gain);
-          const double keep_quadratic = apart2 > extra ? 1 - extra / apart2 : 0.0;
-          const double inside = std::clamp(std::min(t, N - 1 - t) / (1.5 * width), 0.0, 1.0);
-          const double toward = inside + (1 - inside) * keep_quadratic;
-          const double line_own = w[std::size_t(t)] * m[2] / line_det;
-          part[std::size_t(t)] = line + apart * toward;
-          gain[std::size_t(t)] = line_gain + toward * toward * (gain[std::size_t(t)] - line_gain);
-          own_weight = line_own + toward * (own_weight - line_own);
-        }
-        const vec3 e = r[std::size_t(t)] - part[std::size_t(t)];
-        risk += w[std::size_t(t)] * (dot(e, e) + 6 * noise * noise * step * own_weight);
-      }
-      return risk;
-    };
     // The width: of keep_sigma times 0.6 .. 1.7, the one of least estimated error for this point
     // (a noisy hand's residual wants a wider fit than a quiet hip's, a fast one a narrower).
     double best = HUGE_VAL, width = options.keep_sigma;
     for (double f : {0.6, 0.8, 1.0, 1.3, 1.7}) {
-      const double risk = fit(f * sigma, trial_part, trial_gain);
+      const double risk = fit_smooth_part(r, w, f * sigma, noise, step, trial_part, trial_gain);
       if (risk < best) {
         best = risk;
         width = f * options.keep_sigma;
@@ -210,24 +255,7 @@ KeptInput keep_input(const std::vector<vec3>& input,
       // What is kept, apart from r: later frames' fits read r as it was.
       kept_r[std::size_t(t)] = smooth_part[std::size_t(t)] + detail * (shrink * w[std::size_t(t)]);
     }
-    // The smooth part still carries the input's noise, through the fit's gain (times `step`:
-    // noise interpolated up to the model's rate is correlated over a source frame). Its
-    // variation about its mean is scaled by the Wiener gain 1 - noise power / power, so that a
-    // point whose residual is mostly noise keeps less of it; noise-free input keeps all.
-    {
-      vec3 mean{0, 0, 0};
-      for (int t = 0; t < N; ++t) mean = mean + smooth_part[std::size_t(t)] * (1.0 / N);
-      double power = 0, noise_power = 0;
-      for (int t = 0; t < N; ++t) {
-        const vec3 d = smooth_part[std::size_t(t)] - mean;
-        power += (d.x * d.x + d.y * d.y + d.z * d.z) / N;
-        noise_power += 3 * noise * noise * step * spread[std::size_t(t)] / N;
-      }
-      const double wiener = power > 0 ? std::max(0.0, 1 - noise_power / power) : 1.0;
-      for (int t = 0; t < N; ++t)
-        kept_r[std::size_t(t)] =
-            kept_r[std::size_t(t)] - (smooth_part[std::size_t(t)] - mean) * (1 - wiener);
-    }
+    damp_smooth_noise(smooth_part, spread, noise, step, kept_r);
     for (int t = 0; t < N; ++t) {
       out.positions[std::size_t(t) * joints + j] = at(manifold, t) + kept_r[std::size_t(t)];
       kept += length(kept_r[std::size_t(t)]);
@@ -245,8 +273,7 @@ int checked_frames(const std::vector<vec3>& a, const std::vector<vec3>& b,
                    const std::vector<int>& parents, const std::vector<char>& as_is,
                    const char* what) {
   const std::size_t J = parents.size();
-  if (J == 0 || a.size() != b.size() || a.size() % J != 0 ||
-      (!as_is.empty() && as_is.size() != J))
+  if (J == 0 || a.size() != b.size() || a.size() % J != 0 || (!as_is.empty() && as_is.size() != J))
     throw std::invalid_argument(std::string(what) + ": vector counts do not match");
   for (std::size_t j = 0; j < J; ++j)
     if (parents[j] >= int(j) || (j > 0 && parents[j] < 0))
@@ -257,9 +284,9 @@ int checked_frames(const std::vector<vec3>& a, const std::vector<vec3>& b,
 }  // namespace
 
 std::vector<vec3> relative_to_parents(const std::vector<vec3>& bones,
-                                              const std::vector<vec3>& reference,
-                                              const std::vector<int>& parents,
-                                              const std::vector<char>& as_is) {
+                                      const std::vector<vec3>& reference,
+                                      const std::vector<int>& parents,
+                                      const std::vector<char>& as_is) {
   const int N = checked_frames(bones, reference, parents, as_is, "relative_to_parents");
   const std::size_t J = parents.size();
   std::vector<vec3> out = bones;
@@ -276,9 +303,9 @@ std::vector<vec3> relative_to_parents(const std::vector<vec3>& bones,
 }
 
 std::vector<vec3> absolute_from_parents(const std::vector<vec3>& relative,
-                                                const std::vector<vec3>& reference,
-                                                const std::vector<int>& parents,
-                                                const std::vector<char>& as_is) {
+                                        const std::vector<vec3>& reference,
+                                        const std::vector<int>& parents,
+                                        const std::vector<char>& as_is) {
   const int N = checked_frames(relative, reference, parents, as_is, "absolute_from_parents");
   const std::size_t J = parents.size();
   std::vector<vec3> out = relative;
@@ -287,8 +314,8 @@ std::vector<vec3> absolute_from_parents(const std::vector<vec3>& relative,
       const auto p = std::size_t(parents[j]);
       if (parents[p] < 0 || (!as_is.empty() && as_is[j])) continue;
       const std::size_t row = std::size_t(t) * J;
-      out[row + j] =
-          motion::rotate(motion::rotation_between(reference[row + p], out[row + p]), relative[row + j]);
+      out[row + j] = motion::rotate(motion::rotation_between(reference[row + p], out[row + p]),
+                                    relative[row + j]);
     }
   return out;
 }
@@ -336,8 +363,8 @@ void hold_planted(std::vector<vec3>& positions, int joints, double fps,
     std::vector<bool> p = planted[std::size_t(j)];
     for (int t = 0; t < N; ++t) {
       const int u = std::max(0, std::min(t, N - 2));
-      if (N < 2 || length(smooth[std::size_t(u) + 1] - smooth[std::size_t(u)]) * fps >=
-                       options.plant_speed)
+      if (N < 2 ||
+          length(smooth[std::size_t(u) + 1] - smooth[std::size_t(u)]) * fps >= options.plant_speed)
         p[std::size_t(t)] = false;
     }
     for (int a = 0; a < N;) {
@@ -391,7 +418,8 @@ void hold_planted(std::vector<vec3>& positions, int joints, double fps,
     for (int j = 0; j < int(planted.size()); ++j) {
       const int q = partner.empty() ? -1 : partner[std::size_t(j)];
       const bool own = !holds[std::size_t(j)].empty() && holds[std::size_t(j)][std::size_t(t)];
-      const bool other = q >= 0 && !holds[std::size_t(q)].empty() && holds[std::size_t(q)][std::size_t(t)];
+      const bool other =
+          q >= 0 && !holds[std::size_t(q)].empty() && holds[std::size_t(q)][std::size_t(t)];
       if (!own && !other) continue;
       vec3 move{0, 0, 0};
       if (own) move = move + shift[std::size_t(j)][std::size_t(t)];
@@ -401,9 +429,8 @@ void hold_planted(std::vector<vec3>& positions, int joints, double fps,
 }
 
 KeptInput keep_robust(const std::vector<vec3>& manifold, const std::vector<vec3>& input,
-                      const std::vector<std::vector<bool>>& planted,
-                      const SkeletonProfile& profile, double fps, int step,
-                      const RobustOptions& options) {
+                      const std::vector<std::vector<bool>>& planted, const SkeletonProfile& profile,
+                      double fps, int step, const RobustOptions& options) {
   const int J = int(profile.joints.size());
   if (J < 1 || manifold.size() != input.size() || manifold.size() % std::size_t(J) != 0)
     throw std::invalid_argument("keep_robust: position counts do not match the profile");
@@ -427,7 +454,8 @@ KeptInput keep_robust(const std::vector<vec3>& manifold, const std::vector<vec3>
   std::vector<char> as_is(std::size_t(J), 0);
   for (int j = 1; j < J; ++j) {
     const int p = profile.parents[std::size_t(j)];
-    as_is[std::size_t(j)] = p == profile.left_hip || p == profile.right_hip || as_is[std::size_t(p)];
+    as_is[std::size_t(j)] =
+        p == profile.left_hip || p == profile.right_hip || as_is[std::size_t(p)];
   }
   const auto manifold_bones = to_bones(manifold), input_bones = to_bones(input);
   KeptInput kept =
@@ -455,8 +483,9 @@ KeptInput keep_robust(const std::vector<vec3>& manifold, const std::vector<vec3>
   }
   for (int t = 0; t < N; ++t)
     for (int j = 1; j < J; ++j)
-      positions[std::size_t(t) * J + j] = positions[std::size_t(t) * J + j] +
-                                          positions[std::size_t(t) * J + profile.parents[std::size_t(j)]];
+      positions[std::size_t(t) * J + j] =
+          positions[std::size_t(t) * J + j] +
+          positions[std::size_t(t) * J + profile.parents[std::size_t(j)]];
   // Each foot is held as one piece (its ankle and toe), see hold_planted.
   std::vector<int> partner(std::size_t(J), -1);
   for (int side = 0; side < 2; ++side) {

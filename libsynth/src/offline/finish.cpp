@@ -3,8 +3,8 @@
 #include <stdexcept>
 
 #include "run.h"
-#include "strider/synth/classify.h"
 #include "strider/motion/gait.h"
+#include "strider/synth/classify.h"
 
 namespace strider::synth {
 
@@ -175,7 +175,8 @@ TrainSummary train_classifier_stage(const TrainConfig& config) {
 
 TrainSummary refit_model(const TrainConfig& config) {
   if (config.stage != TrainStage::regressor)
-    throw std::runtime_error(config.output + ": only a finished model (the regressor stage's) is refitted");
+    throw std::runtime_error(config.output +
+                             ": only a finished model (the regressor stage's) is refitted");
   set_threads(config.threads);
   Run run(config);
   resume_from_checkpoint(run, {"data", "autoencoder"});
@@ -185,7 +186,8 @@ TrainSummary refit_model(const TrainConfig& config) {
                              "); train it to the end first");
   Checkpoint ck = Checkpoint::load(config.output);
   for (const char* key : {"styles", "style_kinds", "gait", "classifier"}) ck.meta.erase(key);
-  for (const char* prefix : {"style.", "style_kind.", "gait", "classifier."}) ck.erase_prefix(prefix);
+  for (const char* prefix : {"style.", "style_kind.", "gait", "classifier."})
+    ck.erase_prefix(prefix);
   TrainSummary summary;
   summary.complete = true;
   if (run.rank == 0) {

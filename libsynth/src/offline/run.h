@@ -44,7 +44,7 @@ struct Run {
   double allreduce_seconds = 0;  // in this epoch
   std::vector<double> gradient_norms;  // of this epoch's steps, before clipping
   int clipped_steps = 0;               // in this epoch
-  motion::ClipSet clips;         // normalised windows
+  motion::ClipSet clips;               // normalised windows
   Split split;
   bool regressor_stage;
   Rng rng;

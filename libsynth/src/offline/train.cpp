@@ -72,8 +72,9 @@ std::vector<int> point_parents(const motion::ClipSet& clips) {
     return {motion::kSharedParents.begin(), motion::kSharedParents.end()};
   if (clips.profile_definition.is_object() && !clips.profile_definition.empty())
     return motion::profile_from_json(clips.profile_definition, "the clip set's profile").parents;
-  throw std::runtime_error("corrupt_share needs a clip set whose profile it holds (prepare it "
-                           "again with this motion-prep)");
+  throw std::runtime_error(
+      "corrupt_share needs a clip set whose profile it holds (prepare it "
+      "again with this motion-prep)");
 }
 
 // The denoising objective's input: the rank's part [first, first + part) of a batch of `count`
@@ -93,9 +94,9 @@ const Tensor<float>* corrupted_input(Run& run, const std::vector<int>& order, st
     const motion::Window& source = run.clips.windows[std::size_t(order[from + k])];
     motion::Window w = source;  // normalised
     motion::denormalise(w, run.clips.stats);
-    motion::corrupt_window(w, parents,
-                           {c.corrupt_noise_degrees, c.corrupt_spike_share,
-                            c.corrupt_spike_degrees, seed, false});
+    motion::corrupt_window(
+        w, parents,
+        {c.corrupt_noise_degrees, c.corrupt_spike_share, c.corrupt_spike_degrees, seed, false});
     motion::normalise(w, run.clips.stats);
     std::copy(w.values.begin(), w.values.end(), run.batch.corrupted.sample(int(k - first)));
     any = true;
@@ -253,7 +254,8 @@ double train_epoch(Run& run, const std::function<void(int, int, int, double)>& o
                                (std::isnan(loss) ? "NaN" : "infinite") +
                                "; lower learning_rate in the config and start again");
     clip_gradients(run);
-    run.adam.options().lr = learning_rate_at(config, run.step + 1, (long long)config.epochs * batches);
+    run.adam.options().lr =
+        learning_rate_at(config, run.step + 1, (long long)config.epochs * batches);
     run.adam.step(run.params, ++run.step);
     sum += loss;
     if (on_batch) on_batch(run.epoch, b + 1, batches, loss);
@@ -299,8 +301,6 @@ void save_checkpoint(Run& run) {
   write_history_csv(run.config.output + ".csv", run.history);
 }
 
-
-
 }  // namespace
 
 double learning_rate_at(const TrainConfig& config, long long step, long long total) {
@@ -320,7 +320,7 @@ std::vector<std::string> changed_settings(const TrainConfig& config, const nlohm
   for (const auto& [key, value] : now.items()) {
     if (key == "epochs" || key == "threads" || key == "output") continue;
     if (std::find(allow_changes.begin(), allow_changes.end(), key) != allow_changes.end()) continue;
-    const nlohmann::json was = saved.contains(key)       ? nlohmann::json(saved[key])
+    const nlohmann::json was = saved.contains(key)      ? nlohmann::json(saved[key])
                                : defaults.contains(key) ? nlohmann::json(defaults[key])
                                                         : nlohmann::json();
     if (nlohmann::json::parse(value.dump()) != was)
@@ -328,7 +328,6 @@ std::vector<std::string> changed_settings(const TrainConfig& config, const nlohm
   }
   return out;
 }
-
 
 TrainSummary train(const TrainConfig& config, bool resume, int stop_after,
                    const std::function<void(int, int, int, double)>& on_batch,

@@ -21,12 +21,14 @@ nlohmann::ordered_json to_json(const motion::ConstraintCosts& c) {
 
 // The costs of the input's own features (no network involved), mean over its windows.
 motion::ConstraintCosts input_costs(const WindowSet& set, const motion::SkeletonProfile& profile,
-                            const std::vector<motion::ConstraintTargets>& targets,
-                            const std::vector<double>& lengths, const motion::ConstraintWeights& weights) {
+                                    const std::vector<motion::ConstraintTargets>& targets,
+                                    const std::vector<double>& lengths,
+                                    const motion::ConstraintWeights& weights) {
   std::vector<motion::ConstraintCosts> each;
   for (std::size_t b = 0; b < set.windows.size(); ++b)
-    each.push_back(motion::constraint_costs<float>(set.windows[b].values.data(), set.windows[b].frames,
-                                           profile, lengths, targets[b], weights, nullptr));
+    each.push_back(motion::constraint_costs<float>(set.windows[b].values.data(),
+                                                   set.windows[b].frames, profile, lengths,
+                                                   targets[b], weights, nullptr));
   return motion::mean_costs(each);
 }
 
@@ -154,11 +156,11 @@ motion::IkResult fit_take(const motion::BvhDocument& input, const motion::BvhDoc
                           const motion::SkeletonProfile& profile,
                           const std::vector<motion::vec3>& positions, double fps,
                           const RepairOptions& options) {
-  motion::IkResult ik = fit_positions(
-      options.method == RepairMethod::robust
-          ? motion::smooth_rotations(take, options.robust.keep_sigma * fps)
-          : take,
-      profile, positions, take.frame_count, take.frame_time);
+  motion::IkResult ik =
+      fit_positions(options.method == RepairMethod::robust
+                        ? motion::smooth_rotations(take, options.robust.keep_sigma * fps)
+                        : take,
+                    profile, positions, take.frame_count, take.frame_time);
   ik.motion = at_frame_rate(ik.motion, 1 / source_frame_time(input));
   // resample() keeps the duration, which at the model's rate may end up to one source frame
   // short (e.g. 994 frames at 120 fps): the last frame is held to give the input's count.

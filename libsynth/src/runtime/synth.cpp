@@ -130,8 +130,8 @@ PathInput rescaled(const PathInput& path, double body_scale) {
 
 }  // namespace
 
-PathInput path_from_spec(const Model& model, const motion::PathSpec& spec, const std::string& source,
-                         double cadence_scale) {
+PathInput path_from_spec(const Model& model, const motion::PathSpec& spec,
+                         const std::string& source, double cadence_scale) {
   if (!model.gait)
     throw std::runtime_error(
         model.source + ": holds no gait model, so it cannot follow a path spec (" + source + ")");
@@ -164,11 +164,14 @@ PathInput path_from_spec(const Model& model, const motion::PathSpec& spec, const
   return p;
 }
 
+std::vector<float> style_of_motion(Workspace& ws, const motion::Features& features) {
+  const WindowSet set = cut_windows(features, ws.model);
+  return mean_gram(ws.autoencoder.encode(set.x));
+}
+
 std::vector<float> style_of_clip(Workspace& ws, const motion::BvhDocument& clip,
                                  const motion::SkeletonProfile& profile) {
-  const motion::Features f = features_of(ws.model, clip, profile, "the content clip");
-  const WindowSet set = cut_windows(f, ws.model);
-  return mean_gram(ws.autoencoder.encode(set.x));
+  return style_of_motion(ws, features_of(ws.model, clip, profile, "the content clip"));
 }
 
 double path_speed(const Model& model, const PathInput& path) {
@@ -494,125 +497,6 @@ nlohmann::ordered_json to_json(const SynthReport& r) {
   j["ik"] = {{"mean_error_mm", r.ik_mean_error_mm}, {"max_error_mm", r.ik_max_error_mm}};
   j["ms"] = r.ms.to_json();
   return j;
-}
-
-namespace {
-// Whether `path` holds a JSON object (a path spec) rather than a BVH clip: its first non-blank
-// byte is '{', or its name ends in .json. Reads at most a few kilobytes. Standard input ("-")
-// is a clip.
-bool is_json_object_file(const std::string& path) {
-  if (path == "-") return false;  // a clip piped in
-  if (path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0) return true;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  int c = 0;
-  for (int n = 0; n < 4096 && (c = std::fgetc(f)) != EOF; ++n)
-    if (!std::isspace(c)) break;
-  std::fclose(f);
-  return c == '{';
-}
-}  // namespace
-
-SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const SynthOptions& options,
-                             const std::string& profiles_dir) {
-  const Model& model = ws.model;
-  if (files.content.empty() == files.style.empty())
-    throw std::invalid_argument("give one of a content clip and a style name");
-  Stopwatch watch;
-  auto profile_of = [&](const motion::BvhDocument& doc, const std::string& file) {
-    return profile_for_take(model, doc, file, "", profiles_dir);
-  };
-  if (!files.content_kind.empty() && files.style.empty())
-    throw std::invalid_argument("a content kind goes with a named style, not a content clip");
-  std::optional<motion::BvhDocument> content;
-  if (!files.content.empty()) content = motion::read_bvh_file(files.content);
-  std::string kind = files.content_kind;
-  if (!files.style.empty()) (void)style_of_name(model, files.style, kind);  // known, or say so
-  double default_speed = 0;
-  PathInput route;
-  if (is_json_object_file(files.path)) {
-    motion::PathSpec spec = motion::load_path_spec(files.path);
-    if (motion::needs_speed(spec)) {
-      // The style's own pace, or the content clip's.
-      if (content) {
-        PathInput own =
-            path_from_clip(model, *content, profile_of(*content, files.content), files.content);
-        default_speed = path_speed(model, own);
-      } else {
-        default_speed = typical_speed(
-            model, files.style, kind.empty() ? choose_content_kind(model, files.style, 0) : kind);
-      }
-      if (!(default_speed > 0))
-        throw std::runtime_error(
-            files.path + ": a segment gives no speed and " +
-            (content ? files.content + " does not move"
-                     : model.source + " holds no typical speed of style '" + files.style + "'") +
-            "; give each line and arc a speed");
-      spec = motion::with_speed(spec, default_speed);
-    }
-    if (!files.style.empty() && kind.empty()) {
-      const auto t = [&] {
-        try {
-          return motion::trajectory_of(spec, model.fps);
-        } catch (const std::runtime_error& e) {
-          throw std::runtime_error(files.path + ": " + e.what());
-        }
-      }();
-      kind = choose_content_kind(
-          model, files.style, motion::moving_speed(t.speed, model.gait ? model.gait->standing_speed : 0));
-    }
-    const double scale = !files.style.empty() && model.gait
-                             ? motion::style_cadence_scale(*model.gait, files.style, kind)
-                             : 1.0;
-    route = path_from_spec(model, spec, files.path, scale);
-  } else {
-    const auto clip = motion::read_bvh_file(files.path);
-    route = path_from_clip(model, clip, profile_of(clip, files.path), files.path);
-    if (!files.style.empty() && kind.empty())
-      kind = choose_content_kind(model, files.style, path_speed(model, route));
-  }
-  const auto target = content ? style_of_clip(ws, *content, profile_of(*content, files.content))
-                              : style_of_name(model, files.style, kind);
-  motion::BvhDocument skeleton;
-  std::string skeleton_name;
-  if (!files.skeleton.empty())
-    skeleton = motion::read_bvh_file(files.skeleton), skeleton_name = files.skeleton;
-  else if (content)
-    skeleton = *content, skeleton_name = files.content;
-  else if (!model.skeleton.empty())
-    skeleton = motion::parse_bvh(model.skeleton, model.source + " (skeleton)"),
-    skeleton_name = "the model's skeleton";
-  else
-    throw std::runtime_error(model.source + ": holds no skeleton; give --skeleton FILE.bvh");
-  const double parse_ms = watch.lap_ms();
-  const motion::SkeletonProfile skeleton_profile = profile_of(skeleton, skeleton_name);
-  SynthResult result = synthesize(ws, route, target, skeleton, skeleton_profile, options);
-  if (model.classifier) {
-    // The style score a reader can check: what the classifier reads in the written take.
-    SynthScores& sc = result.report.scores;
-    sc.wanted_style =
-        files.style.empty()
-            ? classify_features(ws,
-                                path_from_clip(model, *content, profile_of(*content, files.content),
-                                               files.content)
-                                    .motion)
-                  .best_style
-            : files.style;
-    const TakeClass verdict = classify_features(
-        ws, path_from_clip(model, result.motion, skeleton_profile, "the synthesised take").motion);
-    sc.classified_style = verdict.best_style;
-    const auto it = verdict.style.find(sc.wanted_style);
-    sc.wanted_style_probability = it == verdict.style.end() ? 0.0 : it->second;
-  }
-  result.report.style = files.style;
-  result.report.content_kind = files.style.empty() ? "" : kind;
-  result.report.default_speed = default_speed;
-  watch.lap_ms();
-  if (files.fps > 0) result.motion = motion::resample(result.motion, files.fps);
-  motion::write_bvh_file(result.motion, files.output);
-  result.report.ms.add("parse", parse_ms);
-  result.report.ms.add("write", watch.lap_ms());
-  return result;
 }
 
 }  // namespace strider::synth

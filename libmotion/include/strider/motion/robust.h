@@ -75,9 +75,8 @@ struct KeptInput {
 // smoothly and the input is not noisy (a constant residual is kept exactly), the manifold plus
 // the input's smooth difference where a frame is a spike. Throws std::invalid_argument for sizes
 // that do not match or fps, step or keep_sigma not positive.
-KeptInput keep_input(const std::vector<vec3>& input,
-                     const std::vector<vec3>& manifold, int joints, double fps, int step,
-                     const RobustOptions& options, bool bone_vectors = false);
+KeptInput keep_input(const std::vector<vec3>& input, const std::vector<vec3>& manifold, int joints,
+                     double fps, int step, const RobustOptions& options, bool bone_vectors = false);
 
 // Bone vectors as their parent bone carries them (docs/design.md §5): `bones` and `reference`
 // hold frames x joints vectors (point 0 the hips, each other point j its bone from
@@ -89,16 +88,16 @@ KeptInput keep_input(const std::vector<vec3>& input,
 // std::invalid_argument for sizes that do not match (parents.size() is the joint count, as_is
 // empty or as long; parents before children).
 std::vector<vec3> relative_to_parents(const std::vector<vec3>& bones,
-                                              const std::vector<vec3>& reference,
-                                              const std::vector<int>& parents,
-                                              const std::vector<char>& as_is = {});
+                                      const std::vector<vec3>& reference,
+                                      const std::vector<int>& parents,
+                                      const std::vector<char>& as_is = {});
 // The inverse, parents first: each such bone turned by the smallest rotation from the
 // reference's parent bone to the result's own parent bone. absolute_from_parents(
 // relative_to_parents(b, m, p), m, p) is b (to rounding).
 std::vector<vec3> absolute_from_parents(const std::vector<vec3>& relative,
-                                                const std::vector<vec3>& reference,
-                                                const std::vector<int>& parents,
-                                              const std::vector<char>& as_is = {});
+                                        const std::vector<vec3>& reference,
+                                        const std::vector<int>& parents,
+                                        const std::vector<char>& as_is = {});
 
 // Planted feet stay planted (docs/design.md §5). For each joint j with flags in planted[j]
 // (one per frame; empty: not a foot), the frames held are those flagged whose position,
@@ -107,9 +106,9 @@ std::vector<vec3> absolute_from_parents(const std::vector<vec3>& relative,
 // run alone (the noise gone, a slow drift kept), moved towards the wider one of still_sigma by
 // min(1, max(0, 2 - distance / still_reach)) of their distance (a foot that stands still loses
 // its slow wander too; still_reach 0: the narrow one alone), faded in and out linearly over
-// half of hold_sigma where the contact begins and ends (not at the first and last frame of the take).
-// With `partner` (empty, or one entry per flag list: the other point of j's foot, or -1), two
-// partners move as one piece: in a frame where either is held, both move by the mean of the
+// half of hold_sigma where the contact begins and ends (not at the first and last frame of the
+// take). With `partner` (empty, or one entry per flag list: the other point of j's foot, or -1),
+// two partners move as one piece: in a frame where either is held, both move by the mean of the
 // held ones' translations, so the vector between them (ankle to toe) stays as it was.
 // Repair flags the frames where the manifold's motion plants a foot (the features' rule, with
 // relabel_speed as its speed limit), so a foot is held where both the manifold and the input
@@ -127,8 +126,7 @@ void hold_planted(std::vector<vec3>& positions, int joints, double fps,
 // ankle and toe as one piece (hold_planted). Returns the kept world positions with keep_input's
 // figures. Throws std::invalid_argument as keep_input and hold_planted do.
 KeptInput keep_robust(const std::vector<vec3>& manifold, const std::vector<vec3>& input,
-                      const std::vector<std::vector<bool>>& planted,
-                      const SkeletonProfile& profile, double fps, int step,
-                      const RobustOptions& options);
+                      const std::vector<std::vector<bool>>& planted, const SkeletonProfile& profile,
+                      double fps, int step, const RobustOptions& options);
 
 }  // namespace strider::motion

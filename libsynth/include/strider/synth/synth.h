@@ -103,6 +103,8 @@ std::string style_line(const Model& model, const std::string& style);
 // an unknown style, and the style's kinds for an unknown kind.
 std::vector<float> style_of_clip(Workspace& ws, const motion::BvhDocument& clip,
                                  const motion::SkeletonProfile& profile);
+// The same from a clip's features already computed (path_from_clip's motion).
+std::vector<float> style_of_motion(Workspace& ws, const motion::Features& features);
 std::vector<float> style_of_name(const Model& model, const std::string& name,
                                  const std::string& kind = "");
 
