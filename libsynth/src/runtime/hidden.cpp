@@ -9,8 +9,8 @@ namespace strider::synth {
 
 using namespace strider::nn;
 
-WindowSet cut_windows(const motion::Features& features, const Model& model, int max_frames) {
-  WindowSet set;
+Segments cut_segments(const motion::Features& features, const Model& model, int max_frames) {
+  Segments set;
   set.rows = features.frames;
   max_frames = std::max(max_frames - max_frames % 2, 2 * model.window);
   if (features.frames <= max_frames) {
@@ -48,8 +48,11 @@ std::vector<motion::ConstraintTargets> targets_of(const std::vector<motion::Wind
 const settings::Schema<OptimiseOptions>& optimise_settings() {
   static const auto schema = [] {
     settings::Schema<motion::ConstraintWeights> weights("the constraint weights");
-    weights.number("foot", &motion::ConstraintWeights::foot, 0, 1e6, "Weight of planted feet not moving")
-        .number("floor", &motion::ConstraintWeights::floor, 0, 1e6, "Weight of feet not below the floor")
+    weights
+        .number("foot", &motion::ConstraintWeights::foot, 0, 1e6,
+                "Weight of planted feet not moving")
+        .number("floor", &motion::ConstraintWeights::floor, 0, 1e6,
+                "Weight of feet not below the floor")
         .number("bone", &motion::ConstraintWeights::bone, 0, 1e6, "Weight of the bone lengths")
         .number("trajectory", &motion::ConstraintWeights::trajectory, 0, 1e6,
                 "Weight of the root velocity and turning");
@@ -89,10 +92,10 @@ const Tensor<float>& decode_motion(Workspace& ws, const Tensor<float>& h, std::v
 // Costs of every window, mean over windows; gradient (with respect to the normalised decoder
 // output, mean over windows) into dy when not null.
 motion::ConstraintCosts window_costs(const Model& model, const motion::SkeletonProfile& profile,
-                             const std::vector<float>& v, int batch,
-                             const std::vector<motion::ConstraintTargets>& targets,
-                             const std::vector<double>& bone_lengths,
-                             const motion::ConstraintWeights& weights, Tensor<float>* dy) {
+                                     const std::vector<float>& v, int batch,
+                                     const std::vector<motion::ConstraintTargets>& targets,
+                                     const std::vector<double>& bone_lengths,
+                                     const motion::ConstraintWeights& weights, Tensor<float>* dy) {
   const int C = model.channels, F = int(v.size() / (std::size_t(batch) * C));
   std::vector<motion::ConstraintCosts> each(static_cast<std::size_t>(batch));
   if (dy) dy->resize_zero(batch, C, F);
@@ -100,7 +103,7 @@ motion::ConstraintCosts window_costs(const Model& model, const motion::SkeletonP
   for (int b = 0; b < batch; ++b)
     each[std::size_t(b)] =
         motion::constraint_costs(v.data() + std::size_t(b) * C * F, F, profile, bone_lengths,
-                         targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
+                                 targets[std::size_t(b)], weights, dy ? dy->sample(b) : nullptr);
   const motion::ConstraintCosts mean = motion::mean_costs(each);
   if (dy)
     for (int b = 0; b < batch; ++b)
@@ -115,9 +118,10 @@ motion::ConstraintCosts window_costs(const Model& model, const motion::SkeletonP
 }  // namespace
 
 motion::ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
-                         const Tensor<float>& h, const std::vector<motion::ConstraintTargets>& targets,
-                         const std::vector<double>& bone_lengths,
-                         const motion::ConstraintWeights& weights) {
+                                 const Tensor<float>& h,
+                                 const std::vector<motion::ConstraintTargets>& targets,
+                                 const std::vector<double>& bone_lengths,
+                                 const motion::ConstraintWeights& weights) {
   std::vector<float> v;
   decode_motion(ws, h, v);
   return window_costs(ws.model, profile, v, h.batch, targets, bone_lengths, weights, nullptr);
@@ -139,12 +143,14 @@ void check_descent(const std::string& what, int step, double first, double loss)
 }
 
 OptimiseResult optimise_constraints(Workspace& ws, const motion::SkeletonProfile& profile,
-                                    Tensor<float>& h, const std::vector<motion::ConstraintTargets>& targets,
+                                    Tensor<float>& h,
+                                    const std::vector<motion::ConstraintTargets>& targets,
                                     const std::vector<double>& bone_lengths,
                                     const OptimiseOptions& options, const HiddenTerm& extra) {
   std::vector<motion::ConstraintTargets> faded = targets;
   for (auto& t : faded)
-    t.contacts = motion::faded_contacts(t.contacts, t.mask, int(t.mask.size()), options.contact_fade_frames);
+    t.contacts =
+        motion::faded_contacts(t.contacts, t.mask, int(t.mask.size()), options.contact_fade_frames);
   OptimiseResult result;
   Parameter<float> hidden("hidden", {h.batch, h.channels, h.frames});
   hidden.value = h.data;
@@ -209,7 +215,7 @@ void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile, con
   }
 }
 
-motion::Features decode_blend(Workspace& ws, const Tensor<float>& h, const WindowSet& set) {
+motion::Features decode_blend(Workspace& ws, const Tensor<float>& h, const Segments& set) {
   std::vector<float> v;
   decode_motion(ws, h, v);
   const auto& windows = set.windows;

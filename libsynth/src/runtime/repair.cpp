@@ -20,7 +20,7 @@ nlohmann::ordered_json to_json(const motion::ConstraintCosts& c) {
 }
 
 // The costs of the input's own features (no network involved), mean over its windows.
-motion::ConstraintCosts input_costs(const WindowSet& set, const motion::SkeletonProfile& profile,
+motion::ConstraintCosts input_costs(const Segments& set, const motion::SkeletonProfile& profile,
                                     const std::vector<motion::ConstraintTargets>& targets,
                                     const std::vector<double>& lengths,
                                     const motion::ConstraintWeights& weights) {
@@ -70,7 +70,7 @@ struct EncodedTake {
   std::vector<int> map;         // map_profile's: profile point -> joint of the take
   motion::Features features;    // of held_on, its positions smoothed by options.smoothing
   std::vector<double> lengths;  // m: the take's bone lengths (profile_bone_lengths)
-  WindowSet set;
+  Segments set;
   std::vector<motion::ConstraintTargets> targets;
 };
 
@@ -92,7 +92,7 @@ EncodedTake encode_take(const Model& model, const motion::BvhDocument& input,
   seen.position_sigma = options.smoothing;
   e.features = compute_features(e.held_on, profile, e.map, seen);
   e.lengths = motion::profile_bone_lengths(e.take, profile);
-  e.set = cut_windows(e.features, model, options.segment_frames);
+  e.set = cut_segments(e.features, model, options.segment_frames);
   e.targets = targets_of(e.set.windows);
   return e;
 }

@@ -31,7 +31,7 @@ motion::Features features_of(const Model& model, const motion::BvhDocument& clip
 }
 
 // The 7 trajectory channels of the windows' normalised input: segments x 7 x frames.
-Tensor<float> trajectory_tensor(const WindowSet& set, int channels) {
+Tensor<float> trajectory_tensor(const Segments& set, int channels) {
   const auto layout = motion::FeatureLayout::of_channels(channels);
   const int B = set.x.batch, F = set.x.frames, T = layout.kTrajectoryChannels;
   Tensor<float> t(B, T, F);
@@ -165,7 +165,7 @@ PathInput path_from_spec(const Model& model, const motion::PathSpec& spec,
 }
 
 std::vector<float> style_of_motion(Workspace& ws, const motion::Features& features) {
-  const WindowSet set = cut_windows(features, ws.model);
+  const Segments set = cut_segments(features, ws.model);
   return mean_gram(ws.autoencoder.encode(set.x));
 }
 
@@ -278,7 +278,7 @@ class StyleLoss {
 
 // Content: H_c from the path: the regressor on its trajectory (seed) or the encoding of the
 // path clip's motion (Holden).
-Tensor<float> content_of(Workspace& ws, const WindowSet& set, bool holden) {
+Tensor<float> content_of(Workspace& ws, const Segments& set, bool holden) {
   return holden ? ws.autoencoder.encode(set.x)
                 : ws.regressor->forward(trajectory_tensor(set, ws.model.channels));
 }
@@ -405,7 +405,7 @@ SynthResult synthesize(Workspace& ws, const PathInput& given_path, const std::ve
   report.fps = model.fps;
   Stopwatch watch;
 
-  const WindowSet set = cut_windows(holden ? path.motion : path.trajectory, model);
+  const Segments set = cut_segments(holden ? path.motion : path.trajectory, model);
   const Tensor<float> hc = content_of(ws, set, holden);
   report.segments = int(set.windows.size());
   report.ms.add("content", watch.lap_ms());
@@ -439,7 +439,7 @@ SynthResult synthesize(Workspace& ws, const PathInput& given_path, const std::ve
       world_positions(path.trajectory, J, path.start_yaw, path.start_reference), out.frames, J + 1);
   report.root_motion_replaced_max = put_on_path(out, path, model.channels);
   report.scores.style_distance =
-      relative_distance(mean_gram(ws.autoencoder.encode(cut_windows(out, model).x)), style);
+      relative_distance(mean_gram(ws.autoencoder.encode(cut_segments(out, model).x)), style);
   report.ms.add("decode", watch.lap_ms());
   std::vector<double> sigmas(std::size_t(J), options.smoothing);
   for (int k : skeleton_profile.contacts) sigmas[std::size_t(k)] = options.foot_smoothing;

@@ -17,14 +17,14 @@ namespace strider::synth {
 // up to even), so nothing is computed twice and there is no seam at all; a longer take is cut
 // into segments of max_frames overlapping by `overlap` rows (which bounds the memory of the
 // convolutions' im2col buffers) and cross-faded linearly there.
-struct WindowSet {
+struct Segments {
   std::vector<motion::Window> windows;  // un-normalised segments (make_windows of dataset.h)
   nn::Tensor<float> x;                  // normalised, segments x channels x frames
   int rows = 0;                         // feature rows of the take
   int overlap = 0;                      // rows shared by neighbouring segments
 };
 inline constexpr int kMaxSegmentFrames = 2048;
-WindowSet cut_windows(const motion::Features& features, const Model& model,
+Segments cut_segments(const motion::Features& features, const Model& model,
                       int max_frames = kMaxSegmentFrames);
 
 // Per window: the contact labels and trajectory channels of `windows` (the motion's own, or a
@@ -67,8 +67,10 @@ struct OptimiseResult {
 // The constraint costs (mean over windows) of hidden units h (windows x hidden x frames/2).
 // `profile` is the motion's skeleton family (its contact joints and bones).
 motion::ConstraintCosts costs_of(Workspace& ws, const motion::SkeletonProfile& profile,
-                         const nn::Tensor<float>& h, const std::vector<motion::ConstraintTargets>& targets,
-                         const std::vector<double>& bone_lengths, const motion::ConstraintWeights& weights);
+                                 const nn::Tensor<float>& h,
+                                 const std::vector<motion::ConstraintTargets>& targets,
+                                 const std::vector<double>& bone_lengths,
+                                 const motion::ConstraintWeights& weights);
 
 // A further term of the objective: its value at h, its gradient accumulated into dh.
 using HiddenTerm = std::function<double(const nn::Tensor<float>& h, nn::Tensor<float>& dh)>;
@@ -93,7 +95,7 @@ void relabel_contacts(Workspace& ws, const motion::SkeletonProfile& profile,
                       std::vector<motion::ConstraintTargets>& targets);
 
 // Decodes h and joins the segments of `set` back into its rows, cross-fading the overlaps.
-motion::Features decode_blend(Workspace& ws, const nn::Tensor<float>& h, const WindowSet& set);
+motion::Features decode_blend(Workspace& ws, const nn::Tensor<float>& h, const Segments& set);
 
 // World positions (metres) of the profile joints for rows + 1 frames: the features' rows
 // integrated from the start yaw and reference point, and the last row repeated for the frame

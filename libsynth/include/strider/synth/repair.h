@@ -60,7 +60,7 @@ struct RepairResult {
 
 // Repairs `input` (named `source` in messages), seen through `profile` (its own skeleton
 // family, which may differ from the model's: all profiles share joint order and meaning), with
-// the workspace's model. Takes of any length (see cut_windows in hidden.h).
+// the workspace's model. Takes of any length (see cut_segments in hidden.h).
 RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
                     const motion::SkeletonProfile& profile, const std::string& source,
                     const RepairOptions& options);
