@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -48,6 +49,8 @@ struct FieldInfo {
   double lo = 0, hi = 0;                                     // number and integer
   std::vector<std::string> words;                            // choice
   std::function<const FieldInfo*(const std::string&)> find;  // group: a sub-key by path
+  std::vector<FieldInfo> fields;   // group and list: the keys of the object or of an element
+  nlohmann::ordered_json element;  // list: an element's defaults
   // "a number in [0, 1e+06]", "one of seed, holden", ...
   std::string expected() const {
     switch (kind) {
@@ -73,6 +76,21 @@ struct FieldInfo {
   }
 };
 
+// The whole text as a finite number ("1e999", "nan", "12abc" and "" are not), else nothing.
+std::optional<double> finite_number(const std::string& text);
+
+// The JSON value of a command-line option's text for a setting of `info`'s kind ("100" -> 100
+// for a number, the text itself for a string or a choice). Throws SettingsError naming `name`
+// for text that is not a finite number where one is expected.
+nlohmann::json value_from_text(const FieldInfo& info, const std::string& name,
+                               const std::string& text);
+
+// The reference of a schema's keys as a Markdown table, one row per key (a group's and a list
+// element's keys dotted below their own: "constraints.iterations", "more_labels[].style_group"):
+// the key, its type, its range or choices, its default as JSON (`defaults`, the schema's
+// to_json of the defaults) and its meaning (FieldInfo.doc). Ends with a newline.
+std::string describe(const std::vector<FieldInfo>& fields, const nlohmann::ordered_json& defaults);
+
 template <class Options>
 class Schema {
  public:
@@ -83,7 +101,7 @@ class Schema {
   // Options& -> double& (for a setting inside a member struct).
   template <class Get>
   Schema& number(std::string key, Get get, double lo, double hi, std::string doc) {
-    FieldInfo info{key, std::move(doc), Kind::number, lo, hi, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::number, lo, hi, {}, {}, {}, {}};
     return add(
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
@@ -99,7 +117,7 @@ class Schema {
   // An integer setting in [lo, hi]; a JSON number with a fraction (1.9) or a boolean is refused.
   template <class Get>
   Schema& integer(std::string key, Get get, double lo, double hi, std::string doc) {
-    FieldInfo info{key, std::move(doc), Kind::integer, lo, hi, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::integer, lo, hi, {}, {}, {}, {}};
     return add(
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
@@ -128,7 +146,7 @@ class Schema {
 
   template <class Get>
   Schema& flag(std::string key, Get get, std::string doc) {
-    FieldInfo info{key, std::move(doc), Kind::flag, 0, 0, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::flag, 0, 0, {}, {}, {}, {}};
     return add(
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
@@ -141,7 +159,7 @@ class Schema {
 
   template <class Get>
   Schema& text(std::string key, Get get, std::string doc) {
-    FieldInfo info{key, std::move(doc), Kind::text, 0, 0, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::text, 0, 0, {}, {}, {}, {}};
     return add(
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
@@ -157,7 +175,7 @@ class Schema {
   Schema& choice(std::string key, Get get,
                  std::vector<std::pair<std::string, std::type_identity_t<E>>> words,
                  std::string doc) {
-    FieldInfo info{key, std::move(doc), Kind::choice, 0, 0, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::choice, 0, 0, {}, {}, {}, {}};
     for (const auto& w : words) info.words.push_back(w.first);
     return add(
         info,
@@ -181,8 +199,9 @@ class Schema {
   // A member struct written as a nested object under `key`.
   template <class Get, class Sub>
   Schema& group(std::string key, Get get, const Schema<Sub>& sub, std::string doc = "") {
-    FieldInfo info{key, std::move(doc), Kind::group, 0, 0, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::group, 0, 0, {}, {}, {}, {}};
     info.find = [sub](const std::string& path) { return sub.find(path); };
+    info.fields = sub.fields();
     return add(
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
@@ -198,7 +217,9 @@ class Schema {
   // rules; the array replaces the whole list. Not offered on the command line.
   template <class Get, class Sub>
   Schema& list(std::string key, Get get, const Schema<Sub>& sub, std::string doc = "") {
-    FieldInfo info{key, std::move(doc), Kind::list, 0, 0, {}, {}};
+    FieldInfo info{key, std::move(doc), Kind::list, 0, 0, {}, {}, {}, {}};
+    info.fields = sub.fields();
+    info.element = sub.to_json(Sub{});
     return add(
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
@@ -298,6 +319,31 @@ class Schema {
   }
 
   const std::string& what() const { return what_; }
+
+  // Every key's FieldInfo, in declaration order.
+  std::vector<FieldInfo> fields() const {
+    std::vector<FieldInfo> infos;
+    for (const auto& f : fields_) infos.push_back(f.info);
+    return infos;
+  }
+
+  // The value of the setting at `path` ("alpha", "constraints.iterations") in `o`, as to_json
+  // writes it. Throws std::logic_error for a path that is not a key.
+  nlohmann::ordered_json value_at(const Options& o, const std::string& path) const {
+    nlohmann::ordered_json j = to_json(o);
+    for (std::size_t start = 0;;) {
+      const auto dot = path.find('.', start);
+      const auto key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+      if (!j.is_object() || !j.contains(key))
+        throw std::logic_error("no setting '" + path + "' in " + what_);
+      j = nlohmann::ordered_json(j.at(key));
+      if (dot == std::string::npos) return j;
+      start = dot + 1;
+    }
+  }
+
+  // The Markdown reference of the keys with the defaults of Options{} (settings::describe).
+  std::string describe() const { return settings::describe(fields(), to_json(Options{})); }
 
  private:
   template <class R>
