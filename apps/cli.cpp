@@ -2,7 +2,6 @@
 
 #include <cerrno>
 #include <charconv>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -84,34 +83,12 @@ void print_error(const std::string& message) {
   std::fflush(stderr);
 }
 
-namespace {
-// A whole-text finite number, or nothing.
-bool parse_finite(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(out);
-}
-}  // namespace
-
-nlohmann::json setting_value(const settings::FieldInfo& info, const std::string& name,
-                             const std::string& text) {
-  using settings::Kind;
-  if (info.kind != Kind::number && info.kind != Kind::integer) return text;
-  double v = 0;
-  if (!parse_finite(text, v))
-    throw settings::SettingsError(name + ": '" + text + "' is not a finite number");
-  if (info.kind == Kind::integer && std::floor(v) == v && std::abs(v) < 9e15)
-    return static_cast<std::int64_t>(v);
-  return v;
-}
-
 CLI::Validator number_in(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
-        double v = 0;
-        if (!parse_finite(text, v)) return "'" + text + "' is not a finite number";
-        if (v < lo || v > hi)
+        const auto v = settings::finite_number(text);
+        if (!v) return "'" + text + "' is not a finite number";
+        if (*v < lo || *v > hi)
           return text + " is not in [" + settings::format_number(lo) + ", " +
                  settings::format_number(hi) + "]";
         return "";
@@ -141,6 +118,8 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     return check_stdout(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
     return check_stdout(app.exit(e));
+  } catch (const CLI::Success&) {
+    return check_stdout(kOk);  // what the option printed is the run (--describe-config)
   } catch (const CLI::ParseError& e) {
     print_error(usage_message(app, e) + " (see " + app.get_name() + " --help)");
     return kUsage;

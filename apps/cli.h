@@ -1,6 +1,7 @@
 #pragma once
 // What every tool shares: option parsing with CLI11, logging flags, and the mapping from
 // outcomes to exit codes (0 success, 1 bad data or failed run, 2 bad usage).
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <tuple>
@@ -63,17 +64,6 @@ CLI::Validator accepted_by(Parse parse) {
       "");
 }
 
-// How pictures and pages label a take: its file name without directories ("<stdin>" for "-").
-inline std::string label_of(const std::string& file) {
-  return file == "-" ? "<stdin>" : file.substr(file.find_last_of('/') + 1);
-}
-
-// The JSON value of an option's text for a setting of `info`'s kind ("100" -> 100 for a number,
-// the text itself for a string or a choice). Throws settings::SettingsError naming `name` for
-// text that is not a finite number where one is expected.
-nlohmann::json setting_value(const settings::FieldInfo& info, const std::string& name,
-                             const std::string& text);
-
 // Settings layered as a user expects: the built-in defaults (the options struct's initialisers,
 // equal to configs/*.json), then --config FILE, then only the options typed on the command line,
 // in the order typed. Each command-line option is declared from the schema's field (meaning and
@@ -82,13 +72,24 @@ nlohmann::json setting_value(const settings::FieldInfo& info, const std::string&
 template <class Options>
 class LayeredSettings {
  public:
-  // Adds --config (required when `config_required`) and --print-config to `app`.
+  // Adds --config (required when `config_required`), --print-config and --describe-config to
+  // `app`. --describe-config prints the schema's reference (settings::describe) under the
+  // heading "## TOOL: WHAT" while the command line is parsed, so that it needs no --config, and
+  // ends the run with exit code 0.
   LayeredSettings(CLI::App& app, const settings::Schema<Options>& schema,
                   const std::string& config_help, bool config_required = false)
       : app_(app), schema_(schema) {
     auto* c = app.add_option("--config", config_, config_help);
     if (config_required) c->required();
     app.add_flag("--print-config", print_, "Print the settings in force as JSON and exit");
+    app.add_flag_callback(
+        "--describe-config",
+        [&app, &schema] {
+          std::printf("## %s: %s\n\n%s", app.get_name().c_str(), schema.what().c_str(),
+                      schema.describe().c_str());
+          throw CLI::Success();
+        },
+        "Print every setting (key, type, range, default, meaning) as Markdown and exit");
   }
   LayeredSettings(const LayeredSettings&) = delete;
   LayeredSettings& operator=(const LayeredSettings&) = delete;
@@ -104,14 +105,16 @@ class LayeredSettings {
     auto* o = app_.add_option_function<std::string>(
         name,
         [this, path, info, name](const std::string& text) {
-          typed_.emplace_back(path, name, setting_value(info, name, text));
+          typed_.emplace_back(path, name, settings::value_from_text(info, name, text));
         },
         (doc.empty() ? info.doc : doc) + " (" + info.expected() + ")");
     o->check(CLI::Validator(
         [this, path, info, name](std::string& text) -> std::string {
           try {
             Options scratch{};
-            schema_.read(scratch, settings::patch_at(path, setting_value(info, name, text)), name);
+            schema_.read(scratch,
+                         settings::patch_at(path, settings::value_from_text(info, name, text)),
+                         name);
           } catch (const std::exception& e) {
             // CLI11 puts the option's name in front of the message itself.
             const std::string message = e.what(), prefix = name + ": ";
@@ -147,21 +150,17 @@ class LayeredSettings {
     return o;
   }
 
-  bool print_config() const { return print_; }
+  // With --print-config: prints `o` as JSON on stdout and returns true (the tool then exits).
+  bool print_config(const Options& o) const {
+    if (print_) std::printf("%s\n", schema_.to_json(o).dump(2).c_str());
+    return print_;
+  }
   const std::string& config_path() const { return config_; }
-  // The settings as --print-config shows them.
-  nlohmann::ordered_json to_json(const Options& o) const { return schema_.to_json(o); }
 
  private:
   std::string default_text(const std::string& path) const {
-    nlohmann::ordered_json j = schema_.to_json(Options{});
-    for (std::size_t start = 0;;) {
-      const auto dot = path.find('.', start);
-      j = nlohmann::ordered_json(j.at(path.substr(start, dot - start)));
-      if (dot == std::string::npos) break;
-      start = dot + 1;
-    }
-    return j.is_string() ? j.get<std::string>() : j.dump();
+    const auto j = schema_.value_at(Options{}, path);
+    return j.is_string() ? j.template get<std::string>() : j.dump();
   }
 
   CLI::App& app_;

@@ -58,10 +58,9 @@ int main(int argc, char** argv) {
       return strider::cli::kUsage;
     }
     if (!model.empty()) {
-      std::cout << strider::synth::evaluate_model(model, clips,
-                                                  strider::cli::config_dir() + "/skeletons", all)
-                       .dump(2)
-                << '\n';
+      const auto e = strider::synth::evaluate_model(model, clips,
+                                                    strider::cli::config_dir() + "/skeletons", all);
+      std::cout << strider::synth::to_json(e).dump(2) << '\n';
       return strider::cli::kOk;
     }
     const std::string profiles = strider::cli::config_dir() + "/skeletons";
@@ -72,13 +71,13 @@ int main(int argc, char** argv) {
     const auto doc = strider::motion::read_bvh_file(take);
     const auto profile = profile_of(doc, take, skeleton);
     if (reference.empty()) {
-      std::cout << strider::motion::motion_measures(doc, profile).dump(2) << '\n';
+      std::cout << to_json(strider::motion::motion_measures(doc, profile)).dump(2) << '\n';
       return strider::cli::kOk;
     }
     const auto ref = strider::motion::read_bvh_file(reference);
-    auto r = strider::motion::compare_motion(doc, profile, ref,
-                                             profile_of(ref, reference, reference_skeleton));
-    std::cout << r.dump(2) << '\n';
+    const auto r = strider::motion::compare_motion(doc, profile, ref,
+                                                   profile_of(ref, reference, reference_skeleton));
+    std::cout << to_json(r).dump(2) << '\n';
     return strider::cli::kOk;
   });
 }

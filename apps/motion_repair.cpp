@@ -41,10 +41,7 @@ int main(int argc, char** argv) {
                            "  motion-view noisy.bvh clean.bvh -o view.html   # watch both");
   return strider::cli::run(app, argc, argv, [&] {
     const synth::RepairOptions options = settings.resolve();
-    if (settings.print_config()) {
-      std::printf("%s\n", settings.to_json(options).dump(2).c_str());
-      return strider::cli::kOk;
-    }
+    if (settings.print_config(options)) return strider::cli::kOk;
     if (input.empty() || output.empty()) {
       strider::cli::print_error("INPUT and --output are required (see motion-repair --help)");
       return strider::cli::kUsage;

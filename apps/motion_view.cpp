@@ -1,10 +1,9 @@
 // motion-view: one self-contained HTML page that plays BVH takes in a browser (three.js, offline).
-#include <algorithm>
-
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
 #include "strider/common/fileio.h"
+#include "strider/render/command.h"
 #include "strider/view/view.h"
 
 int main(int argc, char** argv) {
@@ -36,20 +35,14 @@ int main(int argc, char** argv) {
                            "motion-view ../shared/data/golden/dataset-2_walk_elderly_001.bvh "
                            "../shared/data/golden/cmu_131_01.bvh -o view.html");
   return strider::cli::run(app, argc, argv, [&] {
-    if (std::count(files.begin(), files.end(), "-") > 1) {
-      strider::cli::print_error("'-' (stdin) can be given only once");
-      return strider::cli::kUsage;
-    }
+    render::check_one_stdin(files);
     // Before any work: not one of the takes, a writable directory, no file of another kind.
     strider::check_output_path(output, files, strider::FileKind::other, force);
     view::ViewOptions options;
     options.profiles_dir = strider::cli::config_dir() + "/skeletons";
     options.title = title;
     for (const auto& c : colours) options.colors.push_back(render::parse_color(c));
-    std::vector<render::Take> takes;
-    for (const auto& file : files)
-      takes.push_back({strider::cli::label_of(file), strider::motion::read_bvh_file(file)});
-    for (const auto& warning : view::write_view(takes, options, output))
+    for (const auto& warning : view::write_view(render::read_takes(files), options, output))
       spdlog::warn("{}", warning);
     spdlog::info("wrote {}", output);
     return strider::cli::kOk;

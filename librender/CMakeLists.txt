@@ -18,6 +18,7 @@ add_library(strider_render
   src/chart.cpp
   src/curves.cpp
   src/loss.cpp
+  src/command.cpp
 )
 target_include_directories(strider_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(strider_render PUBLIC strider_motion

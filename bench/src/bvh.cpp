@@ -13,6 +13,7 @@
 #include "strider/motion/bvh.h"
 #include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
+#include "text.h"
 
 namespace strider::bench {
 
@@ -51,7 +52,7 @@ struct Corpus {
   std::size_t bytes = 0;
 };
 
-nlohmann::ordered_json bench_corpus(const Corpus& corpus, int repeats) {
+CorpusBench bench_corpus(const Corpus& corpus, int repeats) {
   volatile double sink = 0;
   std::vector<BvhDocument> docs(corpus.texts.size());
   const double parse_s = median_seconds(repeats, [&] {
@@ -90,17 +91,42 @@ nlohmann::ordered_json bench_corpus(const Corpus& corpus, int repeats) {
   (void)sink;
   const double mb = static_cast<double>(corpus.bytes) / 1e6;
   const double per_file = 1e6 / static_cast<double>(std::max<std::size_t>(docs.size(), 1));
-  return {{"files", corpus.texts.size()},
-          {"megabytes", mb},
-          {"parse_mb_s", mb / parse_s},
-          {"from_chars_baseline_mb_s", mb / base_s},
-          {"parse_to_baseline", base_s / parse_s},
-          {"fk_joint_frames", joint_frames},
-          {"fk_joint_frames_per_s", static_cast<double>(joint_frames) / fk_s},
-          {"humanoid_mapped_files", mapped},
-          {"humanoid_us_per_file", map_s * per_file},
-          {"parse_us_per_file", parse_s * per_file},
-          {"humanoid_to_parse", map_s / parse_s}};
+  CorpusBench b;
+  b.files = corpus.texts.size();
+  b.megabytes = mb;
+  b.parse_mb_s = mb / parse_s;
+  b.from_chars_baseline_mb_s = mb / base_s;
+  b.parse_to_baseline = base_s / parse_s;
+  b.fk_joint_frames = joint_frames;
+  b.fk_joint_frames_per_s = static_cast<double>(joint_frames) / fk_s;
+  b.humanoid_mapped_files = mapped;
+  b.humanoid_us_per_file = map_s * per_file;
+  b.parse_us_per_file = parse_s * per_file;
+  b.humanoid_to_parse = map_s / parse_s;
+  return b;
+}
+
+nlohmann::ordered_json to_json(const CorpusBench& c) {
+  return {{"files", c.files},
+          {"megabytes", c.megabytes},
+          {"parse_mb_s", c.parse_mb_s},
+          {"from_chars_baseline_mb_s", c.from_chars_baseline_mb_s},
+          {"parse_to_baseline", c.parse_to_baseline},
+          {"fk_joint_frames", c.fk_joint_frames},
+          {"fk_joint_frames_per_s", c.fk_joint_frames_per_s},
+          {"humanoid_mapped_files", c.humanoid_mapped_files},
+          {"humanoid_us_per_file", c.humanoid_us_per_file},
+          {"parse_us_per_file", c.parse_us_per_file},
+          {"humanoid_to_parse", c.humanoid_to_parse}};
+}
+
+std::string to_text(const char* name, const CorpusBench& c) {
+  return printf_text(
+      "%-18s %4d files %7.1f MB  parse %7.1f MB/s  from_chars baseline %7.1f MB/s  ratio %.2f  FK "
+      "%.1f M joint-frames/s  humanoid mapping %.0f us/file (parse %.0f)\n",
+      name, int(c.files), c.megabytes, c.parse_mb_s, c.from_chars_baseline_mb_s,
+      c.parse_to_baseline, c.fk_joint_frames_per_s / 1e6, c.humanoid_us_per_file,
+      c.parse_us_per_file);
 }
 
 Corpus load(const std::vector<std::filesystem::path>& files) {
@@ -115,7 +141,7 @@ Corpus load(const std::vector<std::filesystem::path>& files) {
 
 }  // namespace
 
-nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options) {
+BvhBench bench_bvh(const BvhBenchOptions& options) {
   namespace fs = std::filesystem;
   const fs::path root(options.data_dir);
   const fs::path bandai = root / "bandai-locomotion", cmu = root / "golden" / "cmu_131_01.bvh";
@@ -127,11 +153,23 @@ nlohmann::ordered_json bench_bvh(const BvhBenchOptions& options) {
   for (const auto& e : fs::directory_iterator(bandai))
     if (e.path().extension() == ".bvh") files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  BvhBench b;
+  b.repeats = options.repeats;
+  b.bandai_locomotion = bench_corpus(load(files), options.repeats);
+  b.cmu_131_01 = bench_corpus(load({cmu}), std::max(options.repeats, 20));
+  return b;
+}
+
+nlohmann::ordered_json to_json(const BvhBench& b) {
   return {{"benchmark", "bvh"},
           {"threads", 1},
-          {"repeats", options.repeats},
-          {"bandai_locomotion", bench_corpus(load(files), options.repeats)},
-          {"cmu_131_01", bench_corpus(load({cmu}), std::max(options.repeats, 20))}};
+          {"repeats", b.repeats},
+          {"bandai_locomotion", to_json(b.bandai_locomotion)},
+          {"cmu_131_01", to_json(b.cmu_131_01)}};
+}
+
+std::string to_text(const BvhBench& b) {
+  return to_text("bandai_locomotion", b.bandai_locomotion) + to_text("cmu_131_01", b.cmu_131_01);
 }
 
 }  // namespace strider::bench

@@ -44,7 +44,7 @@ double gemm_gflops(int threads) {
 
 }  // namespace
 
-nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
+NnBench bench_nn(const NnBenchOptions& o) {
   set_threads(o.threads);
   const int D = 73, T = 7, H = 256, N = 240, B = o.batch;
   Rng rng(0);
@@ -132,24 +132,49 @@ nlohmann::ordered_json bench_nn(const NnBenchOptions& o) {
       (r1 + r2 + r3 + dec) + (r1 + 2 * r2 + 2 * r3) + dec;  // decoder: input grad only
   const double roof = gemm_gflops(o.threads);
   set_threads(o.threads);
-  nlohmann::ordered_json r;
-  r["threads"] = o.threads;
-  r["batch"] = B;
-  r["channels"] = D;
-  r["ae_train_step_ms"] = ae_ms;
-  r["reg_train_step_ms"] = reg_ms;
-  r["content_from_path_ms"] = content_ms;
-  r["ae_roundtrip_ms"] = roundtrip_ms;
-  r["style_transfer_ms"] = style_ms;
-  r["style_iters"] = o.style_iterations;
-  r["gemm_gflops"] = roof;
-  r["ae_train_step_gflop"] = ae_flops / 1e9;
-  r["reg_train_step_gflop"] = reg_flops / 1e9;
-  r["ae_train_gflops"] = ae_flops / (ae_ms * 1e6);
-  r["reg_train_gflops"] = reg_flops / (reg_ms * 1e6);
-  r["ae_train_roofline_share"] = ae_flops / (ae_ms * 1e6) / roof;
-  r["reg_train_roofline_share"] = reg_flops / (reg_ms * 1e6) / roof;
+  NnBench r;
+  r.threads = o.threads;
+  r.batch = B;
+  r.channels = D;
+  r.ae_train_step_ms = ae_ms;
+  r.reg_train_step_ms = reg_ms;
+  r.content_from_path_ms = content_ms;
+  r.ae_roundtrip_ms = roundtrip_ms;
+  r.style_transfer_ms = style_ms;
+  r.style_iters = o.style_iterations;
+  r.gemm_gflops = roof;
+  r.ae_train_step_gflop = ae_flops / 1e9;
+  r.reg_train_step_gflop = reg_flops / 1e9;
+  r.ae_train_gflops = ae_flops / (ae_ms * 1e6);
+  r.reg_train_gflops = reg_flops / (reg_ms * 1e6);
+  r.ae_train_roofline_share = ae_flops / (ae_ms * 1e6) / roof;
+  r.reg_train_roofline_share = reg_flops / (reg_ms * 1e6) / roof;
   return r;
+}
+
+nlohmann::ordered_json to_json(const NnBench& b) {
+  return {{"threads", b.threads},
+          {"batch", b.batch},
+          {"channels", b.channels},
+          {"ae_train_step_ms", b.ae_train_step_ms},
+          {"reg_train_step_ms", b.reg_train_step_ms},
+          {"content_from_path_ms", b.content_from_path_ms},
+          {"ae_roundtrip_ms", b.ae_roundtrip_ms},
+          {"style_transfer_ms", b.style_transfer_ms},
+          {"style_iters", b.style_iters},
+          {"gemm_gflops", b.gemm_gflops},
+          {"ae_train_step_gflop", b.ae_train_step_gflop},
+          {"reg_train_step_gflop", b.reg_train_step_gflop},
+          {"ae_train_gflops", b.ae_train_gflops},
+          {"reg_train_gflops", b.reg_train_gflops},
+          {"ae_train_roofline_share", b.ae_train_roofline_share},
+          {"reg_train_roofline_share", b.reg_train_roofline_share}};
+}
+
+std::string to_text(const NnBench& b) {
+  std::string out;
+  for (const auto& [key, value] : to_json(b).items()) out += key + " " + value.dump() + "\n";
+  return out;
 }
 
 }  // namespace strider::bench

@@ -69,9 +69,8 @@ std::vector<double> pose_statistics(const Features& f, int joints) {
 // Foot skate of `s` over the contact frames labelled in `labels` (the measured take's own
 // features, or the reference's), and jerk.
 // Over the first `frames` frames only.
-nlohmann::ordered_json measures(const Seen& s, const Features& labels,
-                                const SkeletonProfile& profile, const MetricsOptions& options,
-                                int frames) {
+MotionMeasures measures(const Seen& s, const Features& labels, const SkeletonProfile& profile,
+                        const MetricsOptions& options, int frames) {
   double skate = 0, jerk = 0;
   int contacts = 0, sliding = 0, jerks = 0;
   frames = std::min(frames, s.frames);
@@ -114,14 +113,14 @@ nlohmann::ordered_json measures(const Seen& s, const Features& labels,
       jerk += length(d) * f3;
       ++jerks;
     }
-  nlohmann::ordered_json r;
-  r["frames"] = frames;
-  r["foot_skate_cm_s"] = contacts ? 100 * skate / contacts : 0.0;
-  r["foot_skate_share"] = contacts ? double(sliding) / contacts : 0.0;
-  r["contact_frames"] = contacts;
-  r["jerk_m_s3"] = jerks ? jerk / jerks : 0.0;
-  r["foot_skate_weighted_cm_s"] = steps ? 100 * weighted / steps : 0.0;
-  r["foot_speed_jump_max_cm_s"] = 100 * jump;
+  MotionMeasures r;
+  r.frames = frames;
+  r.foot_skate_cm_s = contacts ? 100 * skate / contacts : 0.0;
+  r.foot_skate_share = contacts ? double(sliding) / contacts : 0.0;
+  r.contact_frames = contacts;
+  r.jerk_m_s3 = jerks ? jerk / jerks : 0.0;
+  r.foot_skate_weighted_cm_s = steps ? 100 * weighted / steps : 0.0;
+  r.foot_speed_jump_max_cm_s = 100 * jump;
   return r;
 }
 
@@ -133,17 +132,46 @@ static MetricsOptions at_rate(MetricsOptions options, const BvhDocument& referen
   return options;
 }
 
-nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
-                                       const MetricsOptions& given) {
+nlohmann::ordered_json to_json(const MotionMeasures& m) {
+  return {{"frames", m.frames},
+          {"foot_skate_cm_s", m.foot_skate_cm_s},
+          {"foot_skate_share", m.foot_skate_share},
+          {"contact_frames", m.contact_frames},
+          {"jerk_m_s3", m.jerk_m_s3},
+          {"foot_skate_weighted_cm_s", m.foot_skate_weighted_cm_s},
+          {"foot_speed_jump_max_cm_s", m.foot_speed_jump_max_cm_s}};
+}
+
+nlohmann::ordered_json to_json(const MotionComparison& c) {
+  nlohmann::ordered_json by_bone = nlohmann::ordered_json::object();
+  for (const auto& [bone, p99] : c.bone_direction_p99_by_bone_deg) by_bone[bone] = p99;
+  return {{"frames", c.frames},
+          {"fps", c.fps},
+          {"mpjpe_cm", c.mpjpe_cm},
+          {"bone_length_error_cm", c.bone_length_error_cm},
+          {"bone_length_error_relative", c.bone_length_error_relative},
+          {"root_path_error_m", c.root_path_error_m},
+          {"root_path_error_max_m", c.root_path_error_max_m},
+          {"heading_error_deg", c.heading_error_deg},
+          {"heading_error_median_deg", c.heading_error_median_deg},
+          {"pose_statistics_distance", c.pose_statistics_distance},
+          {"bone_direction_p99_deg", c.bone_direction_p99_deg},
+          {"bone_direction_p99_by_bone_deg", by_bone},
+          {"take", to_json(c.take)},
+          {"reference", to_json(c.reference)}};
+}
+
+MotionMeasures motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
+                               const MetricsOptions& given) {
   const MetricsOptions options = at_rate(given, take);
   const Seen s = look(take, profile, options, "measured");
   return measures(s, s.features, profile, options, s.frames);
 }
 
-nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
-                                      const BvhDocument& reference,
-                                      const SkeletonProfile& reference_profile,
-                                      const MetricsOptions& given) {
+MotionComparison compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
+                                const BvhDocument& reference,
+                                const SkeletonProfile& reference_profile,
+                                const MetricsOptions& given) {
   const MetricsOptions options = at_rate(given, reference);
   if (take_profile.joints.size() != reference_profile.joints.size())
     throw std::runtime_error("the take's profile '" + take_profile.name +
@@ -216,30 +244,29 @@ nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonPro
   double heading_mean = 0;
   for (double h : heading) heading_mean += h;
 
-  nlohmann::ordered_json r;
-  r["frames"] = frames;
-  r["fps"] = options.fps;
-  r["mpjpe_cm"] = 100 * mpjpe;
-  r["bone_length_error_cm"] = bones ? 100 * bone / bones : 0.0;
-  r["bone_length_error_relative"] = bones ? bone_relative / bones : 0.0;
-  r["root_path_error_m"] = path / frames;
-  r["root_path_error_max_m"] = path_max;
-  r["heading_error_deg"] = heading_mean / double(heading.size());
-  r["heading_error_median_deg"] = percentile(heading, 0.5);
+  MotionComparison r;
+  r.frames = frames;
+  r.fps = options.fps;
+  r.mpjpe_cm = 100 * mpjpe;
+  r.bone_length_error_cm = bones ? 100 * bone / bones : 0.0;
+  r.bone_length_error_relative = bones ? bone_relative / bones : 0.0;
+  r.root_path_error_m = path / frames;
+  r.root_path_error_max_m = path_max;
+  r.heading_error_deg = heading_mean / double(heading.size());
+  r.heading_error_median_deg = percentile(heading, 0.5);
   const auto sa = pose_statistics(a.features, J), sb = pose_statistics(b.features, J);
   double stats = 0;
   for (std::size_t i = 0; i < sa.size(); ++i) stats += (sa[i] - sb[i]) * (sa[i] - sb[i]);
-  r["pose_statistics_distance"] = std::sqrt(stats);
-  r["bone_direction_p99_deg"] = directions.empty() ? 0.0 : percentile(directions, 0.99);
-  nlohmann::ordered_json per_bone = nlohmann::ordered_json::object();
+  r.pose_statistics_distance = std::sqrt(stats);
+  r.bone_direction_p99_deg = directions.empty() ? 0.0 : percentile(directions, 0.99);
   for (int j = 0; j < J; ++j)
     if (!by_bone[std::size_t(j)].empty())
-      per_bone[take_profile.joints[std::size_t(j)]] = percentile(by_bone[std::size_t(j)], 0.99);
-  r["bone_direction_p99_by_bone_deg"] = per_bone;
+      r.bone_direction_p99_by_bone_deg.emplace_back(take_profile.joints[std::size_t(j)],
+                                                    percentile(by_bone[std::size_t(j)], 0.99));
   // The take's feet are judged on the reference's contact frames: a foot that slides fast
   // would not label itself as planted.
-  r["take"] = measures(a, b.features, take_profile, options, frames);
-  r["reference"] = measures(b, b.features, reference_profile, options, frames);
+  r.take = measures(a, b.features, take_profile, options, frames);
+  r.reference = measures(b, b.features, reference_profile, options, frames);
   return r;
 }
 

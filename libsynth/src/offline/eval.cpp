@@ -7,7 +7,7 @@
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/model.h"
-#include "strider/synth/train.h"
+#include "strider/synth/train_config.h"
 
 namespace strider::synth {
 
@@ -44,8 +44,25 @@ double position_error(const float* predicted, const motion::Window& truth,
 
 }  // namespace
 
-nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::string& clips_path,
-                                      const std::string& profiles_dir, bool all_takes) {
+nlohmann::ordered_json to_json(const ModelEvaluation& e) {
+  nlohmann::ordered_json r;
+  r["model"] = e.model;
+  r["clips"] = e.clips;
+  r["windows"] = e.windows;
+  r["takes"] = e.all_takes ? "all" : "validation";
+  r["files"] = e.files;
+  r["autoencoder_mpjpe_cm"] = e.autoencoder_mpjpe_cm;
+  auto& points = r["autoencoder_mpjpe_by_point_cm"] = nlohmann::ordered_json::object();
+  for (const auto& [point, cm] : e.autoencoder_mpjpe_by_point_cm) points[point] = cm;
+  if (e.regressor_mpjpe_cm) r["regressor_mpjpe_cm"] = *e.regressor_mpjpe_cm;
+  r["mean_pose_mpjpe_cm"] = e.mean_pose_mpjpe_cm;
+  if (e.regressor_to_mean_pose) r["regressor_to_mean_pose"] = *e.regressor_to_mean_pose;
+  if (e.classifier) r["classifier"] = *e.classifier;
+  return r;
+}
+
+ModelEvaluation evaluate_model(const std::string& model_path, const std::string& clips_path,
+                               const std::string& profiles_dir, bool all_takes) {
   const auto model = load_model(model_path, profiles_dir);
   const motion::ClipSet clips = motion::load_clips(clips_path);
   if (clips.channels != model->channels || clips.window % 2 != 0)
@@ -89,26 +106,26 @@ nlohmann::ordered_json evaluate_model(const std::string& model_path, const std::
     }
   }
   const bool has_regressor = ws.regressor.has_value();
-  nlohmann::ordered_json r;
-  r["model"] = model_path;
-  r["clips"] = clips_path;
-  r["windows"] = idx.size();
-  r["takes"] = all_takes ? "all" : "validation";
+  ModelEvaluation r;
+  r.model = model_path;
+  r.clips = clips_path;
+  r.windows = idx.size();
+  r.all_takes = all_takes;
   std::set<std::string> files;
   for (int i : idx) files.insert(clips.labels[std::size_t(i)].file);
-  r["files"] = files;
-  r["autoencoder_mpjpe_cm"] = 100 * ae_sum / n;
+  r.files.assign(files.begin(), files.end());
+  r.autoencoder_mpjpe_cm = 100 * ae_sum / n;
   // Which points the manifold misses (named as the model's own skeleton names them).
-  auto& points = r["autoencoder_mpjpe_by_point_cm"] = nlohmann::ordered_json::object();
   for (int j = 0; j < layout.joints; ++j)
-    points[j < int(model->profile.joints.size()) ? model->profile.joints[std::size_t(j)]
-                                                 : std::to_string(j)] =
-        100 * ae_by_point[std::size_t(j)] / (n / layout.joints);
-  if (has_regressor) r["regressor_mpjpe_cm"] = 100 * reg_sum / n2;
-  r["mean_pose_mpjpe_cm"] = 100 * mean_sum / n3;
-  if (has_regressor) r["regressor_to_mean_pose"] = (reg_sum / n2) / (mean_sum / n3);
+    r.autoencoder_mpjpe_by_point_cm.emplace_back(
+        j < int(model->profile.joints.size()) ? model->profile.joints[std::size_t(j)]
+                                              : std::to_string(j),
+        100 * ae_by_point[std::size_t(j)] / (n / layout.joints));
+  if (has_regressor) r.regressor_mpjpe_cm = 100 * reg_sum / n2;
+  r.mean_pose_mpjpe_cm = 100 * mean_sum / n3;
+  if (has_regressor) r.regressor_to_mean_pose = (reg_sum / n2) / (mean_sum / n3);
   // The classifier's record on the model's held-out takes, as training measured it.
-  if (model->classifier) r["classifier"] = model->classifier->validation;
+  if (model->classifier) r.classifier = model->classifier->validation;
   return r;
 }
 

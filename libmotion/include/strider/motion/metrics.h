@@ -30,6 +30,10 @@
 //    measure of style that does not depend on timing or on the path.
 //  - Root path: the reference points (hips on the floor) of both takes, each from its own start,
 //    mean and largest distance (m); heading: |facing yaw difference|, mean and median (degrees).
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "strider/motion/features.h"
@@ -48,22 +52,56 @@ struct MetricsOptions {
   double skate_limit = 0.10;  // m/s
 };
 
-// Measures of one take alone: {"frames", "foot_skate_cm_s", "foot_skate_share", "contact_frames",
-// "jerk_m_s3", "foot_skate_weighted_cm_s", "foot_speed_jump_max_cm_s"}.
-nlohmann::ordered_json motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
-                                       const MetricsOptions& options = {});
+// The measures of one take alone (motion_measures), or of its feet on a reference's contact
+// frames (MotionComparison::take).
+struct MotionMeasures {
+  int frames = 0;                       // frames measured
+  double foot_skate_cm_s = 0;           // mean horizontal foot speed on contact frames
+  double foot_skate_share = 0;          // share of contact frames faster than skate_limit
+  int contact_frames = 0;               // foot-joint frames labelled as contacts (4 joints)
+  double jerk_m_s3 = 0;                 // mean jerk of the profile joints
+  double foot_skate_weighted_cm_s = 0;  // height-weighted skate over every step
+  double foot_speed_jump_max_cm_s = 0;  // largest step-to-step change of a foot's speed
+};
 
-// `take` against `reference` over their common frames (the shorter of the two at options.fps):
-// {"frames", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
+// {"frames", "foot_skate_cm_s", "foot_skate_share", "contact_frames", "jerk_m_s3",
+// "foot_skate_weighted_cm_s", "foot_speed_jump_max_cm_s"}, in that order (motion-eval TAKE).
+nlohmann::ordered_json to_json(const MotionMeasures& m);
+
+// `take` against `reference` over their common frames (compare_motion).
+struct MotionComparison {
+  int frames = 0;                         // common frames at the rate of comparison
+  double fps = 0;                         // the rate of comparison
+  double mpjpe_cm = 0;                    // root-local profile joints
+  double bone_length_error_cm = 0;        // against the reference's mean bone lengths
+  double bone_length_error_relative = 0;  // the same over each reference length
+  double root_path_error_m = 0, root_path_error_max_m = 0;     // mean, largest
+  double heading_error_deg = 0, heading_error_median_deg = 0;  // mean, median
+  double pose_statistics_distance = 0;  // of the height-divided pose statistics
+  double bone_direction_p99_deg = 0;    // over common frames and profile bones
+  // The same per profile bone that has any frame, keyed by the bone's end point, in profile order.
+  std::vector<std::pair<std::string, double>> bone_direction_p99_by_bone_deg;
+  MotionMeasures take, reference;  // over the common frames, both on the reference's contacts
+};
+
+// {"frames", "fps", "mpjpe_cm", "bone_length_error_cm", "bone_length_error_relative",
 // "root_path_error_m", "root_path_error_max_m", "heading_error_deg", "heading_error_median_deg",
-// "pose_statistics_distance", "bone_direction_p99_deg" (degrees, over frames and profile bones),
-// "bone_direction_p99_by_bone_deg" (the same per bone, keyed by the bone's end point),
-// "take" and "reference": the measures of motion_measures over the common frames, both on the
-// reference's contact frames}.
-// Throws std::runtime_error if either take does not fit its profile or has fewer than 4 frames.
-nlohmann::ordered_json compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
-                                      const BvhDocument& reference,
-                                      const SkeletonProfile& reference_profile,
-                                      const MetricsOptions& options = {});
+// "pose_statistics_distance", "bone_direction_p99_deg", "bone_direction_p99_by_bone_deg" (an
+// object, bone -> degrees), "take", "reference"}, in that order (motion-eval TAKE --reference).
+nlohmann::ordered_json to_json(const MotionComparison& c);
+
+// Measures of one take alone at its own rate (options.fps 0) or options.fps.
+// Throws std::runtime_error if the take does not fit its profile or has fewer than 4 frames.
+MotionMeasures motion_measures(const BvhDocument& take, const SkeletonProfile& profile,
+                               const MetricsOptions& options = {});
+
+// `take` against `reference` over their common frames (the shorter of the two at options.fps,
+// 0: the reference's own rate); the take's feet are measured on the reference's contact frames.
+// Throws std::runtime_error if the profiles have different joint counts, or if either take does
+// not fit its profile or has fewer than 4 frames.
+MotionComparison compare_motion(const BvhDocument& take, const SkeletonProfile& take_profile,
+                                const BvhDocument& reference,
+                                const SkeletonProfile& reference_profile,
+                                const MetricsOptions& options = {});
 
 }  // namespace strider::motion
