@@ -437,3 +437,13 @@ cli_test(motion-render_overlay_png
 cli_test(motion-render_threads_on_png "${render} ${golden}/dataset-2_run_normal_001.bvh --threads 2 -o ${work}/never.png"
   "^error: --threads is for animations: write \\.gif or \\.webp\nexit code: 2\n")
 
+# --describe-config prints the settings' reference without reading a config (motion-train needs
+# --config otherwise), and docs/settings.md is what the four tools print: a setting changed in a
+# schema fails here until scripts/dev/describe-configs.sh has rewritten the page.
+cli_test(motion-train_describe_config "${train} --describe-config"
+  "^## motion-train: the training config\n\n\\| key \\| type \\| range or choices \\| default \\| meaning \\|\n.*\n\\| `seed` \\| integer \\| 0 to 18446744073709551615 \\| `1` \\|.*exit code: 0\n")
+cli_test(motion-synth_describe_config "${synth} --describe-config --alpha 5"
+  "\n\\| `alpha` \\| number \\| 0 to 1e\\+09 \\| `200\\.0` \\|.*\n\\| `constraints\\.weights\\.foot` \\| number .*exit code: 0\n")
+cli_test(settings_reference
+  "BUILD_DIR=${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scripts/dev/describe-configs.sh ${work}/settings.md && diff ${CMAKE_SOURCE_DIR}/docs/settings.md ${work}/settings.md && echo same"
+  "^same\nexit code: 0\n")
