@@ -306,13 +306,16 @@ void check_clip_header(const TensorFile& file, const std::string& path) {
       meta.at("profile_definition").contains("joints") &&
       meta.at("profile_definition").at("joints").is_array())
     joints = int(meta.at("profile_definition").at("joints").size());
-  const int layout = joints >= 1 ? 3 * (joints + 1) + 7 : -1;
+  const int layout = joints >= 1 ? FeatureLayout(joints).channels : -1;
   if (layout > 0 && channels != layout)
     throw fail("clip set channels " + std::to_string(std::int64_t(channels)) +
                " do not match its profile's feature layout: 3 * (" + std::to_string(joints) +
                " joints + 1) + 7 = " + std::to_string(layout));
-  if (layout < 0 && (channels != std::floor(channels) || channels < 13 ||
-                     std::fmod(channels - 7, 3) != 0 || channels > 3 * (10000 + 1) + 7))
+  // Without a profile: any layout of 1 to kMaxLayoutJoints joints.
+  constexpr int kMaxLayoutJoints = 10000;
+  if (layout < 0 && (channels != std::floor(channels) || channels < FeatureLayout(1).channels ||
+                     std::fmod(channels - FeatureLayout::kTrajectoryChannels, 3) != 0 ||
+                     channels > FeatureLayout(kMaxLayoutJoints).channels))
     throw fail("clip set channels " + std::to_string(std::int64_t(channels)) +
                " are not a feature layout 3 * (J + 1) + 7 with J >= 1 joints");
   const auto n = std::int64_t(meta.at("labels").size()), c = std::int64_t(channels),

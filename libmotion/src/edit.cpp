@@ -238,9 +238,8 @@ void scale_nodes(BvhDocument& doc, const std::vector<double>& factors, const std
   double largest = 0;
   for (std::size_t k = 0; k < doc.joints.size(); ++k) {
     const vec3& o = doc.joints[k].offset;
-    largest =
-        std::max({largest, factors[k] * std::abs(o.x), factors[k] * std::abs(o.y),
-                  factors[k] * std::abs(o.z)});
+    largest = std::max({largest, factors[k] * std::abs(o.x), factors[k] * std::abs(o.y),
+                        factors[k] * std::abs(o.z)});
   }
   for (int f = 0; f < doc.frame_count; ++f) {
     const double* row = doc.frame(f);
@@ -321,8 +320,7 @@ BvhDocument smooth_rotations(const BvhDocument& doc, double sigma_frames, double
     std::fill(inlier.begin(), inlier.end(), true);
     average(smooth);
     for (int t = 0; t < N; ++t)
-      deviation[std::size_t(t)] =
-          angle_of(conjugate(smooth[std::size_t(t)]) * q[std::size_t(t)]);
+      deviation[std::size_t(t)] = angle_of(conjugate(smooth[std::size_t(t)]) * q[std::size_t(t)]);
     sorted = deviation;
     std::nth_element(sorted.begin(), sorted.begin() + N / 2, sorted.end());
     const double limit = std::max(outlier_factor * sorted[std::size_t(N / 2)], deg_to_rad(1));
@@ -369,6 +367,92 @@ BvhDocument corrupt(const BvhDocument& doc, const Corruption& c) {
       out.frame(frames[std::size_t(i)])[joint.first_channel + ch] += sign * c.spike_degrees;
     }
   }
+  return out;
+}
+
+quat up_axis_rotation(SignedAxis from, SignedAxis to) {
+  if (from == to) return {};
+  if (from.axis == to.axis) {
+    const int other = from.axis == 0 ? 1 : 0;
+    return quat_from_axis(other, kPi);
+  }
+  const vec3 a = cross(direction(from), direction(to));
+  const double h = std::sqrt(0.5);
+  return {h, a.x * h, a.y * h, a.z * h};
+}
+
+BvhDocument change_up_axis(const BvhDocument& doc, SignedAxis from, SignedAxis to) {
+  BvhDocument out = doc;
+  if (from == to) return out;
+  const quat r = up_axis_rotation(from, to);
+  const quat ri = conjugate(r);
+  // The turn as a signed permutation: axis a goes to axis perm[a] with sign sgn[a].
+  std::array<int, 3> perm{};
+  std::array<double, 3> sgn{};
+  for (int a = 0; a < 3; ++a) {
+    vec3 e;
+    at(e, a) = 1;
+    const vec3 t = rotate(r, e);
+    for (int b = 0; b < 3; ++b)
+      if (std::fabs(at(t, b)) > 0.5) {
+        perm[std::size_t(a)] = b;
+        sgn[std::size_t(a)] = at(t, b) > 0 ? 1 : -1;
+      }
+  }
+  auto turn = [&](vec3 v) {
+    vec3 o;
+    for (int a = 0; a < 3; ++a) at(o, perm[std::size_t(a)]) = sgn[std::size_t(a)] * at(v, a);
+    return o;
+  };
+  for (auto& j : out.joints) j.offset = turn(j.offset);
+  std::vector<std::vector<int>> rot(doc.joints.size());
+  for (std::size_t k = 0; k < doc.joints.size(); ++k) {
+    const BvhJoint& j = doc.joints[k];
+    rot[k] = rotation_channels(j);
+    std::array<bool, 3> pos_axes{};
+    int positions = 0;
+    for (Channel c : j.channels)
+      if (is_position(c)) {
+        pos_axes[std::size_t(axis_of(c))] = true;
+        ++positions;
+      }
+    for (int a = 0; a < 3; ++a)
+      if (pos_axes[std::size_t(a)] && !pos_axes[std::size_t(perm[std::size_t(a)])])
+        throw std::invalid_argument("joint '" + j.name +
+                                    "': its position channels cannot hold the turned values");
+    if (!rot[k].empty() && rot[k].size() != 3)
+      throw std::invalid_argument("joint '" + j.name + "' has " + std::to_string(rot[k].size()) +
+                                  " rotation channels; turning it needs 3");
+  }
+  for (int f = 0; f < doc.frame_count; ++f) {
+    const double* src = doc.frame(f);
+    double* dst = out.frame(f);
+    for (std::size_t k = 0; k < doc.joints.size(); ++k) {
+      const BvhJoint& j = doc.joints[k];
+      if (j.channels.empty()) continue;
+      const Transform t = local_transform(j, src);
+      set_local_translation(out.joints[k], dst, turn(t.translation));
+      if (rot[k].size() == 3)
+        set_local_rotation(out.joints[k], dst, r * t.rotation * ri, f > 0 ? out.frame(f - 1) : src);
+    }
+  }
+  return out;
+}
+
+BvhDocument convert_up_and_units(const BvhDocument& doc, const std::string& source,
+                                 std::optional<SignedAxis> up,
+                                 std::optional<double> metres_per_unit) {
+  if (metres_per_unit && !(*metres_per_unit > 0 && std::isfinite(*metres_per_unit)))
+    throw std::invalid_argument("metres per unit must be positive");
+  HumanoidMap map;
+  try {
+    map = detect_humanoid(doc, source);
+  } catch (const HumanoidError& e) {
+    throw HumanoidError(std::string(e.what()) +
+                        " (--up and --units need the file's own up axis and unit)");
+  }
+  BvhDocument out = up ? change_up_axis(doc, map.up, *up) : doc;
+  if (metres_per_unit) scale_lengths(out, map.metres_per_unit / *metres_per_unit);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "strider/motion/kinematics.h"
+#include "unfused.h"
 
 namespace strider::motion {
 
@@ -69,22 +70,29 @@ vec3 knee_for(vec3 h, vec3 k, vec3 a, double la, double lb) {
   return move <= 2 * miss ? exact : plain + (exact - plain) * (2 * miss / move);
 }
 
-}  // namespace
+// What fit_positions works out once from the skeleton and the profile.
+struct Setup {
+  std::vector<int> map;        // map_profile's
+  std::vector<int> parent_of;  // per point, the nearest real point above (-1: none)
+  int mover = -1;              // the node that carries the translation (-1: none)
+  std::vector<int> mover_to_hips;
+  std::vector<int> solved_at;  // per node, its index in `solved` (-1: not solved)
+  std::vector<Solved> solved;
+  std::vector<int> shin_of;  // per hip node, the index in `solved` of its knee (-1: not a leg)
+};
 
-IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile,
-                       const std::vector<vec3>& targets, int frames, double frame_time) {
+Setup setup_fit(const BvhDocument& skeleton, const SkeletonProfile& profile) {
   const int J = int(profile.joints.size());
-  if (frames < 1 || targets.size() != std::size_t(frames) * J)
-    throw std::invalid_argument("fit_positions: need frames x joints target positions");
-  if (skeleton.frame_count < 1)
-    throw std::invalid_argument("fit_positions: the skeleton has no frame to start from");
-  const auto map = map_profile(profile, skeleton, "the target skeleton");
+  Setup setup;
+  setup.map = map_profile(profile, skeleton, "the target skeleton");
+  const auto& map = setup.map;
   if (profile.is_virtual(0))
     throw std::invalid_argument("fit_positions: the profile's hips must be a joint");
   const int nodes = int(skeleton.joints.size());
   // Points without a joint of their own are not solved for: their children hang from the
   // nearest real point above.
-  std::vector<int> parent_of(static_cast<std::size_t>(J), -1);
+  std::vector<int>& parent_of = setup.parent_of;
+  parent_of.assign(static_cast<std::size_t>(J), -1);
   for (int j = 1; j < J; ++j) {
     int p = profile.parents[std::size_t(j)];
     while (p >= 0 && profile.is_virtual(p)) p = profile.parents[std::size_t(p)];
@@ -94,17 +102,17 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   // Which node carries the translation: nearest the root, with position channels, on the path
   // from the root to the hips (the hips themselves if nothing above has any).
   std::vector<int> to_hips = path_between(skeleton, -1, map[0]);
-  int mover = -1;
+  int& mover = setup.mover;
   for (int n : to_hips)
     if (any_channel(skeleton.joints[std::size_t(n)], is_position)) {
       mover = n;
       break;
     }
-  std::vector<int> mover_to_hips;
-  if (mover >= 0) mover_to_hips = path_between(skeleton, mover, map[0]);
+  if (mover >= 0) setup.mover_to_hips = path_between(skeleton, mover, map[0]);
 
-  std::vector<int> solved_at(static_cast<std::size_t>(nodes), -1);
-  std::vector<Solved> solved;
+  std::vector<int>& solved_at = setup.solved_at;
+  solved_at.assign(static_cast<std::size_t>(nodes), -1);
+  std::vector<Solved>& solved = setup.solved;
   for (int j = 0; j < J; ++j) {
     if (profile.is_virtual(j)) continue;
     Solved s;
@@ -152,7 +160,8 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   // own length, end on the ankle's target (knee_for), so that a foot the targets plant is not
   // moved by the length mismatch of the targets above it.
   // By hip node: the index in `solved` of its knee (-1: not a leg).
-  std::vector<int> shin_of(static_cast<std::size_t>(nodes), -1);
+  std::vector<int>& shin_of = setup.shin_of;
+  shin_of.assign(static_cast<std::size_t>(nodes), -1);
   for (int ankle : {profile.contacts[0], profile.contacts[2]}) {
     const int knee = parent_of[std::size_t(ankle)];
     const int hip = knee >= 0 ? parent_of[std::size_t(knee)] : -1;
@@ -164,6 +173,101 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
         solved[std::size_t(sk)].children[0] == ankle)
       shin_of[std::size_t(map[std::size_t(hip)])] = sk;
   }
+  return setup;
+}
+
+// The world pose of the nodes as frame f is solved, and the aims of one solved joint.
+struct Solve {
+  std::vector<quat> world_rotation;
+  std::vector<vec3> world_position;
+  std::vector<vec3> from, to;
+  double measured = 0;  // profile joints measured so far, over all frames
+  explicit Solve(std::size_t nodes) : world_rotation(nodes), world_position(nodes) {}
+};
+
+// Frame f: the row starts from the skeleton's frame, then each node, parents first, gets the
+// hips' translation (the mover) or the rotation that aims it at its children's targets; the
+// profile joints' errors are added to `result`.
+void solve_frame(const Setup& setup, const BvhDocument& skeleton, const SkeletonProfile& profile,
+                 const std::vector<vec3>& targets, int f, IkResult& result, Solve& state) {
+  const int J = int(profile.joints.size());
+  const int nodes = int(skeleton.joints.size());
+  const auto& map = setup.map;
+  const auto& solved = setup.solved;
+  std::vector<quat>& world_rotation = state.world_rotation;
+  std::vector<vec3>& world_position = state.world_position;
+  std::vector<vec3>& from = state.from;
+  std::vector<vec3>& to = state.to;
+  BvhDocument& out = result.motion;
+  double* row = out.frame(f);
+  const double* source = skeleton.frame(std::min(f, skeleton.frame_count - 1));
+  std::copy(source, source + skeleton.channel_count, row);
+  const double* previous = f > 0 ? out.frame(f - 1) : source;
+  const vec3* target = targets.data() + std::size_t(f) * J;
+  auto goal = [&](int j) { return to_file_coordinates(profile, target[j]); };
+
+  for (int n = 0; n < nodes; ++n) {
+    const BvhJoint& joint = skeleton.joints[std::size_t(n)];
+    const int parent = joint.parent;
+    const quat parent_rotation = parent >= 0 ? world_rotation[std::size_t(parent)] : quat{};
+    const vec3 parent_position = parent >= 0 ? world_position[std::size_t(parent)] : vec3{};
+    Transform local = local_transform(joint, row);
+    if (n == setup.mover) {
+      // p_hips = P_parent + G_parent (t + R_local reach), solved for t.
+      const vec3 below =
+          rotate(local.rotation, reach(skeleton, setup.mover_to_hips, row).translation);
+      local.translation = rotate(conjugate(parent_rotation), goal(0) - parent_position) - below;
+      set_local_translation(joint, row, local.translation);
+      local = local_transform(joint, row);
+    }
+    world_position[std::size_t(n)] = parent_position + rotate(parent_rotation, local.translation);
+    quat world = parent_rotation * local.rotation;
+    if (const int s = setup.solved_at[std::size_t(n)]; s >= 0) {
+      const Solved& sv = solved[std::size_t(s)];
+      from.clear();
+      to.clear();
+      for (std::size_t k = 0; k < sv.children.size(); ++k) {
+        const vec3 v = rotate(world, reach(skeleton, sv.paths[k], row).translation);
+        vec3 aim = goal(sv.children[k]);
+        if (const int shin = setup.shin_of[std::size_t(n)]; shin >= 0) {
+          const Solved& lower = solved[std::size_t(shin)];
+          aim = knee_for(world_position[std::size_t(n)], aim, goal(lower.children[0]), length(v),
+                         length(reach(skeleton, lower.paths[0], row).translation));
+        }
+        const vec3 d = aim - world_position[std::size_t(n)];
+        const double nd = length(d);
+        from.push_back(v);
+        to.push_back(nd > 1e-12 ? d * (length(v) / nd) : v);
+      }
+      const quat turn =
+          from.size() == 1 ? rotation_between(from[0], to[0]) : best_fit_rotation(from, to, 1e-3);
+      world = normalize(unfused_product(turn, world));
+      set_local_rotation(joint, row, unfused_product(conjugate(parent_rotation), world), previous);
+      world =
+          parent_rotation * local_transform(joint, row).rotation;  // as written, to the last bit
+    }
+    world_rotation[std::size_t(n)] = world;
+  }
+  for (int j = 0; j < J; ++j) {
+    if (profile.is_virtual(j)) continue;
+    const double e = length(world_position[std::size_t(map[std::size_t(j)])] - goal(j)) *
+                     profile.metres_per_unit;
+    result.mean_error_m += e;
+    result.max_error_m = std::max(result.max_error_m, e);
+    ++state.measured;
+  }
+}
+
+}  // namespace
+
+IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profile,
+                       const std::vector<vec3>& targets, int frames, double frame_time) {
+  const int J = int(profile.joints.size());
+  if (frames < 1 || targets.size() != std::size_t(frames) * J)
+    throw std::invalid_argument("fit_positions: need frames x joints target positions");
+  if (skeleton.frame_count < 1)
+    throw std::invalid_argument("fit_positions: the skeleton has no frame to start from");
+  const Setup setup = setup_fit(skeleton, profile);
 
   IkResult result;
   BvhDocument& out = result.motion;
@@ -171,69 +275,9 @@ IkResult fit_positions(const BvhDocument& skeleton, const SkeletonProfile& profi
   out.frame_count = frames;
   out.frame_time = frame_time;
   out.motion.assign(std::size_t(frames) * skeleton.channel_count, 0.0);
-  std::vector<quat> world_rotation(static_cast<std::size_t>(nodes));
-  std::vector<vec3> world_position(static_cast<std::size_t>(nodes));
-  std::vector<vec3> from, to;
-  double measured = 0;
-  for (int f = 0; f < frames; ++f) {
-    double* row = out.frame(f);
-    const double* source = skeleton.frame(std::min(f, skeleton.frame_count - 1));
-    std::copy(source, source + skeleton.channel_count, row);
-    const double* previous = f > 0 ? out.frame(f - 1) : source;
-    const vec3* target = targets.data() + std::size_t(f) * J;
-    auto goal = [&](int j) { return to_file_coordinates(profile, target[j]); };
-
-    for (int n = 0; n < nodes; ++n) {
-      const BvhJoint& joint = skeleton.joints[std::size_t(n)];
-      const int parent = joint.parent;
-      const quat parent_rotation = parent >= 0 ? world_rotation[std::size_t(parent)] : quat{};
-      const vec3 parent_position = parent >= 0 ? world_position[std::size_t(parent)] : vec3{};
-      Transform local = local_transform(joint, row);
-      if (n == mover) {
-        // p_hips = P_parent + G_parent (t + R_local reach), solved for t.
-        const vec3 below = rotate(local.rotation, reach(skeleton, mover_to_hips, row).translation);
-        local.translation = rotate(conjugate(parent_rotation), goal(0) - parent_position) - below;
-        set_local_translation(joint, row, local.translation);
-        local = local_transform(joint, row);
-      }
-      world_position[std::size_t(n)] = parent_position + rotate(parent_rotation, local.translation);
-      quat world = parent_rotation * local.rotation;
-      if (const int s = solved_at[std::size_t(n)]; s >= 0) {
-        const Solved& sv = solved[std::size_t(s)];
-        from.clear();
-        to.clear();
-        for (std::size_t k = 0; k < sv.children.size(); ++k) {
-          const vec3 v = rotate(world, reach(skeleton, sv.paths[k], row).translation);
-          vec3 aim = goal(sv.children[k]);
-          if (const int shin = shin_of[std::size_t(n)]; shin >= 0) {
-            const Solved& lower = solved[std::size_t(shin)];
-            aim = knee_for(world_position[std::size_t(n)], aim, goal(lower.children[0]), length(v),
-                           length(reach(skeleton, lower.paths[0], row).translation));
-          }
-          const vec3 d = aim - world_position[std::size_t(n)];
-          const double nd = length(d);
-          from.push_back(v);
-          to.push_back(nd > 1e-12 ? d * (length(v) / nd) : v);
-        }
-        const quat turn =
-            from.size() == 1 ? rotation_between(from[0], to[0]) : best_fit_rotation(from, to, 1e-3);
-        world = normalize(turn * world);
-        set_local_rotation(joint, row, conjugate(parent_rotation) * world, previous);
-        world =
-            parent_rotation * local_transform(joint, row).rotation;  // as written, to the last bit
-      }
-      world_rotation[std::size_t(n)] = world;
-    }
-    for (int j = 0; j < J; ++j) {
-      if (profile.is_virtual(j)) continue;
-      const double e = length(world_position[std::size_t(map[std::size_t(j)])] - goal(j)) *
-                       profile.metres_per_unit;
-      result.mean_error_m += e;
-      result.max_error_m = std::max(result.max_error_m, e);
-      ++measured;
-    }
-  }
-  result.mean_error_m /= std::max(measured, 1.0);
+  Solve state(skeleton.joints.size());
+  for (int f = 0; f < frames; ++f) solve_frame(setup, skeleton, profile, targets, f, result, state);
+  result.mean_error_m /= std::max(state.measured, 1.0);
   return result;
 }
 

@@ -1,15 +1,28 @@
-// The profile of any humanoid skeleton from its mapping (features.h humanoid_profile).
+// Skeleton profiles (profile.h): reading and writing them, seeing a document through one, the
+// profile of any humanoid skeleton from its mapping, and the choice of a take's profile.
+#include "strider/motion/profile.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 
-#include "strider/motion/features.h"
+#include "strider/common/fileio.h"
+#include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 
 namespace strider::motion {
 
 namespace {
+
+int index_of(const std::vector<std::string>& names, const std::string& name) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return int(i);
+  return -1;
+}
 
 // Where a point the skeleton lacks sits on a typical body, as shares of the leg length (hip
 // socket to ankle) or of the distance between two joints. Conventions differ widely (e.g. a
@@ -57,7 +70,8 @@ std::vector<int> torso_joints(const BvhDocument& doc, const std::vector<vec3>& p
     if (along[i] - before > 1e-3 * total) candidates.push_back(int(i));
   }
   // A place on the head itself is no torso point either.
-  while (!candidates.empty() && along.back() - along[std::size_t(candidates.back())] <= 1e-3 * total)
+  while (!candidates.empty() &&
+         along.back() - along[std::size_t(candidates.back())] <= 1e-3 * total)
     candidates.pop_back();
   // The chest point carries the clavicles: it must be above both arms' chains.
   auto above_arms = [&](std::size_t i) {
@@ -87,7 +101,194 @@ std::vector<int> torso_joints(const BvhDocument& doc, const std::vector<vec3>& p
           chain[std::size_t(candidates[pick[2]])]};
 }
 
+bool is_json_path(const std::string& name) {
+  return name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
+}
+
+bool has_joints(const SkeletonProfile& profile, const BvhDocument& doc) {
+  try {
+    map_profile(profile, doc, "");
+    return true;
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+}
+
 }  // namespace
+
+SkeletonProfile profile_from_json(const nlohmann::json& j, const std::string& source) {
+  auto fail = [&](const std::string& what) { return std::runtime_error(source + ": " + what); };
+  SkeletonProfile p;
+  try {
+    p.name = j.at("name").get<std::string>();
+    p.metres_per_unit = j.at("metres_per_unit").get<double>();
+    if (j.contains("up")) {
+      try {
+        p.up = signed_axis_from_string(j.at("up").get<std::string>());
+      } catch (const std::invalid_argument& e) {
+        throw fail(std::string("up: ") + e.what());
+      }
+    }
+    bool anchored = false;
+    for (const auto& entry : j.at("joints")) anchored = anchored || entry.size() > 2;
+    for (const auto& entry : j.at("joints")) {
+      const auto name = entry.at(0).get<std::string>();
+      if (entry.size() != 2 && entry.size() != 4)
+        throw fail("joint '" + name +
+                   "': an entry is [name, parent] or [name, parent, anchor, "
+                   "[x, y, z]]");
+      if (anchored) {
+        const bool own = entry.size() == 2;
+        p.anchors.push_back(own ? name : entry.at(2).get<std::string>());
+        const auto o = own ? std::vector<double>{0, 0, 0} : entry.at(3).get<std::vector<double>>();
+        if (o.size() != 3 || !std::isfinite(o[0]) || !std::isfinite(o[1]) || !std::isfinite(o[2]))
+          throw fail("joint '" + name + "': the offset must be three finite numbers");
+        p.offsets.push_back({o[0], o[1], o[2]});
+      }
+      if (index_of(p.joints, name) >= 0) throw fail("joint '" + name + "' listed twice");
+      int parent = -1;
+      if (!entry.at(1).is_null()) {
+        parent = index_of(p.joints, entry.at(1).get<std::string>());
+        if (parent < 0)
+          throw fail("parent '" + entry.at(1).get<std::string>() + "' of '" + name +
+                     "' must be listed before it");
+      } else if (!p.joints.empty()) {
+        throw fail("only the first joint may have no parent ('" + name + "')");
+      }
+      p.joints.push_back(name);
+      p.parents.push_back(parent);
+    }
+    auto joint = [&](const std::string& name) {
+      const int i = index_of(p.joints, name);
+      if (i < 0) throw fail("'" + name + "' is not one of the profile's joints");
+      return i;
+    };
+    const auto contacts = j.at("contacts").get<std::vector<std::string>>();
+    if (contacts.size() != 4)
+      throw fail("'contacts' must name left ankle, left toe, right ankle, right toe");
+    for (int i = 0; i < 4; ++i) p.contacts[std::size_t(i)] = joint(contacts[std::size_t(i)]);
+    const auto& facing = j.at("facing");
+    p.left_hip = joint(facing.at("left_hip").get<std::string>());
+    p.right_hip = joint(facing.at("right_hip").get<std::string>());
+    p.left_shoulder = joint(facing.at("left_shoulder").get<std::string>());
+    p.right_shoulder = joint(facing.at("right_shoulder").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw fail(std::string("bad skeleton profile: ") + e.what());
+  }
+  if (p.joints.empty()) throw fail("the profile lists no joints");
+  if (!(p.metres_per_unit > 0)) throw fail("metres_per_unit must be positive");
+  return p;
+}
+
+SkeletonProfile load_profile(const std::string& path) {
+  return profile_from_json(read_json_object(path, "the skeleton profile"), path);
+}
+
+nlohmann::ordered_json profile_to_json(const SkeletonProfile& p) {
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < p.joints.size(); ++i) {
+    nlohmann::ordered_json entry = {
+        p.joints[i], p.parents[i] < 0
+                         ? nlohmann::ordered_json()
+                         : nlohmann::ordered_json(p.joints[std::size_t(p.parents[i])])};
+    if (p.is_virtual(int(i)))
+      entry.insert(
+          entry.end(),
+          {nlohmann::ordered_json(p.anchors[i]),
+           nlohmann::ordered_json::array({p.offsets[i].x, p.offsets[i].y, p.offsets[i].z})});
+    joints.push_back(entry);
+  }
+  nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+  for (int c : p.contacts) contacts.push_back(p.joints[std::size_t(c)]);
+  nlohmann::ordered_json out = {{"name", p.name}, {"metres_per_unit", p.metres_per_unit}};
+  if (!(p.up == SignedAxis{1, 1})) out["up"] = to_string(p.up);
+  out.update(
+      nlohmann::ordered_json{{"joints", joints},
+                             {"contacts", contacts},
+                             {"facing",
+                              {{"left_hip", p.joints[std::size_t(p.left_hip)]},
+                               {"right_hip", p.joints[std::size_t(p.right_hip)]},
+                               {"left_shoulder", p.joints[std::size_t(p.left_shoulder)]},
+                               {"right_shoulder", p.joints[std::size_t(p.right_shoulder)]}}}});
+  return out;
+}
+
+std::vector<int> map_profile(const SkeletonProfile& profile, const BvhDocument& doc,
+                             const std::string& source) {
+  std::vector<int> map;
+  std::string missing;
+  for (int j = 0; j < int(profile.joints.size()); ++j) {
+    const std::string& name = profile.anchor(j);
+    const int i = doc.find_joint(name);
+    if (i < 0 || doc.joints[std::size_t(i)].end_site)
+      missing += (missing.empty() ? "" : ", ") + name;
+    map.push_back(i);
+  }
+  if (!missing.empty())
+    throw std::runtime_error(source + ": does not fit skeleton profile '" + profile.name +
+                             "': no joint " + missing);
+  return map;
+}
+
+std::vector<vec3> profile_positions(const BvhDocument& doc, const SkeletonProfile& profile,
+                                    const std::vector<int>& joint_map, double scale) {
+  const int J = int(profile.joints.size()), T = doc.frame_count;
+  const auto world = forward_kinematics(doc);
+  const quat up = up_axis_rotation(profile.up, {1, 1});
+  const double metres = profile.metres_per_unit * scale;
+  std::vector<vec3> p(std::size_t(T) * J);
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < J; ++j) {
+      const int n = joint_map[std::size_t(j)];
+      vec3 x = world.positions_at(t)[n];
+      if (profile.is_virtual(j))
+        x = x + rotate(world.rotations_at(t)[n], profile.offsets[std::size_t(j)]);
+      p[std::size_t(t) * J + j] = rotate(up, x) * metres;
+    }
+  return p;
+}
+
+vec3 to_file_coordinates(const SkeletonProfile& profile, vec3 feature_point) {
+  return rotate(conjugate(up_axis_rotation(profile.up, {1, 1})), feature_point) *
+         (1 / (profile.metres_per_unit * profile.body_scale));
+}
+
+double leg_length_m(const BvhDocument& doc, const SkeletonProfile& profile,
+                    const std::vector<int>& joint_map) {
+  if (doc.frame_count == 0) throw std::runtime_error("leg length: the take has no frames");
+  const auto p = profile_positions(trim(doc, 0, 1), profile, joint_map, 1);
+  double sum = 0;
+  for (int side : {0, 2}) {
+    const int ankle = profile.contacts[std::size_t(side)];
+    const int knee = profile.parents[std::size_t(ankle)];
+    const int hip = knee >= 0 ? profile.parents[std::size_t(knee)] : -1;
+    if (hip < 0) throw std::runtime_error("leg length: the profile's ankles have no hip above");
+    sum += length(p[std::size_t(hip)] - p[std::size_t(knee)]) +
+           length(p[std::size_t(knee)] - p[std::size_t(ankle)]);
+  }
+  if (!(sum > 0) || !std::isfinite(sum))
+    throw std::runtime_error("leg length: the legs have no length in the first frame");
+  return sum / 2;
+}
+
+std::vector<std::pair<int, int>> profile_mirror_pairs(const SkeletonProfile& profile) {
+  std::vector<std::pair<int, int>> pairs;
+  if (profile.joints.size() == kSharedPoints) {
+    // The shared order: left arm 5-8 and right arm 9-12, left leg 13-16 and right leg 17-20.
+    for (int k = 0; k < 4; ++k) pairs.emplace_back(5 + k, 9 + k);
+    for (int k = 0; k < 4; ++k) pairs.emplace_back(13 + k, 17 + k);
+    return pairs;
+  }
+  for (std::size_t i = 0; i < profile.joints.size(); ++i)
+    for (const auto& candidate : counterpart_names(profile.joints[i])) {
+      const int k = index_of(profile.joints, candidate);
+      if (k > int(i)) {
+        pairs.emplace_back(int(i), k);
+        break;
+      }
+    }
+  return pairs;
+}
 
 SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
                                  const std::string& source) {
@@ -118,9 +319,10 @@ SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
   // Where the mapping names a spine, a chest and a neck, the torso's points are the joints at
   // the places of kTorsoShares along the spine, whatever their names.
   const bool torso_mapped = node(Bone::Spine) >= 0 && node(chest) >= 0 && node(Bone::Neck) >= 0;
-  if (const auto t = torso_mapped ? torso_joints(doc, position, node(Bone::Hips), node(Bone::Head),
-                                                 {node(Bone::LeftUpperArm), node(Bone::RightUpperArm)})
-                                  : std::vector<int>{};
+  if (const auto t = torso_mapped
+                         ? torso_joints(doc, position, node(Bone::Hips), node(Bone::Head),
+                                        {node(Bone::LeftUpperArm), node(Bone::RightUpperArm)})
+                         : std::vector<int>{};
       !t.empty()) {
     bones[static_cast<std::size_t>(Bone::Spine)] = t[0];
     bones[static_cast<std::size_t>(Bone::Chest)] = t[1];
@@ -193,6 +395,88 @@ SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
   }
   if (!any_virtual) p.anchors.clear(), p.offsets.clear();
   return p;
+}
+
+SkeletonProfile resolve_profile(const std::string& name_or_path, const std::string& profiles_dir) {
+  const bool is_path = name_or_path.find('/') != std::string::npos || is_json_path(name_or_path);
+  return load_profile(is_path ? name_or_path : profiles_dir + "/" + name_or_path + ".json");
+}
+
+SkeletonProfile detect_profile(const BvhDocument& doc, const std::string& source,
+                               const std::string& profiles_dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> paths;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(profiles_dir, ec))
+    if (e.path().extension() == ".json") paths.push_back(e.path().string());
+  if (ec)
+    throw std::runtime_error(profiles_dir + ": cannot list the skeleton profiles: " + ec.message());
+  std::sort(paths.begin(), paths.end());
+  std::string why;
+  for (const auto& p : paths) {
+    const auto profile = load_profile(p);
+    try {
+      map_profile(profile, doc, source);
+      return profile;
+    } catch (const std::runtime_error& e) {
+      why += std::string("\n  ") + e.what();
+    }
+  }
+  throw std::runtime_error(source + ": fits no skeleton profile in " + profiles_dir +
+                           " (use --skeleton FILE.json):" + why);
+}
+
+double body_scale_of(const BvhDocument& doc, const SkeletonProfile& profile,
+                     const std::vector<int>& joint_map, double canonical_leg_length_m) {
+  return canonical_leg_length_m > 0 ? canonical_leg_length_m / leg_length_m(doc, profile, joint_map)
+                                    : 1.0;
+}
+
+SkeletonProfile profile_for_doc(const BvhDocument& doc, const std::string& source,
+                                const SkeletonChoice& choice) {
+  SkeletonProfile profile;
+  bool measured = false;  // unit and up axis from the document, not from the profile
+  if (!choice.name_or_file.empty()) {
+    const std::string& given = choice.name_or_file;
+    const auto file =
+        is_json_path(given) ? read_json_object(given, "the skeleton profile") : nlohmann::json();
+    if (file.contains("bones")) {  // a humanoid mapping, else a profile
+      profile = humanoid_profile(apply_mapping(doc, file, given), doc, source);
+    } else {
+      profile = file.is_object() ? profile_from_json(file, given)
+                                 : resolve_profile(given, choice.profiles_dir);
+      map_profile(profile, doc, source);
+    }
+  } else {
+    std::optional<HumanoidMap> map;
+    std::string why;
+    try {
+      map = detect_humanoid(doc, source);
+    } catch (const HumanoidError& e) {
+      why = e.what();
+    }
+    if (choice.preferred && has_joints(*choice.preferred, doc)) {
+      profile = *choice.preferred;
+      measured = true;
+    } else {
+      try {
+        profile = detect_profile(doc, source, choice.profiles_dir);
+        measured = true;
+      } catch (const std::runtime_error& e) {
+        if (!map) throw HumanoidError(why + "; and " + e.what());
+        profile = humanoid_profile(*map, doc, source);
+      }
+    }
+    if (measured && map) {
+      profile.up = map->up;
+      profile.metres_per_unit = map->metres_per_unit;
+    }
+  }
+  profile.body_scale = 1;
+  if (choice.canonical_leg_length_m > 0)
+    profile.body_scale = body_scale_of(doc, profile, map_profile(profile, doc, source),
+                                       choice.canonical_leg_length_m);
+  return profile;
 }
 
 }  // namespace strider::motion

@@ -137,26 +137,4 @@ HumanoidMapJson humanoid_map_from_json(const nlohmann::json& j, const std::strin
 HumanoidMap apply_mapping(const BvhDocument& doc, const nlohmann::json& mapping,
                           const std::string& source);
 
-// The rotation taking direction `from` onto `to` that change_up_axis uses: none when equal, a
-// quarter turn about from x to when perpendicular, a half turn about the lowest-numbered
-// other axis when opposite.
-quat up_axis_rotation(SignedAxis from, SignedAxis to);
-
-// The same motion in coordinates where `to` is up instead of `from`: every OFFSET (End Sites
-// too) and position channel is turned by up_axis_rotation, every joint's rotation is conjugated
-// by it, and the channel layout stays as it was (rotations are re-expressed in each joint's own
-// Euler order, continuous from frame to frame). Offsets and positions change exactly (the turn
-// permutes and negates coordinates); angles to within rounding, and the world positions are
-// the turned ones. Throws std::invalid_argument if a joint's position channels or a joint with
-// one or two rotation channels cannot hold the turned values.
-BvhDocument change_up_axis(const BvhDocument& doc, SignedAxis from, SignedAxis to);
-
-// bvh-edit --up / --units: the document turned to the up axis `up` (change_up_axis) and scaled
-// to `metres_per_unit` metres per file unit (scale_lengths), each only where given, from the
-// up axis and unit that detect_humanoid finds in it. Throws HumanoidError naming `source` if
-// the file is not a humanoid, std::invalid_argument as change_up_axis or for a unit <= 0.
-BvhDocument convert_up_and_units(const BvhDocument& doc, const std::string& source,
-                                 std::optional<SignedAxis> up,
-                                 std::optional<double> metres_per_unit);
-
 }  // namespace strider::motion

@@ -21,7 +21,7 @@
 // rest, which unlike turning from the previous frame does not drift over a long take).
 #include <vector>
 
-#include "strider/motion/features.h"
+#include "strider/motion/profile.h"
 
 namespace strider::motion {
 
@@ -33,7 +33,7 @@ struct IkResult {
 // `skeleton` gives the joint tree, OFFSETs, channel layout and source values: output frame f
 // starts from its frame min(f, frame_count - 1) (one rest frame is enough). `targets` holds
 // frames x J positions of the profile's points in the features' frame (metres, Y up, scaled by
-// profile.body_scale: profile_positions of features.h), J = profile.joints.size(). Points
+// profile.body_scale: profile_positions of profile.h), J = profile.joints.size(). Points
 // without a joint of their own (SkeletonProfile::is_virtual) are not fitted; the errors are
 // in metres of the file's own scale.
 // The result has `frames` frames of `frame_time` seconds. Throws std::runtime_error if the
