@@ -294,7 +294,7 @@ SkeletonProfile humanoid_profile(const HumanoidMap& map, const BvhDocument& doc,
                                  const std::string& source) {
   auto bones = resolve_bones(map, doc, source);
   auto node = [&](Bone b) { return bones[static_cast<std::size_t>(b)]; };
-  // The shared order of the 21 points (features.h), by role; the chest point is the upper
+  // The shared order of the 21 points (profile.h), by role; the chest point is the upper
   // chest where there is one.
   const Bone chest = node(Bone::UpperChest) >= 0 ? Bone::UpperChest : Bone::Chest;
   const std::array<Bone, kSharedPoints> roles = {

@@ -73,7 +73,7 @@ struct ClipLabel {
   std::string style;    // e.g. "elderly"
   int start = 0;        // first feature row of the take
   bool mirrored = false;
-  int proportions = 0;  // 0: the take's own bone lengths; k: its k-th varied copy (prep.h)
+  int proportions = 0;  // 0: the take's own bone lengths; k: its k-th varied copy (augment.h)
 };
 
 // A prepared data set: windows in the network's layout with masks, labels and normalisation.
