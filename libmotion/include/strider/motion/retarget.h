@@ -2,8 +2,8 @@
 // Retargeting (docs/design.md §12): one take's motion on another humanoid skeleton, written with
 // the target's hierarchy, offsets, names, channel layout, unit and up axis.
 //
-// Both skeletons are seen through their humanoid mappings (humanoid.h). Source world
-// coordinates are turned onto the target's up axis (up_axis_rotation) and scaled to its unit.
+// Both skeletons are seen through their humanoid mappings (humanoid.h). Source world coordinates
+// are turned onto the target's up axis (up_axis_rotation, edit.h) and scaled to its unit.
 // Per frame, parents first, every mapped target bone gets the world rotation of its source bone
 // (the change from the source's rest, carried over), first turned so that the target's rest
 // bone direction (towards the next mapped bone) lies on the source's rest direction and the
