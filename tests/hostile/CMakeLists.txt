@@ -1,11 +1,7 @@
 # Reliability under hostile use: the mechanisms (Catch2) and the table of hostile command lines
 # (run.sh over cases.txt, one CTest test per tool).
-add_executable(strider_reliability_tests ${CMAKE_SOURCE_DIR}/tests/motion/main.cpp
-  test_reliability.cpp)
-target_link_libraries(strider_reliability_tests PRIVATE strider_synth Catch2::Catch2
-  strider_warnings)
-target_compile_definitions(strider_reliability_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
-  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(strider_reliability_tests test_reliability.cpp)
+target_link_libraries(strider_reliability_tests PRIVATE strider_synth strider_test_support)
 target_compile_options(strider_reliability_tests PRIVATE -Wno-maybe-uninitialized)
 catch_discover_tests(strider_reliability_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "reliability."
   PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")

@@ -12,7 +12,6 @@
 #include <fstream>
 #include <thread>
 
-#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/bvh.h"
 #include "strider/motion/edit.h"
@@ -20,6 +19,7 @@
 #include "strider/motion/prep.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/hidden.h"
+#include "support/test_data.h"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "strider/motion/bvh.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;

@@ -2,7 +2,7 @@
 
 #include "strider/motion/dataset.h"
 #include "strider/motion/edit.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -27,14 +27,16 @@ TEST_CASE("windows of 240 every 120 cover the take, padding repeats the edge wit
   double real = 0;
   for (float m : w.back().mask) real += m;
   CHECK(real == 226);
-  const int root = 66;
+  const auto layout = FeatureLayout::of_channels(f.channels);
+  const int pose = layout.position(0) + 2;  // a joint's z, which padding repeats
   const auto& last = w.back();
   for (int t = 226; t < 240; ++t) {
-    CHECK(last.values[std::size_t(root) * 240 + t] == 0.f);      // no root velocity in padding
-    CHECK(last.values[std::size_t(root + 2) * 240 + t] == 0.f);  // no turning
-    CHECK(last.values[std::size_t(5) * 240 + t] == float(f.row(825)[5]));  // pose repeats the edge
+    for (int c : {layout.root_vx(), layout.root_vz(), layout.turning()})
+      CHECK(last.values[std::size_t(c) * 240 + t] == 0.f);  // no root motion in padding
+    CHECK(last.values[std::size_t(pose) * 240 + t] == float(f.row(825)[pose]));
   }
-  for (int c = 0; c < 73; ++c) CHECK(w[1].values[std::size_t(c) * 240 + 7] == float(f.row(127)[c]));
+  for (int c = 0; c < layout.channels; ++c)
+    CHECK(w[1].values[std::size_t(c) * 240 + 7] == float(f.row(127)[c]));
   const auto short_take = walk_features("dataset-2_run_normal_001.bvh");  // 134 rows
   const auto one = make_windows(short_take, 0);
   REQUIRE(one.size() == 1);
@@ -49,11 +51,12 @@ TEST_CASE("normalisation: shared position std, own root stds, contacts 0.5/0.5, 
   const auto more = make_windows(walk_features("dataset-2_walk-turn-left_normal_001.bvh"), 1);
   windows.insert(windows.end(), more.begin(), more.end());
   const auto n = compute_normalisation(windows);
-  for (int c = 1; c < 66; ++c) CHECK(n.std[std::size_t(c)] == n.std[0]);
+  const auto layout = FeatureLayout::of_channels(windows[0].channels);
+  for (int c = layout.positions + 1; c < layout.root; ++c) CHECK(n.std[std::size_t(c)] == n.std[0]);
   CHECK(n.std[0] > 0.03);
   CHECK(n.std[0] < 0.5);  // metres
-  CHECK(n.std[66] != n.std[67]);
-  for (int c = 69; c < 73; ++c) {
+  CHECK(n.std[std::size_t(layout.root_vx())] != n.std[std::size_t(layout.root_vz())]);
+  for (int c = layout.contacts; c < layout.channels; ++c) {
     CHECK(n.mean[std::size_t(c)] == 0.5);
     CHECK(n.std[std::size_t(c)] == 0.5);
   }
@@ -130,10 +133,10 @@ TEST_CASE("corrupt_window: the take's corruption as the features see it", "[data
     for (int t = 0; t < 240; ++t) {
       double largest = 0;
       for (int j = 1; j < 21; ++j)
-        largest = std::max(largest, direction_change_deg(point_at(clean, parents[std::size_t(j)], t),
-                                                         point_at(clean, j, t),
-                                                         point_at(w, parents[std::size_t(j)], t),
-                                                         point_at(w, j, t)));
+        largest = std::max(
+            largest,
+            direction_change_deg(point_at(clean, parents[std::size_t(j)], t), point_at(clean, j, t),
+                                 point_at(w, parents[std::size_t(j)], t), point_at(w, j, t)));
       if (largest > 1e-3) {
         ++frames;
         CHECK(largest > 20);

@@ -2,18 +2,13 @@
 
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
 
 namespace {
 BvhDocument golden(const char* name) { return read_bvh_file(test::golden(name).string()); }
-double max_distance(const vec3* a, const vec3* b, int n) {
-  double d = 0;
-  for (int i = 0; i < n; ++i) d = std::max(d, length(a[i] - b[i]));
-  return d;
-}
 }  // namespace
 
 TEST_CASE("trim keeps exactly the requested frames", "[edit]") {
@@ -156,7 +151,6 @@ TEST_CASE("scale_lengths scales every world position", "[edit][data]") {
   for (std::size_t i = 0; i < before.positions.size(); ++i)
     worst = std::max(worst, length(after.positions[i] - before.positions[i] * 0.01));
   CHECK(worst < 1e-9);
-  (void)max_distance;
 }
 
 TEST_CASE("corruption: noise and spikes on non-root rotation channels only, unless asked",
@@ -241,10 +235,12 @@ TEST_CASE("smooth_rotations drops a spike, shrinks noise and keeps positions", "
     std::copy(take.frame(middle), take.frame(middle) + take.channel_count, held.frame(f));
   BvhDocument spiked = held;
   const std::size_t knee = std::size_t(take.find_joint("LowerLeg_L"));
-  for (int c : rotation_channels(take.joints[knee])) spiked.frame(40)[take.joints[knee].first_channel + c] += 30;
+  for (int c : rotation_channels(take.joints[knee]))
+    spiked.frame(40)[take.joints[knee].first_channel + c] += 30;
   const auto smoothed = smooth_rotations(spiked, 6);
   for (int f = 0; f < take.frame_count; ++f)
-    for (std::size_t j = 0; j < take.joints.size(); ++j) REQUIRE(apart(smoothed, held, f, j) < 1e-6);
+    for (std::size_t j = 0; j < take.joints.size(); ++j)
+      REQUIRE(apart(smoothed, held, f, j) < 1e-6);
   // Noise of 3 degrees per channel on the real walk (30 fps): smoothing over 2 frames brings the
   // rotations closer to the clean take than the noise left them (4.7 -> 2.6 degrees on average;
   // wider, the walk's own motion is blurred: 3.1 over 3 frames).
@@ -269,7 +265,8 @@ TEST_CASE("smooth_rotations drops a spike, shrinks noise and keeps positions", "
     for (const auto& joint : take.joints)
       for (std::size_t c = 0; c < joint.channels.size(); ++c)
         if (is_position(joint.channels[c]))
-          REQUIRE(cleaned.frame(f)[joint.first_channel + c] == noisy.frame(f)[joint.first_channel + c]);
+          REQUIRE(cleaned.frame(f)[joint.first_channel + c] ==
+                  noisy.frame(f)[joint.first_channel + c]);
   CHECK(smooth_rotations(noisy, 0).motion == noisy.motion);
   CHECK_THROWS_AS(smooth_rotations(noisy, -1), std::invalid_argument);
   CHECK_THROWS_AS(smooth_rotations(noisy, 6, 0), std::invalid_argument);

@@ -3,7 +3,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/features.h"
 #include "strider/motion/kinematics.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -122,11 +122,12 @@ TEST_CASE("on walking takes each foot is planted 40-75 % of the frames", "[featu
   for (const char* name : {"dataset-2_walk_normal_013.bvh", "dataset-2_walk_elderly_001.bvh"}) {
     CAPTURE(name);
     const auto f = features_of(golden60(name), p);
-    const int c = 3 * 22 + 3;
+    const FeatureLayout layout(int(p.joints.size()));
+    REQUIRE(f.channels == layout.channels);
     for (int side = 0; side < 2; ++side) {
+      const int ankle = layout.contact(2 * side), toe = layout.contact(2 * side + 1);
       int planted = 0;
-      for (int t = 0; t < f.frames; ++t)
-        planted += (f.row(t)[c + 2 * side] > 0 || f.row(t)[c + 2 * side + 1] > 0);
+      for (int t = 0; t < f.frames; ++t) planted += (f.row(t)[ankle] > 0 || f.row(t)[toe] > 0);
       const double share = double(planted) / f.frames;
       CAPTURE(side, share);
       CHECK(share >= 0.40);

@@ -8,12 +8,12 @@
 #include <map>
 #include <random>
 
-#include "rest_pose.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
-#include "test_data.h"
-#include "variants.h"
+#include "support/rest_pose.h"
+#include "support/test_data.h"
+#include "support/variants.h"
 
 using namespace strider;
 using namespace strider::motion;

@@ -4,7 +4,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/ik.h"
 #include "strider/motion/kinematics.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;

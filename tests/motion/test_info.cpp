@@ -2,7 +2,7 @@
 
 #include "strider/motion/edit.h"
 #include "strider/motion/info.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "strider/motion/kinematics.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;

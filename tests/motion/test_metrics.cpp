@@ -3,7 +3,7 @@
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -52,15 +52,15 @@ TEST_CASE("a take against itself and against a moved copy: no error", "[metrics]
   const auto p = profile("bandai");
   const auto take = golden("dataset-2_walk_normal_013.bvh");
   const auto self = compare_motion(take, p, take, p);
-  CHECK(self["mpjpe_cm"].get<double>() < 1e-9);
-  CHECK(self["bone_length_error_cm"].get<double>() < 1e-6);
-  CHECK(self["root_path_error_m"].get<double>() < 1e-12);
-  CHECK(self["heading_error_deg"].get<double>() < 1e-9);
-  CHECK(self["pose_statistics_distance"].get<double>() < 1e-12);
-  CHECK(self["take"]["foot_skate_cm_s"] == self["reference"]["foot_skate_cm_s"]);
+  CHECK(self.mpjpe_cm < 1e-9);
+  CHECK(self.bone_length_error_cm < 1e-6);
+  CHECK(self.root_path_error_m < 1e-12);
+  CHECK(self.heading_error_deg < 1e-9);
+  CHECK(self.pose_statistics_distance < 1e-12);
+  CHECK(self.take.foot_skate_cm_s == self.reference.foot_skate_cm_s);
   // Clean mocap: little skate, and at 30 fps resampled to 60 the rate does not matter.
-  CHECK(self["take"]["foot_skate_cm_s"].get<double>() < 20);
-  CHECK(self["take"]["contact_frames"].get<int>() > 100);
+  CHECK(self.take.foot_skate_cm_s < 20);
+  CHECK(self.take.contact_frames > 100);
 
   BvhDocument shifted = take;
   const BvhJoint& root = shifted.joints[0];
@@ -69,17 +69,15 @@ TEST_CASE("a take against itself and against a moved copy: no error", "[metrics]
       if (root.channels[c] == Channel::Xposition || root.channels[c] == Channel::Zposition)
         shifted.frame(f)[root.first_channel + int(c)] += 123.0;
   const auto moved = compare_motion(shifted, p, take, p);
-  CHECK(moved["mpjpe_cm"].get<double>() < 1e-6);
-  CHECK(moved["root_path_error_m"].get<double>() < 1e-9);
-  CHECK(moved["pose_statistics_distance"].get<double>() < 1e-9);
+  CHECK(moved.mpjpe_cm < 1e-6);
+  CHECK(moved.root_path_error_m < 1e-9);
+  CHECK(moved.pose_statistics_distance < 1e-9);
   // An elderly walk is further from a normal walk in pose statistics than the normal walk is
   // from another normal walk.
   const auto elderly = compare_motion(golden("dataset-2_walk_elderly_001.bvh"), p, take, p);
   const auto normal = compare_motion(golden("dataset-2_walk-turn-left_normal_001.bvh"), p, take, p);
-  CHECK(elderly["pose_statistics_distance"].get<double>() >
-        1.5 * normal["pose_statistics_distance"].get<double>());
-  CHECK(moved["take"]["foot_skate_cm_s"].get<double>() ==
-        Approx(self["take"]["foot_skate_cm_s"].get<double>()).epsilon(1e-6));
+  CHECK(elderly.pose_statistics_distance > 1.5 * normal.pose_statistics_distance);
+  CHECK(moved.take.foot_skate_cm_s == Approx(self.take.foot_skate_cm_s).epsilon(1e-6));
 }
 
 TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cubic",
@@ -87,32 +85,32 @@ TEST_CASE("foot skate and jerk by hand: a held pose sliding or moving along a cu
   const auto p = profile("bandai");  // centimetres
   const auto take = golden("dataset-2_walk_normal_013.bvh");
   const auto still = motion_measures(held_pose(take, 120, [](double) { return 0.0; }), p);
-  CHECK(still["foot_skate_cm_s"].get<double>() == Approx(0).margin(1e-9));
-  CHECK(still["jerk_m_s3"].get<double>() == Approx(0).margin(1e-6));
+  CHECK(still.foot_skate_cm_s == Approx(0).margin(1e-9));
+  CHECK(still.jerk_m_s3 == Approx(0).margin(1e-6));
   // A planted joint of the held pose is planted in all 119 frame steps.
-  const int planted = still["contact_frames"].get<int>();
+  const int planted = still.contact_frames;
   CHECK(planted > 0);
   CHECK(planted % 119 == 0);
   const auto sliding =
       motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);  // 50 cm/s
-  CHECK(sliding["foot_skate_cm_s"].get<double>() == Approx(50).epsilon(1e-9));
-  CHECK(sliding["foot_skate_share"].get<double>() == 1.0);
-  CHECK(sliding["contact_frames"].get<int>() == planted);
-  CHECK(sliding["jerk_m_s3"].get<double>() == Approx(0).margin(1e-6));
+  CHECK(sliding.foot_skate_cm_s == Approx(50).epsilon(1e-9));
+  CHECK(sliding.foot_skate_share == 1.0);
+  CHECK(sliding.contact_frames == planted);
+  CHECK(sliding.jerk_m_s3 == Approx(0).margin(1e-6));
   // x = 50 t^3 cm: jerk 6 * 0.5 = 3 m/s^3 for every joint.
   const auto cubic =
       motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t * t * t; }), p);
-  CHECK(cubic["jerk_m_s3"].get<double>() == Approx(3).epsilon(1e-6));
+  CHECK(cubic.jerk_m_s3 == Approx(3).epsilon(1e-6));
 }
 
 TEST_CASE("takes of different skeleton families and rates compare, short takes are refused",
           "[metrics][data]") {
   const auto r = compare_motion(golden("cmu_131_01.bvh"), profile("cmu"),
                                 golden("dataset-2_walk_normal_013.bvh"), profile("bandai"));
-  CHECK(r["fps"] == 30);  // the reference's own rate
-  CHECK(r["mpjpe_cm"].get<double>() > 1);
-  CHECK(r["mpjpe_cm"].get<double>() < 100);
-  CHECK(std::isfinite(r["heading_error_median_deg"].get<double>()));
+  CHECK(r.fps == 30);  // the reference's own rate
+  CHECK(r.mpjpe_cm > 1);
+  CHECK(r.mpjpe_cm < 100);
+  CHECK(std::isfinite(r.heading_error_median_deg));
   const auto take = golden("dataset-2_walk_normal_013.bvh");
   CHECK_THROWS_WITH(motion_measures(trim(take, 0, 1), profile("bandai")),
                     Catch::Contains("too short"));
@@ -124,28 +122,27 @@ TEST_CASE("height-weighted foot skate and foot speed jumps by hand", "[metrics][
   // Sliding at 50 cm/s on its floor (every foot joint's lowest height is its constant height):
   // weight 1 on every step.
   const auto flat = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);
-  CHECK(flat["foot_skate_weighted_cm_s"].get<double>() == Approx(50).epsilon(1e-9));
-  CHECK(flat["foot_speed_jump_max_cm_s"].get<double>() == Approx(0).margin(1e-6));
+  CHECK(flat.foot_skate_weighted_cm_s == Approx(50).epsilon(1e-9));
+  CHECK(flat.foot_speed_jump_max_cm_s == Approx(0).margin(1e-6));
   // Still on its floor for frames 0-9, then 1 cm up (one step of 1 cm in 1/60 s: a jump of
   // the feet's speed from 0 to 60 cm/s, then to 50) and sliding at 50 cm/s from frame 10 on:
   // 109 of the 119 steps slide, with weight 2 - 2^(1 / 2.5) each.
   auto from10 = [](double t) { return t * 60 < 9.5 ? 0.0 : 50.0 * (t - 10.0 / 60); };
   auto up = [](double t) { return t * 60 < 9.5 ? 0.0 : 1.0; };
   const auto raised = motion_measures(held_pose(take, 120, from10, up), p);
-  CHECK(raised["foot_skate_weighted_cm_s"].get<double>() ==
+  CHECK(raised.foot_skate_weighted_cm_s ==
         Approx(50.0 * 109 / 119 * (2 - std::pow(2.0, 0.4))).epsilon(1e-9));
-  CHECK(raised["foot_speed_jump_max_cm_s"].get<double>() == Approx(60).epsilon(1e-9));
+  CHECK(raised.foot_speed_jump_max_cm_s == Approx(60).epsilon(1e-9));
   // 2.5 cm or more above the floor: no weight.
   auto high = [](double t) { return t * 60 < 9.5 ? 0.0 : 2.5; };
-  CHECK(motion_measures(held_pose(take, 120, from10, high), p)["foot_skate_weighted_cm_s"]
-            .get<double>() == Approx(0).margin(1e-9));
+  CHECK(motion_measures(held_pose(take, 120, from10, high), p).foot_skate_weighted_cm_s ==
+        Approx(0).margin(1e-9));
 }
 
 TEST_CASE("bone direction p99 by hand: one forearm turned by 30 degrees", "[metrics][data]") {
   const auto p = profile("bandai");
   const auto take = golden("dataset-2_walk_normal_013.bvh");
-  CHECK(compare_motion(take, p, take, p)["bone_direction_p99_deg"].get<double>() ==
-        Approx(0).margin(1e-4));
+  CHECK(compare_motion(take, p, take, p).bone_direction_p99_deg == Approx(0).margin(1e-4));
   // LowerArm_L turned by 30 degrees about an axis at right angles to its bone to Hand_L: that
   // bone (1 of the 20) turns by 30 degrees in every frame, no other bone moves.
   BvhDocument turned = take;
@@ -168,11 +165,11 @@ TEST_CASE("bone direction p99 by hand: one forearm turned by 30 degrees", "[metr
     REQUIRE(set_local_rotation(*elbow, row, local_transform(*elbow, row).rotation * spin, row));
   }
   const auto r = compare_motion(turned, p, take, p);
-  CHECK(r["bone_direction_p99_deg"].get<double>() == Approx(30).epsilon(1e-6));
+  CHECK(r.bone_direction_p99_deg == Approx(30).epsilon(1e-6));
   // By bone: the forearm's bone, keyed by its end point, alone at 30 degrees.
-  const auto& by_bone = r["bone_direction_p99_by_bone_deg"];
+  const auto& by_bone = r.bone_direction_p99_by_bone_deg;
   CHECK(by_bone.size() == p.joints.size() - 1);
-  for (const auto& [name, p99] : by_bone.items())
-    CHECK(p99.get<double>() == Approx(name == "Hand_L" ? 30.0 : 0.0).margin(1e-4));
-  CHECK(r["reference"]["foot_skate_weighted_cm_s"] == r["take"]["foot_skate_weighted_cm_s"]);
+  for (const auto& [name, p99] : by_bone)
+    CHECK(p99 == Approx(name == "Hand_L" ? 30.0 : 0.0).margin(1e-4));
+  CHECK(r.reference.foot_skate_weighted_cm_s == r.take.foot_skate_weighted_cm_s);
 }

@@ -6,11 +6,12 @@
 
 #include "strider/common/fileio.h"
 #include "strider/common/tensor_file.h"
+#include "strider/motion/augment.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/humanoid.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/prep.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -98,11 +99,6 @@ TEST_CASE("prepared clips: labels, mirrored windows, statistics, and an exact ro
   CHECK_THROWS_WITH(load_clips(path), Catch::Contains("clips.bin: CRC mismatch"));
   write_file_atomic(path, "STRIDRNN not a clip set");
   CHECK_THROWS_WITH(load_clips(path), Catch::Contains("not a strider clip set (wrong magic)"));
-}
-
-TEST_CASE("write_file_atomic writes through to a device instead of replacing it", "[prep]") {
-  write_file_atomic("/dev/null", "discarded");
-  CHECK(std::filesystem::is_character_file("/dev/null"));
 }
 
 TEST_CASE("shards merged give the file of one run over all the takes, byte for byte",

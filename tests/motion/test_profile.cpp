@@ -7,7 +7,7 @@
 #include "strider/motion/features.h"
 #include "strider/motion/ik.h"
 #include "strider/motion/prep.h"
-#include "test_data.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;

@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "rest_pose.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/kinematics.h"
 #include "strider/motion/metrics.h"
 #include "strider/motion/retarget.h"
-#include "test_data.h"
+#include "support/rest_pose.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -113,7 +113,7 @@ TEST_CASE("retargeted walks skate no more than their source", "[retarget][data]"
     // Both measured on the source's contact frames (a CMU ankle sits at another height, so its
     // own contact labels would count other frames).
     const auto c = compare_motion(out, cmu_profile, bandai, bandai_profile);
-    const double before = c["reference"]["foot_skate_cm_s"], after = c["take"]["foot_skate_cm_s"];
+    const double before = c.reference.foot_skate_cm_s, after = c.take.foot_skate_cm_s;
     UNSCOPED_INFO(file << ": foot skate " << before << " -> " << after << " cm/s");
     CHECK(after <= before + 1.0);
   }
@@ -184,9 +184,9 @@ TEST_CASE("retargeting keeps the facing across rest poses", "[retarget][data]") 
   const auto bandai = take("golden/dataset-2_walk_normal_013.bvh");
   const auto to_bandai = retarget(cmu, "cmu", bandai, "bandai").motion;
   const auto c1 = compare_motion(to_bandai, bandai_profile, cmu, cmu_profile);
-  CHECK(c1["heading_error_deg"].get<double>() < 3.0);
-  CHECK(c1["root_path_error_m"].get<double>() < 0.01);
+  CHECK(c1.heading_error_deg < 3.0);
+  CHECK(c1.root_path_error_m < 0.01);
   const auto to_cmu = retarget(bandai, "bandai", cmu, "cmu").motion;
   const auto c2 = compare_motion(to_cmu, cmu_profile, bandai, bandai_profile);
-  CHECK(c2["heading_error_deg"].get<double>() < 3.0);
+  CHECK(c2.heading_error_deg < 3.0);
 }

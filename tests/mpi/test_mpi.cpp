@@ -9,9 +9,9 @@
 #include <fstream>
 #include <thread>
 
-#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/nn/checkpoint.h"
+#include "support/test_data.h"
 
 using namespace strider;
 namespace fs = std::filesystem;

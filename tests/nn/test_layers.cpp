@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
-#include "gradcheck.h"
 #include "strider/nn/layers.h"
+#include "support/gradcheck.h"
 
 using namespace strider::nn;
 using namespace strider::nn::test;

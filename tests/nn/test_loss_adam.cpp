@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
-#include "gradcheck.h"
 #include "strider/nn/adam.h"
 #include "strider/nn/loss.h"
+#include "support/gradcheck.h"
 
 using namespace strider::nn;
 using namespace strider::nn::test;

@@ -2,10 +2,10 @@
 
 #include <cstring>
 
-#include "gradcheck.h"
 #include "strider/nn/adam.h"
 #include "strider/nn/loss.h"
 #include "strider/nn/modules.h"
+#include "support/gradcheck.h"
 
 using namespace strider::nn;
 using namespace strider::nn::test;

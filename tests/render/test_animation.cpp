@@ -13,11 +13,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 #include "strider/motion/rotation.h"
 #include "strider/render/render.h"
+#include "support/render_helpers.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -26,24 +26,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kProfiles = std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons";
+const std::string& kProfiles = test::kProfilesDir;
 const Rgb kMarker{1.00, 0.33, 0.22};  // the planted-foot marker of the pictures
+using test::golden_take;
+using test::read_all;
+using test::shows;
 
 fs::path scratch(const std::string& name) {
-  const auto path = fs::temp_directory_path() / "strider-animation-test" / name;
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-Take golden_take(const std::string& name) {
-  return {name, read_bvh_file(test::golden(name).string())};
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::scratch_in("strider-animation-test", name);
 }
 
 // One decoded frame: 0x00RRGGBB pixels, row-major.
@@ -51,8 +41,7 @@ struct Frame {
   int width = 0, height = 0;
   std::vector<std::uint32_t> pixels;
   Rgb pixel(int x, int y) const {
-    const std::uint32_t v = pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)];
-    return {((v >> 16) & 0xFF) / 255.0, ((v >> 8) & 0xFF) / 255.0, (v & 0xFF) / 255.0};
+    return test::rgb_of(pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]);
   }
 };
 
@@ -128,16 +117,6 @@ Animation decode_webp(const fs::path& path) {
   CHECK(a.frames.size() == info.frame_count);
   WebPAnimDecoderDelete(decoder);
   return a;
-}
-
-// Whether a pixel shows `colour`, full or shaded darker for depth (as in test_render.cpp): k
-// times the colour for some k in [0.45, 1.05], within a small tolerance.
-bool shows(Rgb p, Rgb colour) {
-  const double k = (p.r * colour.r + p.g * colour.g + p.b * colour.b) /
-                   (colour.r * colour.r + colour.g * colour.g + colour.b * colour.b);
-  if (k < 0.45 || k > 1.05) return false;
-  return std::fabs(p.r - k * colour.r) < 0.06 && std::fabs(p.g - k * colour.g) < 0.06 &&
-         std::fabs(p.b - k * colour.b) < 0.06;
 }
 
 bool exactly(Rgb p, Rgb colour) {

@@ -10,10 +10,10 @@
 #include <memory>
 #include <sstream>
 
-#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/edit.h"
 #include "strider/render/render.h"
+#include "support/render_helpers.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -22,18 +22,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kProfiles = std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons";
+const std::string& kProfiles = test::kProfilesDir;
+using test::golden_take;
+using test::read_all;
+using test::shows;
 
-// A file in this run's scratch directory ("DIR/NAME" makes DIR too).
-fs::path scratch(const std::string& name) {
-  const auto path = fs::temp_directory_path() / "strider-render-test" / name;
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-Take golden_take(const std::string& name) {
-  return {name, read_bvh_file(test::golden(name).string())};
-}
+fs::path scratch(const std::string& name) { return test::scratch_in("strider-render-test", name); }
 
 // A decoded PNG (cairo reads it back, as a viewer would).
 class Image {
@@ -51,25 +45,11 @@ class Image {
                                std::ptrdiff_t(y) * cairo_image_surface_get_stride(surface_);
     return reinterpret_cast<const std::uint32_t*>(row)[x];
   }
-  Rgb pixel(int x, int y) const {
-    const std::uint32_t v = raw(x, y);
-    return {((v >> 16) & 0xFF) / 255.0, ((v >> 8) & 0xFF) / 255.0, (v & 0xFF) / 255.0};
-  }
+  Rgb pixel(int x, int y) const { return test::rgb_of(raw(x, y)); }
 
  private:
   cairo_surface_t* surface_;
 };
-
-// Whether a pixel shows `colour`, full or shaded darker for depth (figures darken their far
-// side to half): the pixel is k times the colour for some k in [0.45, 1.05], within a small
-// tolerance, so that the dark background, the grey grid and the blue path never count.
-bool shows(Rgb p, Rgb colour) {
-  const double k = (p.r * colour.r + p.g * colour.g + p.b * colour.b) /
-                   (colour.r * colour.r + colour.g * colour.g + colour.b * colour.b);
-  if (k < 0.45 || k > 1.05) return false;
-  return std::fabs(p.r - k * colour.r) < 0.06 && std::fabs(p.g - k * colour.g) < 0.06 &&
-         std::fabs(p.b - k * colour.b) < 0.06;
-}
 
 int pixels_showing(const Image& image, const Rect& r, Rgb colour) {
   int n = 0;
@@ -85,13 +65,6 @@ int pixels_differing(const Image& a, const Image& b, const Rect& r) {
     for (int x = int(r.x); x < int(r.x + r.w); ++x)
       n += (a.raw(x, y) & 0xFFFFFF) != (b.raw(x, y) & 0xFFFFFF);
   return n;
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A minimal well-formedness check (a tag stack, no external XML library): "" if `xml` has one

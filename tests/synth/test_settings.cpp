@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "default_model.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/prep.h"
 #include "strider/synth/classify.h"
 #include "strider/synth/repair.h"
 #include "strider/synth/synth.h"
 #include "strider/synth/train.h"
+#include "support/default_model.h"
 
 using namespace strider;
 

@@ -6,13 +6,13 @@
 
 #include <filesystem>
 
-#include "../motion/variants.h"
-#include "default_model.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/metrics.h"
 #include "strider/motion/prep.h"
 #include "strider/synth/repair.h"
 #include "strider/synth/synth.h"
+#include "support/default_model.h"
+#include "support/variants.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -95,8 +95,8 @@ TEST_CASE("skeletons: every shared convention repairs and synthesises on its own
     for (double v : r.motion.motion) REQUIRE(std::isfinite(v));
     // The repaired take is still where the input was: the same height and place.
     const auto m = compare_motion(r.motion, profile, c.doc, profile);
-    CHECK(m["root_path_error_max_m"].get<double>() < 0.25);
-    CHECK(m["bone_length_error_cm"].get<double>() < 0.01);
+    CHECK(m.root_path_error_max_m < 0.25);
+    CHECK(m.bone_length_error_cm < 0.01);
 
     // Synthesis writes this skeleton when asked to, along the spec in metres.
     const auto dir = std::filesystem::temp_directory_path() / "strider-skeletons";

@@ -43,10 +43,9 @@ TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the sty
     CHECK(scores["style_distance"].get<double>() <=
           0.5 * scores["path_clip_style_distance"].get<double>());
     const auto m = compare_motion(r.motion, bandai(), path_clip, bandai());
-    CHECK(m["root_path_error_m"].get<double>() <= 0.15);
-    CHECK(m["heading_error_median_deg"].get<double>() <= 10);
-    CHECK(m["take"]["foot_skate_cm_s"].get<double>() <=
-          m["reference"]["foot_skate_cm_s"].get<double>() + 2);
+    CHECK(m.root_path_error_m <= 0.15);
+    CHECK(m.heading_error_median_deg <= 10);
+    CHECK(m.take.foot_skate_cm_s <= m.reference.foot_skate_cm_s + 2);
     CHECK(synth::to_json(r.report)["ik"]["mean_error_mm"].get<double>() < 5);
     // On the content's skeleton: its joints, channels and bone lengths.
     REQUIRE(r.motion.channel_count == content.channel_count);
@@ -71,23 +70,21 @@ TEST_CASE("synthesis: feet lift off and land with mocap's ramps, not a snap",
     return motion_measures(at_frame_rate(r.motion, 30), bandai());
   };
   const auto m = measured({});
-  const double jump = std::max(a["foot_speed_jump_max_cm_s"].get<double>(),
-                               b["foot_speed_jump_max_cm_s"].get<double>());
-  const double jerk = 0.5 * (a["jerk_m_s3"].get<double>() + b["jerk_m_s3"].get<double>());
-  INFO(m.dump(1) << "\nsources " << a.dump(1) << b.dump(1));
-  CHECK(m["foot_speed_jump_max_cm_s"].get<double>() <= jump);
-  CHECK(m["jerk_m_s3"].get<double>() <= 1.3 * jerk);
-  CHECK(m["foot_skate_weighted_cm_s"].get<double>() <=
-        std::min(a["foot_skate_weighted_cm_s"].get<double>(),
-                 b["foot_skate_weighted_cm_s"].get<double>()) + 2);
+  const double jump = std::max(a.foot_speed_jump_max_cm_s, b.foot_speed_jump_max_cm_s);
+  const double jerk = 0.5 * (a.jerk_m_s3 + b.jerk_m_s3);
+  INFO(to_json(m).dump(1) << "\nsources " << to_json(a).dump(1) << to_json(b).dump(1));
+  CHECK(m.foot_speed_jump_max_cm_s <= jump);
+  CHECK(m.jerk_m_s3 <= 1.3 * jerk);
+  CHECK(m.foot_skate_weighted_cm_s <=
+        std::min(a.foot_skate_weighted_cm_s, b.foot_skate_weighted_cm_s) + 2);
   // Without the fade and the smoothing the same synthesis snaps: a larger jump, more jerk.
   synth::SynthOptions snap;
   snap.smoothing = 0;
   snap.foot_smoothing = 0;
   snap.constraints.contact_fade_frames = 0;
   const auto s = measured(snap);
-  CHECK(s["foot_speed_jump_max_cm_s"].get<double>() > 1.2 * m["foot_speed_jump_max_cm_s"].get<double>());
-  CHECK(s["jerk_m_s3"].get<double>() > 1.5 * m["jerk_m_s3"].get<double>());
+  CHECK(s.foot_speed_jump_max_cm_s > 1.2 * m.foot_speed_jump_max_cm_s);
+  CHECK(s.jerk_m_s3 > 1.5 * m.jerk_m_s3);
 }
 
 TEST_CASE("synthesis along a path spec in a named style follows its geometry and speed",

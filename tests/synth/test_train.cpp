@@ -2,12 +2,12 @@
 
 #include <filesystem>
 
-#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/synth/eval.h"
 #include "strider/synth/train.h"
+#include "support/test_data.h"
 
 using namespace strider;
 using namespace strider::motion;
@@ -348,9 +348,9 @@ TEST_CASE("motion-eval reads a clip set with the model's normalisation, not the 
                     profiles = std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons";
   const auto a = synth::evaluate_model(model, data, profiles, true);
   const auto b = synth::evaluate_model(model, other, profiles, true);
-  CHECK(a["windows"].get<int>() == 22);
-  CHECK(b["autoencoder_mpjpe_cm"].get<double>() == Approx(a["autoencoder_mpjpe_cm"].get<double>()).epsilon(1e-12));
-  CHECK(b["mean_pose_mpjpe_cm"].get<double>() == Approx(a["mean_pose_mpjpe_cm"].get<double>()).epsilon(1e-12));
+  CHECK(a.windows == 22);
+  CHECK(b.autoencoder_mpjpe_cm == Approx(a.autoencoder_mpjpe_cm).epsilon(1e-12));
+  CHECK(b.mean_pose_mpjpe_cm == Approx(a.mean_pose_mpjpe_cm).epsilon(1e-12));
   // Golden takes the default model trained on: within its held-out-by-take 1.5 cm.
-  CHECK(a["autoencoder_mpjpe_cm"].get<double>() < 1.5);
+  CHECK(a.autoencoder_mpjpe_cm < 1.5);
 }

@@ -1,9 +1,8 @@
 # motion-view: the page's data (unit tests), and the page itself in headless Chromium.
 find_package(ZLIB REQUIRED)
-add_executable(strider_view_tests ../motion/main.cpp test_view.cpp)
-target_link_libraries(strider_view_tests PRIVATE strider_view strider_common ZLIB::ZLIB Catch2::Catch2 strider_warnings)
-target_compile_definitions(strider_view_tests PRIVATE STRIDER_DEFAULT_DATA="${STRIDER_DATA}"
-  STRIDER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(strider_view_tests test_view.cpp)
+target_link_libraries(strider_view_tests PRIVATE strider_view strider_common ZLIB::ZLIB
+  strider_test_support)
 catch_discover_tests(strider_view_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "view." PROPERTIES ENVIRONMENT "${STRIDER_TEST_ENV}")
 
 add_executable(view_browser_check browser_check.cpp)

@@ -8,22 +8,19 @@
 #include <cstring>
 #include <filesystem>
 
-#include "../motion/test_data.h"
 #include "strider/common/fileio.h"
 #include "strider/motion/info.h"
 #include "strider/motion/kinematics.h"
 #include "strider/view/view.h"
+#include "support/render_helpers.h"
 
 using namespace strider;
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kProfiles = std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons";
-
-render::Take golden_take(const std::string& name) {
-  return {name, motion::read_bvh_file(test::golden(name).string())};
-}
+const std::string& kProfiles = test::kProfilesDir;
+using test::golden_take;
 
 std::string unbase64(const std::string& text) {
   static const std::string table =
@@ -79,7 +76,7 @@ nlohmann::json script_json(const std::string& page, const std::string& id) {
 
 }  // namespace
 
-TEST_CASE("base64 matches RFC 4648's test vectors") {
+TEST_CASE("base64 matches RFC 4648's test vectors", "[view]") {
   CHECK(view::base64("") == "");
   CHECK(view::base64("f") == "Zg==");
   CHECK(view::base64("fo") == "Zm8=");
@@ -90,7 +87,7 @@ TEST_CASE("base64 matches RFC 4648's test vectors") {
   CHECK(unbase64(view::base64(std::string("\0\xff\x80x", 4))) == std::string("\0\xff\x80x", 4));
 }
 
-TEST_CASE("the output must be an .html page") {
+TEST_CASE("the output must be an .html page", "[view]") {
   CHECK_NOTHROW(view::check_output_path("out/view.html"));
   CHECK_NOTHROW(view::check_output_path("VIEW.HTM"));
   CHECK_THROWS_AS(view::check_output_path("view.png"), view::OptionError);
@@ -101,7 +98,8 @@ TEST_CASE("the output must be an .html page") {
   CHECK(view::hex_color({1, 0, 0.5}) == "#ff0080");
 }
 
-TEST_CASE("a take's data: forward kinematics in metres, make_track's feet and path") {
+TEST_CASE("a take's data: forward kinematics in metres, make_track's feet and path",
+          "[view][data]") {
   for (const std::string name : {"dataset-2_walk_elderly_001.bvh", "cmu_131_01.bvh"}) {
     INFO(name);
     const render::Take take = golden_take(name);
@@ -150,7 +148,7 @@ TEST_CASE("a take's data: forward kinematics in metres, make_track's feet and pa
   }
 }
 
-TEST_CASE("the page is one file with three.js and the data embedded") {
+TEST_CASE("the page is one file with three.js and the data embedded", "[view][data]") {
   if (!view::player_available()) {
     WARN("built without three.js (run scripts/dev/setup.sh): the page cannot be made");
     CHECK_THROWS_WITH(view::make_page({golden_take("cmu_131_01.bvh")}, {}),
@@ -168,7 +166,8 @@ TEST_CASE("the page is one file with three.js and the data embedded") {
         std::string::npos);
   // three.js and its addon inflate to the files of libview/web-deps/node_modules, byte for byte.
   const auto sources = script_json(page, "strider-sources");
-  const std::string three = std::string(STRIDER_SOURCE_DIR) + "/libview/web-deps/node_modules/three/";
+  const std::string three =
+      std::string(STRIDER_SOURCE_DIR) + "/libview/web-deps/node_modules/three/";
   CHECK(gunzip(unbase64(sources["core"])) == read_text_file(three + "build/three.core.js"));
   CHECK(gunzip(unbase64(sources["module"])) == read_text_file(three + "build/three.module.js"));
   CHECK(gunzip(unbase64(sources["orbit"])) ==
