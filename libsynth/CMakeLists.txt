@@ -12,10 +12,12 @@ add_library(strider_synth
   src/runtime/synth_files.cpp
   src/runtime/classify.cpp
   src/runtime/synth_command.cpp
+  src/runtime/repair_command.cpp
   src/offline/train.cpp
   src/offline/eval.cpp
   src/offline/train_command.cpp
   src/offline/prep_command.cpp
+  src/offline/eval_command.cpp
   src/offline/finish.cpp
   src/offline/classifier_train.cpp
   src/train_config.cpp
