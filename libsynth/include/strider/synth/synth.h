@@ -37,7 +37,7 @@ struct SynthOptions {
   // Style and content weights. The seed's eq. 11-13 use alpha 0.01, beta 0.1 with Holden's Gram
   // summed over frames; with the Gram a mean over frames (clips of any length compare) the style
   // term is frames^2 smaller, and alpha 100 restores the balance; 200 since the manifold covers
-  // swung limbs, whose wider hidden space needs more pull to reach a style (configs/README.md).
+  // swung limbs, whose wider hidden space needs more pull to reach a style (docs/experiments/synthesis.md).
   double alpha = 200, beta = 0.1;
   bool style_through_decoder = true;  // Gram of encode(decode(H)) instead of Gram(H)
   // The style loss stays in the constraint pass with weight alpha * this share (0: left out).
