@@ -6,7 +6,7 @@
 # with OMP_NUM_THREADS=1: otherwise the idle OpenMP workers of the benchmark's earlier parallel
 # parts spin beside it on a 2-core machine and halve it.
 #
-# Needs bvh-info and motion-bench built, and the shared data; about a minute.
+# Needs bvh-info and motion-bench built, and the shared data; about ten seconds.
 #
 # usage: scripts/bench/bvh-info.sh [BUILD_DIR] [DATA_DIR]   (default: $BUILD_DIR and
 #        $STRIDER_DATA as in scripts/lib.sh; paths given here are relative to where it is run)
