@@ -1,5 +1,7 @@
 #include "canvas.h"
 
+#include "strider/common/text.h"
+
 #include <cairo-svg.h>
 
 #include <string>
@@ -170,34 +172,7 @@ std::string Canvas::finish(const std::string& title) {
   return with_svg_text(svg_, title, labels_);
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      // XML 1.0 allows no control characters but tab, line feed and carriage return.
-      default:
-        out +=
-            (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') ? '?' : c;
-    }
-  }
-  return out;
-}
+std::string xml_escape(const std::string& s) { return escape_markup(s, Markup::xml); }
 
 std::string base_name(const std::string& path) {
   const auto slash = path.find_last_of('/');

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "strider/common/text.h"
 #include "strider/common/fileio.h"
+#include "strider/common/text.h"
 #include "strider/motion/bvh.h"
 #include "strider/motion/edit.h"
 #include "strider/version.h"
@@ -51,28 +51,7 @@ std::string script_safe_json(const nlohmann::ordered_json& j) {
   return out;
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string html_escape(const std::string& s) { return escape_markup(s, Markup::html); }
 
 // Replaces the one occurrence of `marker` in `page` with `text`; a template without it is a
 // build defect.
@@ -196,7 +175,8 @@ std::string page_for(const std::vector<render::Take>& takes, const ViewOptions& 
   if (takes.empty()) throw std::invalid_argument("make_page: no takes");
   if (!player_available())
     throw std::runtime_error(
-        "this motion-view was built without three.js (libview/web-deps/node_modules is missing): run "
+        "this motion-view was built without three.js (libview/web-deps/node_modules is missing): "
+        "run "
         "scripts/dev/setup.sh, then rebuild");
   nlohmann::ordered_json data;
   data["generator"] = std::string("motion-view (strider) ") + kVersion;
