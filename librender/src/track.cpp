@@ -5,9 +5,10 @@
 #include <optional>
 
 #include "strider/common/text.h"
+#include "strider/motion/edit.h"
 #include "strider/motion/info.h"
 #include "strider/motion/kinematics.h"
-#include "strider/motion/prep.h"
+#include "strider/motion/profile.h"
 #include "strider/render/render.h"
 
 namespace strider::render {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "strider/common/random.h"
-#include "strider/motion/prep.h"
+#include "strider/motion/profile.h"
 
 #include "strider/motion/gait.h"
 #include "strider/synth/model.h"

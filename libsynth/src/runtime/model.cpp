@@ -1,6 +1,6 @@
 #include "strider/synth/model.h"
 
-#include "strider/motion/prep.h"
+#include "strider/motion/profile.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/synth/train_config.h"
 

@@ -29,7 +29,7 @@ enum class LearningRateSchedule { constant, cosine };
 
 // Which of a clip set's windows a stage trains and validates on: every window, or only those of
 // the takes as recorded (label.proportions == 0; mirrored ones included), leaving out the varied
-// copies of motion-prep's augmentation (prep.h).
+// copies of motion-prep's augmentation (augment.h).
 enum class TrainWindows { all, as_recorded };
 
 struct TrainConfig {
