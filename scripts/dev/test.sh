@@ -2,7 +2,7 @@
 # Sets up (packages, Blender and Chromium included: scripts/dev/setup.sh), builds
 # (scripts/dev/build.sh), and runs every test; arguments go to ctest (e.g. -R cli_, -L blender).
 # The shared data is found through STRIDER_DATA (default: ../shared/data beside the
-# repository). Needs apt (root or sudo) the first time. The tests take about 15 minutes on 2
+# repository). Needs apt (root or sudo) the first time. The tests take about 12 minutes on 2
 # cores after the build.
 source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 scripts/dev/setup.sh --blender --web

@@ -7,7 +7,7 @@
 # samples/paths/circle.json); fk_positions gives our joint positions at the first, middle and
 # last frame; Blender's own BVH importer must put every bone head within 1 mm of them, with the
 # same frame and bone counts (check_import.py beside this script, one Blender run for all files).
-# CTest runs it as blender_import_golden. Needs the built tools and Blender; about a minute.
+# CTest runs it as blender_import_golden. Needs the built tools and Blender; about half a minute.
 #
 # Usage: tests/blender/check-blender.sh [BUILD_DIR]   (default: $BUILD_DIR or build under the
 #   repository root; nothing is built here)
