@@ -428,7 +428,7 @@ namespace {
 bool same_file(const std::string& a, const std::string& b) {
   if (a.empty() || a == "-" || b.empty() || b == "-") return false;
   if (fs::path(a).lexically_normal() == fs::path(b).lexically_normal()) return true;
-  struct stat sa {}, sb {};
+  struct stat sa = {}, sb = {};
   return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
          sa.st_ino == sb.st_ino;
 }
