@@ -1,5 +1,7 @@
-add_library(strider_cli STATIC cli.cpp)
-target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# strider_cli (cli/): the tools' shared command-line layer (common options, layered settings,
+# output checks, exit codes); each apps/*.cpp is one tool's options and one library call.
+add_library(strider_cli STATIC cli/cli.cpp)
+target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_common strider_version
   PRIVATE strider_parallel strider_warnings)
 target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"

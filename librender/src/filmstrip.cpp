@@ -245,8 +245,7 @@ std::vector<FigureTrack> make_tracks(const std::vector<Take>& takes,
     if (tracks.back().profile.empty()) {
       char unit[32];
       std::snprintf(unit, sizeof unit, "%g", tracks.back().metres_per_unit);
-      warnings.push_back(take.label +
-                         ": not a humanoid; units guessed from the height (" + unit +
+      warnings.push_back(take.label + ": not a humanoid; units guessed from the height (" + unit +
                          " m per unit), feet not marked");
     }
   }

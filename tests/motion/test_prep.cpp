@@ -158,7 +158,8 @@ TEST_CASE("bone-length factors: seeded, symmetric, within the spread", "[prep]")
     CHECK(x >= 1 / 1.12 - 1e-12);
     CHECK(x <= 1.12 + 1e-12);
   }
-  for (const auto& [a, b] : profile_mirror_pairs(profile)) CHECK(f[std::size_t(a)] == f[std::size_t(b)]);
+  for (const auto& [a, b] : profile_mirror_pairs(profile))
+    CHECK(f[std::size_t(a)] == f[std::size_t(b)]);
   CHECK(bone_length_factors(profile, 0.12, 7, 1) == f);  // the same stream on every call
   CHECK(bone_length_factors(profile, 0.12, 7, 2) != f);  // another copy, other lengths
   CHECK(bone_length_factors(profile, 0.12, 8, 1) != f);  // another take, other lengths
@@ -181,7 +182,7 @@ TEST_CASE("with_bone_lengths scales each bone by its factor and keeps the feet o
   const std::size_t J = 21;
   const auto bone = [&](const std::vector<vec3>& p, int frame, int j) {
     return length(p[std::size_t(frame) * J + std::size_t(j)] -
-                p[std::size_t(frame) * J + std::size_t(profile.parents[std::size_t(j)])]);
+                  p[std::size_t(frame) * J + std::size_t(profile.parents[std::size_t(j)])]);
   };
   for (int frame : {0, doc.frame_count / 2, doc.frame_count - 1}) {
     CHECK(bone(after, frame, 14) == Approx(1.1 * bone(before, frame, 14)).epsilon(1e-9));
@@ -238,16 +239,17 @@ TEST_CASE("prep with varied bone lengths: one more window per window, labelled, 
   const auto take = resample(read_bvh_file(files[0]), 60);
   const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
   const auto map = map_profile(profile, take, "run");
-  const auto expected = with_bone_lengths(take, profile, map,
-                                          bone_length_factors(profile, 0.12, 0, 1));
+  const auto expected =
+      with_bone_lengths(take, profile, map, bone_length_factors(profile, 0.12, 0, 1));
   const auto head = [](const BvhDocument& d) { return length(d.joints[5].offset); };
   CHECK(head(exported) == Approx(head(expected)));
   CHECK(std::abs(head(exported) - head(take)) > 1e-3);
 }
 
-TEST_CASE("varied placements: torso points, hip sockets, shoulders and toes move on their parents, "
-          "limbs keep their bones",
-          "[prep][data]") {
+TEST_CASE(
+    "varied placements: torso points, hip sockets, shoulders and toes move on their parents, "
+    "limbs keep their bones",
+    "[prep][data]") {
   const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
   const auto profile = resolve_profile("bandai", kConfigs + "/skeletons");
   const auto map = map_profile(profile, doc, "walk");
@@ -266,7 +268,8 @@ TEST_CASE("varied placements: torso points, hip sockets, shoulders and toes move
   CHECK(placement_turns(doc, profile, map, 10, 3, 1)[13].x == turns[13].x);
   CHECK(placement_turns(doc, profile, map, 10, 3, 2)[13].x != turns[13].x);
   CHECK(placement_turns(doc, profile, map, 0, 3, 1)[13].w == 1);
-  CHECK_THROWS_WITH(placement_turns(doc, profile, map, 31, 3, 1), Catch::Contains("[0, 30] degrees"));
+  CHECK_THROWS_WITH(placement_turns(doc, profile, map, 31, 3, 1),
+                    Catch::Contains("[0, 30] degrees"));
 
   const auto varied = with_placements(doc, profile, map, turns);
   const auto before = profile_positions(doc, profile, map, 1);
@@ -280,7 +283,8 @@ TEST_CASE("varied placements: torso points, hip sockets, shoulders and toes move
     for (int j = 1; j < 21; ++j)  // every bone keeps its length
       CHECK(length(bone(after, frame, j)) == Approx(length(bone(before, frame, j))).epsilon(1e-9));
     // A limb's bones below a moved point keep their direction (the leg moves as one piece) ...
-    for (int j : {14, 15, 7, 8}) CHECK(length(bone(after, frame, j) - bone(before, frame, j)) < 1e-9);
+    for (int j : {14, 15, 7, 8})
+      CHECK(length(bone(after, frame, j) - bone(before, frame, j)) < 1e-9);
     // ... and a moved point's bone turns by its turn's angle, seen in the frame of its parent.
     for (int j : {13, 16}) {
       const vec3 a = bone(before, frame, j), b = bone(after, frame, j);
@@ -335,7 +339,8 @@ TEST_CASE("shoulder augmentation: the shoulders' two bones scale by their seeded
   CHECK(outer <= 2 + 1e-12);
   CHECK(std::abs(std::log(inner)) + std::abs(std::log(outer)) > 0.01);  // something changes
   const auto varied = varied_take(doc, profile, map, config, 3, 1);
-  const auto a = profile_positions(doc, profile, map, 1), b = profile_positions(varied, profile, map, 1);
+  const auto a = profile_positions(doc, profile, map, 1),
+             b = profile_positions(varied, profile, map, 1);
   const std::size_t J = profile.joints.size();
   auto bone = [&](const std::vector<vec3>& x, int f, int j) {
     return length(x[std::size_t(f) * J + std::size_t(j)] -
@@ -353,9 +358,10 @@ TEST_CASE("shoulder augmentation: the shoulders' two bones scale by their seeded
   CHECK_THROWS_WITH(shoulder_factors(4, 3, 1), Catch::Contains("[0, 3]"));
 }
 
-TEST_CASE("a varied copy is seen through its take's mapping, even where it no longer reads "
-          "as upright",
-          "[prep][data]") {
+TEST_CASE(
+    "a varied copy is seen through its take's mapping, even where it no longer reads "
+    "as upright",
+    "[prep][data]") {
   // The draws depend on the take's place in the list: Xia's old_13_000 as take 61 turns its
   // torso in copy 2 so far that the copy alone is not found upright.
   const std::string file = (test::data_dir() / "other-skeletons/xia/old_13_000.bvh").string();
@@ -484,7 +490,8 @@ std::vector<vec3> check_swung_points(const BvhDocument& doc, const BvhDocument& 
     }
   CHECK(largest <= degrees + 1e-9);
   CHECK(largest > degrees / 4);
-  const auto a = profile_positions(doc, profile, map, 1), b = profile_positions(swung, profile, map, 1);
+  const auto a = profile_positions(doc, profile, map, 1),
+             b = profile_positions(swung, profile, map, 1);
   for (std::size_t j = 1; j < profile.joints.size(); ++j) {
     const auto p = std::size_t(profile.parents[j]);
     CHECK(length(b[j] - b[p]) == Approx(length(a[j] - a[p])).epsilon(1e-9));
@@ -494,8 +501,10 @@ std::vector<vec3> check_swung_points(const BvhDocument& doc, const BvhDocument& 
 
 }  // namespace
 
-TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the torso turn on slow seeded courses, nothing else moves",
-          "[prep][data]") {
+TEST_CASE(
+    "limb swing: the upper arms and legs, the joints either side, or the torso turn on slow seeded "
+    "courses, nothing else moves",
+    "[prep][data]") {
   const auto doc = read_bvh_file(test::golden("dataset-2_walk_normal_013.bvh").string());
   const auto profile = detect_profile(doc, "walk", kConfigs + "/skeletons");
   const auto map = map_profile(profile, doc, "walk");
@@ -503,7 +512,8 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
   const auto swung = with_limb_swing(doc, profile, map, degrees, degrees, 3, 1);
   REQUIRE(swung.frame_count == doc.frame_count);
   std::set<int> limb_channels;
-  for (int point : {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
+  for (int point :
+       {profile.left_shoulder, profile.right_shoulder, profile.left_hip, profile.right_hip}) {
     const BvhJoint& joint = doc.joints[std::size_t(map[std::size_t(point)])];
     for (int ch : rotation_channels(joint)) limb_channels.insert(joint.first_channel + ch);
   }
@@ -529,13 +539,15 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
   // At most pi x degrees per second: 2.1 degrees a frame at 30 fps.
   CHECK(fastest <= kPi * degrees * doc.frame_time + 1e-9);
   // The bones keep their lengths: the points move on their spheres.
-  const auto a = profile_positions(doc, profile, map, 1), b = profile_positions(swung, profile, map, 1);
+  const auto a = profile_positions(doc, profile, map, 1),
+             b = profile_positions(swung, profile, map, 1);
   const std::size_t J = profile.joints.size();
   for (std::size_t j = 1; j < J; ++j) {
     const auto p = std::size_t(profile.parents[j]);
     CHECK(length(b[j] - b[p]) == Approx(length(a[j] - a[p])).epsilon(1e-9));
   }
-  CHECK(length(b[std::size_t(profile.left_hip) + 2] - a[std::size_t(profile.left_hip) + 2]) > 0.01);  // the foot
+  CHECK(length(b[std::size_t(profile.left_hip) + 2] - a[std::size_t(profile.left_hip) + 2]) >
+        0.01);  // the foot
   CHECK(with_limb_swing(doc, profile, map, degrees, degrees, 3, 1).motion == swung.motion);
   CHECK(with_limb_swing(doc, profile, map, degrees, degrees, 3, 2).motion != swung.motion);
   CHECK(with_limb_swing(doc, profile, map, 0, 0, 3, 1).motion == doc.motion);
@@ -571,14 +583,13 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
   // The joints either side: clavicles, elbows, knees and ankles turn, within the angle, bones
   // kept; nothing else moves.
   const auto bent = with_joint_swing(doc, profile, map, degrees, 3, 1);
-  const auto c = check_swung_points(doc, bent, profile, map, degrees,
-                                    {profile.parents[std::size_t(profile.left_shoulder)],
-                                     profile.left_shoulder + 1,
-                                     profile.parents[std::size_t(profile.right_shoulder)],
-                                     profile.right_shoulder + 1, profile.left_hip + 1,
-                                     profile.left_hip + 2, profile.right_hip + 1,
-                                     profile.right_hip + 2});
-  CHECK(length(c[std::size_t(profile.left_hip) + 3] - a[std::size_t(profile.left_hip) + 3]) > 0.005);  // the toe
+  const auto c = check_swung_points(
+      doc, bent, profile, map, degrees,
+      {profile.parents[std::size_t(profile.left_shoulder)], profile.left_shoulder + 1,
+       profile.parents[std::size_t(profile.right_shoulder)], profile.right_shoulder + 1,
+       profile.left_hip + 1, profile.left_hip + 2, profile.right_hip + 1, profile.right_hip + 2});
+  CHECK(length(c[std::size_t(profile.left_hip) + 3] - a[std::size_t(profile.left_hip) + 3]) >
+        0.005);  // the toe
   CHECK(with_joint_swing(doc, profile, map, degrees, 3, 1).motion == bent.motion);
   CHECK(with_joint_swing(doc, profile, map, 0, 3, 1).motion == doc.motion);
   CHECK_THROWS_WITH(with_joint_swing(doc, profile, map, 95, 3, 1), Catch::Contains("[0, 90]"));
@@ -587,7 +598,8 @@ TEST_CASE("limb swing: the upper arms and legs, the joints either side, or the t
   // the head (no child) and the hips do not; the hands move with the chest.
   const auto leaned = with_torso_swing(doc, profile, map, degrees, 3, 1);
   const auto t = check_swung_points(doc, leaned, profile, map, degrees, {1, 2, 3});
-  CHECK(length(t[std::size_t(profile.left_shoulder) + 2] - a[std::size_t(profile.left_shoulder) + 2]) > 0.02);  // the hand
+  CHECK(length(t[std::size_t(profile.left_shoulder) + 2] -
+               a[std::size_t(profile.left_shoulder) + 2]) > 0.02);  // the hand
   CHECK(length(t[0] - a[0]) < 1e-9);
   CHECK(with_torso_swing(doc, profile, map, degrees, 3, 2).motion != leaned.motion);
   CHECK(with_torso_swing(doc, profile, map, 0, 3, 1).motion == doc.motion);

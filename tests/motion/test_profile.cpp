@@ -52,7 +52,7 @@ TEST_CASE("profiles: roles a skeleton lacks are points fixed to the joint above"
     CHECK(p.is_virtual(j) == lacking);
   }
   CHECK(p.joints[16] == "(LeftToes)");
-  CHECK(p.anchor(16) == "Foot_L");  // a toe moves with its ankle
+  CHECK(p.anchor(16) == "Foot_L");     // a toe moves with its ankle
   CHECK(p.anchor(5) == "Shoulder_L");  // a clavicle with the joint the arm hangs from
   // The profile reads back from its JSON.
   const auto q = profile_from_json(profile_to_json(p), "json");
@@ -121,7 +121,8 @@ TEST_CASE("profiles: the torso points are the spine joints at the canonical plac
   // on the hips and the neck point on the chest. By place (shares 0.331, 0.520, 0.864 of the
   // hips-to-head chain, 0 / 11.5 / 23.1 / 23.1 / 33.0 / 43.0 cm on it) they are Spine, Spine1
   // and Neck1.
-  const auto xia = read_bvh_file((test::data_dir() / "other-skeletons/xia/neutral_01_000.bvh").string());
+  const auto xia =
+      read_bvh_file((test::data_dir() / "other-skeletons/xia/neutral_01_000.bvh").string());
   const auto map = detect_humanoid(xia, "xia");
   CHECK(map[HumanBone::Spine] == "LowerBack");
   CHECK(map[HumanBone::Neck] == "Neck");
@@ -139,7 +140,8 @@ TEST_CASE("profiles: the torso points are the spine joints at the canonical plac
                                  frames, xia.frame_time);
   CHECK(fit.max_error_m < 1e-6);
   // m21's Spine, Spine1 and Neck1 already sit near those places (0.27, 0.54, 0.78): unchanged.
-  const auto m21 = read_bvh_file((test::data_dir() / "other-skeletons/m21/content_walk.bvh").string());
+  const auto m21 =
+      read_bvh_file((test::data_dir() / "other-skeletons/m21/content_walk.bvh").string());
   const auto q = humanoid_profile(detect_humanoid(m21, "m21"), m21, "m21");
   CHECK(q.joints[1] == "Spine");
   CHECK(q.joints[2] == "Spine1");

@@ -51,7 +51,7 @@ TEST_CASE("hold_planted by hand: a slow planted foot is held at its mean, a fast
           "[repair]") {
   using motion::vec3;
   const int N = 61, J = 2;  // joint 0 the hips (never held), joint 1 a foot
-  motion::RobustOptions o;   // hold_sigma 0.1 s
+  motion::RobustOptions o;  // hold_sigma 0.1 s
   o.plant_speed = 0.3;      // m/s
   // The foot jitters +-2 mm about (0.1, 0.05, 0) (60 fps: 0.24 m/s frame to frame, still once
   // smoothed) and is flagged planted in frames 10-50.
@@ -97,7 +97,7 @@ TEST_CASE("hold_planted by hand: a slow planted foot is held at its mean, a fast
 TEST_CASE("hold_planted by hand: a foot with a partner is held as one piece", "[repair]") {
   using motion::vec3;
   const int N = 61, J = 3;  // joint 0 the hips, 1 an ankle, 2 its toe
-  motion::RobustOptions o;   // hold_sigma 0.1 s
+  motion::RobustOptions o;  // hold_sigma 0.1 s
   o.plant_speed = 0.3;      // m/s
   // The chain above the foot jitters +-2 mm (the ankle and the toe together); the foot itself
   // turns slowly, so the toe's vector from the ankle changes from frame to frame.
@@ -146,7 +146,7 @@ TEST_CASE(
     "[repair]") {
   using motion::vec3;
   const int N = 181, J = 2;  // 3 s at 60 fps; joint 0 the hips, joint 1 a foot planted throughout
-  motion::RobustOptions o;    // hold_sigma 0.1 s, still_sigma 0.5 s, still_reach 1.5 cm
+  motion::RobustOptions o;   // hold_sigma 0.1 s, still_sigma 0.5 s, still_reach 1.5 cm
   const std::vector<std::vector<bool>> planted = {{}, std::vector<bool>(N, true)};
   // Standing: a wander of 4 mm at 1 Hz, which the 0.1 s average follows (its gain there is
   // exp(-2 pi^2 0.1^2) = 0.82) and the 0.5 s one removes (gain 0.007).
@@ -189,7 +189,7 @@ TEST_CASE(
     "[repair]") {
   using motion::vec3;
   const int N = 61, J = 2;  // point 0 the hips, point 1 a 10 cm bone vector
-  motion::RobustOptions o;   // outlier_turn 0.35: a swing of 3.5 cm
+  motion::RobustOptions o;  // outlier_turn 0.35: a swing of 3.5 cm
   o.keep_sigma = 0.1;       // a running median over +-6 frames, wider than the 5-frame bump
   std::vector<vec3> input(std::size_t(N) * J), manifold;
   for (int t = 0; t < N; ++t) {
@@ -340,8 +340,8 @@ TEST_CASE(
       b.push_back(reference[j] + n * 0.05 + vec3{uniform(), uniform(), uniform()} * 0.03);
     }
   for (const auto& keep : {std::vector<char>{}, as_is}) {
-    const auto back = motion::absolute_from_parents(motion::relative_to_parents(b, m, parents, keep),
-                                                   m, parents, keep);
+    const auto back = motion::absolute_from_parents(
+        motion::relative_to_parents(b, m, parents, keep), m, parents, keep);
     for (std::size_t i = 0; i < b.size(); ++i) CHECK(length(back[i] - b[i]) < 1e-12);
   }
   CHECK_THROWS_AS(motion::relative_to_parents(b, reference, parents), std::invalid_argument);
@@ -393,4 +393,3 @@ TEST_CASE(
   INFO("clean residual, worst frame " << worst << " m");
   CHECK(worst < 0.001);
 }
-

@@ -63,7 +63,8 @@ TEST_CASE("composed regressor through a frozen decoder: gradients", "[nn][grad]"
   rc.widths = {5, 3, 3};
   rc.activation = Activation::PReLU;
   Regressor<double> reg(rc);
-  Autoencoder<double> ae(AutoencoderConfig{4, 4, 3, 0.25, 0.25, Activation::PReLU, UnpoolMode::Repeat});
+  Autoencoder<double> ae(
+      AutoencoderConfig{4, 4, 3, 0.25, 0.25, Activation::PReLU, UnpoolMode::Repeat});
   Rng init(3);
   reg.init(init);
   ae.init(init);
@@ -210,12 +211,14 @@ TEST_CASE("the input's and the hidden units' dropout are separate rates", "[nn]"
   CHECK(apart > 1e-3);
   // And the other way round: hidden dropout 0 decodes as inference does, input dropout 0.5
   // changes the encoding.
-  Autoencoder<double> other(AutoencoderConfig{5, 6, 3, 0.5, 0.0, Activation::PReLU, UnpoolMode::Repeat});
+  Autoencoder<double> other(
+      AutoencoderConfig{5, 6, 3, 0.5, 0.0, Activation::PReLU, UnpoolMode::Repeat});
   other.init(rng);
   const Tensor<double> h = other.encode(x, false, rng);
   const Tensor<double> a = other.decode(h, true, rng);
   const Tensor<double> b = other.decode(h, false, rng);
-  for (std::size_t i = 0; i < a.data.size(); ++i) CHECK(a.data[i] == Approx(b.data[i]).margin(1e-12));
+  for (std::size_t i = 0; i < a.data.size(); ++i)
+    CHECK(a.data[i] == Approx(b.data[i]).margin(1e-12));
   const Tensor<double> h_train = other.encode(x, true, rng);
   double moved = 0;
   for (std::size_t i = 0; i < h.data.size(); ++i) moved += std::abs(h_train.data[i] - h.data[i]);

@@ -410,7 +410,8 @@ TEST_CASE("curves of an unknown joint fails naming it, and leaves the old pictur
       Catch::Contains("x.png: cannot create a temporary file"));
 }
 
-TEST_CASE("loss chart: the committed autoencoder loss, a log axis for a wide span", "[render][data]") {
+TEST_CASE("loss chart: the committed autoencoder loss, a log axis for a wide span",
+          "[render][data]") {
   const auto curve = read_loss_csv(std::string(STRIDER_SOURCE_DIR) +
                                    "/samples/models/bandai-locomotion.autoencoder-loss.csv");
   CHECK(curve.label == "bandai-locomotion.autoencoder-loss.csv");

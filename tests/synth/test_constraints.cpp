@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
-#include "strider/nn/rng.h"
 #include "strider/motion/constraints.h"
+#include "strider/nn/rng.h"
 #include "support/gradcheck.h"
 
 using namespace strider;
@@ -45,7 +45,7 @@ struct Still {
   double get(int c, int t) const { return v[std::size_t(c) * F + t]; }
   motion::ConstraintCosts costs(std::vector<double>* grad = nullptr) const {
     return motion::constraint_costs<double>(v.data(), F, profile, lengths, targets, {},
-                                           grad ? grad->data() : nullptr);
+                                            grad ? grad->data() : nullptr);
   }
 };
 
@@ -98,7 +98,8 @@ TEST_CASE("constraint costs: analytic gradient matches central differences (doub
     s.set(s.layout.turning(), t, 0.3 * rng.normal());  // turning matters in the foot cost
   // Labels and weights in between (faded contacts), and one out of range (clamped to 1).
   for (std::size_t i = 0; i < s.targets.contacts.size(); ++i)
-    s.targets.contacts[i] = rng.uniform(0, 1) < 0.6 ? float(rng.uniform(0, 1) < 0.5 ? 1 : 0.3) : 0.f;
+    s.targets.contacts[i] =
+        rng.uniform(0, 1) < 0.6 ? float(rng.uniform(0, 1) < 0.5 ? 1 : 0.3) : 0.f;
   s.targets.contacts[1] = 1.5f;
   for (auto& x : s.targets.trajectory) x = float(0.01 * rng.normal());
   s.targets.mask[std::size_t(s.F) - 1] = 0;  // a padded frame
@@ -130,12 +131,14 @@ TEST_CASE("faded contacts by hand: sin^2 ramps at each contact change, none at a
   const auto w = motion::faded_contacts(labels, mask, 12, 2);
   // d = frames to the nearer change: weights sin^2(30 deg) = 0.25, sin^2(60 deg) = 0.75, then 1.
   const std::vector<float> want = {1, 1, 0.75f, 0.25f, 0, 0, 0.25f, 0.75f, 1, 1, 1, 0};
-  for (int t = 0; t < 12; ++t) CHECK(w[std::size_t(t)] == Approx(want[std::size_t(t)]).margin(1e-6));
+  for (int t = 0; t < 12; ++t)
+    CHECK(w[std::size_t(t)] == Approx(want[std::size_t(t)]).margin(1e-6));
   // A one-frame contact between two changes: d = 0 at both ends.
   const auto single = motion::faded_contacts({0, 1, 0}, {1, 1, 1}, 3, 2);
   CHECK(single[1] == Approx(0.25).margin(1e-6));
   // No fading: the labels themselves; two joints are faded independently.
-  const auto none = motion::faded_contacts({0, 1, 1, 0, 1, 0, 0, 1}, std::vector<float>(4, 1.f), 4, 0);
+  const auto none =
+      motion::faded_contacts({0, 1, 1, 0, 1, 0, 0, 1}, std::vector<float>(4, 1.f), 4, 0);
   CHECK(none == std::vector<float>({0, 1, 1, 0, 1, 0, 0, 1}));
 }
 

@@ -2,9 +2,9 @@
 
 #include <filesystem>
 
+#include "strider/motion/gait.h"
 #include "strider/motion/prep.h"
 #include "strider/nn/checkpoint.h"
-#include "strider/motion/gait.h"
 #include "support/test_data.h"
 
 using namespace strider;

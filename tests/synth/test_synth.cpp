@@ -55,8 +55,7 @@ TEST_CASE("synthesis: an elderly walk along a normal walker's turn keeps the sty
   }
 }
 
-TEST_CASE("synthesis: feet lift off and land with mocap's ramps, not a snap",
-          "[synth][data]") {
+TEST_CASE("synthesis: feet lift off and land with mocap's ramps, not a snap", "[synth][data]") {
   // Measured at the sources' 30 fps (DESIGN §13): the foot's largest frame-to-frame change of
   // speed, joint jerk and the height-weighted skate of the output against its two sources.
   auto& ws = default_workspace();

@@ -344,7 +344,8 @@ TEST_CASE("motion-eval reads a clip set with the model's normalisation, not the 
   for (auto& s : changed.stats.std) s *= 3;
   const auto other = (kWork / "golden-restat.bin").string();
   save_clips(changed, other);
-  const std::string model = std::string(STRIDER_SOURCE_DIR) + "/samples/models/bandai-locomotion.ckpt",
+  const std::string model =
+                        std::string(STRIDER_SOURCE_DIR) + "/samples/models/bandai-locomotion.ckpt",
                     profiles = std::string(STRIDER_SOURCE_DIR) + "/configs/skeletons";
   const auto a = synth::evaluate_model(model, data, profiles, true);
   const auto b = synth::evaluate_model(model, other, profiles, true);

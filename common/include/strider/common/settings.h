@@ -2,7 +2,8 @@
 // One declaration per setting. A Schema<Options> is the table of an options struct: each key's
 // name, type, range and meaning, declared once; its default is the struct's own initialiser.
 // From the table come the JSON loader (strict: no silent coercion), the JSON writer, the
-// validation, and the command-line options (apps/cli.h), so the five of them cannot drift apart.
+// validation, and the command-line options (apps/cli/cli.h), so the five of them cannot drift
+// apart.
 //
 // Reading is a merge: keys absent from the JSON keep their value, so a file (or one typed
 // option, given as a one-key object) is applied on top of whatever came before.
@@ -42,7 +43,7 @@ inline std::string format_number(double v) {
   return buf;
 }
 
-// What the command line needs to know about a field (apps/cli.h), without its Options type.
+// What the command line needs to know about a field (apps/cli/cli.h), without its Options type.
 struct FieldInfo {
   std::string key, doc;
   Kind kind = Kind::number;

@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "strider/motion/rotation.h"
 #include "strider/motion/gait.h"
+#include "strider/motion/rotation.h"
 
 namespace strider::motion {
 

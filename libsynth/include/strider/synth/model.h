@@ -12,10 +12,10 @@
 
 #include "strider/common/tensor_file.h"
 #include "strider/motion/dataset.h"
+#include "strider/motion/gait.h"
 #include "strider/nn/checkpoint.h"
 #include "strider/nn/modules.h"
 #include "strider/synth/classify.h"
-#include "strider/motion/gait.h"
 
 namespace strider::synth {
 

@@ -4,7 +4,7 @@
 // and merged on rank 0. It sits in strider_synth's offline part, not in libmotion beside
 // prepare_clips, because the ranks' gather needs strider_parallel, which strider_synth links for
 // training and libmotion does not; preparing clips is the first step of training. It logs
-// through spdlog's default logger, which the tools set up (apps/cli.h).
+// through spdlog's default logger, which the tools set up (apps/cli/cli.h).
 #include <string>
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
 // What motion-repair does once its command line is parsed: the checks across its options and
 // paths, the model, the repair and its summary line. It logs through spdlog's default logger,
-// which the tools set up (apps/cli.h), so the tool itself is only its options.
+// which the tools set up (apps/cli/cli.h), so the tool itself is only its options.
 #include <string>
 
 #include <nlohmann/json.hpp>

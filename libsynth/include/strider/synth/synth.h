@@ -16,8 +16,8 @@
 
 #include "strider/common/timing.h"
 #include "strider/motion/bvh.h"
-#include "strider/synth/hidden.h"
 #include "strider/motion/path.h"
+#include "strider/synth/hidden.h"
 
 namespace strider::synth {
 
@@ -37,7 +37,8 @@ struct SynthOptions {
   // Style and content weights. The seed's eq. 11-13 use alpha 0.01, beta 0.1 with Holden's Gram
   // summed over frames; with the Gram a mean over frames (clips of any length compare) the style
   // term is frames^2 smaller, and alpha 100 restores the balance; 200 since the manifold covers
-  // swung limbs, whose wider hidden space needs more pull to reach a style (docs/experiments/synthesis.md).
+  // swung limbs, whose wider hidden space needs more pull to reach a style
+  // (docs/experiments/synthesis.md).
   double alpha = 200, beta = 0.1;
   bool style_through_decoder = true;  // Gram of encode(decode(H)) instead of Gram(H)
   // The style loss stays in the constraint pass with weight alpha * this share (0: left out).
@@ -47,7 +48,7 @@ struct SynthOptions {
     o.contact_fade_frames = 4;
     return o;
   }();
-  std::uint64_t seed = 1;       // Holden's starting noise
+  std::uint64_t seed = 1;  // Holden's starting noise
   // Gaussian sigma (frames at the model's rate) of the decoded joint positions along time,
   // before IK. The decoder's output jitters from frame to frame (most of all in a swinging
   // foot, and where the constraint pass releases a planted one); mocap has no such jitter.
@@ -79,8 +80,8 @@ PathInput path_from_clip(const Model& model, const motion::BvhDocument& clip,
                          const motion::SkeletonProfile& profile, const std::string& source);
 // From a path spec whose segments all give a speed (with_speed); contacts from the model's gait
 // model (throws if it has none) with its cadence times `cadence_scale` (style_cadence_scale).
-PathInput path_from_spec(const Model& model, const motion::PathSpec& spec, const std::string& source,
-                         double cadence_scale = 1.0);
+PathInput path_from_spec(const Model& model, const motion::PathSpec& spec,
+                         const std::string& source, double cadence_scale = 1.0);
 
 // The mean horizontal root speed (m/s) of the path's moving frames (those at or above the gait
 // model's standing speed, 0.15 m/s without one); 0 for a path that never moves.

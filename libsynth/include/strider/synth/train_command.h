@@ -1,7 +1,7 @@
 #pragma once
 // What motion-train does once its command line is parsed: the output checks, the stage (or the
 // refit), the progress on stderr and the report. It logs through spdlog's default logger, which
-// the tools set up (apps/cli.h), so the tool itself is only its options.
+// the tools set up (apps/cli/cli.h), so the tool itself is only its options.
 #include <optional>
 #include <string>
 #include <vector>

@@ -7,9 +7,9 @@
 // Y up, from our forward kinematics (kinematics.h) as the filmstrips draw them (render.h's
 // make_track: the fitting skeleton profile's unit, else the unit guessed from the standing
 // height, info.h); also the planted-foot flags and the root path of make_track. three.js and its
-// OrbitControls addon are embedded at build time (libview/web-deps/node_modules, `npm ci`), gzip-compressed and
-// base64-encoded; the page inflates them (DecompressionStream) and imports them from Blob URLs,
-// since a file:// page cannot import sibling files.
+// OrbitControls addon are embedded at build time (libview/web-deps/node_modules, `npm ci`),
+// gzip-compressed and base64-encoded; the page inflates them (DecompressionStream) and imports them
+// from Blob URLs, since a file:// page cannot import sibling files.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -29,8 +29,8 @@ class OptionError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// Whether this build embedded three.js (it needs libview/web-deps/node_modules from scripts/dev/setup.sh when
-// it was configured). Without it write_view throws.
+// Whether this build embedded three.js (it needs libview/web-deps/node_modules from
+// scripts/dev/setup.sh when it was configured). Without it write_view throws.
 bool player_available();
 // The three.js version embedded ("0.187.0"), empty when none is.
 std::string three_version();
