@@ -4,12 +4,29 @@ add_library(strider_cli STATIC cli/cli.cpp)
 target_include_directories(strider_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(strider_cli PUBLIC CLI11::CLI11 spdlog::spdlog strider_common strider_version
   PRIVATE strider_parallel strider_warnings)
-target_compile_definitions(strider_cli PRIVATE STRIDER_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
-  STRIDER_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt")
+
+# The tools find their data (the model, configs, path specs) at a path relative to their own
+# executable (cli.h share_dir): DATADIR/strider seen from BINDIR, "../share/strider" by default.
+include(GNUInstallDirs)
+file(RELATIVE_PATH strider_share_relative "/prefix/${CMAKE_INSTALL_BINDIR}"
+  "/prefix/${CMAKE_INSTALL_DATADIR}/strider")
+target_compile_definitions(strider_cli PRIVATE STRIDER_SHARE_RELATIVE="${strider_share_relative}")
+# The same layout in the build tree, as links into the source tree, so that a tool run from
+# build/apps reads the committed files (an edit shows at once) the way an installed one reads its
+# copies.
+set(strider_build_share "${CMAKE_CURRENT_BINARY_DIR}/${strider_share_relative}")
+file(MAKE_DIRECTORY "${strider_build_share}")
+foreach(link "models=samples/models" "configs=configs" "paths=samples/paths")
+  string(REPLACE "=" ";" link "${link}")
+  list(GET link 0 name)
+  list(GET link 1 target)
+  file(CREATE_LINK "${CMAKE_SOURCE_DIR}/${target}" "${strider_build_share}/${name}" SYMBOLIC)
+endforeach()
 
 function(strider_tool name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE strider_cli strider_motion strider_warnings ${ARGN})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 strider_tool(bvh-info bvh_info.cpp)
@@ -23,3 +40,12 @@ strider_tool(motion-repair motion_repair.cpp strider_synth)
 strider_tool(motion-synth motion_synth.cpp strider_synth)
 strider_tool(motion-render motion_render.cpp strider_render)
 strider_tool(motion-view motion_view.cpp strider_view)
+
+# What the tools read at run time, where share_dir() looks: the committed model (with its
+# notice), the configs with the skeleton profiles, the path specs. The viewer's assets are
+# compiled into motion-view and need nothing here.
+set(strider_share "${CMAKE_INSTALL_DATADIR}/strider")
+install(FILES ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt
+  ${CMAKE_SOURCE_DIR}/samples/models/NOTICE.md DESTINATION ${strider_share}/models)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION ${strider_share}/configs)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/samples/paths/ DESTINATION ${strider_share}/paths)

@@ -80,6 +80,7 @@ catch_discover_tests(strider_render_tests EXTRA_ARGS --warn NoTests TEST_PREFIX 
 add_subdirectory(cli)
 add_subdirectory(view)
 add_subdirectory(hostile)
+add_subdirectory(install)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/blender/CMakeLists.txt)
   add_subdirectory(blender)
 endif()

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include <spdlog/sinks/stdout_sinks.h>
@@ -58,17 +59,26 @@ void add_common(CLI::App& app, const std::string& example) {
   app.add_flag_function(
       "-q,--quiet", [](std::int64_t n) { verbosity -= static_cast<int>(n); },
       "Only errors on stderr");
-  app.footer("Example:\n  " + example);
+  app.footer("Example:\n  " + example + "\nData: " + share_dir() +
+             " (models/, configs/, paths/; STRIDER_MODEL and STRIDER_CONFIGS override)");
+}
+
+std::string share_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  // Without /proc (a chroot without it mounted) the current folder stands in for bin/.
+  const auto bin = ec ? std::filesystem::current_path(ec) : exe.parent_path();
+  return (bin / STRIDER_SHARE_RELATIVE).lexically_normal().string();
 }
 
 std::string config_dir() {
   const char* env = std::getenv("STRIDER_CONFIGS");
-  return env && *env ? env : STRIDER_CONFIG_DIR;
+  return env && *env ? env : share_dir() + "/configs";
 }
 
 std::string default_model() {
   const char* env = std::getenv("STRIDER_MODEL");
-  return env && *env ? env : STRIDER_DEFAULT_MODEL;
+  return env && *env ? env : share_dir() + "/models/bandai-locomotion.ckpt";
 }
 
 void write_report(const std::string& path, const nlohmann::ordered_json& report) {

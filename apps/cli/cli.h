@@ -27,11 +27,18 @@ void add_common(CLI::App& app, const std::string& example);
 // committed (strider::committed_outputs, fileio.h).
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-// The directory of the documented defaults (configs/: prep.json, skeletons/ ...): the
-// environment's STRIDER_CONFIGS if set, else the source tree's configs/.
+// The tools' own data (models/, configs/, paths/), found from the executable itself: the
+// directory STRIDER_SHARE_RELATIVE ("../share/strider") beside /proc/self/exe's folder. An
+// installed tool finds what `cmake --install` put in PREFIX/share/strider; a tool in a build
+// tree finds the mirror the configure step makes there (links into the source tree), so no
+// build-time absolute path is compiled in and a moved prefix keeps its data. The path is
+// returned whether or not it exists (the file that is then missing is what the error names).
+std::string share_dir();
+// The directory of the documented defaults (prep.json, skeletons/ ...): the environment's
+// STRIDER_CONFIGS if set, else share_dir()/configs.
 std::string config_dir();
 // The model the tools use when --model is not given: the environment's STRIDER_MODEL if set,
-// else the source tree's samples/models/bandai-locomotion.ckpt.
+// else share_dir()/models/bandai-locomotion.ckpt.
 std::string default_model();
 
 // Writes a JSON report: to stdout for "-", else atomically to the file; nothing for "".

@@ -1,0 +1,7 @@
+# The installed tree: `cmake --install` into a scratch prefix, then the main job run from another
+# folder with nothing but that prefix (install.sh, main-job.sh).
+add_test(NAME install_prefix
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_BINARY_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/prefix-run ${strider_view_three})
+set_tests_properties(install_prefix PROPERTIES LABELS install
+  PASS_REGULAR_EXPRESSION "frames [0-9]+ at 60 fps.*wrote out\\.bvh")
