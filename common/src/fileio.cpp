@@ -104,6 +104,28 @@ void unregister_temp(int slot) {
   if (slot >= 0) temp_slots[slot].live.store(false);
 }
 
+// Whether an output path is written in place rather than through a temporary file: a symbolic
+// link (to anything, /dev/stdout and /proc/self/fd/N included) or an existing file that is not a
+// regular file (a device, a FIFO, a socket).
+bool written_through(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return false;
+  return S_ISLNK(st.st_mode) || !S_ISREG(st.st_mode);
+}
+
+// Writes all of `piece` to `fd`, retrying short writes and EINTR.
+void write_all(int fd, std::string_view piece, const std::string& path) {
+  std::size_t written = 0;
+  while (written < piece.size()) {
+    const ssize_t n = ::write(fd, piece.data() + written, piece.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+}
+
 // Removes `.NAME.tmp-PID-XXXXXX` files of `filename` in `dir` whose writer no longer runs.
 void remove_stale_temps(const fs::path& dir, const std::string& filename) {
   std::string prefix(1, '.');
@@ -281,23 +303,21 @@ void write_file_atomic(
   }
   if (path.empty()) throw std::runtime_error("an output path is required (it is empty)");
   const fs::path target(path);
-  std::error_code ec;
-  const auto status = fs::status(target, ec);
-  if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
-    // A device or pipe (-o /dev/null, a FIFO): write to it; renaming over it would replace it.
-    if (fs::is_directory(status)) throw std::runtime_error(path + ": is a directory");
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-    bool ok = true;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw std::runtime_error(path + ": is a directory");
+  if (written_through(path)) {
+    // Renaming over a link would replace the link (/dev/stdout for the whole machine), and over a
+    // device or FIFO the device: open what it names and write there.
+    const int out = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (out < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
     try {
-      produce([&](std::string_view piece) {
-        ok = ok && std::fwrite(piece.data(), 1, piece.size(), f) == piece.size();
-      });
+      produce([&](std::string_view piece) { write_all(out, piece, path); });
     } catch (...) {
-      std::fclose(f);
+      ::close(out);
       throw;
     }
-    if (std::fclose(f) != 0 || !ok)
+    if (::close(out) != 0)
       throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
     return;
   }
@@ -323,17 +343,7 @@ void write_file_atomic(
     unregister_temp(slot);
   };
   try {
-    produce([&](std::string_view piece) {
-      std::size_t written = 0;
-      while (written < piece.size()) {
-        const ssize_t n = ::write(fd, piece.data() + written, piece.size() - written);
-        if (n < 0) {
-          if (errno == EINTR) continue;
-          throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-        }
-        written += static_cast<std::size_t>(n);
-      }
-    });
+    produce([&](std::string_view piece) { write_all(fd, piece, path); });
   } catch (...) {
     discard();
     throw;
@@ -447,13 +457,19 @@ void check_output_path(const std::string& output, const std::vector<std::string>
       throw UsageError(output + ": is also an input of this run (" + input +
                        "); writing it would destroy the input: choose another output");
   if (exists && !S_ISREG(out.st_mode)) return;  // a device or FIFO: written in place
+  const bool through = written_through(output);
+  if (through) {
+    // A link, written through to what it names: that must be writable, not the link's directory.
+    if (exists && ::access(output.c_str(), W_OK) != 0)
+      throw std::runtime_error(output + ": cannot write: " + std::strerror(errno));
+  }
   const fs::path dir =
       fs::path(output).has_parent_path() ? fs::path(output).parent_path() : fs::path(".");
   struct stat d {};
   if (::stat(dir.c_str(), &d) != 0 || !S_ISDIR(d.st_mode))
     throw std::runtime_error(output + ": cannot write: directory '" + dir.string() +
                              "' does not exist");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+  if (!through && ::access(dir.c_str(), W_OK | X_OK) != 0)
     throw std::runtime_error(output + ": cannot write in directory '" + dir.string() +
                              "': " + std::strerror(errno));
   if (!exists || force) return;

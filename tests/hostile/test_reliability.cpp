@@ -137,6 +137,26 @@ TEST_CASE("reads are bounded and check the head first", "[fileio]") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("an output that is a link is written through, never renamed over", "[fileio][output]") {
+  const fs::path dir = fresh_dir("through");
+  const std::string file = (dir / "file.bvh").string(), link = (dir / "link.bvh").string();
+  std::ofstream(file) << "old";
+  fs::create_symlink(file, link);
+  CHECK_NOTHROW(strider::check_output_path(link, {}, strider::FileKind::bvh, true));
+  strider::write_file_atomic(link, "new");
+  CHECK(fs::is_symlink(link));
+  CHECK(strider::read_text_file(file) == "new");
+  // A dangling link creates what it names.
+  const std::string dangling = (dir / "dangling.bvh").string();
+  fs::create_symlink(dir / "made.bvh", dangling);
+  strider::write_file_atomic(dangling, "made");
+  CHECK(fs::is_symlink(dangling));
+  CHECK(strider::read_text_file((dir / "made.bvh").string()) == "made");
+  CHECK(entries(dir) ==
+        std::vector<std::string>{"dangling.bvh", "file.bvh", "link.bvh", "made.bvh"});
+  fs::remove_all(dir);
+}
+
 TEST_CASE("output paths: inputs, other kinds, missing directories", "[fileio][output]") {
   using strider::FileKind;
   const fs::path dir = fresh_dir("output");
