@@ -73,6 +73,8 @@ MotionMeasures measures(const Seen& s, const Features& labels, const SkeletonPro
                         const MetricsOptions& options, int frames) {
   double skate = 0, jerk = 0;
   int contacts = 0, sliding = 0, jerks = 0;
+  std::array<FootJointMeasures, 4> feet{};
+  std::array<int, 4> joint_sliding{};
   frames = std::min(frames, s.frames);
   const int contact_channel = labels.channels - 4, rows = std::min(labels.frames, frames - 1);
   for (int c = 0; c < 4; ++c) {
@@ -84,7 +86,8 @@ MotionMeasures measures(const Seen& s, const Features& labels, const SkeletonPro
       const double speed = length(d) * options.fps;
       skate += speed;
       ++contacts;
-      if (speed > options.skate_limit) ++sliding;
+      ++feet[std::size_t(c)].contact_frames;
+      if (speed > options.skate_limit) ++sliding, ++joint_sliding[std::size_t(c)];
     }
   }
   // Height-weighted skate and speed jumps over every frame of the four foot joints, each
@@ -93,18 +96,29 @@ MotionMeasures measures(const Seen& s, const Features& labels, const SkeletonPro
   int steps = 0;
   for (int c = 0; c < 4; ++c) {
     const int joint = profile.contacts[std::size_t(c)];
+    FootJointMeasures& foot = feet[std::size_t(c)];
     double floor = HUGE_VAL;
     for (int t = 0; t < frames; ++t) floor = std::min(floor, s.at(t, joint).y);
-    double before = -1;
+    double before = -1, joint_weighted = 0, joint_jump = 0;
     for (int t = 0; t + 1 < frames; ++t) {
       const vec3 d = s.at(t + 1, joint) - s.at(t, joint);
       const double h = 0.5 * (s.at(t, joint).y + s.at(t + 1, joint).y) - floor;
-      weighted += height_weight(h) * std::hypot(d.x, d.z) * options.fps;
+      const double w = height_weight(h), product = w * std::hypot(d.x, d.z) * options.fps;
+      weighted += product;
+      joint_weighted += product;
+      foot.weight += w;
       ++steps;
       const double speed = length(d) * options.fps;
-      if (before >= 0) jump = std::max(jump, std::abs(speed - before));
+      if (before >= 0) {
+        jump = std::max(jump, std::abs(speed - before));
+        joint_jump = std::max(joint_jump, std::abs(speed - before));
+      }
       before = speed;
     }
+    foot.skate_weighted_cm_s = foot.weight > 0 ? 100 * joint_weighted / foot.weight : 0.0;
+    foot.speed_jump_max_cm_s = 100 * joint_jump;
+    foot.sliding_share =
+        foot.contact_frames ? double(joint_sliding[std::size_t(c)]) / foot.contact_frames : 0.0;
   }
   const double f3 = options.fps * options.fps * options.fps;
   for (int t = 0; t + 3 < frames; ++t)
@@ -119,8 +133,15 @@ MotionMeasures measures(const Seen& s, const Features& labels, const SkeletonPro
   r.foot_skate_share = contacts ? double(sliding) / contacts : 0.0;
   r.contact_frames = contacts;
   r.jerk_m_s3 = jerks ? jerk / jerks : 0.0;
-  r.foot_skate_weighted_cm_s = steps ? 100 * weighted / steps : 0.0;
+  r.foot_skate_weighted_mean_of_joints_cm_s = steps ? 100 * weighted / steps : 0.0;
   r.foot_speed_jump_max_cm_s = 100 * jump;
+  r.feet = feet;
+  for (std::size_t c = 0; c < feet.size(); ++c)
+    if (r.foot_skate_weighted_worst_joint.empty() ||
+        feet[c].skate_weighted_cm_s > r.foot_skate_weighted_worst_cm_s) {
+      r.foot_skate_weighted_worst_cm_s = feet[c].skate_weighted_cm_s;
+      r.foot_skate_weighted_worst_joint = kFootJointNames[c];
+    }
   return r;
 }
 
@@ -133,13 +154,22 @@ static MetricsOptions at_rate(MetricsOptions options, const BvhDocument& referen
 }
 
 nlohmann::ordered_json to_json(const MotionMeasures& m) {
+  nlohmann::ordered_json feet = nlohmann::ordered_json::object();
+  for (std::size_t c = 0; c < m.feet.size(); ++c)
+    feet[kFootJointNames[c]] = {{"skate_weighted_cm_s", m.feet[c].skate_weighted_cm_s},
+                                {"contact_frames", m.feet[c].contact_frames},
+                                {"sliding_share", m.feet[c].sliding_share},
+                                {"speed_jump_max_cm_s", m.feet[c].speed_jump_max_cm_s}};
   return {{"frames", m.frames},
           {"foot_skate_cm_s", m.foot_skate_cm_s},
           {"foot_skate_share", m.foot_skate_share},
           {"contact_frames", m.contact_frames},
           {"jerk_m_s3", m.jerk_m_s3},
-          {"foot_skate_weighted_cm_s", m.foot_skate_weighted_cm_s},
-          {"foot_speed_jump_max_cm_s", m.foot_speed_jump_max_cm_s}};
+          {"foot_skate_weighted_mean_of_joints_cm_s", m.foot_skate_weighted_mean_of_joints_cm_s},
+          {"foot_speed_jump_max_cm_s", m.foot_speed_jump_max_cm_s},
+          {"foot_skate_weighted_worst_cm_s", m.foot_skate_weighted_worst_cm_s},
+          {"foot_skate_weighted_worst_joint", m.foot_skate_weighted_worst_joint},
+          {"feet", feet}};
 }
 
 nlohmann::ordered_json to_json(const MotionComparison& c) {

@@ -14,7 +14,8 @@
 # Prints the per-take table, then one row per family and method: the MPJPE ratio repaired /
 # corrupted (goal <= 0.50), the clean take's change (cm, goal <= 1.0), the bone-direction p99
 # against the clean take (degrees, goal <= 10) and the height-weighted foot skate repaired minus
-# clean (cm/s, goal <= +2), each as mean and worst take. Per-take files lie under
+# clean of the worst foot joint (each ankle and toe against the same joint of the clean take;
+# cm/s, goal <= +2), each as mean and worst take. Per-take files lie under
 # runs/eval-repair/FAMILY/.
 # Needs the build and the shared data; a few minutes with the defaults, an hour or more with
 # every take (MAX_TAKES_PER_FAMILY 0).
@@ -108,6 +109,11 @@ python3 - "$out" "$families" << 'PY'
 import glob, json, os, statistics, sys
 out, families = sys.argv[1], sys.argv[2].split(",")
 load = lambda p: json.load(open(p)) if os.path.exists(p) else None
+JOINTS = ("left_ankle", "left_toe", "right_ankle", "right_toe")
+# The skate goal holds per foot joint: each joint's weighted skate against the same joint's in
+# the clean take; a take is judged by its worst joint.
+excess = lambda x: max(a - b for a, b in x["feet"].values())
+worst_joint = lambda x: max(x["feet"], key=lambda j: x["feet"][j][0] - x["feet"][j][1])
 rows, summary = [], []
 for family in families:
     d = f"{out}/{family}"
@@ -125,22 +131,23 @@ for family in families:
                      repaired=r["mpjpe_cm"], ratio=r["mpjpe_cm"] / c["mpjpe_cm"],
                      clean=k["mpjpe_cm"], p99=r["bone_direction_p99_deg"],
                      p99_corrupt=c["bone_direction_p99_deg"],
-                     skate=r["take"]["foot_skate_weighted_cm_s"],
-                     clean_skate=r["reference"]["foot_skate_weighted_cm_s"],
+                     feet={j: (r["take"]["feet"][j]["skate_weighted_cm_s"],
+                               r["reference"]["feet"][j]["skate_weighted_cm_s"]) for j in JOINTS},
                      jump=r["take"]["foot_speed_jump_max_cm_s"],
                      clean_jump=r["reference"]["foot_speed_jump_max_cm_s"])
             per[method].append(x)
             rows.append(x)
     summary.append((family, refused, per))
 
-print("| family | take | method | MPJPE corrupted (cm) | repaired (cm) | ratio | clean take's change (cm) | bone dir. p99 corrupted / repaired (deg) | weighted skate repaired / clean (cm/s) | foot speed jump repaired / clean (cm/s) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| family | take | method | MPJPE corrupted (cm) | repaired (cm) | ratio | clean take's change (cm) | bone dir. p99 corrupted / repaired (deg) | weighted skate repaired / clean, cm/s: L ankle, L toe, R ankle, R toe | worst joint - clean (cm/s) | foot speed jump repaired / clean (cm/s) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for x in rows:
+    feet = ", ".join(f"{a:.1f} / {b:.1f}" for a, b in (x["feet"][j] for j in JOINTS))
     print(f"| {x['family']} | {x['name']} | {x['method']} | {x['corrupt']:.2f} | {x['repaired']:.2f} | {x['ratio']:.2f} | "
-          f"{x['clean']:.2f} | {x['p99_corrupt']:.1f} / {x['p99']:.1f} | {x['skate']:.1f} / {x['clean_skate']:.1f} | "
+          f"{x['clean']:.2f} | {x['p99_corrupt']:.1f} / {x['p99']:.1f} | {feet} | {excess(x):+.1f} ({worst_joint(x)}) | "
           f"{x['jump']:.0f} / {x['clean_jump']:.0f} |")
 print()
-print("| family | method | takes | MPJPE ratio: mean, worst (goal <= 0.50) | clean change cm: mean, worst (goal <= 1.0) | bone dir. p99 deg: mean, worst (goal <= 10) | weighted skate - clean cm/s: mean, worst (goal <= +2) | at goal |")
+print("| family | method | takes | MPJPE ratio: mean, worst (goal <= 0.50) | clean change cm: mean, worst (goal <= 1.0) | bone dir. p99 deg: mean, worst (goal <= 10) | worst foot joint's weighted skate - clean cm/s: mean, worst (goal <= +2) | at goal |")
 print("|---|---|---|---|---|---|---|---|")
 for family, refused, per in summary:
     if refused or not any(per.values()):  # METHODS may name projection alone
@@ -151,7 +158,7 @@ for family, refused, per in summary:
             continue
         mean = lambda k: statistics.mean(v[k] for v in xs)
         worst = lambda k: max(v[k] for v in xs)
-        skate = [v["skate"] - v["clean_skate"] for v in xs]
+        skate = [excess(v) for v in xs]
         ok = worst("ratio") <= 0.5 and worst("clean") <= 1.0 and worst("p99") <= 10 and max(skate) <= 2
         print(f"| {family} | {method} | {len(xs)} | {mean('ratio'):.2f}, {worst('ratio'):.2f} | {mean('clean'):.2f}, {worst('clean'):.2f} | "
               f"{mean('p99'):.1f}, {worst('p99'):.1f} | {statistics.mean(skate):+.1f}, {max(skate):+.1f} | {'yes' if ok else 'no'} |")

@@ -8,8 +8,9 @@
 # on the held-out real takes, and the posture-only baseline (the style's mean posture pasted on
 # the path take: B for a pair, the normal-style output for a path spec). Skate, foot-speed jump
 # and jerk at the sources' frame rate (outputs resampled to 30 fps) against the source clips (A
-# and B for a pair, the style's held-out walks for a path spec); "n/a" where motion-eval gives
-# no such key. Prints Markdown tables and the aggregates; JSON under runs/eval-synth/.
+# and B for a pair, the style's held-out walks for a path spec), the skate per foot joint
+# (each ankle and toe against the same joint of the sources: their mean for a path spec, the
+# worse source for a pair); "n/a" where motion-eval gives no such key. Prints Markdown tables and the aggregates; JSON under runs/eval-synth/.
 # Needs the build and the shared data; about ten minutes with the default 12 pairs.
 # Usage: scripts/eval/synth.sh [MAX_PAIRS]   (default 12)
 source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
@@ -121,24 +122,37 @@ print(f"\npath specs: worst mean distance {max(x['path'] for x in specs):.3f} m 
 def top(p):
     return load(p)["takes"][0]
 def val(j, key):
-    return j.get(key)
+    # A dotted key reads into the per-foot-joint measures ("feet.left_toe.skate_weighted_cm_s").
+    for part in key.split("."):
+        j = j.get(part) if isinstance(j, dict) else None
+    return j
 def fmt(v, f="{:.1f}"):
     return "n/a" if v is None else f.format(v)
-keys = [("foot_skate_weighted_cm_s", "skate weighted cm/s"), ("foot_speed_jump_max_cm_s", "foot speed jump max cm/s"), ("jerk_m_s3", "jerk m/s^3")]
-def feet(take, sources):
+# Skate is judged per foot joint (each ankle and toe against the same joint of the sources),
+# and a toe's speed jump against the sources' largest.
+JOINTS = ("left_ankle", "left_toe", "right_ankle", "right_toe")
+SHORT = dict(left_ankle="L ankle", left_toe="L toe", right_ankle="R ankle", right_toe="R toe")
+keys = ([(f"feet.{j}.skate_weighted_cm_s", f"{SHORT[j]} skate weighted cm/s") for j in JOINTS] +
+        [(f"feet.{j}.speed_jump_max_cm_s", f"{SHORT[j]} speed jump max cm/s") for j in ("left_toe", "right_toe")] +
+        [("foot_speed_jump_max_cm_s", "foot speed jump max cm/s"), ("jerk_m_s3", "jerk m/s^3")])
+is_skate = lambda k: k.endswith(".skate_weighted_cm_s")
+is_jump = lambda k: "speed_jump" in k
+def feet(take, sources, worse_source):
+    # The reference of a skate key: the sources' mean (a named style's real walks) or the worse
+    # source (a content clip and a path clip); of a jump, the sources' largest.
     t = load(take)
     src = [load(s) for s in sources]
     out = {}
     for k, _ in keys:
         v = val(t, k)
         s = [val(x, k) for x in src if val(x, k) is not None]
-        ref = (max(s) if k == "foot_speed_jump_max_cm_s" else statistics.mean(s)) if s else None
+        ref = (max(s) if is_jump(k) or (worse_source and is_skate(k)) else statistics.mean(s)) if s else None
         out[k] = (v, ref)
     return out
 def goal_met(k, v, ref):
     if v is None or ref is None:
         return None
-    return v <= ref + 2 if k == "foot_skate_weighted_cm_s" else v <= 1.3 * ref if k == "jerk_m_s3" else v <= ref
+    return v <= ref + 2 if is_skate(k) else v <= 1.3 * ref if k == "jerk_m_s3" else v <= ref
 style_of = lambda f: os.path.basename(f).split("_")[2]
 kind_of = lambda f: os.path.basename(f).split("_")[1].split("-")[0]
 table = []
@@ -148,7 +162,7 @@ for rep in sorted(glob.glob(f"{out}/*__*.report.json")):
     c, pst = top(n + ".classify.json"), top(n + ".posture.json")
     table.append(dict(kind="pair", name=os.path.basename(n), style=style_of(a), content=kind_of(b), got=c["style"], got_content=c["content"],
                       p=c["style_probabilities"][style_of(a)], posture=pst["style"] == style_of(a),
-                      feet=feet(n + ".m30.json", [n + ".srcA.json", n + ".srcB.json"])))
+                      feet=feet(n + ".m30.json", [n + ".srcA.json", n + ".srcB.json"], True)))
 for rep in sorted(glob.glob(f"{out}/spec_*.report.json")):
     n = rep[: -len(".report.json")]
     spec, style = os.path.basename(n)[5:].rsplit("_", 1)
@@ -157,7 +171,7 @@ for rep in sorted(glob.glob(f"{out}/spec_*.report.json")):
     c, pst = top(n + ".classify.json"), top(n + ".posture.json")
     table.append(dict(kind="spec", name=f"{spec}, {style}", style=style, content="walk", got=c["style"], got_content=c["content"],
                       p=c["style_probabilities"][style], posture=pst["style"] == style,
-                      feet=feet(n + ".m30.json", sorted(glob.glob(f"{out}/source_{style}_*.json")))))
+                      feet=feet(n + ".m30.json", sorted(glob.glob(f"{out}/source_{style}_*.json")), False)))
 print("\n| output | style (classified, p) | content (classified) | posture-only baseline | " + " | ".join(f"{h} (sources)" for _, h in keys) + " |")
 print("|---|---|---|---|" + "---|" * len(keys))
 for x in table:
@@ -175,6 +189,9 @@ for kind, label in (("spec", "named style x path spec"), ("pair", "content clip 
             print(f"  {h}: n/a")
         else:
             print(f"  {h}: goal met in {sum(met)}/{len(met)}")
+    every = [all(goal_met(k, *x["feet"][k]) for k, _ in keys if is_skate(k)) for x in rows
+             if all(goal_met(k, *x["feet"][k]) is not None for k, _ in keys if is_skate(k))]
+    print(f"  skate, worst foot joint within its sources' + 2 cm/s: {sum(every)}/{len(every)}")
 # Named like the Bandai takes (the labels style_of and kind_of read); the held-out CMU and m21
 # takes are labelled otherwise.
 held = [t for t in load(f"{out}/heldout.classify.json")["takes"] if os.path.basename(t["file"]).startswith("dataset-2_")]

@@ -163,14 +163,19 @@ cli_test(motion-eval_take "${eval} ${golden}/dataset-2_walk_normal_013.bvh"
   "^\\{
   \"frames\": 210,
   \"foot_skate_cm_s\": [0-9.]+,.*\"jerk_m_s3\": [0-9.]+,
-  \"foot_skate_weighted_cm_s\": [0-9.]+,
-  \"foot_speed_jump_max_cm_s\": [0-9.]+
+  \"foot_skate_weighted_mean_of_joints_cm_s\": [0-9.]+,
+  \"foot_speed_jump_max_cm_s\": [0-9.]+,
+  \"foot_skate_weighted_worst_cm_s\": [0-9.]+,
+  \"foot_skate_weighted_worst_joint\": \"(left|right)_(ankle|toe)\",
+  \"feet\": \\{
+    \"left_ankle\": \\{
+      \"skate_weighted_cm_s\": [0-9.]+,.*\"right_toe\": \\{.*
 \\}
 exit code: 0
 ")
 cli_test(motion-eval_reference "${eval} ${golden}/cmu_131_01.bvh --reference ${golden}/dataset-2_walk_normal_013.bvh"
   "\"fps\": 30[.]0,
-  \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"bone_direction_p99_deg\": [0-9.]+,.*\"reference\": \\{.*\"foot_skate_weighted_cm_s\": [0-9.]+,.*exit code: 0
+  \"mpjpe_cm\": [0-9.]+,.*\"heading_error_median_deg\": [0-9.]+,.*\"bone_direction_p99_deg\": [0-9.]+,.*\"reference\": \\{.*\"foot_skate_weighted_mean_of_joints_cm_s\": [0-9.]+,.*exit code: 0
 ")
 set(model ${CMAKE_SOURCE_DIR}/samples/models/bandai-locomotion.ckpt)
 # motion-eval --classify: the default model's classifier on a golden take, alone and as the

@@ -122,21 +122,40 @@ TEST_CASE("height-weighted foot skate and foot speed jumps by hand", "[metrics][
   // Sliding at 50 cm/s on its floor (every foot joint's lowest height is its constant height):
   // weight 1 on every step.
   const auto flat = motion_measures(held_pose(take, 120, [](double t) { return 50.0 * t; }), p);
-  CHECK(flat.foot_skate_weighted_cm_s == Approx(50).epsilon(1e-9));
+  CHECK(flat.foot_skate_weighted_mean_of_joints_cm_s == Approx(50).epsilon(1e-9));
   CHECK(flat.foot_speed_jump_max_cm_s == Approx(0).margin(1e-6));
+  // Per foot joint, normalised by the weights: 50 cm/s on each, weight 1 on all 119 steps.
+  for (const auto& foot : flat.feet) {
+    CHECK(foot.skate_weighted_cm_s == Approx(50).epsilon(1e-9));
+    CHECK(foot.weight == Approx(119).epsilon(1e-12));
+    // A joint the held pose plants is planted on every step, and slides on every one.
+    CHECK((foot.contact_frames == 0 || foot.contact_frames == 119));
+    CHECK(foot.sliding_share == (foot.contact_frames > 0 ? 1.0 : 0.0));
+  }
+  CHECK(flat.foot_skate_weighted_worst_cm_s == Approx(50).epsilon(1e-9));
   // Still on its floor for frames 0-9, then 1 cm up (one step of 1 cm in 1/60 s: a jump of
   // the feet's speed from 0 to 60 cm/s, then to 50) and sliding at 50 cm/s from frame 10 on:
   // 109 of the 119 steps slide, with weight 2 - 2^(1 / 2.5) each.
   auto from10 = [](double t) { return t * 60 < 9.5 ? 0.0 : 50.0 * (t - 10.0 / 60); };
   auto up = [](double t) { return t * 60 < 9.5 ? 0.0 : 1.0; };
   const auto raised = motion_measures(held_pose(take, 120, from10, up), p);
-  CHECK(raised.foot_skate_weighted_cm_s ==
+  CHECK(raised.foot_skate_weighted_mean_of_joints_cm_s ==
         Approx(50.0 * 109 / 119 * (2 - std::pow(2.0, 0.4))).epsilon(1e-9));
   CHECK(raised.foot_speed_jump_max_cm_s == Approx(60).epsilon(1e-9));
+  // Per joint the weights are those of the steps: 9 still on the floor (1 each), the step up
+  // (h 0.5 cm: 2 - 2^(0.5 / 2.5)) and the 109 sliding ones; only the sliding ones move.
+  const double w1 = 2 - std::pow(2.0, 0.4), w_up = 2 - std::pow(2.0, 0.2);
+  for (const auto& foot : raised.feet) {
+    CHECK(foot.weight == Approx(9 + w_up + 109 * w1).epsilon(1e-9));
+    CHECK(foot.skate_weighted_cm_s == Approx(50 * 109 * w1 / (9 + w_up + 109 * w1)).epsilon(1e-9));
+    CHECK(foot.speed_jump_max_cm_s == Approx(60).epsilon(1e-9));
+  }
+  CHECK(raised.foot_skate_weighted_worst_cm_s == Approx(raised.feet[0].skate_weighted_cm_s));
   // 2.5 cm or more above the floor: no weight.
   auto high = [](double t) { return t * 60 < 9.5 ? 0.0 : 2.5; };
-  CHECK(motion_measures(held_pose(take, 120, from10, high), p).foot_skate_weighted_cm_s ==
-        Approx(0).margin(1e-9));
+  const auto lifted = motion_measures(held_pose(take, 120, from10, high), p);
+  CHECK(lifted.foot_skate_weighted_mean_of_joints_cm_s == Approx(0).margin(1e-9));
+  CHECK(lifted.foot_skate_weighted_worst_cm_s == Approx(0).margin(1e-9));
 }
 
 TEST_CASE("bone direction p99 by hand: one forearm turned by 30 degrees", "[metrics][data]") {
@@ -171,5 +190,6 @@ TEST_CASE("bone direction p99 by hand: one forearm turned by 30 degrees", "[metr
   CHECK(by_bone.size() == p.joints.size() - 1);
   for (const auto& [name, p99] : by_bone)
     CHECK(p99 == Approx(name == "Hand_L" ? 30.0 : 0.0).margin(1e-4));
-  CHECK(r.reference.foot_skate_weighted_cm_s == r.take.foot_skate_weighted_cm_s);
+  CHECK(r.reference.foot_skate_weighted_mean_of_joints_cm_s ==
+        r.take.foot_skate_weighted_mean_of_joints_cm_s);
 }

@@ -43,7 +43,8 @@ TEST_CASE("repair of a corrupted golden take: closer to the clean take, feet pla
   // over the clean take's contact frames a twentieth of the corrupted take's sliding (15.3
   // against 346 cm/s, the clean take's own 13.3; 29.4 before the feet were held as one piece
   // up to 0.8 m/s).
-  CHECK(after.take.foot_skate_weighted_cm_s <= after.reference.foot_skate_weighted_cm_s + 2);
+  CHECK(after.take.foot_skate_weighted_mean_of_joints_cm_s <=
+        after.reference.foot_skate_weighted_mean_of_joints_cm_s + 2);
   CHECK(after.take.foot_skate_cm_s <= 0.05 * before.take.foot_skate_cm_s);
   CHECK(after.root_path_error_m < 0.15);
   const auto costs = synth::to_json(r.report)["costs"];
@@ -181,7 +182,8 @@ TEST_CASE("robust repair of unseen takes: corruption halved, clean takes kept, u
     // the goal of 10 degrees on the CMU and m21 takes (8.4 and 6.3; the Bandai walk is at 10.1).
     CHECK(after.bone_direction_p99_deg < 0.55 * before.bone_direction_p99_deg);
     if (u.spike_goal) CHECK(after.bone_direction_p99_deg <= 10);
-    CHECK(after.take.foot_skate_weighted_cm_s <= after.reference.foot_skate_weighted_cm_s + 2);
+    CHECK(after.take.foot_skate_weighted_mean_of_joints_cm_s <=
+          after.reference.foot_skate_weighted_mean_of_joints_cm_s + 2);
     CHECK(synth::to_json(repaired.report)["robust"]["outlier_share"].get<double>() > 0);
     // A clean take comes out within 1 cm of itself; the projection alone does not keep it.
     const auto kept = synth::repair(ws, clean, profile, "clean", robust);

@@ -74,8 +74,10 @@ TEST_CASE("synthesis: feet lift off and land with mocap's ramps, not a snap", "[
   INFO(to_json(m).dump(1) << "\nsources " << to_json(a).dump(1) << to_json(b).dump(1));
   CHECK(m.foot_speed_jump_max_cm_s <= jump);
   CHECK(m.jerk_m_s3 <= 1.3 * jerk);
-  CHECK(m.foot_skate_weighted_cm_s <=
-        std::min(a.foot_skate_weighted_cm_s, b.foot_skate_weighted_cm_s) + 2);
+  CHECK(m.foot_skate_weighted_mean_of_joints_cm_s <=
+        std::min(a.foot_skate_weighted_mean_of_joints_cm_s,
+                 b.foot_skate_weighted_mean_of_joints_cm_s) +
+            2);
   // Without the fade and the smoothing the same synthesis snaps: a larger jump, more jerk.
   synth::SynthOptions snap;
   snap.smoothing = 0;

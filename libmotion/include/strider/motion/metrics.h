@@ -11,10 +11,15 @@
 //    skate_limit. Against a reference, the take's feet are measured on the reference's contact
 //    frames, so a foot that slides too fast to label itself planted still counts.
 //  - Height-weighted foot skate (RSMT and the style-transfer literature): over every step t to
-//    t+1 of the four foot joints (ankles and toes), the horizontal speed (cm/s) times
-//    clamp(2 - 2^(h / kSkateHeight), 0, 1), h the joint's mean height over the step above its
-//    floor, the floor being that joint's lowest height over the frames measured (world y);
-//    the mean over all steps and the four joints.
+//    t+1 of a foot joint, the horizontal speed (cm/s) weighted by clamp(2 - 2^(h / kSkateHeight),
+//    0, 1), h the joint's mean height over the step above its floor, the floor being that joint's
+//    lowest height over the frames measured (world y). Per foot joint (left and right ankle and
+//    toe, the toe being the profile's toe point: the foot's lowest mapped point, or a virtual toe)
+//    the weighted mean, normalised by the weights (how fast the joint moves while it is on its
+//    floor), and the worst of the four: an ankle planted better than mocap cannot hide a toe
+//    that slides. The older figure, the products' mean over every step of all four joints
+//    (normalised by the steps, so time in the air dilutes it), is kept as
+//    foot_skate_weighted_mean_of_joints_cm_s.
 //  - Foot speed jump: the largest change, from one step to the next, of a foot joint's speed
 //    (world, cm/s): a foot that snaps from planted to moving.
 //  - Bone-length error: mean |length - reference length| over the profile's bones and frames
@@ -30,6 +35,7 @@
 //    measure of style that does not depend on timing or on the path.
 //  - Root path: the reference points (hips on the floor) of both takes, each from its own start,
 //    mean and largest distance (m); heading: |facing yaw difference|, mean and median (degrees).
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,20 +58,40 @@ struct MetricsOptions {
   double skate_limit = 0.10;  // m/s
 };
 
+// The foot joints measured, in the order of SkeletonProfile::contacts.
+inline constexpr std::array<const char*, 4> kFootJointNames = {"left_ankle", "left_toe",
+                                                               "right_ankle", "right_toe"};
+
+// One foot joint's measures.
+struct FootJointMeasures {
+  double skate_weighted_cm_s = 0;  // height-weighted speed, normalised by the weights
+  double weight = 0;               // sum of the weights: steps on the floor (0: never on it)
+  int contact_frames = 0;          // frames labelled as its contacts
+  double sliding_share = 0;        // share of those faster than skate_limit
+  double speed_jump_max_cm_s = 0;  // largest step-to-step change of its speed
+};
+
 // The measures of one take alone (motion_measures), or of its feet on a reference's contact
 // frames (MotionComparison::take).
 struct MotionMeasures {
-  int frames = 0;                       // frames measured
-  double foot_skate_cm_s = 0;           // mean horizontal foot speed on contact frames
-  double foot_skate_share = 0;          // share of contact frames faster than skate_limit
-  int contact_frames = 0;               // foot-joint frames labelled as contacts (4 joints)
-  double jerk_m_s3 = 0;                 // mean jerk of the profile joints
-  double foot_skate_weighted_cm_s = 0;  // height-weighted skate over every step
-  double foot_speed_jump_max_cm_s = 0;  // largest step-to-step change of a foot's speed
+  int frames = 0;               // frames measured
+  double foot_skate_cm_s = 0;   // mean horizontal foot speed on contact frames
+  double foot_skate_share = 0;  // share of contact frames faster than skate_limit
+  int contact_frames = 0;       // foot-joint frames labelled as contacts (4 joints)
+  double jerk_m_s3 = 0;         // mean jerk of the profile joints
+  // Height-weighted skate: the products' mean over every step of the four joints.
+  double foot_skate_weighted_mean_of_joints_cm_s = 0;
+  double foot_speed_jump_max_cm_s = 0;          // largest step-to-step change of a foot's speed
+  std::array<FootJointMeasures, 4> feet{};      // per foot joint, kFootJointNames' order
+  double foot_skate_weighted_worst_cm_s = 0;    // the largest of feet[j].skate_weighted_cm_s
+  std::string foot_skate_weighted_worst_joint;  // its kFootJointNames entry
 };
 
 // {"frames", "foot_skate_cm_s", "foot_skate_share", "contact_frames", "jerk_m_s3",
-// "foot_skate_weighted_cm_s", "foot_speed_jump_max_cm_s"}, in that order (motion-eval TAKE).
+// "foot_skate_weighted_mean_of_joints_cm_s", "foot_speed_jump_max_cm_s",
+// "foot_skate_weighted_worst_cm_s", "foot_skate_weighted_worst_joint", "feet" (an object, joint
+// name -> {"skate_weighted_cm_s", "contact_frames", "sliding_share", "speed_jump_max_cm_s"})},
+// in that order (motion-eval TAKE).
 nlohmann::ordered_json to_json(const MotionMeasures& m);
 
 // `take` against `reference` over their common frames (compare_motion).
