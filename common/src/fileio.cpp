@@ -104,6 +104,25 @@ void unregister_temp(int slot) {
   if (slot >= 0) temp_slots[slot].live.store(false);
 }
 
+// The temporary files of `filename` are named PREFIX + PID + "-XXXXXX", PREFIX ".NAME.tmp-". A
+// name too long to take those 23 bytes more keeps its first bytes and a CRC-32 of the whole
+// name, so that a legal name (up to NAME_MAX) never makes an illegal temporary name.
+constexpr std::size_t kTempSuffixBytes = 10 + 1 + 6;  // the PID, '-', XXXXXX
+std::string temp_prefix(const std::string& filename) {
+  std::string name = filename;
+  const std::size_t room = NAME_MAX - kTempSuffixBytes - 6;  // 6: '.' and ".tmp-"
+  if (name.size() > room) {
+    char crc[9];
+    std::snprintf(crc, sizeof crc, "%08x", crc32(filename.data(), filename.size()));
+    name.resize(room - 9);
+    name.append(1, '~').append(crc);
+  }
+  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+  std::string prefix(1, '.');
+  prefix.append(name).append(".tmp-");
+  return prefix;
+}
+
 // Whether an output path is written in place rather than through a temporary file: a symbolic
 // link (to anything, /dev/stdout and /proc/self/fd/N included) or an existing file that is not a
 // regular file (a device, a FIFO, a socket).
@@ -128,8 +147,7 @@ void write_all(int fd, std::string_view piece, const std::string& path) {
 
 // Removes `.NAME.tmp-PID-XXXXXX` files of `filename` in `dir` whose writer no longer runs.
 void remove_stale_temps(const fs::path& dir, const std::string& filename) {
-  std::string prefix(1, '.');
-  prefix.append(filename).append(".tmp-");
+  const std::string prefix = temp_prefix(filename);
   DIR* d = ::opendir(dir.c_str());
   if (!d) return;
   while (const dirent* e = ::readdir(d)) {
@@ -325,9 +343,8 @@ void write_file_atomic(
   const std::string filename = target.filename().string();
   remove_stale_temps(dir, filename);
   install_cleanup_handlers();
-  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
-  std::string hidden(1, '.');
-  hidden.append(filename).append(".tmp-").append(std::to_string(::getpid())).append("-XXXXXX");
+  std::string hidden = temp_prefix(filename);
+  hidden.append(std::to_string(::getpid())).append("-XXXXXX");
   std::string tmpl = (dir / hidden).string();
   int fd = -1, slot = -1;
   {
@@ -434,6 +451,20 @@ const char* describe(FileKind kind) {
 
 namespace {
 
+// Refuses an output whose last component is longer than its directory's file system allows, so
+// that a run fails before its work rather than when it writes.
+void check_name_length(const std::string& output) {
+  const fs::path p(output);
+  const std::string name = p.filename().string();
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  long max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (max <= 0) max = NAME_MAX;
+  if (name.size() > std::size_t(max))
+    throw std::runtime_error(output + ": cannot write: the file name is " +
+                             std::to_string(name.size()) + " bytes, more than the " +
+                             std::to_string(max) + " its file system allows");
+}
+
 // Whether two paths name one file: the same path, or (both existing) the same device and inode.
 bool same_file(const std::string& a, const std::string& b) {
   if (a.empty() || a == "-" || b.empty() || b == "-") return false;
@@ -462,6 +493,8 @@ void check_output_path(const std::string& output, const std::vector<std::string>
     // A link, written through to what it names: that must be writable, not the link's directory.
     if (exists && ::access(output.c_str(), W_OK) != 0)
       throw std::runtime_error(output + ": cannot write: " + std::strerror(errno));
+  } else {
+    check_name_length(output);
   }
   const fs::path dir =
       fs::path(output).has_parent_path() ? fs::path(output).parent_path() : fs::path(".");

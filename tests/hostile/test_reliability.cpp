@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -154,6 +155,22 @@ TEST_CASE("an output that is a link is written through, never renamed over", "[f
   CHECK(strider::read_text_file((dir / "made.bvh").string()) == "made");
   CHECK(entries(dir) ==
         std::vector<std::string>{"dangling.bvh", "file.bvh", "link.bvh", "made.bvh"});
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a legal long output name is written, a longer one refused before the work",
+          "[fileio][output]") {
+  const fs::path dir = fresh_dir("long");
+  const std::string longest(NAME_MAX, 'x');
+  CHECK_NOTHROW(
+      strider::check_output_path((dir / longest).string(), {}, strider::FileKind::bvh, false));
+  strider::write_file_atomic((dir / longest).string(), "a");
+  strider::write_file_atomic((dir / longest).string(), "b");
+  CHECK(entries(dir) == std::vector<std::string>{longest});
+  CHECK(strider::read_text_file((dir / longest).string()) == "b");
+  CHECK_THROWS_WITH(strider::check_output_path((dir / (longest + "y")).string(), {},
+                                               strider::FileKind::bvh, false),
+                    Catch::Contains("the file name is 256 bytes, more than the 255"));
   fs::remove_all(dir);
 }
 

@@ -42,11 +42,12 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes = kM
 // Writes bytes to `path` through a temporary file `.NAME.tmp-PID-XXXXXX` in the same directory
 // renamed into place, so a failed write never leaves a partial file ("-" writes stdout). A symbolic
 // link (/dev/stdout, /proc/self/fd/N, a link to a regular file), a device or a FIFO is opened and
-// written through, never renamed over. SIGINT and SIGTERM during the write remove the temporary
-// file before the process ends (the signal is then re-raised with its default action). SIGKILL
-// cannot be caught: its temporary file stays until the next write of the same target, which removes
-// the temporary files of that target left by processes no longer running. Throws std::runtime_error
-// naming the path.
+// written through, never renamed over. A name too long to take the temporary suffix gets a shorter
+// temporary name (its first bytes and a CRC-32 of the whole name). SIGINT and SIGTERM during the
+// write remove the temporary file before the process ends (the signal is then re-raised with its
+// default action). SIGKILL cannot be caught: its temporary file stays until the next write of the
+// same target, which removes the temporary files of that target left by processes no longer
+// running. Throws std::runtime_error naming the path.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 // The same with the bytes produced in pieces: `produce` calls `put` for each piece, in order.
 // An exception from `produce` removes the temporary file and propagates.
@@ -86,11 +87,12 @@ const char* describe(FileKind kind);
 
 // Checks, before any work starts, that a tool may write `output` (a file of kind `expected`): "-"
 // (stdout) and existing devices or FIFOs always pass; a symbolic link must name a writable file (or
-// nothing yet). Otherwise the directory must exist and be writable, `output` must not be a
-// directory, and it must not be one of `inputs` (same path, or the same file by device and inode);
-// unless `force`, an existing non-empty file must be of the expected kind. Throws UsageError naming
-// the output for an input or a file of another kind (exit code 2), std::runtime_error naming it for
-// a missing or unwritable directory (exit 1).
+// nothing yet). Otherwise the directory must exist and be writable, the file name no longer than
+// its file system allows (NAME_MAX), `output` must not be a directory, and it must not be one of
+// `inputs` (same path, or the same file by device and inode); unless `force`, an existing non-empty
+// file must be of the expected kind. Throws UsageError naming the output for an input or a file of
+// another kind (exit code 2), std::runtime_error naming it for a missing or unwritable directory
+// (exit 1).
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs,
                        FileKind expected, bool force);
 
