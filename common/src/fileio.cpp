@@ -379,10 +379,41 @@ void write_file_atomic(
   record_committed(path, false);
 }
 
+void check_json_depth(std::string_view text) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw std::runtime_error("nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                 " levels (at byte " + std::to_string(i + 1) + ")");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+std::string json_excerpt(const nlohmann::json& value, std::size_t max_chars) {
+  std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (text.size() <= max_chars) return text;
+  std::size_t keep = max_chars > 3 ? max_chars - 3 : 0;
+  while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) --keep;
+  text.resize(keep);
+  return text + "...";
+}
+
 nlohmann::json read_json_object(const std::string& path, const std::string& what) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_text_file(path, kMaxJsonBytes));
+    j = parse_json(read_text_file(path, kMaxJsonBytes));
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read " + what + ": " + e.what());
   }

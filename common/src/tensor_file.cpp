@@ -178,8 +178,7 @@ void TensorFile::parse(const std::string& bytes, const std::string& source) {
   if (header_len > body - 20) throw fail("header length exceeds the file; the file is corrupted");
   nlohmann::ordered_json header;
   try {
-    header = nlohmann::ordered_json::parse(bytes.begin() + 20,
-                                           bytes.begin() + 20 + std::ptrdiff_t(header_len));
+    header = parse_json<nlohmann::ordered_json>(std::string_view(bytes).substr(20, header_len));
   } catch (const std::exception& e) {
     throw fail(std::string("bad JSON header: ") + e.what());
   }

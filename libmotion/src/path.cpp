@@ -132,7 +132,8 @@ Run make_run(const std::vector<Piece>& pieces, std::size_t first, std::size_t la
 double number_at(const nlohmann::json& o, const char* key, const std::string& where) {
   const auto& v = o.at(key);
   if (!v.is_number())
-    throw std::runtime_error(where + std::string(key) + " must be a number, not " + v.dump());
+    throw std::runtime_error(where + std::string(key) + " must be a number, not " +
+                             json_excerpt(v));
   return v.get<double>();
 }
 
@@ -195,7 +196,8 @@ PathSpec parse_path_spec(const nlohmann::json& j, const std::string& source) {
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const std::string where = at + "segment " + std::to_string(i + 1) + ": ";
     const auto& o = segs[i];
-    if (!o.is_object()) throw std::runtime_error(where + "must be an object, not " + o.dump());
+    if (!o.is_object())
+      throw std::runtime_error(where + "must be an object, not " + json_excerpt(o));
     std::vector<std::string> kinds;
     for (const auto& [key, value] : o.items()) {
       (void)value;

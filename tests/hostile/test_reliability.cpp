@@ -174,6 +174,24 @@ TEST_CASE("a legal long output name is written, a longer one refused before the 
   fs::remove_all(dir);
 }
 
+TEST_CASE("JSON nesting is bounded and messages quote at most a piece of a value", "[fileio]") {
+  const std::string deep = "{\"a\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+  CHECK_THROWS_WITH(strider::parse_json(deep), "nested deeper than 256 levels (at byte 262)");
+  CHECK_THROWS_WITH(strider::parse_json<nlohmann::ordered_json>(deep),
+                    Catch::StartsWith("nested deeper than 256"));
+  // Brackets inside strings are not nesting.
+  CHECK(strider::parse_json("[\"" + std::string(1000, '[') + "\\\"\"]").size() == 1);
+  const std::string legal = std::string(256, '[') + std::string(256, ']');
+  const nlohmann::json j = strider::parse_json(legal);
+  CHECK(strider::json_excerpt(j) == std::string(77, '[') + "...");
+  CHECK(strider::json_excerpt(nlohmann::json(100000)) == "100000");
+  // Invalid UTF-8 is replaced, and a cut never splits a character.
+  CHECK(strider::json_excerpt(nlohmann::json("T\xeate")) == "\"T\xef\xbf\xbdte\"");
+  CHECK(strider::json_excerpt(nlohmann::json("ab\xc3\xa9"
+                                             "wxyz"),
+                              7) == "\"ab...");
+}
+
 TEST_CASE("output paths: inputs, other kinds, missing directories", "[fileio][output]") {
   using strider::FileKind;
   const fs::path dir = fresh_dir("output");

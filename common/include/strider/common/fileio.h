@@ -70,9 +70,26 @@ void keep_committed_outputs();
 // committed outputs. Throws std::runtime_error naming `dir`.
 void create_output_directory(const std::string& dir);
 
-// Reads and parses a JSON object file of at most kMaxJsonBytes; `what` names it in errors ("the
-// prep config"). Throws std::runtime_error "PATH: cannot read WHAT: ..." or "PATH: WHAT must be
-// a JSON object".
+// The deepest nesting of arrays and objects a JSON text may have: 256 levels. Every JSON reader
+// checks it (parse_json), so that no value is too deep to print or destroy.
+inline constexpr int kMaxJsonDepth = 256;
+// Throws std::runtime_error("nested deeper than 256 levels (at byte N)") when `text` nests arrays
+// and objects deeper than kMaxJsonDepth. A linear scan that skips strings; it does not validate.
+void check_json_depth(std::string_view text);
+// Parses a JSON text (nlohmann::json or nlohmann::ordered_json) after check_json_depth. Throws
+// what those throw, without a path (callers put the path in front).
+template <class Json = nlohmann::json>
+Json parse_json(std::string_view text) {
+  check_json_depth(text);
+  return Json::parse(text.begin(), text.end());
+}
+// A JSON value as messages quote it: compact, invalid UTF-8 replaced, cut to `max_chars`
+// characters ending in "..." when longer, so that no message embeds a whole large value.
+std::string json_excerpt(const nlohmann::json& value, std::size_t max_chars = 80);
+
+// Reads and parses a JSON object file of at most kMaxJsonBytes (parse_json); `what` names it in
+// errors ("the prep config"). Throws std::runtime_error "PATH: cannot read WHAT: ..." or "PATH:
+// WHAT must be a JSON object".
 nlohmann::json read_json_object(const std::string& path, const std::string& what);
 
 // The kinds of file the tools write, told apart by their first bytes.

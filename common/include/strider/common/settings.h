@@ -109,7 +109,7 @@ class Schema {
           if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo ||
               v.get<double>() > hi)
             throw SettingsError(where + ": " + key + " must be " + info.expected() + ", got " +
-                                v.dump());
+                                json_excerpt(v));
           std::invoke(get, o) = v.get<double>();
         },
         [=](const Options& o) { return nlohmann::ordered_json(std::invoke(get, o)); });
@@ -134,7 +134,7 @@ class Schema {
             fits = !v.is_number_float() || d < std::ldexp(1.0, std::numeric_limits<T>::digits);
           if (!integral || !fits || d < lo || d > hi)
             throw SettingsError(where + ": " + key + " must be " + info.expected() + ", got " +
-                                v.dump());
+                                json_excerpt(v));
           if (v.is_number_unsigned())
             std::invoke(get, o) = T(v.get<std::uint64_t>());
           else if (v.is_number_integer())
@@ -152,7 +152,8 @@ class Schema {
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
           if (!v.is_boolean())
-            throw SettingsError(where + ": " + key + " must be true or false, got " + v.dump());
+            throw SettingsError(where + ": " + key + " must be true or false, got " +
+                                json_excerpt(v));
           std::invoke(get, o) = v.get<bool>();
         },
         [=](const Options& o) { return nlohmann::ordered_json(bool(std::invoke(get, o))); });
@@ -165,7 +166,7 @@ class Schema {
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
           if (!v.is_string())
-            throw SettingsError(where + ": " + key + " must be a string, got " + v.dump());
+            throw SettingsError(where + ": " + key + " must be a string, got " + json_excerpt(v));
           std::invoke(get, o) = v.get<std::string>();
         },
         [=](const Options& o) { return nlohmann::ordered_json(std::invoke(get, o)); });
@@ -188,7 +189,7 @@ class Schema {
                 return;
               }
           throw SettingsError(where + ": " + key + " must be " + info.expected() + ", got " +
-                              v.dump());
+                              json_excerpt(v));
         },
         [=](const Options& o) {
           for (const auto& [word, value] : words)
@@ -207,7 +208,8 @@ class Schema {
         info,
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
           if (!v.is_object())
-            throw SettingsError(where + ": " + key + " must be a JSON object, got " + v.dump());
+            throw SettingsError(where + ": " + key + " must be a JSON object, got " +
+                                json_excerpt(v));
           sub.read(std::invoke(get, o), v, where, key + ".");
         },
         [=](const Options& o) { return sub.to_json(std::invoke(get, o)); });
@@ -226,12 +228,13 @@ class Schema {
         [=](Options& o, const nlohmann::json& v, const std::string& where) {
           if (!v.is_array())
             throw SettingsError(where + ": " + key + " must be an array of objects, got " +
-                                v.dump());
+                                json_excerpt(v));
           std::vector<Sub> items;
           for (std::size_t i = 0; i < v.size(); ++i) {
             const std::string at = key + "[" + std::to_string(i) + "]";
             if (!v[i].is_object())
-              throw SettingsError(where + ": " + at + " must be a JSON object, got " + v[i].dump());
+              throw SettingsError(where + ": " + at + " must be a JSON object, got " +
+                                  json_excerpt(v[i]));
             Sub item{};
             sub.read(item, v[i], where, at + ".");
             sub.validate(item, where + ": " + at);
