@@ -33,7 +33,9 @@ int main(int argc, char** argv) {
         std::fputs(strider::motion::to_text(*r.summary).c_str(), stdout);
       }
     }
-    if (json) std::cout << (files.size() == 1 && all.size() == 1 ? all[0] : all).dump(2) << '\n';
+    if (json)
+      std::cout << strider::json_text(files.size() == 1 && all.size() == 1 ? all[0] : all, 2)
+                << '\n';
     return status;
   });
 }

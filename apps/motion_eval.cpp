@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
       ->needs("--classify");
   strider::cli::add_common(app, "motion-eval repaired.bvh --reference clean.bvh | jq .mpjpe_cm");
   return strider::cli::run(app, argc, argv, [&] {
-    std::cout << strider::synth::eval_command(r).dump(2) << '\n';
+    std::cout << strider::json_text(strider::synth::eval_command(r), 2) << '\n';
     return strider::cli::kOk;
   });
 }

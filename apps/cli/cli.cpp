@@ -83,9 +83,9 @@ std::string default_model() {
 
 void write_report(const std::string& path, const nlohmann::ordered_json& report) {
   if (path == "-")
-    std::printf("%s\n", report.dump(2).c_str());
+    std::printf("%s\n", json_text(report, 2).c_str());
   else if (!path.empty())
-    write_file_atomic(path, report.dump(2) + "\n");
+    write_file_atomic(path, json_text(report, 2) + "\n");
 }
 
 void print_error(const std::string& message) {

@@ -159,7 +159,7 @@ class LayeredSettings {
 
   // With --print-config: prints `o` as JSON on stdout and returns true (the tool then exits).
   bool print_config(const Options& o) const {
-    if (print_) std::printf("%s\n", schema_.to_json(o).dump(2).c_str());
+    if (print_) std::printf("%s\n", json_text(schema_.to_json(o), 2).c_str());
     return print_;
   }
   const std::string& config_path() const { return config_; }

@@ -402,7 +402,7 @@ void check_json_depth(std::string_view text) {
 }
 
 std::string json_excerpt(const nlohmann::json& value, std::size_t max_chars) {
-  std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string text = json_text(value);
   if (text.size() <= max_chars) return text;
   std::size_t keep = max_chars > 3 ? max_chars - 3 : 0;
   while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) --keep;

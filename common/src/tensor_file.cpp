@@ -124,7 +124,7 @@ std::string TensorFile::serialize() const {
                                  {"bytes", t.bytes.size()}});
     offset += t.bytes.size();
   }
-  const std::string json = header.dump();
+  const std::string json = json_text(header);
   std::string out(kind_.magic, 8);
   append_le<std::uint32_t>(out, kind_.version);
   append_le<std::uint64_t>(out, json.size());

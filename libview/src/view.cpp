@@ -39,7 +39,7 @@ std::string float32_base64(const std::vector<float>& values) {
 // JSON text safe inside an HTML <script> element: every '<' becomes \u003c, so neither
 // "</script" nor "<!--" can appear (JSON strings only: '<' occurs nowhere else in JSON).
 std::string script_safe_json(const nlohmann::ordered_json& j) {
-  const std::string text = j.dump();
+  const std::string text = json_text(j);
   std::string out;
   out.reserve(text.size() + text.size() / 16);
   for (char c : text) {

@@ -185,7 +185,10 @@ TEST_CASE("JSON nesting is bounded and messages quote at most a piece of a value
   const nlohmann::json j = strider::parse_json(legal);
   CHECK(strider::json_excerpt(j) == std::string(77, '[') + "...");
   CHECK(strider::json_excerpt(nlohmann::json(100000)) == "100000");
-  // Invalid UTF-8 is replaced, and a cut never splits a character.
+  // Invalid UTF-8 is replaced, in what the writers write and in messages, and a cut never splits a
+  // character.
+  CHECK(strider::json_text(nlohmann::ordered_json{{"name", "T\xeate"}}) ==
+        "{\"name\":\"T\xef\xbf\xbdte\"}");
   CHECK(strider::json_excerpt(nlohmann::json("T\xeate")) == "\"T\xef\xbf\xbdte\"");
   CHECK(strider::json_excerpt(nlohmann::json("ab\xc3\xa9"
                                              "wxyz"),

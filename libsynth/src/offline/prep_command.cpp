@@ -56,7 +56,7 @@ std::string summary(const PrepRequest& r, const motion::ClipSet& clips, std::siz
                                       {"fps", clips.fps},
                                       {"window", clips.window},
                                       {"channels", clips.channels}};
-    out += j.dump(2) + "\n";
+    out += json_text(j, 2) + "\n";
   }
   return out;
 }

@@ -83,6 +83,15 @@ Json parse_json(std::string_view text) {
   check_json_depth(text);
   return Json::parse(text.begin(), text.end());
 }
+// The text every JSON writer writes (reports, --json, pages, --print-config): `indent` as
+// nlohmann's dump, and a byte that is not UTF-8 (a Latin-1 joint or file name, "T\xeate")
+// replaced by U+FFFD, so that a name in another encoding never fails the write. Replaced rather
+// than escaped: the bytes' encoding is unknown (reading them as Latin-1 would be a guess) and the
+// text tools keep the exact bytes.
+template <class Json>
+std::string json_text(const Json& value, int indent = -1) {
+  return value.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
 // A JSON value as messages quote it: compact, invalid UTF-8 replaced, cut to `max_chars`
 // characters ending in "..." when longer, so that no message embeds a whole large value.
 std::string json_excerpt(const nlohmann::json& value, std::size_t max_chars = 80);
