@@ -68,6 +68,7 @@ add_subdirectory(librender)
 add_subdirectory(libview)
 add_subdirectory(bench)
 add_subdirectory(apps)
+include(cmake/packaging.cmake)
 
 if(STRIDER_FUZZ)
   add_subdirectory(tests/fuzz)

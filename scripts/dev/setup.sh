@@ -21,6 +21,9 @@ done
 # zlib compresses the three.js that motion-view embeds; Node.js and npm install it
 # (a Node.js that brings its own npm is kept).
 packages+=(zlib1g-dev)
+# The Debian package (`cpack -G DEB`, CTest install_deb): file and dpkg-shlibdeps (dpkg-dev) for
+# its Depends, lintian to check it.
+packages+=(file dpkg-dev lintian)
 command -v npm >/dev/null || packages+=(nodejs npm)
 
 # libview/web-deps/node_modules is stale when its three.js is not the version its package-lock.json locks.

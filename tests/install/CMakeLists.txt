@@ -5,3 +5,11 @@ add_test(NAME install_prefix
     ${CMAKE_CURRENT_BINARY_DIR}/prefix-run ${strider_view_three})
 set_tests_properties(install_prefix PROPERTIES LABELS install
   PASS_REGULAR_EXPRESSION "frames [0-9]+ at 60 fps.*wrote out\\.bvh")
+
+# The Debian package (cmake/packaging.cmake), unpacked into a scratch root (deb.sh); skipped
+# where dpkg-deb is missing.
+add_test(NAME install_deb
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/deb.sh ${CMAKE_BINARY_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/deb-run ${strider_view_three})
+set_tests_properties(install_deb PROPERTIES LABELS install SKIP_RETURN_CODE 77
+  PASS_REGULAR_EXPRESSION "package strider_[^ ]*_amd64\\.deb, Depends: .*frames [0-9]+ at 60 fps.*wrote out\\.bvh.*the package passes\n")
