@@ -181,6 +181,35 @@ TEST_CASE("a named style on a path spec without speeds reads as that style and a
   std::filesystem::remove(out);
 }
 
+TEST_CASE("a content take that does not travel walks a speedless path spec at its style's pace",
+          "[synth][data]") {
+  auto& ws = default_workspace();
+  const auto& model = ws.model;
+  // The golden elderly walk's first frame held for 3 s: a body standing on the spot.
+  auto still = read_bvh_file(test::golden("dataset-2_walk_elderly_001.bvh").string());
+  still = trim(still, 0, 1);
+  const auto c = static_cast<std::ptrdiff_t>(still.channel_count);
+  while (still.frame_count < int(3 / still.frame_time))
+    still.motion.insert(still.motion.end(), still.motion.begin(), still.motion.begin() + c),
+        ++still.frame_count;
+  const std::string dir = std::filesystem::temp_directory_path();
+  const std::string content = dir + "/strider_test_standing.bvh",
+                    out = dir + "/strider_test_standing_out.bvh";
+  write_bvh_file(still, content);
+  synth::SynthFiles files;
+  files.content = content;
+  files.path = kSource + "/samples/paths/straight.json";  // its segment names no speed
+  files.output = out;
+  const auto r = synth::synthesize_files(ws, files, {}, test::kConfigsDir + "/skeletons");
+  const std::string style = r.report.scores.wanted_style;  // the classifier's reading of it
+  REQUIRE_FALSE(style.empty());
+  CHECK(r.report.default_speed > 0);
+  CHECK(r.report.default_speed == synth::typical_speed(model, style, "walk"));
+  CHECK(r.report.scores.written_path_error_max_m < 0.2);
+  std::filesystem::remove(content);
+  std::filesystem::remove(out);
+}
+
 TEST_CASE("synthesis options: the committed config loads, bad values name the file", "[synth]") {
   const auto& schema = synth::synth_settings();
   const auto o = schema.load(kSource + "/configs/synth.json");

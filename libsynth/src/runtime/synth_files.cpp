@@ -64,15 +64,23 @@ struct Route {
   std::string kind;
 };
 
-Route resolve_route(const Model& model, const SynthFiles& files, std::optional<Clip>& content,
+Route resolve_route(Workspace& ws, const SynthFiles& files, std::optional<Clip>& content,
                     std::string kind, const std::string& profiles_dir) {
+  const Model& model = ws.model;
   Route r;
   if (is_json_object_file(files.path)) {
     motion::PathSpec spec = motion::load_path_spec(files.path);
     if (motion::needs_speed(spec)) {
       // The style's own pace, or the content clip's.
       if (content) {
-        r.default_speed = path_speed(model, seen_of(model, *content, profiles_dir));
+        const PathInput& seen = seen_of(model, *content, profiles_dir);
+        r.default_speed = path_speed(model, seen);
+        if (!(r.default_speed > 0) && model.classifier) {
+          // A content take that does not travel (standing, stepping in place) walks at the
+          // model's pace for the style it reads as.
+          const std::string style = classify_features(ws, seen.motion).best_style;
+          r.default_speed = typical_speed(model, style, choose_content_kind(model, style, 0));
+        }
       } else {
         r.default_speed = typical_speed(
             model, files.style, kind.empty() ? choose_content_kind(model, files.style, 0) : kind);
@@ -80,7 +88,7 @@ Route resolve_route(const Model& model, const SynthFiles& files, std::optional<C
       if (!(r.default_speed > 0))
         throw std::runtime_error(
             files.path + ": a segment gives no speed and " +
-            (content ? files.content + " does not move"
+            (content ? files.content + " does not move and the model holds no pace for its style"
                      : model.source + " holds no typical speed of style '" + files.style + "'") +
             "; give each line and arc a speed");
       spec = motion::with_speed(spec, r.default_speed);
@@ -137,7 +145,7 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   if (!files.content.empty()) content = read_clip(files.content);
   std::string kind = files.content_kind;
   if (!files.style.empty()) (void)style_of_name(model, files.style, kind);  // known, or say so
-  const Route route = resolve_route(model, files, content, kind, profiles_dir);
+  const Route route = resolve_route(ws, files, content, kind, profiles_dir);
   kind = route.kind;
   const auto target = content ? style_of_motion(ws, seen_of(model, *content, profiles_dir).motion)
                               : style_of_name(model, files.style, kind);

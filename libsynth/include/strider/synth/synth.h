@@ -175,7 +175,9 @@ struct SynthFiles {
 
 // Reads the files, synthesises and writes the output atomically. A path spec's segments without
 // a speed walk at the typical speed of the named style's content kind (files.content_kind, else
-// walk), or at the content clip's own mean speed. The path is a path spec when
+// walk), or at the content clip's own mean speed; a content clip that does not travel (standing,
+// in place) walks at the typical walking speed of the style the model's classifier reads in it.
+// The path is a path spec when
 // the file's name ends in .json or it is a JSON object (its first non-blank byte is '{'), else a
 // BVH clip. The output
 // skeleton is files.skeleton, else the content clip's, else the model's rest skeleton. Throws
