@@ -214,7 +214,7 @@ FrameRange parse_frame_range(const std::string& text, int frame_count) {
     auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || ptr != s.data() + s.size() || v < -1000000000LL || v > 1000000000LL)
       throw std::invalid_argument("frame range '" + text + "': '" + std::string(s) +
-                                  "' is not an integer");
+                                  "' is not an integer in [-1000000000, 1000000000]");
     if (v < 0) v += frame_count;
     return static_cast<int>(v);
   };

@@ -234,7 +234,7 @@ TakeResult prepare_take(const std::string& file, int index, const SkeletonChoice
       }
     }
   } catch (const std::exception& e) {
-    r.error = e.what();
+    r.error = about_file(file, e.what());
   }
   return r;
 }
@@ -255,6 +255,16 @@ ClipSet prepare_range(const std::vector<std::string>& files, std::size_t first, 
   for (const auto& r : config.more_labels)
     labels.push_back(
         {compile_label_regex(r.label_regex, "the prep config"), r.content_group, r.style_group});
+  // A label_regex of the config's own that names none of the run's files (all of them, whatever
+  // the shard) is a mistake in the config, not a set without labels.
+  if (config.label_regex != PrepConfig{}.label_regex &&
+      std::none_of(files.begin(), files.end(), [&](const std::string& f) {
+        return std::regex_match(std::filesystem::path(f).filename().string(), labels[0].regex);
+      }))
+    throw settings::SettingsError("the prep config: label_regex '" + config.label_regex +
+                                  "' matches none of the " + std::to_string(files.size()) +
+                                  " file names (" +
+                                  std::filesystem::path(files[0]).filename().string() + ", ...)");
   SkeletonChoice choice = given;
   choice.canonical_leg_length_m = config.canonical_leg_length_m;
   const int n = int(last - first);

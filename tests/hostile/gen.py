@@ -82,6 +82,7 @@ def main():
     variant(model, m("model-hidden2e9.ckpt"), config(hidden=2000000000))
     variant(model, m("model-hidden-negative.ckpt"), config(hidden=-5))
     variant(model, m("model-channels.ckpt"), meta(channels=1000000))
+    variant(model, m("model-fps1e-9.ckpt"), meta(fps=1e-9))
     variant(model, m("model-fps0.ckpt"), meta(fps=0))
     variant(model, m("model-window7.ckpt"), meta(window=7))
     variant(model, m("model-nan.ckpt"), nan_in("ae.dec.bias"))

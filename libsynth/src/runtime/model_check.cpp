@@ -52,8 +52,8 @@ void check_model_header(const TensorFile& file, const std::string& path) {
   const int W = integer(meta, "window", "", motion::kMinClipWindow, motion::kMaxClipWindow);
   if (W % 2 != 0) throw fail("bad model header: window " + std::to_string(W) + " is odd");
   if (!meta.contains("fps") || !meta.at("fps").is_number() ||
-      !(meta.at("fps").get<double>() > 0 && meta.at("fps").get<double>() <= motion::kMaxClipFps))
-    throw fail("bad model header: fps must be a number in (0, " +
+      !(meta.at("fps").get<double>() >= 1 && meta.at("fps").get<double>() <= motion::kMaxClipFps))
+    throw fail("bad model header: fps must be a number in [1, " +
                std::to_string(int(motion::kMaxClipFps)) + "]");
   if (meta.contains("canonical_leg_length_m") &&
       !(meta.at("canonical_leg_length_m").is_number() &&

@@ -183,7 +183,13 @@ RepairResult repair(Workspace& ws, const motion::BvhDocument& input,
   RepairResult result;
   RepairReport& report = result.report;
   Stopwatch watch;
-  EncodedTake e = encode_take(ws.model, input, profile, source, options);
+  EncodedTake e = [&] {
+    try {
+      return encode_take(ws.model, input, profile, source, options);
+    } catch (const std::exception& ex) {
+      throw std::runtime_error(about_file(source, ex.what()));
+    }
+  }();
   report.ms.add("features", watch.lap_ms());
 
   nn::Tensor<float> h = ws.autoencoder.encode(e.set.x);
@@ -263,6 +269,7 @@ RepairReport repair_file(Workspace& ws, const std::string& input_path,
   const motion::BvhDocument input = motion::read_bvh_file(input_path);
   const double parse_ms = watch.lap_ms();
   const std::string source = input_name(input_path);
+  if (input.frame_count == 0) throw std::runtime_error(source + ": the take has no frames");
   RepairResult result =
       repair(ws, input, profile_for_take(ws.model, input, source, skeleton, profiles_dir), source,
              options);

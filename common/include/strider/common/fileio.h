@@ -23,6 +23,13 @@ inline constexpr std::size_t kHeadBytes = 4096;
 // How messages name an input path: "<stdin>" for "-" (read_text_file's standard input).
 inline std::string input_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
+// `message` as an error about `path`: prefixed with input_name(path) and ": " unless it starts
+// with them already (a message from a function that knows no file: resampling, leg length).
+inline std::string about_file(const std::string& path, const std::string& message) {
+  const std::string name = input_name(path) + ":";
+  return message.rfind(name, 0) == 0 ? message : name + " " + message;
+}
+
 // A usage mistake found after option parsing (an output that would destroy an input, ...): the
 // tools report it with exit code 2.
 class UsageError : public std::runtime_error {
