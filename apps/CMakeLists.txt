@@ -23,10 +23,26 @@ foreach(link "models=samples/models" "configs=configs" "paths=samples/paths")
   file(CREATE_LINK "${CMAKE_SOURCE_DIR}/${target}" "${strider_build_share}/${name}" SYMBOLIC)
 endforeach()
 
+# Each tool's manual page and bash completion, written by the tool itself (its hidden --man and
+# --completion, cli.h add_common) from the option declarations --help shows.
+set(strider_docs_dir "${CMAKE_CURRENT_BINARY_DIR}/docs")
+file(MAKE_DIRECTORY "${strider_docs_dir}/man1" "${strider_docs_dir}/completions")
+add_custom_target(strider_tool_docs ALL)
+
 function(strider_tool name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE strider_cli strider_motion strider_warnings ${ARGN})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(man "${strider_docs_dir}/man1/${name}.1")
+  set(completion "${strider_docs_dir}/completions/${name}")
+  add_custom_command(OUTPUT ${man} ${man}.gz ${completion}
+    COMMAND sh -c "\"$1\" --man > \"$2\" && gzip -9nkf \"$2\" && \"$1\" --completion > \"$3\""
+      sh $<TARGET_FILE:${name}> ${man} ${completion}
+    DEPENDS ${name} VERBATIM)
+  add_custom_target(${name}_docs DEPENDS ${man} ${completion})
+  add_dependencies(strider_tool_docs ${name}_docs)
+  install(FILES ${man}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
 endfunction()
 
 strider_tool(bvh-info bvh_info.cpp)

@@ -17,10 +17,17 @@ namespace strider::cli {
 
 inline constexpr int kOk = 0, kFailed = 1, kUsage = 2;
 
-// Adds --version and -v/-q to `app`, with `example` as the help footer.
+// Adds --version and -v/-q to `app`, with `example` and the data folder (share_dir) as the help
+// footer (and `example` in the manual page, run).
 void add_common(CLI::App& app, const std::string& example);
 
-// Parses argv into `app` and runs `body`. Help and version print and return 0; a usage error
+// Notes the words a choice option accepts, for --completion.
+void note_choices(const CLI::Option* option, std::vector<std::string> words);
+
+// Parses argv into `app` and runs `body`. The command lines `TOOL --man` and `TOOL --completion`
+// print the tool's manual page (roff) and its bash completion (option names; values completed by
+// the file kinds their help names, the words of a choice, the model's styles for --style), made
+// from `app`'s declarations, and return 0. Help and version print and return 0; a usage error
 // prints "error: ..." and returns 2; an exception from `body` prints "error: what()" and
 // returns 1. Otherwise returns what `body` returns. Standard output is flushed and checked at the
 // end (a write error fails the run); a run that fails removes the files and directories it has
@@ -130,6 +137,7 @@ class LayeredSettings {
           return "";
         },
         ""));
+    if (info.kind == settings::Kind::choice) note_choices(o, info.words);
     o->type_name(info.kind == settings::Kind::choice ? "WORD"
                  : info.kind == settings::Kind::text ? "TEXT"
                                                      : "NUMBER");
