@@ -195,6 +195,14 @@ TEST_CASE("JSON nesting is bounded and messages quote at most a piece of a value
                               7) == "\"ab...");
 }
 
+TEST_CASE("a message is about its file, named once", "[fileio]") {
+  CHECK(strider::about_file("take.bvh", "the take has no frames") ==
+        "take.bvh: the take has no frames");
+  CHECK(strider::about_file("take.bvh", "take.bvh:3:1: expected 'ROOT'") ==
+        "take.bvh:3:1: expected 'ROOT'");
+  CHECK(strider::about_file("-", "no frames") == "<stdin>: no frames");
+}
+
 TEST_CASE("output paths: inputs, other kinds, missing directories", "[fileio][output]") {
   using strider::FileKind;
   const fs::path dir = fresh_dir("output");
@@ -355,11 +363,12 @@ TEST_CASE("a label regex with nested repeats matches a long name in bounded time
   c.content_group = 1;
   c.style_group = 0;
   const auto start = std::chrono::steady_clock::now();
-  auto clips = strider::motion::prepare_clips({(dir / long_name).string()}, profile, c);
-  CHECK(clips.labels.at(0).content.empty());
+  // A regex of the config's own that names no file is refused, naming the regex.
+  CHECK_THROWS_WITH(strider::motion::prepare_clips({(dir / long_name).string()}, profile, c),
+                    Catch::Contains("label_regex '(a+)+$' matches none of the 1 file names"));
   // A nested pattern that matches gives its groups.
   c.label_regex = "^((a+)+)\\.bvh$";
-  clips = strider::motion::prepare_clips({(dir / long_name).string()}, profile, c);
+  auto clips = strider::motion::prepare_clips({(dir / long_name).string()}, profile, c);
   CHECK(clips.labels.at(0).content == std::string(240, 'a'));
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
   // The default regex still labels a Bandai take.
