@@ -5,7 +5,13 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 namespace strider::nn {
 
@@ -111,7 +117,47 @@ void skip_draws(Rng& rng, std::size_t draws) {
 void set_batch_shard(BatchShard shard) { g_shard = shard; }
 BatchShard batch_shard() { return g_shard; }
 
+// How many threads (the calling one included, at most n) this process can run at once, each
+// with the default stack as OpenMP's workers have: a limit on the address space (ulimit -v) or
+// on processes stops thread creation far below what --threads accepts, and libgomp then exits
+// with a message of its own that names no option.
+int startable_threads(int n) {
+  std::mutex m;
+  std::condition_variable released;
+  bool go = false;
+  std::vector<std::thread> started;
+  started.reserve(std::size_t(n));
+  try {
+    for (int i = 1; i < n; ++i)
+      started.emplace_back([&] {
+        std::unique_lock<std::mutex> lock(m);
+        released.wait(lock, [&] { return go; });
+      });
+  } catch (const std::system_error&) {
+  }
+  {
+    std::lock_guard<std::mutex> lock(m);
+    go = true;
+  }
+  released.notify_all();
+  for (auto& t : started) t.join();
+  return int(started.size()) + 1;
+}
+
 void set_threads(int n) {
+  // More threads than cores are checked once per count: a count the process cannot start is
+  // refused here, naming the option, rather than by libgomp's exit.
+  static int checked = 0;
+  if (n > 1 && n > int(std::thread::hardware_concurrency()) && n != checked) {
+    const int can = startable_threads(n);
+    if (can < n)
+      throw std::runtime_error("--threads " + std::to_string(n) + ": this process can start only " +
+                               std::to_string(can) +
+                               " threads at once (its address-space or process limit); give "
+                               "--threads " +
+                               std::to_string(can) + " or fewer");
+    checked = n;
+  }
   g_threads = std::max(1, n);
   omp_set_num_threads(g_threads);
   // Eigen never threads a product itself: the layers split the work (see split_rows), which

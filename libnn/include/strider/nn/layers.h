@@ -14,7 +14,9 @@
 namespace strider::nn {
 
 // Threads used by the layers (OpenMP over the batch, or inside Eigen's products for a batch of
-// one). Results are bit-identical for the same thread count.
+// one). Results are bit-identical for the same thread count. A count above the machine's cores
+// is first started once as plain threads; throws std::runtime_error "--threads N: ..." naming
+// how many this process can start when that is fewer (an address-space or process limit).
 void set_threads(int n);
 int threads();
 
