@@ -68,7 +68,8 @@ struct EncodedTake {
   motion::BvhDocument take;     // the input at the model's frame rate
   motion::BvhDocument held_on;  // the same with its last frame once more (see encode_take)
   std::vector<int> map;         // map_profile's: profile point -> joint of the take
-  motion::Features features;    // of held_on, its positions smoothed by options.smoothing
+  motion::FeatureOptions seen;  // how its features are taken: positions smoothed by smoothing
+  motion::Features features;    // of held_on, seen so
   std::vector<double> lengths;  // m: the take's bone lengths (profile_bone_lengths)
   Segments set;
   std::vector<motion::ConstraintTargets> targets;
@@ -88,9 +89,8 @@ EncodedTake encode_take(const Model& model, const motion::BvhDocument& input,
   // extra frame is dropped again from the positions.
   e.held_on = e.take;
   hold_last_frame(e.held_on, e.take.frame_count + 1);
-  motion::FeatureOptions seen;
-  seen.position_sigma = options.smoothing;
-  e.features = compute_features(e.held_on, profile, e.map, seen);
+  e.seen.position_sigma = options.smoothing;
+  e.features = compute_features(e.held_on, profile, e.map, e.seen);
   e.lengths = motion::profile_bone_lengths(e.take, profile);
   e.set = cut_segments(e.features, model, options.segment_frames);
   e.targets = targets_of(e.set.windows);
@@ -108,8 +108,7 @@ OptimiseResult constrain(Workspace& ws, const motion::SkeletonProfile& profile,
   pass.iterations = options.optimise.iterations / 2;
   OptimiseResult opt = optimise_constraints(ws, profile, h, e.targets, e.lengths, pass);
   if (options.optimise.iterations > 0) {
-    motion::FeatureOptions relabel;
-    relabel.position_sigma = options.smoothing;
+    motion::FeatureOptions relabel = e.seen;
     relabel.contact_speed = options.relabel_speed;
     relabel_contacts(ws, profile, h, ws.model.fps, relabel, e.targets);
     pass.iterations = options.optimise.iterations - pass.iterations;

@@ -38,10 +38,11 @@ struct Clip {
   std::string source;
   motion::BvhDocument doc;
   std::optional<motion::SkeletonProfile> profile;
-  std::optional<PathInput> seen;  // path_from_clip: its features, trajectory and body scale
+  std::optional<PathInput> seen;     // path_from_clip: its features, trajectory and body scale
+  std::optional<std::string> style;  // the style the model's classifier reads in it
 };
 
-Clip read_clip(const std::string& file) { return {file, motion::read_bvh_file(file), {}, {}}; }
+Clip read_clip(const std::string& file) { return {file, motion::read_bvh_file(file), {}, {}, {}}; }
 
 const motion::SkeletonProfile& profile_of(const Model& model, Clip& clip,
                                           const std::string& profiles_dir) {
@@ -54,6 +55,13 @@ const PathInput& seen_of(const Model& model, Clip& clip, const std::string& prof
   if (!clip.seen)
     clip.seen = path_from_clip(model, clip.doc, profile_of(model, clip, profiles_dir), clip.source);
   return *clip.seen;
+}
+
+// The style the model's classifier (which the caller checked it has) reads in `clip`.
+const std::string& style_read_in(Workspace& ws, Clip& clip, const std::string& profiles_dir) {
+  if (!clip.style)
+    clip.style = classify_features(ws, seen_of(ws.model, clip, profiles_dir).motion).best_style;
+  return *clip.style;
 }
 
 // The path to follow, with what it settles on the way: the pace given to a spec's segments that
@@ -78,7 +86,7 @@ Route resolve_route(Workspace& ws, const SynthFiles& files, std::optional<Clip>&
         if (!(r.default_speed > 0) && model.classifier) {
           // A content take that does not travel (standing, stepping in place) walks at the
           // model's pace for the style it reads as.
-          const std::string style = classify_features(ws, seen.motion).best_style;
+          const std::string& style = style_read_in(ws, *content, profiles_dir);
           r.default_speed = typical_speed(model, style, choose_content_kind(model, style, 0));
         }
       } else {
@@ -127,6 +135,7 @@ Clip choose_skeleton(const Model& model, const SynthFiles& files, std::optional<
     return {"the model's skeleton",
             motion::parse_bvh(model.skeleton, model.source + " (skeleton)"),
             {},
+            {},
             {}};
   throw std::runtime_error(model.source + ": holds no skeleton; give --skeleton FILE.bvh");
 }
@@ -156,10 +165,7 @@ SynthResult synthesize_files(Workspace& ws, const SynthFiles& files, const Synth
   if (model.classifier) {
     // The style score a reader can check: what the classifier reads in the written take.
     SynthScores& sc = result.report.scores;
-    sc.wanted_style =
-        files.style.empty()
-            ? classify_features(ws, seen_of(model, *content, profiles_dir).motion).best_style
-            : files.style;
+    sc.wanted_style = files.style.empty() ? style_read_in(ws, *content, profiles_dir) : files.style;
     const TakeClass verdict = classify_features(
         ws, path_from_clip(model, result.motion, skeleton_profile, "the synthesised take").motion);
     sc.classified_style = verdict.best_style;
