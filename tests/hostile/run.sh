@@ -28,14 +28,15 @@ if [ ! -f "$T" ]; then
 fi
 mkdir -p "$WORK" "$OUT"
 # The damaged inputs, made once per tool run (a clip set from one golden take, then copies of it
-# and of the model with one defect each).
+# and of the model with one defect each), and again when gen.py changes.
 mkdir -p "$GEN.$tool"
 GEN=$GEN.$tool
-if [ ! -f "$GEN/done" ]; then
+made_by=$(md5sum < "$SRC/tests/hostile/gen.py")
+if [ "$(cat "$GEN/done" 2>/dev/null)" != "$made_by" ]; then
   "$BIN/motion-prep" -q -o "$GEN/clips.bin" "$T" "$DATA/golden/dataset-2_run_normal_001.bvh" ||
     exit 1
   python3 "$SRC/tests/hostile/gen.py" "$GEN" "$M" "$GEN/clips.bin" || exit 1
-  touch "$GEN/done"
+  echo "$made_by" > "$GEN/done"
 fi
 export GEN
 snapshot() { (cd "$1" && find . -mindepth 1 -printf '%p %s\n' | sort && find . -type f -exec md5sum {} + | sort -k2); }
